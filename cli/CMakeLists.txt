@@ -1,0 +1,15 @@
+# The deburr command-line program: parsing and printing only.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_executable(deburr
+  main.cpp
+  output.cpp
+  settings_command.cpp
+  settings_options.cpp
+  simulate_command.cpp
+)
+target_link_libraries(deburr PRIVATE deburr_core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(deburr PRIVATE DEBURR_VERSION="${PROJECT_VERSION}")
+target_compile_options(deburr PRIVATE ${DEBURR_WARNINGS})

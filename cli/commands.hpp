@@ -1,0 +1,13 @@
+// The deburr subcommands. Each add_* registers one on the application; its
+// callback stores the command's exit status in `exit_code`. Bad input is
+// thrown as InputError and reported by main() with status 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace deburr::cli {
+
+void add_simulate_command(CLI::App& app, int& exit_code);
+void add_settings_command(CLI::App& app, int& exit_code);
+
+}  // namespace deburr::cli

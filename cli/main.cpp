@@ -1,0 +1,34 @@
+// deburr: evolution-based virtual training of fuzzy rules for robotic deburring.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "core/input_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "deburr: searches fuzzy rules that tune a robot's impedance controller while it deburrs a "
+      "workpiece, scoring each rule set in a deterministic deburring simulator."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("deburr ") + DEBURR_VERSION);
+  int exit_code = 0;
+  deburr::cli::add_simulate_command(app, exit_code);
+  deburr::cli::add_settings_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::string where = app.get_subcommands().empty()
+                            ? std::string("deburr")
+                            : "deburr " + app.get_subcommands().front()->get_name();
+    std::cerr << where << ": error: " << e.what() << " (see '" << where << " --help')\n";
+    return 2;
+  } catch (const deburr::InputError& e) {
+    std::cerr << "deburr: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "deburr: internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return exit_code;
+}

@@ -1,0 +1,91 @@
+#include "output.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "core/input_error.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+std::ofstream open_for_writing(const std::string& path) {
+  std::ofstream file(path);
+  if (!file)
+    throw InputError("cannot write '" + path + "': check the folder exists and is writable");
+  file.precision(17);
+  return file;
+}
+
+void finish_writing(std::ofstream& file, const std::string& path) {
+  file.close();
+  if (!file) throw InputError("writing '" + path + "' failed (disk full?)");
+}
+
+}  // namespace
+
+nlohmann::json result_json(const EvaluationResult& r) {
+  return {
+      {"score", r.score},           {"score1", r.score1},
+      {"score2", r.score2},         {"position_part", r.position_part},
+      {"force_part", r.force_part}, {"time_term", r.time_term},
+      {"count", r.count},           {"fail_reason", std::string(fail_reason_name(r.fail_reason))},
+      {"max_abs_f1", r.max_abs_f1}, {"max_abs_f2", r.max_abs_f2},
+      {"max_gouge", r.max_gouge},   {"max_burr_left", r.max_burr_left},
+  };
+}
+
+std::string result_summary(const EvaluationResult& r, double control_period) {
+  std::string text;
+  text += fmt::format("  score          {:.6f}  (position {:.6f} + force {:.6f} + time {:.6f})\n",
+                      r.score, r.position_part, r.force_part, r.time_term);
+  text += fmt::format("  score1, score2 {:.6f}, {:.6f}\n", r.score1, r.score2);
+  text += fmt::format("  count          {} control instants ({:.2f} s)\n", r.count,
+                      r.count * control_period);
+  text += fmt::format("  fail reason    {}\n", fail_reason_name(r.fail_reason));
+  text += fmt::format("  max |F1|, |F2| {:.4f} N, {:.4f} N\n", r.max_abs_f1, r.max_abs_f2);
+  text += fmt::format("  max gouge      {:.4f} mm\n", r.max_gouge * 1e3);
+  text += fmt::format("  max burr left  {:.4f} mm\n", r.max_burr_left * 1e3);
+  return text;
+}
+
+std::string result_table_header(std::string_view first_column) {
+  return fmt::format("{:<12} {:>10} {:>11} {:>10} {:>8} {:>6} {:<12} {:>8} {:>8} {:>9} {:>9}",
+                     first_column, "score", "score1", "score2", "time", "count", "fail_reason",
+                     "|F1| N", "|F2| N", "gouge mm", "burr mm");
+}
+
+std::string result_table_row(std::string_view first_column, const EvaluationResult& r) {
+  return fmt::format(
+      "{:<12} {:>10.4f} {:>11.4f} {:>10.4f} {:>8.4f} {:>6} {:<12} {:>8.3f} {:>8.3f} {:>9.4f} "
+      "{:>9.4f}",
+      first_column, r.score, r.score1, r.score2, r.time_term, r.count,
+      fail_reason_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge * 1e3,
+      r.max_burr_left * 1e3);
+}
+
+void write_trace_csv(const std::string& path, const Trace& trace) {
+  std::ofstream file = open_for_writing(path);
+  file << "t,x1,x2,v1,v2,xd1,xd2,M1,M2,B1,B2,K1,K2,F1,F2,surface\n";
+  for (const TraceRow& r : trace) {
+    for (double value : {r.t, r.x1, r.x2, r.v1, r.v2, r.xd1, r.xd2, r.M1, r.M2, r.B1, r.B2, r.K1,
+                         r.K2, r.F1, r.F2}) {
+      file << value << ',';
+    }
+    file << r.surface << '\n';
+  }
+  finish_writing(file, path);
+}
+
+void write_surface_csv(const std::string& path, const Grid& grid, std::span<const double> initial,
+                       std::span<const double> final_surface) {
+  std::ofstream file = open_for_writing(path);
+  file << "x2,initial,final\n";
+  for (int i = 0; i < grid.cells; ++i) {
+    file << grid.centre(i) << ',' << initial[i] << ',' << final_surface[i] << '\n';
+  }
+  finish_writing(file, path);
+}
+
+}  // namespace deburr::cli

@@ -1,0 +1,32 @@
+// Printing and writing results: JSON objects, readable summaries, CSV files.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+
+#include "core/burr_case.hpp"
+#include "core/evaluation_result.hpp"
+#include "core/simulator.hpp"
+
+namespace deburr::cli {
+
+// Every field of an evaluation result; fail_reason as its name.
+nlohmann::json result_json(const EvaluationResult& result);
+
+// A multi-line readable summary of one evaluation.
+std::string result_summary(const EvaluationResult& result, double control_period);
+
+// The header and the row of a one-line-per-result table.
+std::string result_table_header(std::string_view first_column);
+std::string result_table_row(std::string_view first_column, const EvaluationResult& result);
+
+// CSV of a trace (one row per control instant). Throws InputError if the
+// file cannot be written.
+void write_trace_csv(const std::string& path, const Trace& trace);
+
+// CSV of the surface: cell centre, initial and final height.
+void write_surface_csv(const std::string& path, const Grid& grid, std::span<const double> initial,
+                       std::span<const double> final_surface);
+
+}  // namespace deburr::cli

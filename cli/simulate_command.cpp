@@ -1,0 +1,141 @@
+// deburr simulate: one deburring pass of chosen rules on one case.
+#include <fmt/format.h>
+
+#include <charconv>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "cli/output.hpp"
+#include "cli/settings_options.hpp"
+#include "core/burr_case.hpp"
+#include "core/genes_file.hpp"
+#include "core/input_error.hpp"
+#include "core/model.hpp"
+#include "core/simulator.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct SimulateOptions {
+  std::string case_name = "case1";
+  std::string profile;
+  std::string table1 = "1";
+  std::string genes_file;
+  std::vector<std::string> assignments;
+  std::string trace_file;
+  std::string surface_file;
+  bool json = false;
+};
+
+struct Candidate {
+  std::string label;  // "table1 3" or the genes file
+  Genes genes;
+};
+
+std::vector<Candidate> chosen_rules(const SimulateOptions& options) {
+  if (!options.genes_file.empty())
+    return {{options.genes_file, load_genes_file(options.genes_file)}};
+  std::vector<Candidate> candidates;
+  if (options.table1 == "all") {
+    for (int n = 1; n <= kTable1Count; ++n) {
+      candidates.push_back({"table1 " + std::to_string(n), table1_chromosome(n - 1)});
+    }
+    return candidates;
+  }
+  int n = 0;
+  auto [ptr, ec] =
+      std::from_chars(options.table1.data(), options.table1.data() + options.table1.size(), n);
+  if (ec != std::errc() || ptr != options.table1.data() + options.table1.size() || n < 1 ||
+      n > kTable1Count) {
+    throw InputError("--table1 takes a chromosome number from 1 to 10 or 'all', not '" +
+                     options.table1 + "'");
+  }
+  return {{"table1 " + options.table1, table1_chromosome(n - 1)}};
+}
+
+int run_simulate(const SimulateOptions& options) {
+  const Settings settings = settings_from_assignments(options.assignments);
+  const Model model(settings);
+  const Case c = options.profile.empty() ? make_builtin_case(options.case_name, settings)
+                                         : load_profile_case(options.profile, settings);
+  const std::vector<Candidate> candidates = chosen_rules(options);
+  const bool want_trace = !options.trace_file.empty();
+  if (candidates.size() > 1 && (want_trace || !options.surface_file.empty())) {
+    throw InputError("--trace and --surface write one pass: choose one chromosome with --table1 N");
+  }
+
+  Workspace workspace;
+  Trace trace;
+  std::vector<EvaluationResult> results;
+  for (const Candidate& candidate : candidates) {
+    results.push_back(
+        evaluate(model, candidate.genes, c, workspace, want_trace ? &trace : nullptr));
+  }
+  if (want_trace) write_trace_csv(options.trace_file, trace);
+  if (!options.surface_file.empty()) {
+    write_surface_csv(options.surface_file, model.grid(), c.surface, workspace.surface());
+  }
+
+  if (options.json) {
+    nlohmann::json out;
+    if (candidates.size() == 1) {
+      out = result_json(results.front());
+      out["case"] = c.name;
+      out["rules"] = candidates.front().label;
+    } else {
+      out["case"] = c.name;
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        nlohmann::json entry = result_json(results[i]);
+        entry["rules"] = candidates[i].label;
+        out["results"].push_back(entry);
+      }
+    }
+    std::cout << out.dump() << '\n';
+  } else if (candidates.size() == 1) {
+    std::cout << fmt::format("{} on {} (softness {}):\n", candidates.front().label, c.name,
+                             settings.softness)
+              << result_summary(results.front(), settings.Tc);
+  } else {
+    std::cout << fmt::format("Table-1 chromosomes on {} (softness {}):\n", c.name,
+                             settings.softness)
+              << result_table_header("rules") << '\n';
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      std::cout << result_table_row(candidates[i].label, results[i]) << '\n';
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Simulate one deburring pass of a rule base on a case and score it.");
+  auto* case_option = cmd->add_option("--case", options->case_name,
+                                      "Built-in case: case1, case2 or case3 (1, 2, 3 mm burr)")
+                          ->capture_default_str();
+  cmd->add_option("--profile", options->profile,
+                  "Measured burr profile: CSV of x2,h pairs in metres, x2 increasing")
+      ->excludes(case_option);
+  auto* table1_option =
+      cmd->add_option("--table1", options->table1,
+                      "Rules: chromosome N (1-10) of the paper's Table 1, or 'all' for a table")
+          ->capture_default_str();
+  cmd->add_option("--genes", options->genes_file,
+                  "Rules: a file of 34 numbers (whitespace or comma separated, gene order)")
+      ->excludes(table1_option);
+  cmd->add_option(
+      "--set", options->assignments,
+      "Override a setting, e.g. --set kb=2e-4 (repeatable; 'deburr settings' lists them)");
+  cmd->add_option("--trace", options->trace_file,
+                  "Write one CSV row per control instant (t, x, v, xd, M, B, K, F, surface)");
+  cmd->add_option("--surface", options->surface_file,
+                  "Write the surface (x2, initial and final height) as CSV");
+  cmd->add_flag("--json", options->json, "Print the result as one JSON object");
+  cmd->callback([options, &exit_code] { exit_code = run_simulate(*options); });
+}
+
+}  // namespace deburr::cli

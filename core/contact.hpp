@@ -1,0 +1,100 @@
+// The tool-workpiece interaction of one physics step (SPEC 3): which surface
+// cells the tool covers, the normal force and stick-slip friction, and
+// material removal. Inline: these run in the simulator's inner loop.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+
+#include "burr_case.hpp"
+#include "settings.hpp"
+
+namespace deburr {
+
+// The grid cells under the tool: centres within w/2 of x2, clipped to the grid.
+struct Footprint {
+  int first = 0;
+  int last = -1;
+  bool empty() const { return first > last; }
+};
+
+inline bool footprint_covers(const Grid& g, int i, double x2) {
+  return std::abs(g.centre(i) - x2) <= g.w / 2;
+}
+
+// The footprint of a tool at x2; empty for a non-finite x2 or off the grid.
+inline Footprint footprint(const Grid& g, double x2) {
+  if (!std::isfinite(x2)) return {};
+  // The closed-form range is exact up to rounding; one step of correction at
+  // each end makes it agree with the defining test footprint_covers().
+  const double half = g.w / 2;
+  const double lo = std::ceil((x2 - half) / g.dx - 0.5);
+  const double hi = std::floor((x2 + half) / g.dx - 0.5);
+  Footprint fp{static_cast<int>(std::clamp(lo, 0.0, double(g.cells))),
+               static_cast<int>(std::clamp(hi, -1.0, double(g.cells - 1)))};
+  if (fp.first > 0 && footprint_covers(g, fp.first - 1, x2)) {
+    --fp.first;
+  } else if (fp.first < g.cells && !footprint_covers(g, fp.first, x2)) {
+    ++fp.first;
+  }
+  if (fp.last + 1 < g.cells && footprint_covers(g, fp.last + 1, x2)) {
+    ++fp.last;
+  } else if (fp.last >= 0 && !footprint_covers(g, fp.last, x2)) {
+    --fp.last;
+  }
+  return fp;
+}
+
+// The lowest surface height over the footprint (+inf when it is empty).
+inline double lowest(std::span<const double> surface, Footprint fp) {
+  double low = std::numeric_limits<double>::infinity();
+  for (int i = fp.first; i <= fp.last; ++i) low = std::min(low, surface[i]);
+  return low;
+}
+
+// The workpiece's force on the tool, and the friction anchor after the step.
+struct ContactForces {
+  double f1 = 0;
+  double f2 = 0;
+  double anchor = 0;
+};
+
+// Forces on a tool at x with velocity v over a footprint whose lowest surface
+// is `surface_low`. In contact (penetration > 0) the normal force is a
+// one-sided spring-damper and friction a stick-slip spring from the anchor;
+// out of contact both are 0 and the anchor follows the tool.
+inline ContactForces contact_forces(const Settings& s, Footprint fp, double surface_low,
+                                    const Eigen::Array2d& x, const Eigen::Array2d& v,
+                                    double anchor) {
+  const double depth = x[0] - surface_low;
+  if (fp.empty() || !(depth > 0)) return {0, 0, x[1]};
+  ContactForces c{-std::max(0.0, s.Ke1 * depth + s.Be1 * v[0]), 0, anchor};
+  const double stick_limit = s.C_fri * std::abs(c.f1);
+  const double stretch = x[1] - c.anchor;
+  if (s.Ke2 * std::abs(stretch) > stick_limit) {
+    c.anchor = x[1] - (stretch > 0 ? 1.0 : -1.0) * stick_limit / s.Ke2;  // slip
+  }
+  c.f2 = -s.Ke2 * (x[1] - c.anchor) - s.Be2 * v[1];
+  return c;
+}
+
+// How much one physics step raises the surface: dt kb |F1| / (|v2| + sigma).
+inline double removal_growth(const Settings& s, double f1, double v2) {
+  return s.dt * s.kb * std::abs(f1) / (std::abs(v2) + s.sigma);
+}
+
+// Raises every footprint cell below x1 by `growth`, never past x1, and
+// returns the footprint's new lowest height.
+inline double remove_material(std::span<double> surface, Footprint fp, double x1, double growth) {
+  double low = std::numeric_limits<double>::infinity();
+  for (int i = fp.first; i <= fp.last; ++i) {
+    if (surface[i] < x1) surface[i] = std::min(surface[i] + growth, x1);
+    low = std::min(low, surface[i]);
+  }
+  return low;
+}
+
+}  // namespace deburr

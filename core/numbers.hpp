@@ -1,0 +1,21 @@
+// Strict text-to-number parsing shared by settings, profiles and gene files.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace deburr {
+
+// The finite double that `text` spells exactly (surrounding blanks allowed),
+// or nothing: "1e-3" and " 2 " parse, "1e-3x", "", "nan" and "inf" do not.
+std::optional<double> parse_finite(std::string_view text);
+
+// Splits `text` at blanks and commas, dropping empty pieces.
+std::vector<std::string_view> split_numbers(std::string_view text);
+
+// Formats a double with the shortest text that reads back as the same value.
+std::string format_number(double value);
+
+}  // namespace deburr

@@ -1,0 +1,45 @@
+// The structure of the rule base (SPEC 5): eight rule tables, one per adjusted
+// impedance parameter, each reading one input variable and splitting it into
+// crisp regions at the bounds of the paper's Table 1. A chromosome holds one
+// consequent per region: 34 genes in table order.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string_view>
+
+namespace deburr {
+
+inline constexpr int kTableCount = 8;
+inline constexpr int kGeneCount = 34;
+inline constexpr int kMaxRegions = 6;
+
+using Genes = std::array<double, kGeneCount>;
+
+// The variable a table reads: e1 = xd1 - x1, v2 = dx2/dt, e2 = xd2 - x2.
+enum class RuleInput { e1, v2, e2 };
+
+// The adjusted parameters, in chromosome order.
+enum class Adjusted { M1, M2, B1, B2, K1, K2, X1d, X2d };
+
+struct RuleTableLayout {
+  std::string_view name;  // "M1" ... "X2d"
+  RuleInput input;
+  std::string_view si_unit;                    // unit of the adjusted parameter
+  int first_gene;                              // index of region 1's consequent in Genes
+  int regions;                                 // number of regions (and genes)
+  std::array<double, kMaxRegions - 1> bounds;  // ascending boundaries; regions-1 used
+
+  std::span<const double> boundaries() const { return {bounds.data(), std::size_t(regions - 1)}; }
+};
+
+// The eight tables in chromosome order.
+std::span<const RuleTableLayout, kTableCount> rule_tables();
+
+std::string_view input_name(RuleInput input);
+
+// The ten initial chromosomes of Table 1 (index 0 is the paper's c1).
+inline constexpr int kTable1Count = 10;
+const Genes& table1_chromosome(int index);
+
+}  // namespace deburr
