@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+include(GoogleTest)
+
+# ../shared beside the checkout holds the reference results and the paper's
+# Table 1; tests that need them skip when it is absent.
+set(DEBURR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+
+add_executable(deburr_tests
+  core/burr_case_test.cpp
+  core/contact_test.cpp
+  core/determinism_test.cpp
+  core/failure_test.cpp
+  core/golden_test.cpp
+  core/rule_base_test.cpp
+  core/score_test.cpp
+  core/settings_test.cpp
+  core/table1_test.cpp
+  cli/cli_test.cpp
+  support/shared_files.cpp
+  support/run_command.cpp
+)
+target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(deburr_tests PRIVATE deburr_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
+target_compile_definitions(deburr_tests PRIVATE
+  DEBURR_SHARED_DIR="${DEBURR_SHARED_DIR}"
+  DEBURR_BINARY="$<TARGET_FILE:deburr>")
+add_dependencies(deburr_tests deburr)
+gtest_discover_tests(deburr_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,138 @@
+// deburr as a user runs it: exit status, output and one-line errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/run_command.hpp"
+
+namespace deburr {
+namespace {
+
+using test::run_deburr;
+
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// A bad-input run: status 2, nothing on stdout, one line on stderr that
+// contains `mention`.
+void expect_one_line_error(const std::vector<std::string>& args, const std::string& mention) {
+  test::CommandResult r = run_deburr(args);
+  std::string call;
+  for (const std::string& a : args) call += a + " ";
+  EXPECT_EQ(r.status, 2) << call << "\n" << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << call << "\n" << r.err;
+  EXPECT_NE(r.err.find(mention), std::string::npos) << call << "\n" << r.err;
+  EXPECT_TRUE(r.out.empty()) << call;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = test::temp_dir(); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  std::string dir;
+};
+
+TEST_F(Cli, SimulateJsonHasEveryField) {
+  test::CommandResult r = run_deburr({"simulate", "--case", "case2", "--table1", "1", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count_lines(r.out), 1);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"score", "score1", "score2", "time_term", "count", "fail_reason",
+                          "max_abs_f1", "max_abs_f2", "max_gouge", "max_burr_left"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["fail_reason"], "none");
+  EXPECT_EQ(j["count"], 559);
+}
+
+TEST_F(Cli, SetAndGenesFileChangeTheResult) {
+  std::string genes = dir + "/genes.txt";
+  // Table-1 chromosome 4, comma separated over several lines.
+  test::write_file(genes,
+                   "-3,-2,1,9,11,16\n-3,5,7\n-5,-4,-2,1,3,9\n-2,3,15\n-5,-4,1,3,8,10\n"
+                   "-4,10,15\n-4,-2,-1,0\n2,0,-6\n");
+  test::CommandResult a =
+      run_deburr({"simulate", "--genes", genes, "--set", "softness=0", "--json"});
+  test::CommandResult b =
+      run_deburr({"simulate", "--table1", "4", "--set", "softness=0", "--json"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["score"], jb["score"]);
+  EXPECT_EQ(ja["count"], 554);  // the reference's crisp case1 chromosome 4
+}
+
+TEST_F(Cli, TraceAndSurfaceFiles) {
+  std::string trace = dir + "/trace.csv", surface = dir + "/surface.csv";
+  test::CommandResult r =
+      run_deburr({"simulate", "--case", "case1", "--trace", trace, "--surface", surface, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  int count = nlohmann::json::parse(r.out)["count"];
+  std::ifstream t(trace), s(surface);
+  std::string trace_text((std::istreambuf_iterator<char>(t)), {});
+  std::string surface_text((std::istreambuf_iterator<char>(s)), {});
+  EXPECT_EQ(count_lines(trace_text), count + 1);  // a header and a row per control instant
+  EXPECT_EQ(trace_text.rfind("t,x1,x2,", 0), 0u);
+  EXPECT_EQ(count_lines(surface_text), 510 + 1);
+  EXPECT_EQ(surface_text.rfind("x2,initial,final", 0), 0u);
+}
+
+TEST_F(Cli, ProfileCase) {
+  std::string profile = dir + "/burr.csv";
+  test::write_file(profile, "x2,h\n0.005,0\n0.01,0.001\n0.04,0.001\n0.045,0\n");
+  test::CommandResult r = run_deburr({"simulate", "--profile", profile, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["fail_reason"], "none");
+}
+
+TEST_F(Cli, AllTableOneChromosomesPrintATable) {
+  test::CommandResult r = run_deburr({"simulate", "--table1", "all"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count_lines(r.out), 12);  // title, header, ten rows
+  EXPECT_NE(r.out.find("table1 10"), std::string::npos);
+}
+
+TEST_F(Cli, BadInputGivesOneLineErrorsAndStatusTwo) {
+  std::string short_genes = dir + "/short.txt", bad_genes = dir + "/bad.txt";
+  std::string bad_csv = dir + "/bad.csv";
+  test::write_file(short_genes, "1 2 3");
+  std::string ones;
+  for (int i = 0; i < 33; ++i) ones += " 1";
+  test::write_file(bad_genes, "x" + ones);  // 34 tokens, the first not a number
+  test::write_file(bad_csv, "x2,h\n0,0\n0.01;0.001\n");
+  expect_one_line_error({"simulate", "--case", "case9"}, "case9");
+  expect_one_line_error({"simulate", "--genes", short_genes}, "expected 34 numbers, found 3");
+  expect_one_line_error({"simulate", "--genes", bad_genes}, "'x' is not a finite number");
+  expect_one_line_error({"simulate", "--genes", dir + "/missing.txt"}, "cannot read");
+  expect_one_line_error({"simulate", "--set", "bogus=1"}, "unknown setting 'bogus'");
+  expect_one_line_error({"simulate", "--set", "softness=2"}, "softness");
+  expect_one_line_error({"simulate", "--set", "kb=abc"}, "not a finite number");
+  expect_one_line_error({"simulate", "--profile", dir + "/missing.csv"}, "cannot read");
+  expect_one_line_error({"simulate", "--profile", bad_csv}, "bad.csv:3");
+  expect_one_line_error({"simulate", "--profile", dir}, "cannot read");
+  expect_one_line_error({"simulate", "--table1", "11"}, "--table1");
+  expect_one_line_error({"simulate", "--table1", "x"}, "--table1");
+  expect_one_line_error({"simulate", "--table1", "1", "--genes", short_genes}, "excludes");
+  expect_one_line_error({"simulate", "--frobnicate"}, "frobnicate");
+  expect_one_line_error({"simulate", "--trace", dir + "/no/such/dir/t.csv"}, "cannot write");
+  expect_one_line_error({}, "subcommand");
+}
+
+TEST_F(Cli, HelpDocumentsTheOptions) {
+  test::CommandResult r = run_deburr({"simulate", "--help"});
+  EXPECT_EQ(r.status, 0);
+  for (const char* option :
+       {"--case", "--profile", "--table1", "--genes", "--set", "--trace", "--surface", "--json"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
+  test::CommandResult settings = run_deburr({"settings"});
+  EXPECT_EQ(settings.status, 0);
+  EXPECT_NE(settings.out.find("C_fri"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace deburr

@@ -1,0 +1,66 @@
+#include "core/score.hpp"
+
+#include <gtest/gtest.h>
+
+namespace deburr {
+namespace {
+
+TEST(Score, PositionTermBranches) {
+  Settings s;  // tol 1e-5, p3 = 500 where burr is left, 200 where gouged
+  EXPECT_EQ(position_term(0.0, s), 1.0);
+  EXPECT_EQ(position_term(9.9e-6, s), 1.0);                        // within tolerance above
+  EXPECT_EQ(position_term(-9.9e-6, s), 1.0);                       // within tolerance below
+  EXPECT_NEAR(position_term(1e-4, s), 0.951229424500714, 1e-15);   // exp(-0.05)
+  EXPECT_NEAR(position_term(2e-3, s), 0.367879441171442, 1e-15);   // exp(-1)
+  EXPECT_NEAR(position_term(-1e-4, s), -1.02020134002676, 1e-14);  // -exp(0.02)
+  EXPECT_NEAR(position_term(-5e-3, s), -2.71828182845905, 1e-14);  // -exp(1)
+  // Exactly at the tolerance the line counts as missed (strict).
+  EXPECT_LT(position_term(1e-5, s), 1.0);
+}
+
+TEST(Score, ForceTerm) {
+  Settings s;  // p1 = 0.005, Flmt = -15
+  EXPECT_NEAR(force_term(-15, -15, s), 1.0, 1e-15);
+  EXPECT_NEAR(force_term(-15, 0, s), 0.324652467358350, 1e-15);  // exp(-1.125)
+  EXPECT_NEAR(force_term(-5, 0, s), 0.196911675204194, 1e-15);   // exp(-0.5) exp(-1.125)
+}
+
+TEST(Score, SmallHandComputedPass) {
+  Settings s;
+  Grid grid(s);
+  std::vector<double> surface(grid.cells, kDesiredLine);
+  surface[0] = kDesiredLine;         // on the line: +1
+  surface[1] = kDesiredLine - 1e-4;  // burr left: exp(-0.05)
+  surface[2] = kDesiredLine + 1e-4;  // gouge: -exp(0.02)
+  surface[3] = kDesiredLine - 5e-6;  // within tolerance: +1
+  std::vector<double> x2 = {grid.centre(0), grid.centre(1), grid.centre(2), grid.centre(3)};
+  std::vector<double> f1 = {-15, -15, -5, 0};
+  std::vector<double> f2 = {-15, 0, 0, -15};
+  EvaluationResult r;
+  score_pass(x2, f1, f2, surface, grid, s, r);
+
+  const double score1 = 1 + 0.951229424500714 - 1.02020134002676 + 1;
+  const double score2 = 1 + 0.324652467358350 + 0.196911675204194 + 0.324652467358350;
+  EXPECT_NEAR(r.score1, score1, 1e-13);
+  EXPECT_NEAR(r.score2, score2, 1e-13);
+  EXPECT_NEAR(r.position_part, 50 * score1 / 8, 1e-12);
+  EXPECT_NEAR(r.force_part, 30 * score2 / 8, 1e-12);
+  EXPECT_NEAR(r.time_term, 20 * 0.980198673306755, 1e-12);  // 20 exp(-0.02)
+  EXPECT_NEAR(r.score, 50 * score1 / 8 + 30 * score2 / 8 + 20 * 0.980198673306755, 1e-12);
+}
+
+TEST(Score, SurfaceMeasuresCoverOnlyCellsOnTheLine) {
+  Settings s;
+  Grid grid(s);
+  std::vector<double> surface(grid.cells, kDesiredLine);
+  surface[10] = kDesiredLine - 2e-4;
+  surface[20] = kDesiredLine + 3e-4;
+  surface[grid.cells - 1] = kDesiredLine + 1e-2;  // past L: not measured
+  EvaluationResult r;
+  measure_surface(surface, grid, r);
+  EXPECT_NEAR(r.max_burr_left, 2e-4, 1e-15);
+  EXPECT_NEAR(r.max_gouge, 3e-4, 1e-15);
+}
+
+}  // namespace
+}  // namespace deburr

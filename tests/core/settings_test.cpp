@@ -1,0 +1,88 @@
+#include "core/settings.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/input_error.hpp"
+
+namespace deburr {
+namespace {
+
+// The message of the InputError `f` throws, or "" if it throws none.
+template <typename F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Settings, DefaultsAreValidAndMatchTheSpec) {
+  Settings s;
+  EXPECT_NO_THROW(s.validate());
+  EXPECT_EQ(s.steps_per_control(), 100);
+  EXPECT_EQ(s.Ke1, 1e4);
+  EXPECT_EQ(s.softness, 0.5);
+  EXPECT_EQ(s.max_count, 1000);
+}
+
+TEST(Settings, EveryFieldIsSettableByName) {
+  for (const SettingField& field : setting_fields()) {
+    Settings s;
+    double value = field.max;
+    apply_setting(s, field.name, std::to_string(value));
+    EXPECT_DOUBLE_EQ(setting_value(s, field), value) << field.name;
+  }
+}
+
+TEST(Settings, AssignmentsChangeTheNamedField) {
+  Settings s;
+  apply_assignment(s, "kb=2e-4");
+  apply_assignment(s, "softness=0");
+  apply_assignment(s, "Ke1=1e5");
+  apply_assignment(s, "max_count=50");
+  EXPECT_EQ(s.kb, 2e-4);
+  EXPECT_EQ(s.softness, 0);
+  EXPECT_EQ(s.Ke1, 1e5);
+  EXPECT_EQ(s.max_count, 50);
+}
+
+TEST(Settings, BadAssignmentsNameTheProblem) {
+  Settings s;
+  EXPECT_NE(error_of([&] { apply_assignment(s, "bogus=1"); }).find("unknown setting 'bogus'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_assignment(s, "kb=fast"); }).find("not a finite number"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_assignment(s, "kb=nan"); }).find("not a finite number"),
+            std::string::npos);
+  std::string range = error_of([&] { apply_assignment(s, "softness=1.5"); });
+  EXPECT_NE(range.find("softness"), std::string::npos);
+  EXPECT_NE(range.find("[0, 1]"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_assignment(s, "dx=0"); }).find("(0, 0.01]"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_assignment(s, "max_count=2.5"); }).find("whole number"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { apply_assignment(s, "kb"); }).find("name=value"), std::string::npos);
+  EXPECT_EQ(s.kb, Settings{}.kb);  // nothing was applied
+}
+
+TEST(Settings, ValidateNamesContradictoryFields) {
+  Settings s;
+  s.M_min = 30;
+  EXPECT_NE(error_of([&] { s.validate(); }).find("M_min"), std::string::npos);
+  s = Settings{};
+  s.Tc = 1e-5;
+  EXPECT_NE(error_of([&] { s.validate(); }).find("dt"), std::string::npos);
+  s = Settings{};
+  s.x2_init = 0.06;
+  EXPECT_NE(error_of([&] { s.validate(); }).find("x2_init"), std::string::npos);
+  s = Settings{};
+  s.W1 = 80;
+  EXPECT_NE(error_of([&] { s.validate(); }).find("W1 + W2"), std::string::npos);
+  s = Settings{};
+  s.softness = -1;  // set directly, bypassing apply_setting
+  EXPECT_NE(error_of([&] { s.validate(); }).find("softness"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace deburr

@@ -1,0 +1,66 @@
+// The embedded Table 1 equals ../shared/paper/table1_initial_population.csv.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/numbers.hpp"
+#include "core/rule_layout.hpp"
+#include "support/shared_files.hpp"
+
+namespace deburr {
+namespace {
+
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream stream(line);
+  std::string field;
+  while (std::getline(stream, field, ',')) fields.push_back(field);
+  return fields;
+}
+
+double bound(const std::string& text) {
+  if (text == "-inf") return -INFINITY;
+  if (text == "inf") return INFINITY;
+  return parse_finite(text).value();
+}
+
+TEST(Table1, EmbeddedTableEqualsThePapersCsv) {
+  std::optional<std::string> path = test::shared_file("paper/table1_initial_population.csv");
+  if (!path) GTEST_SKIP() << "no ../shared/paper/table1_initial_population.csv";
+  std::ifstream file(*path);
+  std::string line;
+  int gene = 0;
+  bool header = true;
+  while (std::getline(file, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    std::vector<std::string> f = split_commas(line);
+    ASSERT_GE(f.size(), 15u) << line;
+    ASSERT_LT(gene, kGeneCount);
+    // Which table and region this gene is.
+    int table = 0;
+    while (table + 1 < kTableCount && rule_tables()[table + 1].first_gene <= gene) ++table;
+    const RuleTableLayout& layout = rule_tables()[table];
+    int region = gene - layout.first_gene;
+    EXPECT_EQ(f[0], layout.name) << line;
+    EXPECT_EQ(std::stoi(f[1]), region + 1) << line;
+    EXPECT_EQ(f[2], input_name(layout.input)) << line;
+    double lower = region == 0 ? -INFINITY : layout.boundaries()[region - 1];
+    double upper = region + 1 == layout.regions ? INFINITY : layout.boundaries()[region];
+    EXPECT_EQ(bound(f[3]), lower) << line;
+    EXPECT_EQ(bound(f[4]), upper) << line;
+    for (int c = 0; c < kTable1Count; ++c) {
+      EXPECT_EQ(parse_finite(f[5 + c]).value(), table1_chromosome(c)[gene])
+          << line << " chromosome " << c + 1;
+    }
+    ++gene;
+  }
+  EXPECT_EQ(gene, kGeneCount);
+}
+
+}  // namespace
+}  // namespace deburr
