@@ -1,5 +1,6 @@
 // deburr: evolution-based virtual training of fuzzy rules for robotic deburring.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -15,6 +16,14 @@ int main(int argc, char** argv) {
   deburr::cli::add_simulate_command(app, exit_code);
   deburr::cli::add_settings_command(app, exit_code);
   try {
+    std::vector<CLI::App*> commands = app.get_subcommands({});
+    auto named = [&](CLI::App* sub) { return sub->get_name() == argv[1]; };
+    if (argc > 1 && argv[1][0] != '-' && std::none_of(commands.begin(), commands.end(), named)) {
+      std::string names;
+      for (const CLI::App* sub : commands) names += " " + sub->get_name();
+      throw deburr::InputError("unknown command '" + std::string(argv[1]) +
+                               "'; the commands are:" + names);
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version

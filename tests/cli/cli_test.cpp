@@ -120,6 +120,7 @@ TEST_F(Cli, BadInputGivesOneLineErrorsAndStatusTwo) {
   expect_one_line_error({"simulate", "--frobnicate"}, "frobnicate");
   expect_one_line_error({"simulate", "--trace", dir + "/no/such/dir/t.csv"}, "cannot write");
   expect_one_line_error({}, "subcommand");
+  expect_one_line_error({"bogus"}, "unknown command 'bogus'");
 }
 
 TEST_F(Cli, HelpDocumentsTheOptions) {
