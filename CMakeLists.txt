@@ -21,6 +21,7 @@ set(DEBURR_WARNINGS -Wall -Wextra -Wpedantic)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(core)
+add_subdirectory(optimizer)
 add_subdirectory(cli)
 
 if(DEBURR_BUILD_TESTS)

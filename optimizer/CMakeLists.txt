@@ -1,0 +1,18 @@
+# deburr_optimizer: search strategies, population evaluators, jobs and the
+# training loop.
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(fmt REQUIRED)
+
+add_library(deburr_optimizer
+  evolution_strategy.cpp
+  job.cpp
+  population_evaluator.cpp
+  random.cpp
+  training.cpp
+)
+target_link_libraries(deburr_optimizer
+  PUBLIC deburr_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_options(deburr_optimizer PRIVATE ${DEBURR_WARNINGS})

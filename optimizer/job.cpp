@@ -1,0 +1,403 @@
+#include "job.hpp"
+
+#include <fmt/format.h>
+
+#include <toml++/toml.h>
+#include <fstream>
+#include <sstream>
+
+#include "core/input_error.hpp"
+#include "core/numbers.hpp"
+
+namespace deburr {
+
+namespace {
+
+constexpr std::uint64_t kMaxSeed = 9007199254740991;  // 2^53 - 1: exact in JSON and SQLite
+
+// One key of the job file that holds a number: its table, name, target, range
+// and help. Integer targets must be written as TOML integers.
+struct NumberKey {
+  std::string_view table;  // "" for the top level
+  std::string_view name;
+  std::variant<int Job::*, double EsConfig::*, int EsConfig::*, int StopCriteria::*> target;
+  double min;
+  double max;
+  std::string_view help;
+};
+
+const NumberKey kNumberKeys[] = {
+    {"", "threads", &Job::threads, 0, 1024,
+     "worker threads; 0: one per core (results do not depend on it)"},
+    {"es", "population", &EsConfig::population, 1, 100000,
+     "individuals per generation (the first 10 from Table 1)"},
+    {"es", "elite", &EsConfig::elite, 0, 100000,
+     "best individuals copied unchanged (0: the paper, literally)"},
+    {"es", "crossover_probability", &EsConfig::crossover_probability, 0, 1,
+     "pc: chance a pair is crossed"},
+    {"es", "mutation_probability", &EsConfig::mutation_probability, 0, 1,
+     "chance each gene mutates"},
+    {"es", "mutation_step", &EsConfig::mutation_step, 0, 1000,
+     "a mutation adds U(-step, step) table units"},
+    {"stop", "max_generations", &StopCriteria::max_generations, 0, 1000000, "reproduction rounds"},
+    {"stop", "stall_generations", &StopCriteria::stall_generations, 0, 1000000,
+     "stop after this many rounds without a better best; 0: off"},
+};
+
+std::string where(const std::string& source, const toml::node& node) {
+  return source + ":" + std::to_string(node.source().begin.line);
+}
+
+std::string dotted(std::string_view table, std::string_view key) {
+  return table.empty() ? std::string(key) : std::string(table) + "." + std::string(key);
+}
+
+void set_number(Job& job, const NumberKey& key, double value) {
+  std::visit(
+      [&](auto member) {
+        using Member = decltype(member);
+        if constexpr (std::is_same_v<Member, int Job::*>) job.*member = static_cast<int>(value);
+        if constexpr (std::is_same_v<Member, double EsConfig::*>) job.es.*member = value;
+        if constexpr (std::is_same_v<Member, int EsConfig::*>)
+          job.es.*member = static_cast<int>(value);
+        if constexpr (std::is_same_v<Member, int StopCriteria::*>)
+          job.stop.*member = static_cast<int>(value);
+      },
+      key.target);
+}
+
+double get_number(const Job& job, const NumberKey& key) {
+  return std::visit(
+      [&](auto member) -> double {
+        using Member = decltype(member);
+        if constexpr (std::is_same_v<Member, int Job::*>) return job.*member;
+        if constexpr (std::is_same_v<Member, double EsConfig::*>) return job.es.*member;
+        if constexpr (std::is_same_v<Member, int EsConfig::*>) return job.es.*member;
+        if constexpr (std::is_same_v<Member, int StopCriteria::*>) return job.stop.*member;
+      },
+      key.target);
+}
+
+bool is_integer_key(const NumberKey& key) {
+  return !std::holds_alternative<double EsConfig::*>(key.target);
+}
+
+const NumberKey* find_number_key(std::string_view table, std::string_view name) {
+  for (const NumberKey& key : kNumberKeys) {
+    if (key.table == table && key.name == name) return &key;
+  }
+  return nullptr;
+}
+
+std::string key_list(std::string_view table, std::initializer_list<std::string_view> extra) {
+  std::string list;
+  for (std::string_view name : extra) list += (list.empty() ? "" : ", ") + std::string(name);
+  for (const NumberKey& key : kNumberKeys) {
+    if (key.table == table) list += (list.empty() ? "" : ", ") + std::string(key.name);
+  }
+  return list;
+}
+
+// A number from `node`, range-checked against [min, max].
+double read_number(const toml::node& node, const std::string& name, double min, double max,
+                   bool integer, const std::string& source) {
+  std::optional<double> value;
+  if (integer) {
+    if (node.is_integer()) value = static_cast<double>(*node.value<std::int64_t>());
+  } else if (node.is_integer() || node.is_floating_point()) {
+    value = node.value<double>();
+  }
+  if (!value) {
+    throw InputError(where(source, node) + ": " + name + " must be " +
+                     (integer ? "a whole number" : "a number"));
+  }
+  if (!(*value >= min && *value <= max)) {
+    throw InputError(where(source, node) + ": " + name + " = " + format_number(*value) +
+                     " is out of range: it must be in [" + format_number(min) + ", " +
+                     format_number(max) + "]");
+  }
+  return *value;
+}
+
+std::string read_string(const toml::node& node, const std::string& name,
+                        const std::string& source) {
+  std::optional<std::string> value = node.value<std::string>();
+  if (!value) throw InputError(where(source, node) + ": " + name + " must be a string");
+  return *value;
+}
+
+std::string read_text_file(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream file(path);
+  if (!file || std::filesystem::is_directory(path)) {
+    throw InputError("cannot read " + what + " '" + path.string() + "': check the path");
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+CaseSpec read_case(const std::string& name, const std::filesystem::path& base_dir) {
+  for (std::string_view builtin : builtin_case_names()) {
+    if (builtin == name) return {name, ""};
+  }
+  std::filesystem::path path =
+      std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : base_dir / name;
+  if (!std::filesystem::exists(path)) {
+    throw InputError("unknown case '" + name +
+                     "': use case1, case2, case3 or the path of a profile CSV file");
+  }
+  return {name, read_text_file(path, "profile")};
+}
+
+void read_top_level(Job& job, const toml::table& root, const std::string& source,
+                    const std::filesystem::path& base_dir) {
+  for (auto&& [key, node] : root) {
+    const std::string name(key.str());
+    if (node.is_table()) {
+      if (name != "es" && name != "stop" && name != "settings") {
+        throw InputError(where(source, node) + ": unknown table [" + name +
+                         "]; the tables are [es], [stop] and [settings]");
+      }
+      continue;
+    }
+    if (name == "name") {
+      job.name = read_string(node, name, source);
+    } else if (name == "seed") {
+      job.seed = static_cast<std::uint64_t>(read_number(node, name, 0, kMaxSeed, true, source));
+    } else if (name == "optimizer") {
+      job.optimizer = read_string(node, name, source);
+      if (job.optimizer != "es") {
+        throw InputError(where(source, node) + ": optimizer '" + job.optimizer +
+                         "' is not known; use \"es\"");
+      }
+    } else if (name == "fitness") {
+      std::string fitness = read_string(node, name, source);
+      if (fitness != "mean" && fitness != "min") {
+        throw InputError(where(source, node) + ": fitness must be \"mean\" or \"min\", not \"" +
+                         fitness + "\"");
+      }
+      job.fitness = fitness == "mean" ? Aggregation::mean : Aggregation::min;
+    } else if (name == "cases") {
+      const toml::array* list = node.as_array();
+      if (list == nullptr || list->empty()) {
+        throw InputError(where(source, node) +
+                         ": cases must be a non-empty list, e.g. cases = [\"case1\", \"case2\"]");
+      }
+      job.cases.clear();
+      for (const toml::node& item : *list) {
+        job.cases.push_back(read_case(read_string(item, "each case", source), base_dir));
+      }
+    } else if (const NumberKey* number = find_number_key("", name)) {
+      set_number(
+          job, *number,
+          read_number(node, name, number->min, number->max, is_integer_key(*number), source));
+    } else {
+      throw InputError(where(source, node) + ": unknown key '" + name +
+                       "'; the top-level keys are " +
+                       key_list("", {"name", "seed", "optimizer", "fitness", "cases"}));
+    }
+  }
+}
+
+void read_table(Job& job, const toml::table& table, std::string_view table_name,
+                const std::string& source) {
+  for (auto&& [key, node] : table) {
+    const std::string name(key.str());
+    if (table_name == "stop" && name == "target_score") {
+      job.stop.target_score = read_number(node, "stop.target_score", -1e300, 1e300, false, source);
+    } else if (const NumberKey* number = find_number_key(table_name, name)) {
+      set_number(job, *number,
+                 read_number(node, dotted(table_name, name), number->min, number->max,
+                             is_integer_key(*number), source));
+    } else {
+      throw InputError(
+          where(source, node) + ": unknown key '" + name + "' in [" + std::string(table_name) +
+          "]; the keys are " +
+          key_list(table_name, table_name == "stop"
+                                   ? std::initializer_list<std::string_view>{"target_score"}
+                                   : std::initializer_list<std::string_view>{}));
+    }
+  }
+}
+
+void read_settings(Job& job, const toml::table& table, const std::string& source) {
+  for (auto&& [key, node] : table) {
+    const std::string name(key.str());
+    const SettingField* field = find_setting(name);
+    if (field == nullptr) {
+      throw InputError(where(source, node) + ": unknown setting '" + name +
+                       "' in [settings]; run 'deburr settings' for the list");
+    }
+    bool integer = std::holds_alternative<int Settings::*>(field->member);
+    double value = read_number(node, "settings." + name, -1e300, 1e300, integer, source);
+    try {
+      apply_setting(job.settings, name, format_number(value));
+    } catch (const InputError& e) {
+      throw InputError(where(source, node) + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+void Job::validate() const {
+  settings.validate();
+  if (cases.empty()) throw InputError("a job needs at least one case");
+  if (es.elite > es.population) {
+    throw InputError("es.elite = " + std::to_string(es.elite) +
+                     " must not exceed es.population = " + std::to_string(es.population));
+  }
+  for (const NumberKey& key : kNumberKeys) {
+    double value = get_number(*this, key);
+    if (!(value >= key.min && value <= key.max)) {
+      throw InputError(dotted(key.table, key.name) + " = " + format_number(value) +
+                       " is out of range: it must be in [" + format_number(key.min) + ", " +
+                       format_number(key.max) + "]");
+    }
+  }
+}
+
+Job parse_job_toml(std::string_view text, const std::string& source,
+                   const std::filesystem::path& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
+  }
+  Job job;
+  read_top_level(job, root, source, base_dir);
+  if (const toml::table* es = root["es"].as_table()) read_table(job, *es, "es", source);
+  if (const toml::table* stop = root["stop"].as_table()) read_table(job, *stop, "stop", source);
+  if (const toml::table* settings = root["settings"].as_table())
+    read_settings(job, *settings, source);
+  try {
+    job.validate();
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  return job;
+}
+
+Job load_job_file(const std::string& path) {
+  std::string text = read_text_file(path, "job file");
+  return parse_job_toml(text, path, std::filesystem::path(path).parent_path());
+}
+
+std::string default_job_toml() {
+  const Job job;
+  std::string out;
+  out += "# deburr training job. Every key is optional; the values shown are the defaults,\n";
+  out += "# which together are the paper's job: case1, the ten Table-1 chromosomes, 100\n";
+  out += "# generations of the evolution strategy.\n\n";
+  out += "name = \"" + job.name + "\"          # a label for the run\n";
+  out += "seed = " + std::to_string(job.seed) +
+         "                 # the same seed gives the same run\n";
+  out += "optimizer = \"es\"        # the paper's evolution strategy\n";
+  out +=
+      "cases = [\"case1\"]       # built-in case1/case2/case3 or profile CSV paths (relative to "
+      "this file)\n";
+  out += "fitness = \"mean\"        # over several cases: \"mean\" or \"min\" of their scores\n";
+  auto number_lines = [&](std::string_view table) {
+    for (const NumberKey& key : kNumberKeys) {
+      if (key.table != table) continue;
+      std::string line = std::string(key.name) + " = " + format_number(get_number(job, key));
+      out += fmt::format("{:<32}# {}\n", line, key.help);
+    }
+  };
+  number_lines("");
+  out += "\n[es]\n";
+  number_lines("es");
+  out += "\n[stop]\n";
+  number_lines("stop");
+  out += fmt::format("{:<32}# stop once the best score reaches this; omit for none\n",
+                     "# target_score = 30.0");
+  out += "\n[settings]\n# The model, the rule base and the score (SPEC defaults).\n";
+  for (const SettingField& field : setting_fields()) {
+    std::string line =
+        std::string(field.name) + " = " + format_number(setting_value(job.settings, field));
+    if (std::holds_alternative<double Settings::*>(field.member) &&
+        line.find_first_of(".e", line.find('=')) == std::string::npos) {
+      line += ".0";  // keep it a TOML float
+    }
+    out += fmt::format("{:<32}# {}\n", line, field.help);
+  }
+  return out;
+}
+
+nlohmann::json job_to_json(const Job& job) {
+  nlohmann::json json;
+  json["name"] = job.name;
+  json["seed"] = job.seed;
+  json["threads"] = job.threads;
+  json["optimizer"] = job.optimizer;
+  json["fitness"] = std::string(aggregation_name(job.fitness));
+  for (const CaseSpec& c : job.cases) {
+    nlohmann::json entry = {{"name", c.name}};
+    if (!c.profile_csv.empty()) entry["profile_csv"] = c.profile_csv;
+    json["cases"].push_back(entry);
+  }
+  for (const NumberKey& key : kNumberKeys) {
+    if (key.table.empty()) continue;
+    json[std::string(key.table)][std::string(key.name)] = get_number(job, key);
+  }
+  json["stop"]["target_score"] =
+      job.stop.target_score ? nlohmann::json(*job.stop.target_score) : nlohmann::json(nullptr);
+  for (const SettingField& field : setting_fields()) {
+    json["settings"][std::string(field.name)] = setting_value(job.settings, field);
+  }
+  return json;
+}
+
+Job job_from_json(const nlohmann::json& json) {
+  Job job;
+  job.name = json.at("name").get<std::string>();
+  job.seed = json.at("seed").get<std::uint64_t>();
+  job.threads = json.at("threads").get<int>();
+  job.optimizer = json.at("optimizer").get<std::string>();
+  job.fitness =
+      json.at("fitness").get<std::string>() == "min" ? Aggregation::min : Aggregation::mean;
+  job.cases.clear();
+  for (const nlohmann::json& entry : json.at("cases")) {
+    job.cases.push_back({entry.at("name").get<std::string>(), entry.value("profile_csv", "")});
+  }
+  for (const NumberKey& key : kNumberKeys) {
+    if (key.table.empty()) continue;
+    set_number(job, key, json.at(std::string(key.table)).at(std::string(key.name)).get<double>());
+  }
+  const nlohmann::json& target = json.at("stop").at("target_score");
+  if (!target.is_null()) job.stop.target_score = target.get<double>();
+  for (const SettingField& field : setting_fields()) {
+    double value = json.at("settings").at(std::string(field.name)).get<double>();
+    std::visit(
+        [&](auto member) {
+          job.settings.*member =
+              static_cast<std::remove_reference_t<decltype(job.settings.*member)>>(value);
+        },
+        field.member);
+  }
+  job.validate();
+  return job;
+}
+
+Problem make_problem(const Job& job) {
+  Problem problem{Model(job.settings), {}, job.fitness};
+  for (const CaseSpec& c : job.cases) {
+    problem.cases.push_back(c.profile_csv.empty()
+                                ? make_builtin_case(c.name, job.settings)
+                                : parse_profile_case(c.profile_csv, c.name, job.settings));
+  }
+  return problem;
+}
+
+std::unique_ptr<Optimizer> make_optimizer(const Job& job) {
+  EsConfig config = job.es;
+  config.gene_min = job.settings.gene_min;
+  config.gene_max = job.settings.gene_max;
+  std::vector<Genes> table1;
+  for (int i = 0; i < kTable1Count; ++i) table1.push_back(table1_chromosome(i));
+  return std::make_unique<EvolutionStrategy>(config, job.seed, table1);
+}
+
+}  // namespace deburr

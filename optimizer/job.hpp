@@ -1,0 +1,67 @@
+// A training job: what to optimise (cases, settings, fitness), how (the
+// optimizer and its settings), when to stop, and the seed. Read from a TOML
+// job file, stored with its run as JSON with every default filled in.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/settings.hpp"
+#include "optimizer/evolution_strategy.hpp"
+#include "optimizer/population_evaluator.hpp"
+
+namespace deburr {
+
+struct CaseSpec {
+  std::string name;         // a built-in case name, or the profile path as given
+  std::string profile_csv;  // the profile's text; empty for a built-in case
+};
+
+struct StopCriteria {
+  int max_generations = 100;           // reproduction rounds
+  std::optional<double> target_score;  // stop once the best reaches it
+  int stall_generations = 0;           // rounds without a strictly better best; 0: off
+};
+
+struct Job {
+  std::string name = "paper";
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: one per core; results do not depend on it
+  std::vector<CaseSpec> cases = {{"case1", ""}};
+  Aggregation fitness = Aggregation::mean;
+  std::string optimizer = "es";
+  EsConfig es;  // gene bounds come from settings
+  StopCriteria stop;
+  Settings settings;
+
+  // Throws InputError naming the first bad field.
+  void validate() const;
+};
+
+// Parses a TOML job file's text. Profile paths are read relative to
+// `base_dir`. Throws InputError naming the key and its line.
+Job parse_job_toml(std::string_view text, const std::string& source,
+                   const std::filesystem::path& base_dir);
+
+// Reads and parses a job file.
+Job load_job_file(const std::string& path);
+
+// A complete job file for the default (the paper's) job, every key commented.
+std::string default_job_toml();
+
+// The job with every value, as stored with a run, and back.
+nlohmann::json job_to_json(const Job& job);
+Job job_from_json(const nlohmann::json& json);
+
+// The model and cases a job optimises over.
+Problem make_problem(const Job& job);
+
+// The job's optimizer, seeded from Table 1.
+std::unique_ptr<Optimizer> make_optimizer(const Job& job);
+
+}  // namespace deburr

@@ -1,0 +1,59 @@
+// Population evaluation: a batch of chromosomes in, results by index out.
+// The optimizers know only this interface; the thread pool below is one
+// backend, and a distributed one can stand beside it.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/burr_case.hpp"
+#include "core/evaluation_result.hpp"
+#include "core/model.hpp"
+
+namespace deburr {
+
+// How a job with several cases turns their scores into one fitness.
+enum class Aggregation { mean, min };
+
+std::string_view aggregation_name(Aggregation aggregation);
+
+// Mean (as the sum of score/n, in case order) or min of the case scores.
+double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation aggregation);
+
+// What is being optimised: a model, the cases a chromosome is scored on, and
+// how their scores combine.
+struct Problem {
+  Model model;
+  std::vector<Case> cases;
+  Aggregation aggregation = Aggregation::mean;
+
+  int case_count() const { return static_cast<int>(cases.size()); }
+};
+
+class PopulationEvaluator {
+ public:
+  virtual ~PopulationEvaluator() = default;
+
+  // Evaluates every chromosome of `batch` on every case of the problem:
+  // results[i * case_count + c] is chromosome i on case c. The results do not
+  // depend on the backend or its parallelism.
+  virtual void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) = 0;
+};
+
+// Evaluates on this machine's cores with OpenMP, dynamically scheduled (passes
+// differ in length), one workspace per thread.
+class ThreadPoolEvaluator : public PopulationEvaluator {
+ public:
+  // threads = 0: one per core.
+  ThreadPoolEvaluator(const Problem& problem, int threads);
+
+  void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) override;
+  int threads() const { return threads_; }
+
+ private:
+  const Problem& problem_;
+  int threads_;
+};
+
+}  // namespace deburr

@@ -1,0 +1,26 @@
+// The random numbers of the search (SPEC 7, normative): xoshiro256** with one
+// stream per generation, seeded from the run seed and the generation index, so
+// a run is reproducible on any machine, with any number of threads, and after
+// a resume.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace deburr {
+
+class Rng {
+ public:
+  // The stream of generation `generation` of a run seeded with `seed`.
+  static Rng for_generation(std::uint64_t seed, std::uint64_t generation);
+
+  std::uint64_t next();
+  double u01();                        // (next() >> 11) * 2^-53, in [0, 1)
+  double uniform(double a, double b);  // a + (b - a) u01()
+  int below(int n);                    // min(floor(u01() n), n - 1)
+
+ private:
+  std::array<std::uint64_t, 4> state_{};
+};
+
+}  // namespace deburr

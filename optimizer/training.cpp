@@ -1,0 +1,138 @@
+#include "training.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace deburr {
+
+void summarise_fitness(GenerationRecord& r) {
+  const std::vector<double>& f = r.fitness;
+  double sum = 0;
+  r.best_index = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    sum += f[i];
+    if (f[i] > f[r.best_index]) r.best_index = static_cast<int>(i);
+  }
+  r.best = f[r.best_index];
+  r.mean = sum / static_cast<double>(f.size());
+  double squares = 0;
+  for (double x : f) squares += (x - r.mean) * (x - r.mean);
+  r.stddev = std::sqrt(squares / static_cast<double>(f.size()));
+}
+
+std::string_view stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::max_generations:
+      return "max_generations";
+    case StopReason::target_score:
+      return "target_score";
+    case StopReason::stalled:
+      return "stalled";
+    case StopReason::interrupted:
+      return "interrupted";
+  }
+  return "?";
+}
+
+Trainer::Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
+                 const StopCriteria& stop)
+    : optimizer_(optimizer), evaluator_(evaluator), problem_(problem), stop_(stop) {}
+
+void Trainer::resume_after(std::span<const double> history, GenerationRecord last) {
+  best_so_far_.reset();
+  stalled_rounds_ = 0;
+  for (double best : history) {
+    if (!best_so_far_ || best > *best_so_far_) {
+      best_so_far_ = best;
+      stalled_rounds_ = 0;
+    } else {
+      ++stalled_rounds_;
+    }
+  }
+  evaluations_ = last.evaluations;
+  optimizer_.restore(last.generation, last.population, last.fitness, last.optimizer_state);
+  last_ = std::move(last);
+}
+
+std::optional<StopReason> Trainer::criterion_met(int next_generation) const {
+  if (next_generation == 0) return std::nullopt;  // the initial population always runs
+  if (next_generation > stop_.max_generations) return StopReason::max_generations;
+  if (stop_.target_score && best_so_far_ && *best_so_far_ >= *stop_.target_score) {
+    return StopReason::target_score;
+  }
+  if (stop_.stall_generations > 0 && stalled_rounds_ >= stop_.stall_generations) {
+    return StopReason::stalled;
+  }
+  return std::nullopt;
+}
+
+GenerationRecord Trainer::next_generation() {
+  const auto start = std::chrono::steady_clock::now();
+  Proposal proposal = optimizer_.ask();
+  const int n = static_cast<int>(proposal.population.size());
+  const int cases = problem_.case_count();
+
+  GenerationRecord record;
+  record.generation = proposal.generation;
+  record.results.resize(static_cast<std::size_t>(n) * cases);
+  // Evaluate the new individuals as one batch; carried ones keep their results.
+  std::vector<Genes> batch;
+  std::vector<int> batch_index;
+  for (int i = 0; i < n; ++i) {
+    int from = proposal.carried_from[i];
+    if (from < 0) {
+      batch.push_back(proposal.population[i]);
+      batch_index.push_back(i);
+    } else {
+      std::copy_n(last_->results.begin() + static_cast<long>(from) * cases, cases,
+                  record.results.begin() + static_cast<long>(i) * cases);
+    }
+  }
+  std::vector<EvaluationResult> batch_results(batch.size() * cases);
+  evaluator_.evaluate(batch, batch_results);
+  for (std::size_t b = 0; b < batch.size(); ++b) {
+    std::copy_n(batch_results.begin() + static_cast<long>(b) * cases, cases,
+                record.results.begin() + static_cast<long>(batch_index[b]) * cases);
+  }
+
+  record.fitness.resize(n);
+  for (int i = 0; i < n; ++i) {
+    record.fitness[i] = aggregate_fitness(
+        std::span(record.results).subspan(static_cast<std::size_t>(i) * cases, cases),
+        problem_.aggregation);
+  }
+  optimizer_.tell(record.fitness);
+  record.population = std::move(proposal.population);
+  record.carried_from = std::move(proposal.carried_from);
+  record.evaluated = static_cast<int>(batch.size());
+  record.evaluations = evaluations_ + record.evaluated;
+  record.optimizer_state = optimizer_.save_state();
+  summarise_fitness(record);
+  record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+void Trainer::account(const GenerationRecord& record) {
+  evaluations_ = record.evaluations;
+  if (!best_so_far_ || record.best > *best_so_far_) {
+    best_so_far_ = record.best;
+    stalled_rounds_ = 0;
+  } else {
+    ++stalled_rounds_;
+  }
+}
+
+StopReason Trainer::run(std::span<GenerationObserver* const> observers,
+                        const std::atomic<bool>& interrupt) {
+  for (;;) {
+    const int next = last_ ? last_->generation + 1 : 0;
+    if (std::optional<StopReason> reason = criterion_met(next)) return *reason;
+    if (interrupt.load()) return StopReason::interrupted;
+    GenerationRecord record = next_generation();
+    account(record);
+    for (GenerationObserver* observer : observers) observer->on_generation(record);
+    last_ = std::move(record);
+  }
+}
+
+}  // namespace deburr

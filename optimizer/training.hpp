@@ -1,0 +1,79 @@
+// Training: the generation loop that connects an optimizer, a population
+// evaluator and the observers (storage, progress, logs). It knows none of
+// them beyond their interfaces.
+#pragma once
+
+#include <atomic>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "optimizer/job.hpp"
+#include "optimizer/optimizer.hpp"
+#include "optimizer/population_evaluator.hpp"
+
+namespace deburr {
+
+// One finished generation, as observers see it and storage keeps it.
+struct GenerationRecord {
+  int generation = 0;
+  std::vector<Genes> population;
+  std::vector<int> carried_from;          // see Proposal
+  std::vector<EvaluationResult> results;  // population × cases, see PopulationEvaluator
+  std::vector<double> fitness;
+  int evaluated = 0;                      // chromosomes evaluated in this generation
+  long evaluations = 0;                   // chromosomes evaluated so far in the run
+  double best = 0, mean = 0, stddev = 0;  // of fitness over the population
+  int best_index = 0;                     // first individual with the best fitness
+  double seconds = 0;                     // wall time to produce and evaluate it
+  nlohmann::json optimizer_state;
+};
+
+// Fills best, mean, stddev (population) and best_index from fitness.
+void summarise_fitness(GenerationRecord& record);
+
+class GenerationObserver {
+ public:
+  virtual ~GenerationObserver() = default;
+  // Called once per generation, in order; storage commits here.
+  virtual void on_generation(const GenerationRecord& record) = 0;
+};
+
+enum class StopReason { max_generations, target_score, stalled, interrupted };
+
+std::string_view stop_reason_name(StopReason reason);
+
+class Trainer {
+ public:
+  Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
+          const StopCriteria& stop);
+
+  // Continues a run after `history` (its stored generations' best fitness, in
+  // order) and `last`, the last stored generation in full.
+  void resume_after(std::span<const double> history, GenerationRecord last);
+
+  // Runs generations until a stop criterion holds or `interrupt` is set (the
+  // generation in flight is finished and reported first).
+  StopReason run(std::span<GenerationObserver* const> observers,
+                 const std::atomic<bool>& interrupt);
+
+  // Best fitness over every generation so far (nullopt before the first).
+  std::optional<double> best_so_far() const { return best_so_far_; }
+
+ private:
+  std::optional<StopReason> criterion_met(int next_generation) const;
+  GenerationRecord next_generation();
+  void account(const GenerationRecord& record);
+
+  Optimizer& optimizer_;
+  PopulationEvaluator& evaluator_;
+  const Problem& problem_;
+  StopCriteria stop_;
+  std::optional<GenerationRecord> last_;
+  std::optional<double> best_so_far_;
+  int stalled_rounds_ = 0;
+  long evaluations_ = 0;
+};
+
+}  // namespace deburr
