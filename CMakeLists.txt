@@ -22,6 +22,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(core)
 add_subdirectory(optimizer)
+add_subdirectory(storage)
 add_subdirectory(cli)
 
 if(DEBURR_BUILD_TESTS)

@@ -2,14 +2,20 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
 
 add_executable(deburr
   main.cpp
   output.cpp
+  progress.cpp
+  query_commands.cpp
+  rules_view.cpp
   settings_command.cpp
   settings_options.cpp
   simulate_command.cpp
+  train_command.cpp
+  training_session.cpp
 )
-target_link_libraries(deburr PRIVATE deburr_core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(deburr PRIVATE deburr_core deburr_optimizer deburr_storage spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(deburr PRIVATE DEBURR_VERSION="${PROJECT_VERSION}")
 target_compile_options(deburr PRIVATE ${DEBURR_WARNINGS})

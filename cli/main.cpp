@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("deburr ") + DEBURR_VERSION);
   int exit_code = 0;
   deburr::cli::add_simulate_command(app, exit_code);
+  deburr::cli::add_train_command(app, exit_code);
+  deburr::cli::add_resume_command(app, exit_code);
+  deburr::cli::add_query_commands(app, exit_code);
   deburr::cli::add_settings_command(app, exit_code);
   try {
     std::vector<CLI::App*> commands = app.get_subcommands({});

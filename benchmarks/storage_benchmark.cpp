@@ -1,0 +1,52 @@
+// Storage speed: committing one generation (population 10, 100, 1000, one
+// case), as a training run does after every generation.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "optimizer/generation_record.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr {
+namespace {
+
+GenerationRecord synthetic_generation(int population) {
+  GenerationRecord record;
+  for (int i = 0; i < population; ++i) {
+    Genes genes = table1_chromosome(i % kTable1Count);
+    for (double& g : genes) g += 0.123456789 * i;
+    record.population.push_back(genes);
+    record.carried_from.push_back(i == 0 ? 0 : -1);
+    EvaluationResult r;
+    r.score = 20 + 0.01 * i;
+    r.count = 550;
+    record.results.push_back(r);
+    record.fitness.push_back(r.score);
+  }
+  record.evaluated = population - 1;
+  summarise_fitness(record);
+  record.optimizer_state = nlohmann::json::object();
+  return record;
+}
+
+void BM_StoreGeneration(benchmark::State& state) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "deburr-bench-store.db").string();
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  Database db(path, Database::Access::write);
+  RunStore store(db);
+  const std::int64_t run = store.create_run({"bench", "es", 1, "", "{}", {"case1"}, "bench", 1});
+  GenerationRecord record = synthetic_generation(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    store.write_generation(run, record, 0.0);
+    ++record.generation;
+  }
+  state.counters["individuals_per_s"] = benchmark::Counter(
+      static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+}
+
+BENCHMARK(BM_StoreGeneration)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace deburr

@@ -1,0 +1,261 @@
+// deburr runs, show, best and export: reading a results database, also while
+// a run is being written to it.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "cli/output.hpp"
+#include "cli/rules_view.hpp"
+#include "core/input_error.hpp"
+#include "optimizer/job.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct QueryOptions {
+  std::string db = "deburr.db";
+  std::string run;
+  std::optional<int> gen;
+  bool json = false;
+  bool rules = false;
+  std::string format;
+};
+
+nlohmann::json run_json(const RunInfo& r) {
+  return {{"id", r.id},
+          {"name", r.name},
+          {"optimizer", r.optimizer},
+          {"status", r.status},
+          {"stop_reason", r.stop_reason},
+          {"seed", r.seed},
+          {"cases", r.case_names},
+          {"threads", r.threads},
+          {"program_version", r.program_version},
+          {"started_at", r.started_at},
+          {"updated_at", r.updated_at},
+          {"ended_at", r.ended_at},
+          {"generations", r.generations},
+          {"evaluations", r.evaluations},
+          {"best", r.best ? nlohmann::json(*r.best) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json generation_json(const GenerationSummary& g) {
+  return {{"gen", g.gen},
+          {"best", g.best},
+          {"mean", g.mean},
+          {"stddev", g.stddev},
+          {"best_index", g.best_index},
+          {"evaluated", g.evaluated},
+          {"evaluations", g.evaluations},
+          {"wall_seconds", g.wall_seconds},
+          {"store_seconds",
+           g.store_seconds ? nlohmann::json(*g.store_seconds) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) {
+  nlohmann::json out = {{"gen", ind.gen},
+                        {"idx", ind.idx},
+                        {"fitness", ind.fitness},
+                        {"carried_from", ind.carried_from ? nlohmann::json(*ind.carried_from)
+                                                          : nlohmann::json(nullptr)},
+                        {"genes", ind.genes}};
+  for (std::size_t c = 0; c < ind.results.size(); ++c) {
+    nlohmann::json result = result_json(ind.results[c]);
+    result["case"] = run.case_names[c];
+    out["results"].push_back(result);
+  }
+  return out;
+}
+
+int run_runs(const QueryOptions& o) {
+  Database db(o.db, Database::Access::read);
+  RunStore store(db);
+  std::vector<RunInfo> runs = store.runs();
+  if (o.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const RunInfo& r : runs) out.push_back(run_json(r));
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << fmt::format("{:>4}  {:<16} {:<11} {:<5} {:>5} {:>11} {:>12}  {:<24} {}\n", "id",
+                           "name", "status", "opt", "gens", "evaluations", "best", "started",
+                           "cases");
+  for (const RunInfo& r : runs) {
+    std::cout << fmt::format("{:>4}  {:<16} {:<11} {:<5} {:>5} {:>11} {:>12}  {:<24} {}\n", r.id,
+                             r.name, r.status, r.optimizer, r.generations, r.evaluations,
+                             r.best ? fmt::format("{:.6f}", *r.best) : "-", r.started_at,
+                             fmt::join(r.case_names, ","));
+  }
+  return 0;
+}
+
+int run_show(const QueryOptions& o) {
+  Database db(o.db, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run(o.run);
+  const int cases = static_cast<int>(run.case_names.size());
+  if (o.gen) {
+    std::vector<StoredIndividual> individuals = store.individuals(run.id, *o.gen, cases);
+    if (individuals.empty()) {
+      throw InputError(
+          fmt::format("run {} has no generation {} ({} stored)", run.id, *o.gen, run.generations));
+    }
+    if (o.json) {
+      nlohmann::json out = {{"run", run_json(run)}, {"gen", *o.gen}};
+      for (const StoredIndividual& ind : individuals)
+        out["individuals"].push_back(individual_json(ind, run));
+      std::cout << out.dump() << '\n';
+      return 0;
+    }
+    std::cout << fmt::format("run {} ({}), generation {}:\n", run.id, run.name, *o.gen);
+    for (const StoredIndividual& ind : individuals) {
+      std::cout << fmt::format(
+          "individual {} fitness {:.6f} {}\n", ind.idx, ind.fitness,
+          ind.carried_from ? fmt::format("(elite, from individual {})", *ind.carried_from) : "");
+      std::cout << "  " << result_table_header("case") << '\n';
+      for (int c = 0; c < cases; ++c) {
+        std::cout << "  " << result_table_row(run.case_names[c], ind.results[c]) << '\n';
+      }
+    }
+    return 0;
+  }
+  std::vector<GenerationSummary> generations = store.generations(run.id);
+  if (o.json) {
+    nlohmann::json out = {{"run", run_json(run)}, {"generations", nlohmann::json::array()}};
+    for (const GenerationSummary& g : generations) out["generations"].push_back(generation_json(g));
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << fmt::format(
+      "run {} ({}): {}{}, {} on {}, seed {}, {} thread(s), deburr {}\n  started {}, {} {}\n",
+      run.id, run.name, run.status, run.stop_reason.empty() ? "" : " (" + run.stop_reason + ")",
+      run.optimizer, fmt::join(run.case_names, ", "), run.seed, run.threads, run.program_version,
+      run.started_at, run.ended_at.empty() ? "updated" : "ended",
+      run.ended_at.empty() ? run.updated_at : run.ended_at);
+  std::cout << fmt::format("{:>5} {:>12} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n", "gen", "best",
+                           "mean", "stddev", "new", "evaluations", "wall s", "store s");
+  for (const GenerationSummary& g : generations) {
+    std::cout << fmt::format("{:>5} {:>12.6f} {:>12.6f} {:>10.6f} {:>5} {:>11} {:>9.3f} {:>9}\n",
+                             g.gen, g.best, g.mean, g.stddev, g.evaluated, g.evaluations,
+                             g.wall_seconds,
+                             g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
+  }
+  return 0;
+}
+
+int run_best(const QueryOptions& o) {
+  Database db(o.db, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run(o.run);
+  std::optional<StoredIndividual> best =
+      store.best_individual(run.id, static_cast<int>(run.case_names.size()));
+  if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
+  const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));
+  if (o.json) {
+    nlohmann::json out = individual_json(*best, run);
+    out["run"] = run.id;
+    if (o.rules) out["rules"] = rule_tables_json(best->genes, job.settings);
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << fmt::format("run {} ({}): best fitness {:.6f}, generation {}, individual {}\n",
+                           run.id, run.name, best->fitness, best->gen, best->idx);
+  std::cout << "  " << result_table_header("case") << '\n';
+  for (std::size_t c = 0; c < best->results.size(); ++c) {
+    std::cout << "  " << result_table_row(run.case_names[c], best->results[c]) << '\n';
+  }
+  std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best->genes, " ")) << '\n';
+  if (o.rules) std::cout << '\n' << rule_tables_text(best->genes, job.settings);
+  return 0;
+}
+
+int run_export(const QueryOptions& o) {
+  if (o.format != "csv" && o.format != "json") {
+    throw InputError("--format must be csv or json, not '" + o.format + "'");
+  }
+  Database db(o.db, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run(o.run);
+  std::vector<StoredIndividual> individuals =
+      store.individuals(run.id, o.gen, static_cast<int>(run.case_names.size()));
+  if (o.gen && individuals.empty()) {
+    throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
+  }
+  if (o.format == "json") {
+    nlohmann::json out = {{"run", run_json(run)}, {"individuals", nlohmann::json::array()}};
+    for (const StoredIndividual& ind : individuals)
+      out["individuals"].push_back(individual_json(ind, run));
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << "gen,idx,fitness,carried_from,case,score,score1,score2,position_part,force_part,"
+               "time_term,count,fail_reason,max_abs_f1,max_abs_f2,max_gouge,max_burr_left";
+  for (int g = 1; g <= kGeneCount; ++g) std::cout << ",g" << g;
+  std::cout << '\n';
+  for (const StoredIndividual& ind : individuals) {
+    for (std::size_t c = 0; c < ind.results.size(); ++c) {
+      const EvaluationResult& r = ind.results[c];
+      std::cout << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", ind.gen,
+                               ind.idx, ind.fitness,
+                               ind.carried_from ? std::to_string(*ind.carried_from) : "",
+                               run.case_names[c], r.score, r.score1, r.score2, r.position_part,
+                               r.force_part, r.time_term, r.count, fail_reason_name(r.fail_reason),
+                               r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left);
+      for (double gene : ind.genes) std::cout << ',' << fmt::format("{}", gene);
+      std::cout << '\n';
+    }
+  }
+  return 0;
+}
+
+CLI::App* add_query(CLI::App& app, const std::string& name, const std::string& help,
+                    std::shared_ptr<QueryOptions> o, bool takes_run) {
+  CLI::App* cmd = app.add_subcommand(name, help);
+  cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  if (takes_run)
+    cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
+  return cmd;
+}
+
+}  // namespace
+
+void add_query_commands(CLI::App& app, int& exit_code) {
+  auto runs = std::make_shared<QueryOptions>();
+  add_query(app, "runs", "List the runs in a results database.", runs, false)
+      ->add_flag("--json", runs->json, "Print JSON");
+  app.get_subcommand("runs")->callback([runs, &exit_code] { exit_code = run_runs(*runs); });
+
+  auto show = std::make_shared<QueryOptions>();
+  CLI::App* show_cmd =
+      add_query(app, "show",
+                "A run and its generations (best, mean, spread, evaluations, timings), or with "
+                "--gen every individual of one generation.",
+                show, true);
+  show_cmd->add_option("--gen", show->gen, "Show the individuals of this generation");
+  show_cmd->add_flag("--json", show->json, "Print JSON");
+  show_cmd->callback([show, &exit_code] { exit_code = run_show(*show); });
+
+  auto best = std::make_shared<QueryOptions>();
+  CLI::App* best_cmd =
+      add_query(app, "best", "The best individual of a run: its results and genes.", best, true);
+  best_cmd->add_flag("--rules", best->rules,
+                     "Also print the learned rule tables in the layout of the paper's Table 1");
+  best_cmd->add_flag("--json", best->json, "Print JSON");
+  best_cmd->callback([best, &exit_code] { exit_code = run_best(*best); });
+
+  auto exported = std::make_shared<QueryOptions>();
+  CLI::App* export_cmd = add_query(
+      app, "export", "Every individual of a run (or of one generation) with its genes and results.",
+      exported, true);
+  export_cmd->add_option("--gen", exported->gen, "Only this generation");
+  export_cmd
+      ->add_option("--format", exported->format, "csv (one row per individual and case) or json")
+      ->required();
+  export_cmd->callback([exported, &exit_code] { exit_code = run_export(*exported); });
+}
+
+}  // namespace deburr::cli

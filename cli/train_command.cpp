@@ -1,0 +1,170 @@
+// deburr train and deburr resume: long-running, resumable training runs.
+#include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/training_session.hpp"
+#include "core/input_error.hpp"
+#include "optimizer/job.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+constexpr const char* kDefaultDb = "deburr.db";
+
+struct TrainOptions {
+  std::string config;
+  std::string db = kDefaultDb;
+  std::optional<int> threads;
+  std::optional<std::string> name;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> generations;
+  std::optional<int> population;
+  std::string log_level = "info";
+  bool quiet = false;
+  bool print_default_job = false;
+};
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// The job as the user gave it: the job file's text and the flags that
+// override it.
+std::string job_as_given(const TrainOptions& o) {
+  std::string given = o.config.empty() ? "" : read_whole_file(o.config);
+  std::string flags;
+  if (o.threads) flags += fmt::format(" --threads {}", *o.threads);
+  if (o.name) flags += fmt::format(" --name '{}'", *o.name);
+  if (o.seed) flags += fmt::format(" --seed {}", *o.seed);
+  if (o.generations) flags += fmt::format(" --generations {}", *o.generations);
+  if (o.population) flags += fmt::format(" --population {}", *o.population);
+  if (!flags.empty()) given += "# command-line overrides:" + flags + "\n";
+  return given;
+}
+
+// A thread count as given, with 0 meaning one per core.
+int resolved_threads(int threads) {
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int run_train(const TrainOptions& o) {
+  if (o.print_default_job) {
+    std::cout << default_job_toml();
+    return 0;
+  }
+  configure_logging(o.log_level, o.quiet);
+  Job job = o.config.empty() ? Job{} : load_job_file(o.config);
+  if (o.threads) job.threads = *o.threads;
+  if (o.name) job.name = *o.name;
+  if (o.seed) job.seed = *o.seed;
+  if (o.generations) job.stop.max_generations = *o.generations;
+  if (o.population) job.es.population = *o.population;
+  job.validate();
+  make_problem(job);  // reject a bad case before anything is stored
+
+  Database db(o.db, Database::Access::write);
+  RunStore store(db);
+  const int threads = resolved_threads(job.threads);
+  NewRun run{job.name, job.optimizer,  job.seed, job_as_given(o), job_to_json(job).dump(),
+             {},       DEBURR_VERSION, threads};
+  for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
+  const std::int64_t id = store.create_run(run);
+  std::cout << fmt::format("run {} ({}) in {}\n", id, job.name, o.db) << std::flush;
+  return run_session(store, id, job, {threads, o.quiet, o.db});
+}
+
+bool process_alive(std::int64_t pid) {
+  return pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
+
+struct ResumeOptions {
+  std::string run;
+  std::string db = kDefaultDb;
+  std::optional<int> threads;
+  std::string log_level = "info";
+  bool quiet = false;
+};
+
+int run_resume(const ResumeOptions& o) {
+  configure_logging(o.log_level, o.quiet);
+  Database db(o.db, Database::Access::write);
+  RunStore store(db);
+  const RunInfo info = store.find_run(o.run);
+  if (info.status == "finished") {
+    throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", info.id,
+                                 info.stop_reason));
+  }
+  if (info.status == "running" && info.pid && *info.pid != getpid() && process_alive(*info.pid)) {
+    throw InputError(
+        fmt::format("run {} is still being trained by process {}", info.id, *info.pid));
+  }
+  Job job = job_from_json(nlohmann::json::parse(info.job_resolved));
+  const int threads = resolved_threads(o.threads.value_or(info.threads));
+  store.claim(info.id, threads);
+  std::cout << fmt::format("run {} ({}) in {}\n", info.id, info.name, o.db) << std::flush;
+  return run_session(store, info.id, job, {threads, o.quiet, o.db});
+}
+
+void add_logging_options(CLI::App* cmd, std::string& level, bool& quiet) {
+  cmd->add_option("--log-level", level, "Log level: trace, debug, info, warn, error, off")
+      ->capture_default_str();
+  cmd->add_flag("--quiet,-q", quiet, "No progress line and no logs below warnings");
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Train rules with the evolution strategy, storing every generation. Without --config: the "
+      "paper's job (case1, the ten Table-1 chromosomes, 100 generations). SIGINT/SIGTERM finish "
+      "the generation in flight, store it and exit with status 130; 'deburr resume' continues.");
+  cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
+  cmd->add_option("--db", o->db, "Results database (SQLite), created if missing")
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads (0: one per core); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--name", o->name, "Name of the run");
+  cmd->add_option("--seed", o->seed, "Random seed")->check(CLI::Range(0.0, 9007199254740991.0));
+  cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
+      ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--population", o->population, "Individuals per generation (es.population)")
+      ->check(CLI::Range(1, 100000));
+  add_logging_options(cmd, o->log_level, o->quiet);
+  cmd->add_flag("--print-default-job", o->print_default_job,
+                "Print a complete, commented job file with every default, and exit");
+  cmd->callback([o, &exit_code] { exit_code = run_train(*o); });
+}
+
+void add_resume_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<ResumeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "resume",
+      "Continue an interrupted run from its last stored generation, exactly as if it "
+      "had never stopped.");
+  cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
+  cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (default: as the run had)")
+      ->check(CLI::Range(0, 1024));
+  add_logging_options(cmd, o->log_level, o->quiet);
+  cmd->callback([o, &exit_code] { exit_code = run_resume(*o); });
+}
+
+}  // namespace deburr::cli

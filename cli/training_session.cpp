@@ -1,0 +1,126 @@
+#include "training_session.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+
+#include "cli/progress.hpp"
+#include "core/input_error.hpp"
+#include "optimizer/training.hpp"
+#include "storage/run_recorder.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+std::atomic<bool> interrupt_requested{false};
+
+extern "C" void on_stop_signal(int signal) {
+  interrupt_requested.store(true);
+  std::signal(signal, SIG_DFL);  // a second signal stops at once
+}
+
+// Catches SIGINT and SIGTERM for its lifetime.
+class StopSignals {
+ public:
+  StopSignals() {
+    interrupt_requested.store(false);
+    previous_int_ = std::signal(SIGINT, on_stop_signal);
+    previous_term_ = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
+}  // namespace
+
+void configure_logging(const std::string& level, bool quiet) {
+  auto logger = spdlog::stderr_color_mt("deburr");
+  logger->set_pattern("%Y-%m-%d %H:%M:%S %^%l%$ %v");
+  spdlog::set_default_logger(logger);
+  spdlog::level::level_enum parsed = spdlog::level::from_str(level);
+  if (parsed == spdlog::level::off && level != "off") {
+    throw InputError("--log-level '" + level +
+                     "' is not a level: use trace, debug, info, warn, error or off");
+  }
+  spdlog::set_level(quiet ? spdlog::level::warn : parsed);
+}
+
+int run_session(RunStore& store, std::int64_t run, const Job& job, const SessionOptions& options) {
+  const Problem problem = make_problem(job);
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+  ThreadPoolEvaluator evaluator(problem, options.threads);
+  Trainer trainer(*optimizer, evaluator, problem, job.stop);
+
+  std::vector<GenerationSummary> stored = store.generations(run);
+  if (!stored.empty()) {
+    std::vector<double> history;
+    for (const GenerationSummary& g : stored) history.push_back(g.best);
+    trainer.resume_after(history,
+                         store.load_generation(run, stored.back().gen, problem.case_count()));
+    spdlog::info("run {}: continuing after generation {} ({} stored)", run, stored.back().gen,
+                 stored.size());
+  }
+  spdlog::info("run {}: {} on {} with {} thread(s)", run, job.optimizer,
+               fmt::join(store.find_run(std::to_string(run)).case_names, ", "),
+               evaluator.threads());
+
+  RunRecorder recorder(store, run);
+  ProgressLine progress(job.stop.max_generations, isatty(STDERR_FILENO) == 1);
+  std::vector<GenerationObserver*> observers = {&recorder};
+  if (!options.quiet) observers.push_back(&progress);
+
+  const auto start = std::chrono::steady_clock::now();
+  StopReason reason;
+  {
+    StopSignals signals;
+    try {
+      reason = trainer.run(observers, interrupt_requested);
+      recorder.finish();
+    } catch (const StorageError&) {
+      throw;  // the database said no: it cannot take a status either
+    } catch (...) {
+      recorder.finish();
+      store.set_status(run, RunStatus::failed, "error");
+      throw;
+    }
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool interrupted = reason == StopReason::interrupted;
+  store.set_status(run, interrupted ? RunStatus::interrupted : RunStatus::finished,
+                   stop_reason_name(reason));
+  progress.end_line();
+
+  const std::vector<GenerationSummary> generations = store.generations(run);
+  const double initial = generations.front().best;
+  const double best = trainer.best_so_far().value_or(initial);
+  std::cout << fmt::format(
+      "run {} {} after generation {} ({}): best score {:.6f}, best initial chromosome {:.6f} "
+      "({:+.6f}); {} evaluations in {:.2f} s; storing held training up {:.4f} s ({:.2f}%), "
+      "the writer thread took {:.3f} s\n",
+      run, interrupted ? "interrupted" : "finished", generations.back().gen,
+      stop_reason_name(reason), best, initial, best - initial, generations.back().evaluations, wall,
+      recorder.blocked_seconds(), wall > 0 ? 100 * recorder.blocked_seconds() / wall : 0.0,
+      recorder.store_seconds());
+  if (interrupted) {
+    std::cerr << fmt::format("deburr: interrupted; continue with: deburr resume {} --db {}\n", run,
+                             options.db_path);
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace deburr::cli

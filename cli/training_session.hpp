@@ -1,0 +1,29 @@
+// Running a stored training run to its end: used by 'train' for a new run
+// and by 'resume' for an interrupted one.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "optimizer/job.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr::cli {
+
+struct SessionOptions {
+  int threads = 0;
+  bool quiet = false;
+  std::string db_path;
+};
+
+// Trains run `run` of `store` (its stored generations, if any, are continued)
+// until a stop criterion holds or SIGINT/SIGTERM arrives, committing every
+// generation. Prints a summary; returns the exit status (0 done, 130
+// interrupted).
+int run_session(RunStore& store, std::int64_t run, const Job& job, const SessionOptions& options);
+
+// Sets the log level from --log-level and --quiet; throws InputError for an
+// unknown level.
+void configure_logging(const std::string& level, bool quiet);
+
+}  // namespace deburr::cli

@@ -1,0 +1,38 @@
+// GenerationRecord: one finished generation of a run, as the training loop
+// reports it to its observers and storage keeps it. Plain data.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "core/evaluation_result.hpp"
+#include "core/rule_layout.hpp"
+
+namespace deburr {
+
+// One finished generation, as observers see it and storage keeps it.
+struct GenerationRecord {
+  int generation = 0;
+  std::vector<Genes> population;
+  std::vector<int> carried_from;          // see Proposal
+  std::vector<EvaluationResult> results;  // population × cases, see PopulationEvaluator
+  std::vector<double> fitness;
+  int evaluated = 0;                      // chromosomes evaluated in this generation
+  long evaluations = 0;                   // chromosomes evaluated so far in the run
+  double best = 0, mean = 0, stddev = 0;  // of fitness over the population
+  int best_index = 0;                     // first individual with the best fitness
+  double seconds = 0;                     // wall time to produce and evaluate it
+  nlohmann::json optimizer_state;
+};
+
+// Fills best, mean, stddev (population) and best_index from fitness.
+void summarise_fitness(GenerationRecord& record);
+
+class GenerationObserver {
+ public:
+  virtual ~GenerationObserver() = default;
+  // Called once per generation, in order; storage commits here.
+  virtual void on_generation(const GenerationRecord& record) = 0;
+};
+
+}  // namespace deburr

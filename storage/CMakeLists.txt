@@ -1,0 +1,11 @@
+# deburr_storage: the SQLite results database.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+
+add_library(deburr_storage
+  database.cpp
+  run_recorder.cpp
+  run_store.cpp
+)
+target_link_libraries(deburr_storage PUBLIC deburr_optimizer PkgConfig::SQLITE3)
+target_compile_options(deburr_storage PRIVATE ${DEBURR_WARNINGS})

@@ -1,0 +1,197 @@
+#include "database.hpp"
+
+#include <filesystem>
+
+#include "storage/schema.hpp"
+
+namespace deburr {
+
+namespace {
+
+// Each busy wait lasts this long, and a write transaction is tried this many
+// times before the lock is reported.
+constexpr int kBusyTimeoutMs = 2000;
+constexpr int kBeginAttempts = 5;
+
+}  // namespace
+
+Database::Database(const std::string& path, Access access) : path_(path) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(path))
+    throw StorageError("'" + path + "' is a folder, not a results database");
+  if (access == Access::read && !fs::exists(path)) {
+    throw StorageError("no results database '" + path +
+                       "': run 'deburr train' first, or name the file with --db");
+  }
+  int flags =
+      access == Access::read ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  int code = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  if (code != SQLITE_OK) {
+    std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StorageError("cannot open results database '" + path + "': " + message);
+  }
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  try {
+    if (access == Access::write && sqlite3_db_readonly(db_, "main") == 1) {
+      throw StorageError("results database '" + path +
+                         "' is read-only: make it writable or choose another file with --db");
+    }
+    // Reading the schema version is the first access: it tells a file that is
+    // not SQLite, and nothing has been written yet.
+    const int version = schema_version();
+    if (version > kSchemaVersion) {
+      throw StorageError("results database '" + path + "' has schema version " +
+                         std::to_string(version) + ", newer than this deburr knows (" +
+                         std::to_string(kSchemaVersion) + "): use a newer deburr");
+    }
+    exec("PRAGMA foreign_keys = ON");
+    // In WAL mode, NORMAL makes a commit durable against a crash or kill of
+    // the process without an fsync per generation; a power cut can lose the
+    // last commits, never the file's consistency.
+    exec("PRAGMA synchronous = NORMAL");
+    exec("PRAGMA wal_autocheckpoint = 10000");
+    if (access == Access::write) {
+      create_or_migrate();
+    } else if (version == 0) {
+      throw StorageError("'" + path + "' holds no deburr results");
+    }
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+Database::~Database() { sqlite3_close(db_); }
+
+void Database::check(int code, std::string_view doing) const {
+  if (code == SQLITE_OK || code == SQLITE_ROW || code == SQLITE_DONE) return;
+  const std::string file = "results database '" + path_ + "'";
+  switch (code & 0xff) {
+    case SQLITE_FULL:
+      throw StorageError("disk full while writing " + file +
+                         ": nothing stored was lost; free space, then 'deburr resume' the run");
+    case SQLITE_READONLY:
+      throw StorageError(file + " is read-only: make it writable or choose another file with --db");
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      throw StorageError(file + " is locked by another process; try again when it is free");
+    case SQLITE_NOTADB:
+      throw StorageError("'" + path_ + "' is not a deburr results database (not an SQLite file)");
+    case SQLITE_CORRUPT:
+      throw StorageError(file + " is damaged (" + sqlite3_errmsg(db_) + ")");
+    default:
+      throw StorageError(file + ": " + std::string(doing) + " failed: " + sqlite3_errmsg(db_));
+  }
+}
+
+void Database::exec(std::string_view sql) {
+  check(sqlite3_exec(db_, std::string(sql).c_str(), nullptr, nullptr, nullptr), sql.substr(0, 40));
+}
+
+Statement Database::prepare(std::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  check(sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr),
+        "preparing a query");
+  return Statement(*this, stmt);
+}
+
+int Database::schema_version() {
+  Statement version = prepare("PRAGMA user_version");
+  version.step();
+  return static_cast<int>(version.column_int(0));
+}
+
+int Database::table_count() {
+  Statement tables = prepare("SELECT count(*) FROM sqlite_master");
+  tables.step();
+  return static_cast<int>(tables.column_int(0));
+}
+
+void Database::begin() {
+  int code = SQLITE_BUSY;
+  for (int attempt = 0; attempt < kBeginAttempts && (code & 0xff) == SQLITE_BUSY; ++attempt) {
+    code = sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+  }
+  check(code, "starting a transaction");
+}
+
+void Database::commit() {
+  int code = SQLITE_BUSY;
+  for (int attempt = 0; attempt < kBeginAttempts && (code & 0xff) == SQLITE_BUSY; ++attempt) {
+    code = sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+  }
+  if (code != SQLITE_OK) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    check(code, "committing");
+  }
+}
+
+void Database::rollback() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr); }
+
+void Database::create_or_migrate() {
+  int version = schema_version();
+  if (version == kSchemaVersion) return;
+  if (version == 0) {
+    if (table_count() > 0) {
+      throw StorageError(
+          "'" + path_ +
+          "' is an SQLite database but not a deburr one: choose another file with --db");
+    }
+    // Set once, on an empty file: WAL lets readers query while a run writes.
+    exec("PRAGMA journal_mode = WAL");
+  }
+  transaction([&] {
+    for (int next = version + 1; next <= kSchemaVersion; ++next) {
+      exec(kMigrations[next - 1]);
+    }
+    exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  });
+}
+
+Statement& Statement::bind(int index, double value) {
+  db_->check(sqlite3_bind_double(stmt_, index, value), "binding a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::int64_t value) {
+  db_->check(sqlite3_bind_int64(stmt_, index, value), "binding a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::string_view value) {
+  db_->check(sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
+                               SQLITE_TRANSIENT),
+             "binding a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::nullopt_t) {
+  db_->check(sqlite3_bind_null(stmt_, index), "binding a value");
+  return *this;
+}
+
+bool Statement::step() {
+  int code = sqlite3_step(stmt_);
+  db_->check(code, "reading");
+  return code == SQLITE_ROW;
+}
+
+void Statement::run() {
+  step();
+  reset();
+}
+
+void Statement::reset() {
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+}
+
+std::string Statement::column_text(int column) const {
+  const unsigned char* text = sqlite3_column_text(stmt_, column);
+  return text ? std::string(reinterpret_cast<const char*>(text)) : std::string();
+}
+
+}  // namespace deburr

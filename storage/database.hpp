@@ -1,0 +1,113 @@
+// Database: one SQLite connection to a deburr results file, opened with its
+// checks (is it SQLite, is its schema one this program knows), in WAL mode
+// with foreign keys on, and with busy waiting so that a reader and the
+// writer of a run never see "database is locked" in normal use.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/input_error.hpp"
+
+namespace deburr {
+
+// A storage problem the user can act on (not SQLite, newer schema, read-only,
+// locked, disk full); its message is one line naming the file.
+class StorageError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+class Statement;
+
+class Database {
+ public:
+  enum class Access {
+    write,  // create the file and its schema if needed, migrate an older schema
+    read,   // the file must exist and hold a deburr schema; never written
+  };
+
+  static constexpr int kSchemaVersion = 1;
+
+  Database(const std::string& path, Access access);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  const std::string& path() const { return path_; }
+
+  // Runs SQL without results.
+  void exec(std::string_view sql);
+
+  Statement prepare(std::string_view sql);
+
+  // Runs `body` in one IMMEDIATE transaction: committed if it returns,
+  // rolled back if it throws.
+  template <typename Body>
+  void transaction(Body&& body) {
+    begin();
+    try {
+      body();
+    } catch (...) {
+      rollback();
+      throw;
+    }
+    commit();
+  }
+
+  int schema_version();
+
+  // Throws StorageError for an SQLite result code that is an error.
+  void check(int code, std::string_view doing) const;
+
+ private:
+  void begin();
+  void commit();
+  void rollback();
+  void create_or_migrate();
+  int table_count();
+
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+// A prepared statement; bind() by 1-based index, step() until it returns false.
+class Statement {
+ public:
+  Statement(Database& db, sqlite3_stmt* stmt) : db_(&db), stmt_(stmt) {}
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(Statement&& other) noexcept : db_(other.db_), stmt_(other.stmt_) {
+    other.stmt_ = nullptr;
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
+  Statement& bind(int index, std::string_view value);
+  Statement& bind(int index, std::nullopt_t);
+
+  // Advances to the next row; false when done.
+  bool step();
+  // Steps a statement that returns no rows, then resets it for reuse.
+  void run();
+  void reset();
+
+  double column_double(int column) const { return sqlite3_column_double(stmt_, column); }
+  std::int64_t column_int(int column) const { return sqlite3_column_int64(stmt_, column); }
+  std::string column_text(int column) const;
+  bool column_is_null(int column) const {
+    return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
+  }
+
+ private:
+  Database* db_;
+  sqlite3_stmt* stmt_;
+};
+
+}  // namespace deburr

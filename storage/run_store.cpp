@@ -1,0 +1,342 @@
+#include "run_store.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+namespace deburr {
+
+namespace {
+
+constexpr std::string_view kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+std::string with_now(std::string sql) {
+  for (std::size_t at = sql.find("NOW"); at != std::string::npos; at = sql.find("NOW", at)) {
+    sql.replace(at, 3, kNow);
+  }
+  return sql;
+}
+
+// The gene columns g1 .. g34 of the individuals table, comma separated.
+std::string gene_columns() {
+  std::string columns;
+  for (int g = 1; g <= kGeneCount; ++g) columns += (g > 1 ? ", g" : "g") + std::to_string(g);
+  return columns;
+}
+
+std::string placeholders(int count) {
+  std::string marks;
+  for (int i = 0; i < count; ++i) marks += i ? ", ?" : "?";
+  return marks;
+}
+
+constexpr std::string_view kResultColumns =
+    "score, score1, score2, position_part, force_part, time_term, count, fail_reason, "
+    "max_abs_f1, max_abs_f2, max_gouge, max_burr_left";
+
+// Reads the kResultColumns starting at column `first`.
+EvaluationResult read_result(const Statement& row, int first) {
+  EvaluationResult r;
+  r.score = row.column_double(first);
+  r.score1 = row.column_double(first + 1);
+  r.score2 = row.column_double(first + 2);
+  r.position_part = row.column_double(first + 3);
+  r.force_part = row.column_double(first + 4);
+  r.time_term = row.column_double(first + 5);
+  r.count = static_cast<int>(row.column_int(first + 6));
+  r.fail_reason = parse_fail_reason(row.column_text(first + 7)).value_or(FailReason::none);
+  r.max_abs_f1 = row.column_double(first + 8);
+  r.max_abs_f2 = row.column_double(first + 9);
+  r.max_gouge = row.column_double(first + 10);
+  r.max_burr_left = row.column_double(first + 11);
+  return r;
+}
+
+constexpr std::string_view kRunColumns =
+    "r.id, r.name, r.optimizer, r.status, coalesce(r.stop_reason, ''), r.program_version, "
+    "r.started_at, r.updated_at, coalesce(r.ended_at, ''), r.job_given, r.job_resolved, "
+    "r.case_names, r.seed, r.threads, r.pid, "
+    "(SELECT count(*) FROM generations g WHERE g.run_id = r.id), "
+    "(SELECT max(best) FROM generations g WHERE g.run_id = r.id), "
+    "(SELECT coalesce(max(evaluations), 0) FROM generations g WHERE g.run_id = r.id)";
+
+}  // namespace
+
+std::string_view run_status_name(RunStatus status) {
+  switch (status) {
+    case RunStatus::running:
+      return "running";
+    case RunStatus::interrupted:
+      return "interrupted";
+    case RunStatus::finished:
+      return "finished";
+    case RunStatus::failed:
+      return "failed";
+  }
+  return "?";
+}
+
+std::int64_t RunStore::create_run(const NewRun& run) {
+  std::int64_t id = 0;
+  db_.transaction([&] {
+    Statement insert = db_.prepare(with_now(
+        "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, status, "
+        "program_version, threads, pid, started_at, updated_at) "
+        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, NOW, NOW) RETURNING id"));
+    insert.bind(1, run.name)
+        .bind(2, run.optimizer)
+        .bind(3, static_cast<std::int64_t>(run.seed))
+        .bind(4, run.job_given)
+        .bind(5, run.job_resolved)
+        .bind(6, nlohmann::json(run.case_names).dump())
+        .bind(7, run.program_version)
+        .bind(8, run.threads)
+        .bind(9, static_cast<std::int64_t>(getpid()));
+    insert.step();
+    id = insert.column_int(0);
+    insert.step();
+  });
+  return id;
+}
+
+void RunStore::claim(std::int64_t run, int threads) {
+  db_.transaction([&] {
+    db_.prepare(with_now("UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
+                         "threads = ?, pid = ?, updated_at = NOW WHERE id = ?"))
+        .bind(1, threads)
+        .bind(2, static_cast<std::int64_t>(getpid()))
+        .bind(3, run)
+        .run();
+  });
+}
+
+void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view stop_reason) {
+  db_.transaction([&] {
+    Statement update = db_.prepare(
+        with_now(status == RunStatus::running
+                     ? "UPDATE runs SET status = ?, stop_reason = ?, updated_at = NOW WHERE id = ?"
+                     : "UPDATE runs SET status = ?, stop_reason = ?, pid = NULL, updated_at = NOW, "
+                       "ended_at = NOW WHERE id = ?"));
+    update.bind(1, run_status_name(status));
+    if (stop_reason.empty()) {
+      update.bind(2, std::nullopt);
+    } else {
+      update.bind(2, stop_reason);
+    }
+    update.bind(3, run).run();
+  });
+}
+
+Statement& RunStore::cached(std::optional<Statement>& slot, std::string_view sql) {
+  if (!slot) slot.emplace(db_.prepare(sql));
+  return *slot;
+}
+
+void RunStore::write_generation(std::int64_t run, const GenerationRecord& record,
+                                std::optional<double> previous_store_seconds) {
+  const int n = static_cast<int>(record.population.size());
+  const int cases = n > 0 ? static_cast<int>(record.results.size()) / n : 0;
+  db_.transaction([&] {
+    if (previous_store_seconds && record.generation > 0) {
+      update_store_seconds(run, record.generation - 1, *previous_store_seconds);
+    }
+    cached(insert_generation_,
+           with_now("INSERT INTO generations (run_id, gen, best, mean, stddev, best_index, "
+                    "evaluated, evaluations, wall_seconds, optimizer_state, committed_at) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NOW)"))
+        .bind(1, run)
+        .bind(2, record.generation)
+        .bind(3, record.best)
+        .bind(4, record.mean)
+        .bind(5, record.stddev)
+        .bind(6, record.best_index)
+        .bind(7, record.evaluated)
+        .bind(8, static_cast<std::int64_t>(record.evaluations))
+        .bind(9, record.seconds)
+        .bind(10, record.optimizer_state.dump())
+        .run();
+    Statement& individual = cached(
+        insert_individual_, "INSERT INTO individuals (run_id, gen, idx, fitness, carried_from, " +
+                                gene_columns() + ") VALUES (" + placeholders(5 + kGeneCount) + ")");
+    Statement& result =
+        cached(insert_result_, "INSERT INTO results (run_id, gen, idx, case_index, " +
+                                   std::string(kResultColumns) +
+                                   ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (int i = 0; i < n; ++i) {
+      individual.bind(1, run).bind(2, record.generation).bind(3, i).bind(4, record.fitness[i]);
+      if (record.carried_from[i] < 0) {
+        individual.bind(5, std::nullopt);
+      } else {
+        individual.bind(5, record.carried_from[i]);
+      }
+      for (int g = 0; g < kGeneCount; ++g) individual.bind(6 + g, record.population[i][g]);
+      individual.run();
+      for (int c = 0; c < cases; ++c) {
+        const EvaluationResult& r = record.results[static_cast<std::size_t>(i) * cases + c];
+        result.bind(1, run).bind(2, record.generation).bind(3, i).bind(4, c);
+        result.bind(5, r.score).bind(6, r.score1).bind(7, r.score2);
+        result.bind(8, r.position_part).bind(9, r.force_part).bind(10, r.time_term);
+        result.bind(11, r.count).bind(12, fail_reason_name(r.fail_reason));
+        result.bind(13, r.max_abs_f1).bind(14, r.max_abs_f2);
+        result.bind(15, r.max_gouge).bind(16, r.max_burr_left).run();
+      }
+    }
+  });
+}
+
+void RunStore::update_store_seconds(std::int64_t run, int gen, double seconds) {
+  cached(update_store_seconds_,
+         "UPDATE generations SET store_seconds = ? WHERE run_id = ? AND gen = ?")
+      .bind(1, seconds)
+      .bind(2, run)
+      .bind(3, gen)
+      .run();
+}
+
+void RunStore::set_store_seconds(std::int64_t run, int gen, double seconds) {
+  db_.transaction([&] { update_store_seconds(run, gen, seconds); });
+}
+
+RunInfo RunStore::read_run(Statement& row) {
+  RunInfo info;
+  info.id = row.column_int(0);
+  info.name = row.column_text(1);
+  info.optimizer = row.column_text(2);
+  info.status = row.column_text(3);
+  info.stop_reason = row.column_text(4);
+  info.program_version = row.column_text(5);
+  info.started_at = row.column_text(6);
+  info.updated_at = row.column_text(7);
+  info.ended_at = row.column_text(8);
+  info.job_given = row.column_text(9);
+  info.job_resolved = row.column_text(10);
+  info.case_names = nlohmann::json::parse(row.column_text(11)).get<std::vector<std::string>>();
+  info.seed = static_cast<std::uint64_t>(row.column_int(12));
+  info.threads = static_cast<int>(row.column_int(13));
+  if (!row.column_is_null(14)) info.pid = row.column_int(14);
+  info.generations = static_cast<int>(row.column_int(15));
+  if (!row.column_is_null(16)) info.best = row.column_double(16);
+  info.evaluations = static_cast<long>(row.column_int(17));
+  return info;
+}
+
+std::vector<RunInfo> RunStore::runs() {
+  Statement select =
+      db_.prepare("SELECT " + std::string(kRunColumns) + " FROM runs r ORDER BY r.id");
+  std::vector<RunInfo> all;
+  while (select.step()) all.push_back(read_run(select));
+  return all;
+}
+
+RunInfo RunStore::find_run(const std::string& id_or_name) {
+  const bool numeric = !id_or_name.empty() &&
+                       std::all_of(id_or_name.begin(), id_or_name.end(), ::isdigit) &&
+                       id_or_name.size() < 19;
+  Statement select = db_.prepare(
+      "SELECT " + std::string(kRunColumns) +
+      " FROM runs r WHERE r.id = ? OR r.name = ? ORDER BY (r.id = ?) DESC, r.id DESC LIMIT 1");
+  std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
+  select.bind(1, id).bind(2, id_or_name).bind(3, id);
+  if (!select.step()) {
+    throw StorageError("no run '" + id_or_name + "' in '" + db_.path() +
+                       "': 'deburr runs' lists the runs");
+  }
+  return read_run(select);
+}
+
+std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
+  Statement select = db_.prepare(
+      "SELECT gen, best, mean, stddev, best_index, evaluated, evaluations, wall_seconds, "
+      "store_seconds FROM generations WHERE run_id = ? ORDER BY gen");
+  select.bind(1, run);
+  std::vector<GenerationSummary> all;
+  while (select.step()) {
+    GenerationSummary g;
+    g.gen = static_cast<int>(select.column_int(0));
+    g.best = select.column_double(1);
+    g.mean = select.column_double(2);
+    g.stddev = select.column_double(3);
+    g.best_index = static_cast<int>(select.column_int(4));
+    g.evaluated = static_cast<int>(select.column_int(5));
+    g.evaluations = static_cast<long>(select.column_int(6));
+    g.wall_seconds = select.column_double(7);
+    if (!select.column_is_null(8)) g.store_seconds = select.column_double(8);
+    all.push_back(g);
+  }
+  return all;
+}
+
+std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optional<int> gen,
+                                                    int case_count) {
+  Statement select = db_.prepare(
+      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " +
+      std::string(kResultColumns) + ", " + gene_columns() +
+      " FROM individuals i JOIN results r USING (run_id, gen, idx)"
+      " WHERE i.run_id = ? AND (? IS NULL OR i.gen = ?) ORDER BY i.gen, i.idx, r.case_index");
+  select.bind(1, run);
+  if (gen) {
+    select.bind(2, *gen).bind(3, *gen);
+  } else {
+    select.bind(2, std::nullopt).bind(3, std::nullopt);
+  }
+  std::vector<StoredIndividual> all;
+  while (select.step()) {
+    int g = static_cast<int>(select.column_int(0));
+    int idx = static_cast<int>(select.column_int(1));
+    if (all.empty() || all.back().gen != g || all.back().idx != idx) {
+      StoredIndividual ind;
+      ind.gen = g;
+      ind.idx = idx;
+      ind.fitness = select.column_double(2);
+      if (!select.column_is_null(3)) ind.carried_from = static_cast<int>(select.column_int(3));
+      for (int g = 0; g < kGeneCount; ++g) ind.genes[g] = select.column_double(17 + g);
+      ind.results.reserve(case_count);
+      all.push_back(std::move(ind));
+    }
+    all.back().results.push_back(read_result(select, 5));
+  }
+  return all;
+}
+
+std::optional<StoredIndividual> RunStore::best_individual(std::int64_t run, int case_count) {
+  Statement select = db_.prepare(
+      "SELECT gen, idx FROM individuals WHERE run_id = ? ORDER BY fitness DESC, gen, idx LIMIT 1");
+  select.bind(1, run);
+  if (!select.step()) return std::nullopt;
+  const int gen = static_cast<int>(select.column_int(0));
+  const int idx = static_cast<int>(select.column_int(1));
+  for (StoredIndividual& ind : individuals(run, gen, case_count)) {
+    if (ind.idx == idx) return ind;
+  }
+  return std::nullopt;
+}
+
+GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
+  Statement select = db_.prepare(
+      "SELECT best, mean, stddev, best_index, evaluated, evaluations, wall_seconds, "
+      "optimizer_state FROM generations WHERE run_id = ? AND gen = ?");
+  select.bind(1, run).bind(2, gen);
+  if (!select.step()) {
+    throw StorageError("run " + std::to_string(run) + " has no generation " + std::to_string(gen));
+  }
+  GenerationRecord record;
+  record.generation = gen;
+  record.best = select.column_double(0);
+  record.mean = select.column_double(1);
+  record.stddev = select.column_double(2);
+  record.best_index = static_cast<int>(select.column_int(3));
+  record.evaluated = static_cast<int>(select.column_int(4));
+  record.evaluations = static_cast<long>(select.column_int(5));
+  record.seconds = select.column_double(6);
+  record.optimizer_state = nlohmann::json::parse(select.column_text(7));
+  for (StoredIndividual& ind : individuals(run, gen, case_count)) {
+    record.population.push_back(ind.genes);
+    record.carried_from.push_back(ind.carried_from.value_or(-1));
+    record.fitness.push_back(ind.fitness);
+    record.results.insert(record.results.end(), ind.results.begin(), ind.results.end());
+  }
+  return record;
+}
+
+}  // namespace deburr

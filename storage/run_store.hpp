@@ -1,0 +1,115 @@
+// RunStore: runs, their generations and every individual with its results,
+// in a results database (schema: docs/SCHEMA.md). One transaction per
+// generation, so a run stopped at any moment keeps every generation it
+// finished.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimizer/generation_record.hpp"
+#include "storage/database.hpp"
+
+namespace deburr {
+
+enum class RunStatus { running, interrupted, finished, failed };
+
+std::string_view run_status_name(RunStatus status);
+
+struct NewRun {
+  std::string name;
+  std::string optimizer;
+  std::uint64_t seed = 0;
+  std::string job_given;     // the job file's text and the overriding flags
+  std::string job_resolved;  // JSON, every value filled in
+  std::vector<std::string> case_names;
+  std::string program_version;
+  int threads = 0;
+};
+
+struct RunInfo {
+  std::int64_t id = 0;
+  std::string name, optimizer, status, stop_reason, program_version;
+  std::string started_at, updated_at, ended_at;
+  std::string job_given, job_resolved;
+  std::vector<std::string> case_names;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::optional<std::int64_t> pid;  // the process writing the run, while running
+  int generations = 0;              // stored generations
+  std::optional<double> best;       // best fitness over them
+  long evaluations = 0;
+};
+
+struct GenerationSummary {
+  int gen = 0;
+  double best = 0, mean = 0, stddev = 0;
+  int best_index = 0;
+  int evaluated = 0;
+  long evaluations = 0;
+  double wall_seconds = 0;
+  std::optional<double> store_seconds;
+};
+
+struct StoredIndividual {
+  int gen = 0;
+  int idx = 0;
+  double fitness = 0;
+  std::optional<int> carried_from;
+  Genes genes{};
+  std::vector<EvaluationResult> results;  // one per case
+};
+
+class RunStore {
+ public:
+  explicit RunStore(Database& db) : db_(db) {}
+
+  // Adds a run with status running, owned by this process; returns its id.
+  std::int64_t create_run(const NewRun& run);
+
+  // Marks a run running again, owned by this process, with `threads`.
+  void claim(std::int64_t run, int threads);
+
+  // Sets the status (and, unless running, the end time and stop reason).
+  void set_status(std::int64_t run, RunStatus status, std::string_view stop_reason = {});
+
+  // Stores one generation in one transaction, together with how long the
+  // previous generation took to store (`previous_store_seconds`).
+  void write_generation(std::int64_t run, const GenerationRecord& record,
+                        std::optional<double> previous_store_seconds);
+
+  // Records how long generation `gen` took to store.
+  void set_store_seconds(std::int64_t run, int gen, double seconds);
+
+  std::vector<RunInfo> runs();
+
+  // The run with this id or, failing that, the newest run with this name.
+  RunInfo find_run(const std::string& id_or_name);
+
+  std::vector<GenerationSummary> generations(std::int64_t run);
+
+  // Every individual of generation `gen`, or of every generation.
+  std::vector<StoredIndividual> individuals(std::int64_t run, std::optional<int> gen,
+                                            int case_count);
+
+  // The best individual over all generations (the first of the best).
+  std::optional<StoredIndividual> best_individual(std::int64_t run, int case_count);
+
+  // Generation `gen` in full, as the training loop made it.
+  GenerationRecord load_generation(std::int64_t run, int gen, int case_count);
+
+ private:
+  RunInfo read_run(Statement& row);
+  void update_store_seconds(std::int64_t run, int gen, double seconds);
+  // A statement prepared once and reused: storing a generation runs the same
+  // few statements every time.
+  Statement& cached(std::optional<Statement>& slot, std::string_view sql);
+
+  Database& db_;
+  std::optional<Statement> insert_generation_, insert_individual_, insert_result_,
+      update_store_seconds_;
+};
+
+}  // namespace deburr

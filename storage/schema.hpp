@@ -1,0 +1,117 @@
+// The schema of a deburr results file, one entry per version: migration N
+// takes a file from version N - 1 to N. docs/SCHEMA.md describes every column.
+#pragma once
+
+#include <array>
+#include <string_view>
+
+namespace deburr {
+
+inline constexpr std::array<std::string_view, 1> kMigrations = {
+    // Version 1.
+    R"sql(
+CREATE TABLE runs (
+  id              INTEGER PRIMARY KEY,
+  name            TEXT    NOT NULL,
+  optimizer       TEXT    NOT NULL,
+  seed            INTEGER NOT NULL,
+  job_given       TEXT    NOT NULL,
+  job_resolved    TEXT    NOT NULL,
+  case_names      TEXT    NOT NULL,
+  status          TEXT    NOT NULL
+                  CHECK (status IN ('running', 'interrupted', 'finished', 'failed')),
+  stop_reason     TEXT,
+  program_version TEXT    NOT NULL,
+  threads         INTEGER NOT NULL,
+  pid             INTEGER,
+  started_at      TEXT    NOT NULL,
+  updated_at      TEXT    NOT NULL,
+  ended_at        TEXT
+);
+CREATE TABLE generations (
+  run_id          INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  gen             INTEGER NOT NULL,
+  best            REAL    NOT NULL,
+  mean            REAL    NOT NULL,
+  stddev          REAL    NOT NULL,
+  best_index      INTEGER NOT NULL,
+  evaluated       INTEGER NOT NULL,
+  evaluations     INTEGER NOT NULL,
+  wall_seconds    REAL    NOT NULL,
+  store_seconds   REAL,
+  optimizer_state TEXT    NOT NULL,
+  committed_at    TEXT    NOT NULL,
+  PRIMARY KEY (run_id, gen)
+) WITHOUT ROWID;
+CREATE TABLE individuals (
+  run_id       INTEGER NOT NULL,
+  gen          INTEGER NOT NULL,
+  idx          INTEGER NOT NULL,
+  fitness      REAL    NOT NULL,
+  carried_from INTEGER,
+  g1 REAL NOT NULL,
+  g2 REAL NOT NULL,
+  g3 REAL NOT NULL,
+  g4 REAL NOT NULL,
+  g5 REAL NOT NULL,
+  g6 REAL NOT NULL,
+  g7 REAL NOT NULL,
+  g8 REAL NOT NULL,
+  g9 REAL NOT NULL,
+  g10 REAL NOT NULL,
+  g11 REAL NOT NULL,
+  g12 REAL NOT NULL,
+  g13 REAL NOT NULL,
+  g14 REAL NOT NULL,
+  g15 REAL NOT NULL,
+  g16 REAL NOT NULL,
+  g17 REAL NOT NULL,
+  g18 REAL NOT NULL,
+  g19 REAL NOT NULL,
+  g20 REAL NOT NULL,
+  g21 REAL NOT NULL,
+  g22 REAL NOT NULL,
+  g23 REAL NOT NULL,
+  g24 REAL NOT NULL,
+  g25 REAL NOT NULL,
+  g26 REAL NOT NULL,
+  g27 REAL NOT NULL,
+  g28 REAL NOT NULL,
+  g29 REAL NOT NULL,
+  g30 REAL NOT NULL,
+  g31 REAL NOT NULL,
+  g32 REAL NOT NULL,
+  g33 REAL NOT NULL,
+  g34 REAL NOT NULL,
+  PRIMARY KEY (run_id, gen, idx),
+  FOREIGN KEY (run_id, gen) REFERENCES generations (run_id, gen) ON DELETE CASCADE
+) WITHOUT ROWID;
+CREATE TABLE results (
+  run_id        INTEGER NOT NULL,
+  gen           INTEGER NOT NULL,
+  idx           INTEGER NOT NULL,
+  case_index    INTEGER NOT NULL,
+  score         REAL    NOT NULL,
+  score1        REAL    NOT NULL,
+  score2        REAL    NOT NULL,
+  position_part REAL    NOT NULL,
+  force_part    REAL    NOT NULL,
+  time_term     REAL    NOT NULL,
+  count         INTEGER NOT NULL,
+  fail_reason   TEXT    NOT NULL
+                CHECK (fail_reason IN ('none', 'too_slow', 'force_limit', 'unstable')),
+  max_abs_f1    REAL    NOT NULL,
+  max_abs_f2    REAL    NOT NULL,
+  max_gouge     REAL    NOT NULL,
+  max_burr_left REAL    NOT NULL,
+  PRIMARY KEY (run_id, gen, idx, case_index),
+  FOREIGN KEY (run_id, gen, idx) REFERENCES individuals (run_id, gen, idx) ON DELETE CASCADE
+) WITHOUT ROWID;
+CREATE VIEW generation_best AS
+  SELECT i.*
+  FROM individuals i JOIN generations g
+    ON g.run_id = i.run_id AND g.gen = i.gen AND g.best_index = i.idx;
+)sql",
+};
+
+}  // namespace deburr
