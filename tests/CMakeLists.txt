@@ -17,12 +17,18 @@ add_executable(deburr_tests
   core/settings_test.cpp
   core/table1_test.cpp
   cli/cli_test.cpp
+  cli/train_test.cpp
   optimizer/es_golden_test.cpp
+  optimizer/es_operators_test.cpp
+  optimizer/job_test.cpp
+  optimizer/training_test.cpp
+  storage/database_test.cpp
   support/shared_files.cpp
   support/run_command.cpp
+  support/sql.cpp
 )
 target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(deburr_tests PRIVATE deburr_core deburr_optimizer GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(deburr_tests PRIVATE deburr_core deburr_optimizer deburr_storage GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
 target_compile_definitions(deburr_tests PRIVATE
   DEBURR_SHARED_DIR="${DEBURR_SHARED_DIR}"

@@ -23,9 +23,9 @@ std::string slurp(const std::string& path) {
 
 }  // namespace
 
-CommandResult run_deburr(const std::vector<std::string>& args) {
-  std::string dir = temp_dir();
-  std::string out_path = dir + "/out", err_path = dir + "/err";
+Background start_deburr(const std::vector<std::string>& args) {
+  Background process{-1, temp_dir()};
+  std::string out_path = process.dir + "/out", err_path = process.dir + "/err";
   pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -44,14 +44,25 @@ CommandResult run_deburr(const std::vector<std::string>& args) {
     execv(binary.c_str(), argv.data());
     _exit(127);
   }
+  process.pid = pid;
+  return process;
+}
+
+CommandResult wait_deburr(Background& process) {
   int wstatus = 0;
-  waitpid(pid, &wstatus, 0);
+  waitpid(process.pid, &wstatus, 0);
   CommandResult result;
   result.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-  result.out = slurp(out_path);
-  result.err = slurp(err_path);
-  std::filesystem::remove_all(dir);
+  result.out = slurp(process.dir + "/out");
+  result.err = slurp(process.dir + "/err");
+  std::filesystem::remove_all(process.dir);
+  process.pid = -1;
   return result;
+}
+
+CommandResult run_deburr(const std::vector<std::string>& args) {
+  Background process = start_deburr(args);
+  return wait_deburr(process);
 }
 
 std::string temp_dir() {

@@ -15,6 +15,17 @@ struct CommandResult {
 // Runs the built deburr binary with `args` (no shell), stdin from /dev/null.
 CommandResult run_deburr(const std::vector<std::string>& args);
 
+// Starts deburr with `args` in the background (no shell); stdout and stderr
+// go to files in a fresh folder. Collect it with wait_deburr().
+struct Background {
+  int pid = -1;
+  std::string dir;
+};
+Background start_deburr(const std::vector<std::string>& args);
+
+// Waits for a background deburr and returns its status and output.
+CommandResult wait_deburr(Background& process);
+
 // A fresh, empty temporary directory for one test.
 std::string temp_dir();
 

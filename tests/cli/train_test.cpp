@@ -1,0 +1,305 @@
+// deburr train, resume and the query commands, as a user runs them: real
+// processes, killed and interrupted, a reader beside a writer, a full disk.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support/run_command.hpp"
+#include "support/sql.hpp"
+
+namespace deburr {
+namespace {
+
+using test::run_deburr;
+
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+class Train : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = test::temp_dir(); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+
+  std::string db(const std::string& name) { return dir + "/" + name; }
+
+  // A small job: 10 generations of 20.
+  std::vector<std::string> small_job(const std::string& path) {
+    return {"train",         "--db", path,           "--seed", "5",
+            "--generations", "10",   "--population", "20",     "--quiet"};
+  }
+
+  // Waits until `query` on `path` returns a number >= `at_least`.
+  void wait_for(const std::string& path, const std::string& query, int at_least) {
+    for (int i = 0; i < 20000; ++i) {
+      try {
+        if (std::filesystem::exists(path)) {
+          const std::string value = test::sql_value(path, query);
+          if (!value.empty() && std::stoi(value) >= at_least) return;
+        }
+      } catch (const std::exception&) {
+        // not created yet
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    FAIL() << "timed out waiting for " << query;
+  }
+
+  std::string dir;
+};
+
+TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
+  const std::string path = db("runs.db");
+  test::CommandResult r = run_deburr(small_job(path));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("run 1 (paper) in " + path, 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("best initial chromosome"), std::string::npos);
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), "11");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"), "220");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM results"), "220");
+  EXPECT_EQ(test::sql_value(path, "SELECT status || ' ' || stop_reason FROM runs"),
+            "finished max_generations");
+  EXPECT_EQ(test::sql_value(path, "SELECT max(evaluations) FROM generations"),
+            "210");  // 20 + 10 x 19 (one elite)
+
+  test::CommandResult runs = run_deburr({"runs", "--db", path, "--json"});
+  ASSERT_EQ(runs.status, 0) << runs.err;
+  nlohmann::json list = nlohmann::json::parse(runs.out);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["status"], "finished");
+  EXPECT_EQ(list[0]["generations"], 11);
+
+  test::CommandResult show = run_deburr({"show", "1", "--db", path, "--json"});
+  ASSERT_EQ(show.status, 0) << show.err;
+  EXPECT_EQ(nlohmann::json::parse(show.out)["generations"].size(), 11u);
+  test::CommandResult gen = run_deburr({"show", "paper", "--db", path, "--gen", "3"});
+  ASSERT_EQ(gen.status, 0) << gen.err;
+  EXPECT_NE(gen.out.find("individual 19"), std::string::npos);
+
+  test::CommandResult best = run_deburr({"best", "1", "--db", path, "--rules"});
+  ASSERT_EQ(best.status, 0) << best.err;
+  EXPECT_NE(best.out.find("X2d: change per control step"), std::string::npos);
+  EXPECT_NE(best.out.find("[0.0015, inf)"), std::string::npos);  // B1 region 6
+  nlohmann::json best_json =
+      nlohmann::json::parse(run_deburr({"best", "1", "--db", path, "--json", "--rules"}).out);
+  EXPECT_EQ(best_json["genes"].size(), 34u);
+  EXPECT_EQ(best_json["rules"].size(), 8u);
+  EXPECT_EQ(best_json["fitness"].get<double>(),
+            std::stod(test::sql_value(path, "SELECT printf('%.17g', max(best)) FROM generations")));
+
+  test::CommandResult csv = run_deburr({"export", "1", "--db", path, "--format", "csv"});
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  EXPECT_EQ(count_lines(csv.out), 221);
+  test::CommandResult one_gen =
+      run_deburr({"export", "1", "--db", path, "--gen", "10", "--format", "json"});
+  EXPECT_EQ(nlohmann::json::parse(one_gen.out)["individuals"].size(), 20u);
+
+  for (std::vector<std::string> bad : {std::vector<std::string>{"show", "99", "--db", path},
+                                       {"show", "1", "--gen", "50", "--db", path},
+                                       {"export", "1", "--format", "xml", "--db", path},
+                                       {"runs", "--db", db("missing.db")},
+                                       {"resume", "1", "--db", path}}) {
+    test::CommandResult e = run_deburr(bad);
+    EXPECT_EQ(e.status, 2) << bad[0] << " " << e.err;
+    EXPECT_EQ(count_lines(e.err), 1) << e.err;
+  }
+}
+
+TEST_F(Train, OneAndTwoThreadsStoreIdenticalResults) {
+  std::vector<std::string> one = small_job(db("one.db")), two = small_job(db("two.db"));
+  one.insert(one.end(), {"--threads", "1"});
+  two.insert(two.end(), {"--threads", "2"});
+  ASSERT_EQ(run_deburr(one).status, 0);
+  ASSERT_EQ(run_deburr(two).status, 0);
+  std::vector<std::string> a = test::run_content(db("one.db"), 1),
+                           b = test::run_content(db("two.db"), 1);
+  EXPECT_EQ(a.size(), 11u + 220u + 220u);
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
+  ASSERT_EQ(run_deburr(small_job(db("reference.db"))).status, 0);
+  const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
+
+  struct KillPoint {
+    std::string what;
+    int generations_stored;  // kill once this many are stored (-1: when the run exists)
+    int delay_ms;
+  };
+  const KillPoint points[] = {{"before the first commit", -1, 0},
+                              {"between generations", 4, 0},
+                              {"at 37 ms", 0, 37},
+                              {"at 113 ms", 0, 113},
+                              {"at 171 ms", 0, 171}};
+  for (const KillPoint& point : points) {
+    const std::string path = db("killed-" + std::to_string(&point - points) + ".db");
+    test::Background process = test::start_deburr(small_job(path));
+    if (point.generations_stored < 0) {
+      wait_for(path, "SELECT count(*) FROM runs", 1);
+    } else if (point.generations_stored > 0) {
+      wait_for(path, "SELECT count(*) FROM generations", point.generations_stored);
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(point.delay_ms));
+    }
+    kill(process.pid, SIGKILL);
+    test::wait_deburr(process);
+    if (!std::filesystem::exists(path)) continue;  // killed before it made the file
+    const std::string stored = test::sql_value(path, "SELECT count(*) FROM generations");
+    if (point.generations_stored < 0) {
+      EXPECT_EQ(stored, "0") << point.what;
+    }
+    EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok") << point.what;
+    if (test::sql_value(path, "SELECT count(*) FROM runs") == "0") continue;
+    test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+    ASSERT_EQ(resumed.status, 0) << point.what << ": " << resumed.err;
+    EXPECT_EQ(test::run_content(path, 1), reference) << point.what << " (" << stored << " stored)";
+    EXPECT_EQ(test::sql_value(path, "SELECT status FROM runs"), "finished");
+  }
+}
+
+// A job whose passes all stop early (max_count 50), so that a generation of
+// 600 is quick to evaluate and slow to store.
+std::string storage_heavy_job(const std::string& dir, int generations) {
+  const std::string path = dir + "/heavy.toml";
+  test::write_file(path, "seed = 9\n[es]\npopulation = 600\n[stop]\nmax_generations = " +
+                             std::to_string(generations) + "\n[settings]\nmax_count = 50\n");
+  return path;
+}
+
+TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
+  const std::string job = storage_heavy_job(dir, 4);
+  ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("reference.db"), "--quiet"}).status,
+            0);
+  const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const std::string path = db("commit-" + std::to_string(attempt) + ".db");
+    const std::string wal = path + "-wal";
+    test::Background process =
+        test::start_deburr({"train", "--config", job, "--db", path, "--quiet"});
+    wait_for(path, "SELECT count(*) FROM generations", attempt);  // later commits on later attempts
+    // The write-ahead log grows while a generation is written: kill then.
+    struct stat info {};
+    off_t size = stat(wal.c_str(), &info) == 0 ? info.st_size : 0;
+    for (int i = 0; i < 200000; ++i) {
+      if (stat(wal.c_str(), &info) == 0 && info.st_size > size) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    kill(process.pid, SIGKILL);
+    test::wait_deburr(process);
+    EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
+    test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_EQ(test::run_content(path, 1), reference) << "attempt " << attempt;
+  }
+}
+
+TEST_F(Train, SigtermAndSigintFinishTheGenerationAndMarkTheRunInterrupted) {
+  ASSERT_EQ(run_deburr(small_job(db("reference.db"))).status, 0);
+  const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
+  for (int signal : {SIGTERM, SIGINT}) {
+    const std::string path = db("signal-" + std::to_string(signal) + ".db");
+    test::Background process = test::start_deburr(small_job(path));
+    wait_for(path, "SELECT count(*) FROM generations", 3);
+    kill(process.pid, signal);
+    test::CommandResult stopped = test::wait_deburr(process);
+    EXPECT_EQ(stopped.status, 130) << stopped.err;
+    EXPECT_NE(stopped.err.find("deburr resume 1 --db " + path), std::string::npos) << stopped.err;
+    EXPECT_EQ(test::sql_value(path, "SELECT status || ' ' || stop_reason FROM runs"),
+              "interrupted interrupted");
+    const int stored = std::stoi(test::sql_value(path, "SELECT count(*) FROM generations"));
+    EXPECT_GE(stored, 3);
+    if (stored < 11) {
+      ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
+    }
+    EXPECT_EQ(test::run_content(path, 1), reference);
+    test::CommandResult again = run_deburr({"resume", "1", "--db", path});
+    EXPECT_EQ(again.status, 2);
+    EXPECT_NE(again.err.find("is finished"), std::string::npos) << again.err;
+  }
+}
+
+TEST_F(Train, ReadersQueryWhileARunIsWriting) {
+  const std::string path = db("busy.db");
+  test::Background writer =
+      test::start_deburr({"train", "--db", path, "--seed", "2", "--generations", "40", "--quiet"});
+  wait_for(path, "SELECT count(*) FROM generations", 1);
+  int queries = 0;
+  for (;;) {
+    for (std::vector<std::string> query : {std::vector<std::string>{"runs", "--db", path},
+                                           {"show", "1", "--db", path, "--json"},
+                                           {"export", "1", "--db", path, "--format", "csv"},
+                                           {"best", "1", "--db", path}}) {
+      test::CommandResult r = run_deburr(query);
+      EXPECT_EQ(r.status, 0) << query[0] << ": " << r.err;
+      EXPECT_EQ(r.err.find("locked"), std::string::npos) << r.err;
+      ++queries;
+    }
+    if (test::sql_value(path, "SELECT status FROM runs") != "running") break;
+  }
+  EXPECT_EQ(test::wait_deburr(writer).status, 0);
+  EXPECT_GE(queries, 8);
+}
+
+TEST_F(Train, AFullDiskStopsWithOneLineAndKeepsWhatWasStored) {
+  const std::string mount_point = dir + "/small";
+  std::filesystem::create_directory(mount_point);
+  if (mount("tmpfs", mount_point.c_str(), "tmpfs", 0, "size=400k") != 0) {
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root)";
+  }
+  const std::string job = storage_heavy_job(dir, 6);
+  const std::string path = mount_point + "/full.db";
+  test::CommandResult full = run_deburr({"train", "--config", job, "--db", path, "--quiet"});
+  EXPECT_EQ(full.status, 2);
+  EXPECT_EQ(count_lines(full.err), 1) << full.err;
+  EXPECT_NE(full.err.find("disk full"), std::string::npos) << full.err;
+  EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
+  const int stored = std::stoi(test::sql_value(path, "SELECT count(*) FROM generations"));
+  EXPECT_GE(stored, 1);
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"),
+            std::to_string(600 * stored));
+  // With room again, the run resumes and ends as an uninterrupted one.
+  ASSERT_EQ(mount("tmpfs", mount_point.c_str(), "tmpfs", MS_REMOUNT, "size=64m"), 0);
+  test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+  EXPECT_EQ(resumed.status, 0) << resumed.err;
+  ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("reference.db"), "--quiet"}).status,
+            0);
+  EXPECT_EQ(test::run_content(path, 1), test::run_content(db("reference.db"), 1));
+  umount2(mount_point.c_str(), MNT_DETACH);
+}
+
+TEST_F(Train, JobFilesFromTheCommandLine) {
+  test::CommandResult defaults = run_deburr({"train", "--print-default-job"});
+  ASSERT_EQ(defaults.status, 0);
+  EXPECT_NE(defaults.out.find("[settings]"), std::string::npos);
+  const std::string job = dir + "/job.toml";
+  test::write_file(job, defaults.out);
+  test::CommandResult trained =
+      run_deburr({"train", "--config", job, "--db", db("j.db"), "--generations", "1", "--quiet"});
+  ASSERT_EQ(trained.status, 0) << trained.err;
+  EXPECT_NE(test::sql_value(db("j.db"), "SELECT job_given FROM runs").find("--generations 1"),
+            std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(test::sql_value(
+                db("j.db"), "SELECT job_resolved FROM runs"))["stop"]["max_generations"],
+            1);
+
+  test::write_file(job, "name = \"x\"\n[es]\npopulation = 0\n");
+  test::CommandResult bad = run_deburr({"train", "--config", job, "--db", db("bad.db")});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(count_lines(bad.err), 1);
+  EXPECT_NE(bad.err.find("job.toml:3: es.population = 0 is out of range"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(db("bad.db")));  // nothing was created
+  test::CommandResult missing = run_deburr({"train", "--config", dir + "/none.toml"});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("cannot read job file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace deburr

@@ -1,0 +1,92 @@
+#include "optimizer/job.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/input_error.hpp"
+#include "support/run_command.hpp"
+
+namespace deburr {
+namespace {
+
+std::string error_of(const std::string& toml) {
+  try {
+    parse_job_toml(toml, "job.toml", ".");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JobFile, DefaultJobFileParsesBackToTheDefaultJob) {
+  Job parsed = parse_job_toml(default_job_toml(), "default.toml", ".");
+  EXPECT_EQ(job_to_json(parsed), job_to_json(Job{}));
+}
+
+TEST(JobFile, ValuesAreRead) {
+  Job job = parse_job_toml(
+      "name = \"wide\"\nseed = 7\ncases = [\"case2\", \"case3\"]\nfitness = \"min\"\n"
+      "threads = 2\n[es]\npopulation = 30\nelite = 2\ncrossover_probability = 0.8\n"
+      "[stop]\nmax_generations = 5\ntarget_score = 31.5\nstall_generations = 3\n"
+      "[settings]\nkb = 2e-4\nsoftness = 0\nmax_count = 800\n",
+      "job.toml", ".");
+  EXPECT_EQ(job.name, "wide");
+  EXPECT_EQ(job.seed, 7u);
+  ASSERT_EQ(job.cases.size(), 2u);
+  EXPECT_EQ(job.cases[1].name, "case3");
+  EXPECT_EQ(job.fitness, Aggregation::min);
+  EXPECT_EQ(job.threads, 2);
+  EXPECT_EQ(job.es.population, 30);
+  EXPECT_EQ(job.es.elite, 2);
+  EXPECT_EQ(job.es.crossover_probability, 0.8);
+  EXPECT_EQ(job.stop.max_generations, 5);
+  EXPECT_EQ(job.stop.target_score, 31.5);
+  EXPECT_EQ(job.stop.stall_generations, 3);
+  EXPECT_EQ(job.settings.kb, 2e-4);
+  EXPECT_EQ(job.settings.softness, 0);
+  EXPECT_EQ(job.settings.max_count, 800);
+  // Stored and read back, it is the same job.
+  EXPECT_EQ(job_to_json(job_from_json(job_to_json(job))), job_to_json(job));
+}
+
+TEST(JobFile, ProfileCasesAreReadRelativeToTheJobFile) {
+  std::string dir = test::temp_dir();
+  test::write_file(dir + "/burr.csv", "0.005,0\n0.025,0.002\n0.045,0\n");
+  Job job = parse_job_toml("cases = [\"burr.csv\", \"case1\"]\n", dir + "/job.toml", dir);
+  ASSERT_EQ(job.cases.size(), 2u);
+  EXPECT_EQ(job.cases[0].name, "burr.csv");
+  EXPECT_NE(job.cases[0].profile_csv.find("0.025,0.002"), std::string::npos);
+  Problem problem = make_problem(job);
+  EXPECT_EQ(problem.case_count(), 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(JobFile, BadFilesNameTheKeyAndLine) {
+  EXPECT_EQ(error_of("name = \"x\"\nbogus = 1\n").rfind("job.toml:2: unknown key 'bogus'", 0), 0u);
+  EXPECT_EQ(
+      error_of("[es]\n\npopulaton = 5\n").rfind("job.toml:3: unknown key 'populaton' in [es]", 0),
+      0u);
+  EXPECT_EQ(error_of("[evolution]\nx = 1\n").rfind("job.toml:1: unknown table [evolution]", 0), 0u);
+  EXPECT_EQ(error_of("[es]\npopulation = -3\n")
+                .rfind("job.toml:2: es.population = -3 is out of range", 0),
+            0u);
+  EXPECT_EQ(error_of("[es]\npopulation = 2.5\n")
+                .rfind("job.toml:2: es.population must be a whole number", 0),
+            0u);
+  EXPECT_EQ(error_of("seed = \"abc\"\n").rfind("job.toml:1: seed must be a whole number", 0), 0u);
+  EXPECT_EQ(error_of("[settings]\nsoftness = 3\n")
+                .rfind("job.toml:2: setting softness = 3 is out of range", 0),
+            0u);
+  EXPECT_EQ(error_of("\n[settings]\nkbb = 3\n").rfind("job.toml:3: unknown setting 'kbb'", 0), 0u);
+  EXPECT_EQ(error_of("cases = []\n").rfind("job.toml:1: cases must be a non-empty list", 0), 0u);
+  EXPECT_NE(error_of("cases = [\"case7\"]\n").find("unknown case 'case7'"), std::string::npos);
+  EXPECT_EQ(error_of("fitness = \"max\"\n").rfind("job.toml:1: fitness must be", 0), 0u);
+  EXPECT_EQ(error_of("optimizer = \"pso\"\n").rfind("job.toml:1: optimizer 'pso' is not known", 0),
+            0u);
+  EXPECT_EQ(error_of("name = \n").rfind("job.toml:1: ", 0), 0u);  // TOML syntax
+  EXPECT_NE(error_of("[es]\npopulation = 4\nelite = 5\n").find("es.elite = 5 must not exceed"),
+            std::string::npos);
+  EXPECT_THROW(load_job_file("/nonexistent/job.toml"), InputError);
+}
+
+}  // namespace
+}  // namespace deburr

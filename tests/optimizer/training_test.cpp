@@ -1,0 +1,143 @@
+#include "optimizer/training.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace deburr {
+namespace {
+
+struct Collector : GenerationObserver {
+  std::vector<GenerationRecord> records;
+  void on_generation(const GenerationRecord& r) override { records.push_back(r); }
+};
+
+Job small_job() {
+  Job job;
+  job.seed = 3;
+  job.es.population = 12;
+  job.stop.max_generations = 6;
+  job.cases = {{"case1", ""}, {"case3", ""}};
+  return job;
+}
+
+std::vector<GenerationRecord> train(const Job& job, int threads,
+                                    std::optional<StopReason>* reason = nullptr) {
+  Problem problem = make_problem(job);
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+  ThreadPoolEvaluator evaluator(problem, threads);
+  Trainer trainer(*optimizer, evaluator, problem, job.stop);
+  Collector collector;
+  GenerationObserver* observers[] = {&collector};
+  std::atomic<bool> interrupt{false};
+  StopReason stop = trainer.run(observers, interrupt);
+  if (reason) *reason = stop;
+  return collector.records;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_identical(const std::vector<GenerationRecord>& a,
+                      const std::vector<GenerationRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t g = 0; g < a.size(); ++g) {
+    EXPECT_EQ(a[g].population, b[g].population) << "generation " << g;
+    EXPECT_EQ(a[g].carried_from, b[g].carried_from);
+    ASSERT_EQ(a[g].fitness.size(), b[g].fitness.size());
+    for (std::size_t i = 0; i < a[g].fitness.size(); ++i) {
+      EXPECT_TRUE(same_bits(a[g].fitness[i], b[g].fitness[i])) << "generation " << g << " " << i;
+    }
+    for (std::size_t r = 0; r < a[g].results.size(); ++r) {
+      EXPECT_TRUE(same_bits(a[g].results[r].score, b[g].results[r].score));
+      EXPECT_EQ(a[g].results[r].count, b[g].results[r].count);
+    }
+    EXPECT_TRUE(same_bits(a[g].mean, b[g].mean));
+    EXPECT_EQ(a[g].evaluations, b[g].evaluations);
+  }
+}
+
+TEST(Training, OneAndTwoThreadsGiveBitIdenticalGenerations) {
+  expect_identical(train(small_job(), 1), train(small_job(), 2));
+}
+
+TEST(Training, MultiCaseFitnessIsTheMeanOrMin) {
+  Job job = small_job();
+  job.stop.max_generations = 0;
+  std::vector<GenerationRecord> mean = train(job, 2);
+  job.fitness = Aggregation::min;
+  std::vector<GenerationRecord> min = train(job, 2);
+  const GenerationRecord& r = mean.front();
+  for (std::size_t i = 0; i < r.fitness.size(); ++i) {
+    EXPECT_EQ(r.fitness[i], r.results[2 * i].score / 2 + r.results[2 * i + 1].score / 2);
+    EXPECT_EQ(min.front().fitness[i], std::min(r.results[2 * i].score, r.results[2 * i + 1].score));
+  }
+}
+
+TEST(Training, StopCriteria) {
+  Job job = small_job();
+  std::optional<StopReason> reason;
+  EXPECT_EQ(train(job, 2, &reason).size(), 7u);  // generation 0 and six rounds
+  EXPECT_EQ(reason, StopReason::max_generations);
+
+  job.stop.max_generations = 50;
+  job.stop.target_score = 0;  // reached by generation 0
+  EXPECT_EQ(train(job, 2, &reason).size(), 1u);
+  EXPECT_EQ(reason, StopReason::target_score);
+
+  job.stop.target_score.reset();
+  job.stop.stall_generations = 2;
+  std::vector<GenerationRecord> records = train(job, 2, &reason);
+  EXPECT_EQ(reason, StopReason::stalled);
+  ASSERT_GE(records.size(), 3u);
+  // The last two rounds found no strictly better best.
+  const std::size_t n = records.size();
+  double before = records[0].best;
+  for (std::size_t g = 1; g + 2 < n; ++g) before = std::max(before, records[g].best);
+  EXPECT_LE(records[n - 1].best, before);
+  EXPECT_LE(records[n - 2].best, before);
+}
+
+TEST(Training, ResumingAfterAnyGenerationContinuesExactly) {
+  const Job job = small_job();
+  const std::vector<GenerationRecord> whole = train(job, 2);
+  for (int stop_after : {0, 2, 5}) {
+    Problem problem = make_problem(job);
+    std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+    ThreadPoolEvaluator evaluator(problem, 2);
+    Trainer trainer(*optimizer, evaluator, problem, job.stop);
+    std::vector<double> history;
+    for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
+    trainer.resume_after(history, whole[stop_after]);
+    Collector collector;
+    GenerationObserver* observers[] = {&collector};
+    std::atomic<bool> interrupt{false};
+    trainer.run(observers, interrupt);
+    std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
+    expect_identical(collector.records, expected);
+  }
+}
+
+TEST(Training, InterruptFinishesTheGenerationInFlight) {
+  struct InterruptAfter : GenerationObserver {
+    std::atomic<bool>& flag;
+    int after;
+    int seen = 0;
+    InterruptAfter(std::atomic<bool>& f, int a) : flag(f), after(a) {}
+    void on_generation(const GenerationRecord&) override {
+      if (++seen == after) flag = true;
+    }
+  };
+  Job job = small_job();
+  Problem problem = make_problem(job);
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+  ThreadPoolEvaluator evaluator(problem, 2);
+  Trainer trainer(*optimizer, evaluator, problem, job.stop);
+  std::atomic<bool> interrupt{false};
+  InterruptAfter stopper(interrupt, 3);
+  GenerationObserver* observers[] = {&stopper};
+  EXPECT_EQ(trainer.run(observers, interrupt), StopReason::interrupted);
+  EXPECT_EQ(stopper.seen, 3);
+}
+
+}  // namespace
+}  // namespace deburr

@@ -1,0 +1,157 @@
+// Opening results databases: new, not SQLite, of a newer schema, another
+// application's, read-only and locked; none of the bad ones is changed.
+#include "storage/database.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "storage/run_store.hpp"
+#include "support/run_command.hpp"
+#include "support/sql.hpp"
+
+namespace deburr {
+namespace {
+
+std::string contents(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+void run_sql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
+template <typename F>
+std::string storage_error(F f) {
+  try {
+    f();
+  } catch (const StorageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class DatabaseFiles : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = test::temp_dir(); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  std::string dir;
+};
+
+TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
+  const std::string path = dir + "/new.db";
+  { Database db(path, Database::Access::write); }
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(Database::kSchemaVersion));
+  EXPECT_EQ(test::sql_value(path, "PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "4");
+  // Opening again keeps it as it is.
+  { Database db(path, Database::Access::write); }
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(Database::kSchemaVersion));
+}
+
+TEST_F(DatabaseFiles, AnEmptyFileIsInitialised) {
+  const std::string path = dir + "/empty.db";
+  test::write_file(path, "");
+  { Database db(path, Database::Access::write); }
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), "1");
+}
+
+TEST_F(DatabaseFiles, ForeignKeysAreEnforced) {
+  const std::string path = dir + "/fk.db";
+  Database db(path, Database::Access::write);
+  EXPECT_THROW(db.exec("INSERT INTO generations (run_id, gen, best, mean, stddev, best_index, "
+                       "evaluated, evaluations, wall_seconds, optimizer_state, committed_at) "
+                       "VALUES (42, 0, 0, 0, 0, 0, 0, 0, 0, '{}', 'now')"),
+               StorageError);
+}
+
+TEST_F(DatabaseFiles, NotSqliteIsRefusedAndLeftAlone) {
+  const std::string path = dir + "/notes.txt";
+  std::string text = "These are my notes, not a database.\n";
+  for (int i = 0; i < 200; ++i) text += "line " + std::to_string(i) + "\n";
+  test::write_file(path, text);
+  for (Database::Access access : {Database::Access::write, Database::Access::read}) {
+    std::string error = storage_error([&] { Database db(path, access); });
+    EXPECT_NE(error.find("not a deburr results database"), std::string::npos) << error;
+  }
+  EXPECT_EQ(contents(path), text);
+}
+
+TEST_F(DatabaseFiles, NewerSchemaIsRefusedAndLeftAlone) {
+  const std::string path = dir + "/future.db";
+  { Database db(path, Database::Access::write); }
+  run_sql(path, "PRAGMA user_version = 99");
+  const std::string before = contents(path);
+  for (Database::Access access : {Database::Access::write, Database::Access::read}) {
+    std::string error = storage_error([&] { Database db(path, access); });
+    EXPECT_NE(error.find("schema version 99, newer than this deburr knows (1)"), std::string::npos)
+        << error;
+  }
+  EXPECT_EQ(contents(path), before);
+}
+
+TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
+  const std::string path = dir + "/other.db";
+  run_sql(path, "CREATE TABLE recipes (name TEXT); INSERT INTO recipes VALUES ('soup')");
+  const std::string before = contents(path);
+  std::string error = storage_error([&] { Database db(path, Database::Access::write); });
+  EXPECT_NE(error.find("not a deburr one"), std::string::npos) << error;
+  EXPECT_EQ(contents(path), before);
+}
+
+TEST_F(DatabaseFiles, MissingFileForReadingIsAnError) {
+  std::string error = storage_error([&] { Database db(dir + "/none.db", Database::Access::read); });
+  EXPECT_NE(error.find("run 'deburr train' first"), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/none.db"));
+}
+
+TEST_F(DatabaseFiles, ReadOnlyFileIsRefusedForWriting) {
+  const std::string path = dir + "/ro.db";
+  { Database db(path, Database::Access::write); }
+  // Root ignores permission bits; the immutable attribute stops it too.
+  const bool root = geteuid() == 0;
+  if (root) {
+    if (std::system(("chattr +i " + path + " 2>/dev/null").c_str()) != 0) {
+      GTEST_SKIP() << "cannot make a file read-only for root here (chattr)";
+    }
+  } else {
+    std::filesystem::permissions(path, std::filesystem::perms::owner_read);
+  }
+  const std::string before = contents(path);
+  std::string error = storage_error([&] { Database db(path, Database::Access::write); });
+  if (root) std::system(("chattr -i " + path).c_str());
+  EXPECT_NE(error.find("read-only"), std::string::npos) << error;
+  EXPECT_EQ(contents(path), before);
+}
+
+TEST_F(DatabaseFiles, ALockHeldByAnotherProcessIsReportedNotHung) {
+  const std::string path = dir + "/locked.db";
+  { Database db(path, Database::Access::write); }
+  sqlite3* holder = nullptr;
+  sqlite3_open(path.c_str(), &holder);
+  ASSERT_EQ(sqlite3_exec(holder, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  Database db(path, Database::Access::write);
+  RunStore store(db);
+  std::string error = storage_error([&] {
+    store.create_run({"x", "es", 1, "", "{}", {}, "t", 1});
+  });
+  EXPECT_NE(error.find("locked by another process"), std::string::npos) << error;
+  sqlite3_exec(holder, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(holder);
+  // Free again, it works.
+  EXPECT_GT(store.create_run({"x", "es", 1, "", "{}", {}, "t", 1}), 0);
+}
+
+}  // namespace
+}  // namespace deburr

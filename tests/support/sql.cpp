@@ -1,0 +1,64 @@
+#include "support/sql.hpp"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace deburr::test {
+
+std::vector<std::string> sql_rows(const std::string& path, const std::string& query) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    throw std::runtime_error("cannot open " + path);
+  }
+  sqlite3_busy_timeout(db, 10000);
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db, query.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
+    std::string message = sqlite3_errmsg(db);
+    sqlite3_close(db);
+    throw std::runtime_error(message);
+  }
+  std::vector<std::string> rows;
+  while (sqlite3_step(stmt) == SQLITE_ROW) {
+    std::string row;
+    for (int c = 0; c < sqlite3_column_count(stmt); ++c) {
+      if (c) row += '|';
+      if (sqlite3_column_type(stmt, c) == SQLITE_FLOAT) {
+        char buffer[64];
+        std::snprintf(buffer, sizeof buffer, "%a", sqlite3_column_double(stmt, c));
+        row += buffer;
+      } else if (const unsigned char* text = sqlite3_column_text(stmt, c)) {
+        row += reinterpret_cast<const char*>(text);
+      } else {
+        row += "NULL";
+      }
+    }
+    rows.push_back(row);
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return rows;
+}
+
+std::string sql_value(const std::string& path, const std::string& query) {
+  std::vector<std::string> rows = sql_rows(path, query);
+  return rows.empty() ? "" : rows.front();
+}
+
+std::vector<std::string> run_content(const std::string& path, int run) {
+  const std::string id = std::to_string(run);
+  std::vector<std::string> content;
+  for (const std::string& query :
+       {"SELECT gen, best, mean, stddev, best_index, evaluated, evaluations, optimizer_state "
+        "FROM generations WHERE run_id = " +
+            id + " ORDER BY gen",
+        "SELECT * FROM individuals WHERE run_id = " + id + " ORDER BY gen, idx",
+        "SELECT * FROM results WHERE run_id = " + id + " ORDER BY gen, idx, case_index"}) {
+    for (std::string& row : sql_rows(path, query)) content.push_back(std::move(row));
+  }
+  return content;
+}
+
+}  // namespace deburr::test

@@ -1,0 +1,20 @@
+// Reading a results database directly from tests, as a user would with sqlite3.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace deburr::test {
+
+// Every row of `query` on the database at `path`, columns joined by '|';
+// REAL values are printed in hexadecimal, so equal text means equal bits.
+std::vector<std::string> sql_rows(const std::string& path, const std::string& query);
+
+// The single value of a one-row, one-column query, as text.
+std::string sql_value(const std::string& path, const std::string& query);
+
+// The stored content of a run that must not depend on threads, timing or
+// interruptions: its generations, individuals and results, without timings.
+std::vector<std::string> run_content(const std::string& path, int run);
+
+}  // namespace deburr::test
