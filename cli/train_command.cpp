@@ -142,7 +142,8 @@ void add_train_command(CLI::App& app, int& exit_code) {
                   "Worker threads (0: one per core); results do not depend on it")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--name", o->name, "Name of the run");
-  cmd->add_option("--seed", o->seed, "Random seed")->check(CLI::Range(0.0, 9007199254740991.0));
+  cmd->add_option("--seed", o->seed, "Random seed (default: the job's, 1)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740991}));
   cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--population", o->population, "Individuals per generation (es.population)")

@@ -3,6 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 
 add_library(deburr_storage
+  batch_insert.cpp
   database.cpp
   run_recorder.cpp
   run_store.cpp

@@ -51,7 +51,6 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     // the process without an fsync per generation; a power cut can lose the
     // last commits, never the file's consistency.
     exec("PRAGMA synchronous = NORMAL");
-    exec("PRAGMA wal_autocheckpoint = 10000");
     if (access == Access::write) {
       create_or_migrate();
     } else if (version == 0) {

@@ -25,12 +25,6 @@ std::string gene_columns() {
   return columns;
 }
 
-std::string placeholders(int count) {
-  std::string marks;
-  for (int i = 0; i < count; ++i) marks += i ? ", ?" : "?";
-  return marks;
-}
-
 constexpr std::string_view kResultColumns =
     "score, score1, score2, position_part, force_part, time_term, count, fail_reason, "
     "max_abs_f1, max_abs_f2, max_gouge, max_burr_left";
@@ -156,33 +150,49 @@ void RunStore::write_generation(std::int64_t run, const GenerationRecord& record
         .bind(9, record.seconds)
         .bind(10, record.optimizer_state.dump())
         .run();
-    Statement& individual = cached(
-        insert_individual_, "INSERT INTO individuals (run_id, gen, idx, fitness, carried_from, " +
-                                gene_columns() + ") VALUES (" + placeholders(5 + kGeneCount) + ")");
-    Statement& result =
-        cached(insert_result_, "INSERT INTO results (run_id, gen, idx, case_index, " +
-                                   std::string(kResultColumns) +
-                                   ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    BatchInsert& individuals = individuals_batch();
+    BatchInsert& results = results_batch();
     for (int i = 0; i < n; ++i) {
-      individual.bind(1, run).bind(2, record.generation).bind(3, i).bind(4, record.fitness[i]);
+      individuals.add(run).add(record.generation).add(i).add(record.fitness[i]);
       if (record.carried_from[i] < 0) {
-        individual.bind(5, std::nullopt);
+        individuals.add(std::nullopt);
       } else {
-        individual.bind(5, record.carried_from[i]);
+        individuals.add(record.carried_from[i]);
       }
-      for (int g = 0; g < kGeneCount; ++g) individual.bind(6 + g, record.population[i][g]);
-      individual.run();
+      for (double gene : record.population[i]) individuals.add(gene);
+      individuals.end_row();
       for (int c = 0; c < cases; ++c) {
         const EvaluationResult& r = record.results[static_cast<std::size_t>(i) * cases + c];
-        result.bind(1, run).bind(2, record.generation).bind(3, i).bind(4, c);
-        result.bind(5, r.score).bind(6, r.score1).bind(7, r.score2);
-        result.bind(8, r.position_part).bind(9, r.force_part).bind(10, r.time_term);
-        result.bind(11, r.count).bind(12, fail_reason_name(r.fail_reason));
-        result.bind(13, r.max_abs_f1).bind(14, r.max_abs_f2);
-        result.bind(15, r.max_gouge).bind(16, r.max_burr_left).run();
+        results.add(run).add(record.generation).add(i).add(c);
+        results.add(r.score).add(r.score1).add(r.score2);
+        results.add(r.position_part).add(r.force_part).add(r.time_term);
+        results.add(r.count).add(fail_reason_name(r.fail_reason));
+        results.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
+        results.end_row();
       }
     }
+    individuals.flush();
+    results.flush();
   });
+}
+
+BatchInsert& RunStore::individuals_batch() {
+  // Rows per statement, within SQLite's limit of 32766 parameters.
+  if (!individuals_batch_) {
+    individuals_batch_.emplace(
+        db_, "individuals (run_id, gen, idx, fitness, carried_from, " + gene_columns() + ")",
+        5 + kGeneCount, 100);
+  }
+  return *individuals_batch_;
+}
+
+BatchInsert& RunStore::results_batch() {
+  if (!results_batch_) {
+    results_batch_.emplace(
+        db_, "results (run_id, gen, idx, case_index, " + std::string(kResultColumns) + ")", 16,
+        100);
+  }
+  return *results_batch_;
 }
 
 void RunStore::update_store_seconds(std::int64_t run, int gen, double seconds) {

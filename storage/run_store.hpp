@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "optimizer/generation_record.hpp"
+#include "storage/batch_insert.hpp"
 #include "storage/database.hpp"
 
 namespace deburr {
@@ -108,8 +109,11 @@ class RunStore {
   Statement& cached(std::optional<Statement>& slot, std::string_view sql);
 
   Database& db_;
-  std::optional<Statement> insert_generation_, insert_individual_, insert_result_,
-      update_store_seconds_;
+  BatchInsert& individuals_batch();
+  BatchInsert& results_batch();
+
+  std::optional<Statement> insert_generation_, update_store_seconds_;
+  std::optional<BatchInsert> individuals_batch_, results_batch_;
 };
 
 }  // namespace deburr
