@@ -1,6 +1,7 @@
-// What storing costs a training run: the paper's job (case1, population 10,
-// 100 generations) on 2 threads, with every generation committed to a results
-// database, and with no observer at all.
+// What storing costs a training run on 2 threads: the paper's job (case1,
+// population 10, 100 generations) and one of population 100 (10 generations),
+// each with every generation committed to a results database and with no
+// observer at all. The difference of the two wall times is storage's cost.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -11,9 +12,11 @@
 namespace deburr {
 namespace {
 
-void BM_PaperJob(benchmark::State& state) {
+void BM_Training(benchmark::State& state) {
   const bool store = state.range(0) == 1;
-  const Job job;
+  Job job;
+  job.es.population = static_cast<int>(state.range(1));
+  job.stop.max_generations = 1000 / job.es.population;
   const Problem problem = make_problem(job);
   const std::string path =
       (std::filesystem::temp_directory_path() / "deburr-bench-train.db").string();
@@ -42,10 +45,9 @@ void BM_PaperJob(benchmark::State& state) {
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
 }
 
-BENCHMARK(BM_PaperJob)
-    ->ArgName("store")
-    ->Arg(0)
-    ->Arg(1)
+BENCHMARK(BM_Training)
+    ->ArgNames({"store", "population"})
+    ->ArgsProduct({{0, 1}, {10, 100}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

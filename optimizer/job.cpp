@@ -340,12 +340,19 @@ nlohmann::json job_to_json(const Job& job) {
   }
   for (const NumberKey& key : kNumberKeys) {
     if (key.table.empty()) continue;
-    json[std::string(key.table)][std::string(key.name)] = get_number(job, key);
+    const double value = get_number(job, key);
+    json[std::string(key.table)][std::string(key.name)] =
+        is_integer_key(key) ? nlohmann::json(static_cast<std::int64_t>(value))
+                            : nlohmann::json(value);
   }
   json["stop"]["target_score"] =
       job.stop.target_score ? nlohmann::json(*job.stop.target_score) : nlohmann::json(nullptr);
   for (const SettingField& field : setting_fields()) {
-    json["settings"][std::string(field.name)] = setting_value(job.settings, field);
+    const double value = setting_value(job.settings, field);
+    json["settings"][std::string(field.name)] =
+        std::holds_alternative<int Settings::*>(field.member)
+            ? nlohmann::json(static_cast<std::int64_t>(value))
+            : nlohmann::json(value);
   }
   return json;
 }
