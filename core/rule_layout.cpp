@@ -94,4 +94,8 @@ const Genes& table1_chromosome(int index) {
   return kTable1Chromosomes[index];
 }
 
+std::vector<Genes> table1_chromosomes() {
+  return {kTable1Chromosomes.begin(), kTable1Chromosomes.end()};
+}
+
 }  // namespace deburr

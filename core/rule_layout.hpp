@@ -7,6 +7,7 @@
 #include <array>
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace deburr {
 
@@ -41,5 +42,8 @@ std::string_view input_name(RuleInput input);
 // The ten initial chromosomes of Table 1 (index 0 is the paper's c1).
 inline constexpr int kTable1Count = 10;
 const Genes& table1_chromosome(int index);
+
+// All ten, in order: the paper's initial population.
+std::vector<Genes> table1_chromosomes();
 
 }  // namespace deburr

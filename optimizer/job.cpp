@@ -402,9 +402,7 @@ std::unique_ptr<Optimizer> make_optimizer(const Job& job) {
   EsConfig config = job.es;
   config.gene_min = job.settings.gene_min;
   config.gene_max = job.settings.gene_max;
-  std::vector<Genes> table1;
-  for (int i = 0; i < kTable1Count; ++i) table1.push_back(table1_chromosome(i));
-  return std::make_unique<EvolutionStrategy>(config, job.seed, table1);
+  return std::make_unique<EvolutionStrategy>(config, job.seed, table1_chromosomes());
 }
 
 }  // namespace deburr

@@ -47,6 +47,24 @@ EvaluationResult read_result(const Statement& row, int first) {
   return r;
 }
 
+constexpr std::string_view kGenerationColumns =
+    "gen, best, mean, stddev, best_index, evaluated, evaluations, wall_seconds, store_seconds";
+
+// Reads the kGenerationColumns.
+GenerationSummary read_generation(const Statement& row) {
+  GenerationSummary g;
+  g.gen = static_cast<int>(row.column_int(0));
+  g.best = row.column_double(1);
+  g.mean = row.column_double(2);
+  g.stddev = row.column_double(3);
+  g.best_index = static_cast<int>(row.column_int(4));
+  g.evaluated = static_cast<int>(row.column_int(5));
+  g.evaluations = static_cast<long>(row.column_int(6));
+  g.wall_seconds = row.column_double(7);
+  if (!row.column_is_null(8)) g.store_seconds = row.column_double(8);
+  return g;
+}
+
 constexpr std::string_view kRunColumns =
     "r.id, r.name, r.optimizer, r.status, coalesce(r.stop_reason, ''), r.program_version, "
     "r.started_at, r.updated_at, coalesce(r.ended_at, ''), r.job_given, r.job_resolved, "
@@ -256,24 +274,11 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
 }
 
 std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
-  Statement select = db_.prepare(
-      "SELECT gen, best, mean, stddev, best_index, evaluated, evaluations, wall_seconds, "
-      "store_seconds FROM generations WHERE run_id = ? ORDER BY gen");
+  Statement select = db_.prepare("SELECT " + std::string(kGenerationColumns) +
+                                 " FROM generations WHERE run_id = ? ORDER BY gen");
   select.bind(1, run);
   std::vector<GenerationSummary> all;
-  while (select.step()) {
-    GenerationSummary g;
-    g.gen = static_cast<int>(select.column_int(0));
-    g.best = select.column_double(1);
-    g.mean = select.column_double(2);
-    g.stddev = select.column_double(3);
-    g.best_index = static_cast<int>(select.column_int(4));
-    g.evaluated = static_cast<int>(select.column_int(5));
-    g.evaluations = static_cast<long>(select.column_int(6));
-    g.wall_seconds = select.column_double(7);
-    if (!select.column_is_null(8)) g.store_seconds = select.column_double(8);
-    all.push_back(g);
-  }
+  while (select.step()) all.push_back(read_generation(select));
   return all;
 }
 
@@ -323,23 +328,23 @@ std::optional<StoredIndividual> RunStore::best_individual(std::int64_t run, int 
 }
 
 GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
-  Statement select = db_.prepare(
-      "SELECT best, mean, stddev, best_index, evaluated, evaluations, wall_seconds, "
-      "optimizer_state FROM generations WHERE run_id = ? AND gen = ?");
+  Statement select = db_.prepare("SELECT " + std::string(kGenerationColumns) +
+                                 ", optimizer_state FROM generations WHERE run_id = ? AND gen = ?");
   select.bind(1, run).bind(2, gen);
   if (!select.step()) {
     throw StorageError("run " + std::to_string(run) + " has no generation " + std::to_string(gen));
   }
+  const GenerationSummary summary = read_generation(select);
   GenerationRecord record;
   record.generation = gen;
-  record.best = select.column_double(0);
-  record.mean = select.column_double(1);
-  record.stddev = select.column_double(2);
-  record.best_index = static_cast<int>(select.column_int(3));
-  record.evaluated = static_cast<int>(select.column_int(4));
-  record.evaluations = static_cast<long>(select.column_int(5));
-  record.seconds = select.column_double(6);
-  record.optimizer_state = nlohmann::json::parse(select.column_text(7));
+  record.best = summary.best;
+  record.mean = summary.mean;
+  record.stddev = summary.stddev;
+  record.best_index = summary.best_index;
+  record.evaluated = summary.evaluated;
+  record.evaluations = summary.evaluations;
+  record.seconds = summary.wall_seconds;
+  record.optimizer_state = nlohmann::json::parse(select.column_text(9));
   for (StoredIndividual& ind : individuals(run, gen, case_count)) {
     record.population.push_back(ind.genes);
     record.carried_from.push_back(ind.carried_from.value_or(-1));

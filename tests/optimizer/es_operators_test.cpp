@@ -141,23 +141,17 @@ TEST(Elitism, BestFirstTiesToTheLowerIndex) {
   EXPECT_EQ(best_indices(fitness, 4), (std::vector<int>{1, 2, 4, 0}));
 }
 
-std::vector<Genes> table1() {
-  std::vector<Genes> pool;
-  for (int i = 0; i < kTable1Count; ++i) pool.push_back(table1_chromosome(i));
-  return pool;
-}
-
 TEST(EvolutionStrategy, PopulationsFromTableOne) {
   EsConfig small;
   small.population = 4;
-  EvolutionStrategy es4(small, 1, table1());
+  EvolutionStrategy es4(small, 1, table1_chromosomes());
   Proposal p4 = es4.ask();
   ASSERT_EQ(p4.population.size(), 4u);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(p4.population[i], table1_chromosome(i));
 
   EsConfig large;
   large.population = 30;
-  EvolutionStrategy es30(large, 1, table1());
+  EvolutionStrategy es30(large, 1, table1_chromosomes());
   Proposal p30 = es30.ask();
   ASSERT_EQ(p30.population.size(), 30u);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(p30.population[i], table1_chromosome(i));
@@ -180,7 +174,7 @@ TEST(EvolutionStrategy, PopulationsFromTableOne) {
 TEST(EvolutionStrategy, ElitesAreCarriedAndTheRestAreNew) {
   EsConfig config;
   config.elite = 2;
-  EvolutionStrategy es(config, 5, table1());
+  EvolutionStrategy es(config, 5, table1_chromosomes());
   Proposal first = es.ask();
   std::vector<double> fitness = {1, 9, 3, 9, 2, 0, 0, 0, 0, 5};
   es.tell(fitness);
@@ -196,7 +190,7 @@ TEST(EvolutionStrategy, ElitesAreCarriedAndTheRestAreNew) {
 
 TEST(EvolutionStrategy, RestoreContinuesExactly) {
   EsConfig config;
-  EvolutionStrategy a(config, 21, table1()), b(config, 21, table1());
+  EvolutionStrategy a(config, 21, table1_chromosomes()), b(config, 21, table1_chromosomes());
   Proposal p0 = a.ask();
   std::vector<double> fitness(10);
   for (int i = 0; i < 10; ++i) fitness[i] = (i * 7) % 10;
