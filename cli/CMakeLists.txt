@@ -9,10 +9,12 @@ add_executable(deburr
   output.cpp
   progress.cpp
   query_commands.cpp
+  refine_command.cpp
   rules_view.cpp
   settings_command.cpp
   settings_options.cpp
   simulate_command.cpp
+  stop_signals.cpp
   train_command.cpp
   training_session.cpp
 )

@@ -7,44 +7,15 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <iostream>
 
 #include "cli/progress.hpp"
+#include "cli/stop_signals.hpp"
 #include "core/input_error.hpp"
 #include "optimizer/training.hpp"
 #include "storage/run_recorder.hpp"
 
 namespace deburr::cli {
-
-namespace {
-
-std::atomic<bool> interrupt_requested{false};
-
-extern "C" void on_stop_signal(int signal) {
-  interrupt_requested.store(true);
-  std::signal(signal, SIG_DFL);  // a second signal stops at once
-}
-
-// Catches SIGINT and SIGTERM for its lifetime.
-class StopSignals {
- public:
-  StopSignals() {
-    interrupt_requested.store(false);
-    previous_int_ = std::signal(SIGINT, on_stop_signal);
-    previous_term_ = std::signal(SIGTERM, on_stop_signal);
-  }
-  ~StopSignals() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-
- private:
-  void (*previous_int_)(int);
-  void (*previous_term_)(int);
-};
-
-}  // namespace
 
 void configure_logging(const std::string& level, bool quiet) {
   auto logger = spdlog::stderr_color_mt("deburr");
@@ -87,7 +58,7 @@ int run_session(RunStore& store, std::int64_t run, const Job& job, const Session
   {
     StopSignals signals;
     try {
-      reason = trainer.run(observers, interrupt_requested);
+      reason = trainer.run(observers, StopSignals::stop_requested());
       recorder.finish();
     } catch (const StorageError&) {
       throw;  // the database said no: it cannot take a status either

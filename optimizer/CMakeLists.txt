@@ -5,14 +5,18 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
+
 add_library(deburr_optimizer
   evolution_strategy.cpp
   job.cpp
+  nlopt_refiner.cpp
   population_evaluator.cpp
   random.cpp
   training.cpp
 )
 target_link_libraries(deburr_optimizer
   PUBLIC deburr_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::NLOPT_CXX)
 target_compile_options(deburr_optimizer PRIVATE ${DEBURR_WARNINGS})

@@ -4,6 +4,7 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 
 add_library(deburr_storage
   batch_insert.cpp
+  refinement_recorder.cpp
   database.cpp
   run_recorder.cpp
   run_store.cpp

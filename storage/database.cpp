@@ -41,10 +41,10 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     // Reading the schema version is the first access: it tells a file that is
     // not SQLite, and nothing has been written yet.
     const int version = schema_version();
-    if (version > kSchemaVersion) {
+    if (version > deburr::kSchemaVersion) {
       throw StorageError("results database '" + path + "' has schema version " +
                          std::to_string(version) + ", newer than this deburr knows (" +
-                         std::to_string(kSchemaVersion) + "): use a newer deburr");
+                         std::to_string(deburr::kSchemaVersion) + "): use a newer deburr");
     }
     exec("PRAGMA foreign_keys = ON");
     // In WAL mode, NORMAL makes a commit durable against a crash or kill of
@@ -132,7 +132,7 @@ void Database::rollback() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, null
 
 void Database::create_or_migrate() {
   int version = schema_version();
-  if (version == kSchemaVersion) return;
+  if (version == deburr::kSchemaVersion) return;
   if (version == 0) {
     if (table_count() > 0) {
       throw StorageError(
@@ -143,10 +143,10 @@ void Database::create_or_migrate() {
     exec("PRAGMA journal_mode = WAL");
   }
   transaction([&] {
-    for (int next = version + 1; next <= kSchemaVersion; ++next) {
+    for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
       exec(kMigrations[next - 1]);
     }
-    exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+    exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
   });
 }
 

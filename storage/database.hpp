@@ -31,8 +31,6 @@ class Database {
     read,   // the file must exist and hold a deburr schema; never written
   };
 
-  static constexpr int kSchemaVersion = 1;
-
   Database(const std::string& path, Access access);
   ~Database();
   Database(const Database&) = delete;

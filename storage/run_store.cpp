@@ -327,6 +327,115 @@ std::optional<StoredIndividual> RunStore::best_individual(std::int64_t run, int 
   return std::nullopt;
 }
 
+std::int64_t RunStore::create_refinement(const NewRefinement& r) {
+  std::int64_t id = 0;
+  db_.transaction([&] {
+    Statement insert = db_.prepare(with_now(
+        "INSERT INTO refinements (run_id, algorithm, start, max_evals, step, seed, status, "
+        "started_at) VALUES (?, ?, ?, ?, ?, ?, 'running', NOW) RETURNING id"));
+    insert.bind(1, r.run).bind(2, r.algorithm).bind(3, r.start).bind(4, r.max_evals);
+    insert.bind(5, r.step).bind(6, static_cast<std::int64_t>(r.seed));
+    insert.step();
+    id = insert.column_int(0);
+    insert.step();
+  });
+  return id;
+}
+
+void RunStore::add_refinement_points(std::int64_t refinement,
+                                     std::span<const RefinementPoint> points) {
+  db_.transaction([&] {
+    BatchInsert insert(
+        db_, "refinement_evaluations (refinement_id, evaluation, fitness, best_so_far)", 4, 200);
+    for (const RefinementPoint& p : points) {
+      insert.add(refinement).add(p.evaluation).add(p.fitness).add(p.best_so_far);
+      insert.end_row();
+    }
+    insert.flush();
+    db_.prepare("UPDATE refinements SET evaluations = ?, best_fitness = ? WHERE id = ?")
+        .bind(1, points.empty() ? 0 : points.back().evaluation)
+        .bind(2, points.empty() ? 0.0 : points.back().best_so_far)
+        .bind(3, refinement)
+        .run();
+  });
+}
+
+void RunStore::finish_refinement(std::int64_t refinement, bool failed,
+                                 const std::string& return_code,
+                                 std::optional<double> start_fitness,
+                                 std::optional<double> best_fitness, int evaluations,
+                                 const std::optional<Genes>& best) {
+  db_.transaction([&] {
+    std::string sql =
+        "UPDATE refinements SET status = ?, return_code = ?, start_fitness = ?, best_fitness = ?, "
+        "evaluations = ?, ended_at = NOW";
+    for (int g = 1; g <= kGeneCount; ++g) sql += ", g" + std::to_string(g) + " = ?";
+    Statement update = db_.prepare(with_now(sql + " WHERE id = ?"));
+    update.bind(1, failed ? "failed" : "finished").bind(2, return_code);
+    auto bind_optional = [&](int index, std::optional<double> value) {
+      if (value) {
+        update.bind(index, *value);
+      } else {
+        update.bind(index, std::nullopt);
+      }
+    };
+    bind_optional(3, start_fitness);
+    bind_optional(4, best_fitness);
+    update.bind(5, evaluations);
+    for (int g = 0; g < kGeneCount; ++g) {
+      bind_optional(6 + g, best ? std::optional<double>((*best)[g]) : std::nullopt);
+    }
+    update.bind(6 + kGeneCount, refinement).run();
+  });
+}
+
+std::vector<RefinementInfo> RunStore::refinements(std::int64_t run) {
+  std::vector<RefinementInfo> all;
+  if (db_.schema_version() < 2) return all;
+  Statement select = db_.prepare(
+      "SELECT id, run_id, algorithm, start, status, coalesce(return_code, ''), started_at, "
+      "coalesce(ended_at, ''), max_evals, step, seed, start_fitness, best_fitness, evaluations, " +
+      gene_columns() + " FROM refinements WHERE run_id = ? ORDER BY id");
+  select.bind(1, run);
+  while (select.step()) {
+    RefinementInfo r;
+    r.id = select.column_int(0);
+    r.run = select.column_int(1);
+    r.algorithm = select.column_text(2);
+    r.start = select.column_text(3);
+    r.status = select.column_text(4);
+    r.return_code = select.column_text(5);
+    r.started_at = select.column_text(6);
+    r.ended_at = select.column_text(7);
+    r.max_evals = static_cast<int>(select.column_int(8));
+    r.step = select.column_double(9);
+    r.seed = static_cast<std::uint64_t>(select.column_int(10));
+    if (!select.column_is_null(11)) r.start_fitness = select.column_double(11);
+    if (!select.column_is_null(12)) r.best_fitness = select.column_double(12);
+    r.evaluations = static_cast<int>(select.column_int(13));
+    if (!select.column_is_null(14)) {
+      Genes genes{};
+      for (int g = 0; g < kGeneCount; ++g) genes[g] = select.column_double(14 + g);
+      r.best = genes;
+    }
+    all.push_back(std::move(r));
+  }
+  return all;
+}
+
+std::vector<RefinementPoint> RunStore::refinement_points(std::int64_t refinement) {
+  Statement select = db_.prepare(
+      "SELECT evaluation, fitness, best_so_far FROM refinement_evaluations "
+      "WHERE refinement_id = ? ORDER BY evaluation");
+  select.bind(1, refinement);
+  std::vector<RefinementPoint> points;
+  while (select.step()) {
+    points.push_back(
+        {static_cast<int>(select.column_int(0)), select.column_double(1), select.column_double(2)});
+  }
+  return points;
+}
+
 GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
   Statement select = db_.prepare("SELECT " + std::string(kGenerationColumns) +
                                  ", optimizer_state FROM generations WHERE run_id = ? AND gen = ?");

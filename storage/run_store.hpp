@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,34 @@ struct StoredIndividual {
   std::vector<EvaluationResult> results;  // one per case
 };
 
+struct NewRefinement {
+  std::int64_t run = 0;
+  std::string algorithm;
+  std::string start;  // "best", "initial" or the genes file
+  int max_evals = 0;
+  double step = 0;
+  std::uint64_t seed = 0;
+};
+
+struct RefinementInfo {
+  std::int64_t id = 0;
+  std::int64_t run = 0;
+  std::string algorithm, start, status, return_code, started_at, ended_at;
+  int max_evals = 0;
+  double step = 0;
+  std::uint64_t seed = 0;
+  std::optional<double> start_fitness, best_fitness;
+  int evaluations = 0;
+  std::optional<Genes> best;
+};
+
+// One evaluation of a refinement: its fitness and the best so far.
+struct RefinementPoint {
+  int evaluation = 0;
+  double fitness = 0;
+  double best_so_far = 0;
+};
+
 class RunStore {
  public:
   explicit RunStore(Database& db) : db_(db) {}
@@ -97,6 +126,22 @@ class RunStore {
 
   // The best individual over all generations (the first of the best).
   std::optional<StoredIndividual> best_individual(std::int64_t run, int case_count);
+
+  // Adds a refinement of a run with status running; returns its id.
+  std::int64_t create_refinement(const NewRefinement& refinement);
+
+  // Stores evaluations of a refinement (one transaction).
+  void add_refinement_points(std::int64_t refinement, std::span<const RefinementPoint> points);
+
+  // Ends a refinement with NLopt's return code and its best chromosome.
+  void finish_refinement(std::int64_t refinement, bool failed, const std::string& return_code,
+                         std::optional<double> start_fitness, std::optional<double> best_fitness,
+                         int evaluations, const std::optional<Genes>& best);
+
+  // The refinements of a run, oldest first (none in a file of schema 1).
+  std::vector<RefinementInfo> refinements(std::int64_t run);
+
+  std::vector<RefinementPoint> refinement_points(std::int64_t refinement);
 
   // Generation `gen` in full, as the training loop made it.
   GenerationRecord load_generation(std::int64_t run, int gen, int case_count);

@@ -7,7 +7,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 1> kMigrations = {
+inline constexpr std::array<std::string_view, 2> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -112,6 +112,70 @@ CREATE VIEW generation_best AS
   FROM individuals i JOIN generations g
     ON g.run_id = i.run_id AND g.gen = i.gen AND g.best_index = i.idx;
 )sql",
+    // Version 2: NLopt refinements of a run's chromosomes, and their
+    // best-so-far after every evaluation.
+    R"sql(
+CREATE TABLE refinements (
+  id            INTEGER PRIMARY KEY,
+  run_id        INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  algorithm     TEXT    NOT NULL,
+  start         TEXT    NOT NULL,
+  max_evals     INTEGER NOT NULL,
+  step          REAL    NOT NULL,
+  seed          INTEGER NOT NULL,
+  status        TEXT    NOT NULL CHECK (status IN ('running', 'finished', 'failed')),
+  return_code   TEXT,
+  start_fitness REAL,
+  best_fitness  REAL,
+  evaluations   INTEGER NOT NULL DEFAULT 0,
+  started_at    TEXT    NOT NULL,
+  ended_at      TEXT,
+  g1 REAL,
+  g2 REAL,
+  g3 REAL,
+  g4 REAL,
+  g5 REAL,
+  g6 REAL,
+  g7 REAL,
+  g8 REAL,
+  g9 REAL,
+  g10 REAL,
+  g11 REAL,
+  g12 REAL,
+  g13 REAL,
+  g14 REAL,
+  g15 REAL,
+  g16 REAL,
+  g17 REAL,
+  g18 REAL,
+  g19 REAL,
+  g20 REAL,
+  g21 REAL,
+  g22 REAL,
+  g23 REAL,
+  g24 REAL,
+  g25 REAL,
+  g26 REAL,
+  g27 REAL,
+  g28 REAL,
+  g29 REAL,
+  g30 REAL,
+  g31 REAL,
+  g32 REAL,
+  g33 REAL,
+  g34 REAL
+);
+CREATE TABLE refinement_evaluations (
+  refinement_id INTEGER NOT NULL REFERENCES refinements (id) ON DELETE CASCADE,
+  evaluation    INTEGER NOT NULL,
+  fitness       REAL    NOT NULL,
+  best_so_far   REAL    NOT NULL,
+  PRIMARY KEY (refinement_id, evaluation)
+) WITHOUT ROWID;
+)sql",
 };
+
+// The schema version of a file this program writes.
+inline constexpr int kSchemaVersion = static_cast<int>(kMigrations.size());
 
 }  // namespace deburr

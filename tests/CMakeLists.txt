@@ -17,10 +17,12 @@ add_executable(deburr_tests
   core/settings_test.cpp
   core/table1_test.cpp
   cli/cli_test.cpp
+  cli/refine_test.cpp
   cli/train_test.cpp
   optimizer/es_golden_test.cpp
   optimizer/es_operators_test.cpp
   optimizer/job_test.cpp
+  optimizer/nlopt_refiner_test.cpp
   optimizer/training_test.cpp
   storage/database_test.cpp
   support/shared_files.cpp

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "storage/run_store.hpp"
+#include "storage/schema.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 
@@ -52,19 +53,19 @@ class DatabaseFiles : public ::testing::Test {
 TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
   const std::string path = dir + "/new.db";
   { Database db(path, Database::Access::write); }
-  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(Database::kSchemaVersion));
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
   EXPECT_EQ(test::sql_value(path, "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "4");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "6");
   // Opening again keeps it as it is.
   { Database db(path, Database::Access::write); }
-  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(Database::kSchemaVersion));
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
 }
 
 TEST_F(DatabaseFiles, AnEmptyFileIsInitialised) {
   const std::string path = dir + "/empty.db";
   test::write_file(path, "");
   { Database db(path, Database::Access::write); }
-  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), "1");
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
 }
 
 TEST_F(DatabaseFiles, ForeignKeysAreEnforced) {
@@ -95,10 +96,27 @@ TEST_F(DatabaseFiles, NewerSchemaIsRefusedAndLeftAlone) {
   const std::string before = contents(path);
   for (Database::Access access : {Database::Access::write, Database::Access::read}) {
     std::string error = storage_error([&] { Database db(path, access); });
-    EXPECT_NE(error.find("schema version 99, newer than this deburr knows (1)"), std::string::npos)
+    EXPECT_NE(error.find("schema version 99, newer than this deburr knows (2)"), std::string::npos)
         << error;
   }
   EXPECT_EQ(contents(path), before);
+}
+
+TEST_F(DatabaseFiles, AnOlderSchemaIsMigratedAndKeepsItsRuns) {
+  const std::string path = dir + "/v1.db";
+  run_sql(path, std::string(kMigrations[0]) + "PRAGMA user_version = 1;" +
+                    "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, "
+                    "status, program_version, threads, started_at, updated_at) VALUES "
+                    "('old', 'es', 3, '', '{}', '[]', 'finished', '0.0.9', 2, 'then', 'then');");
+  { Database db(path, Database::Access::write); }
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
+  EXPECT_EQ(test::sql_value(path, "SELECT name || ' ' || seed FROM runs"), "old 3");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM refinements"), "0");
+  // Reading never migrates.
+  const std::string v1 = dir + "/v1-read.db";
+  run_sql(v1, std::string(kMigrations[0]) + "PRAGMA user_version = 1;");
+  { Database db(v1, Database::Access::read); }
+  EXPECT_EQ(test::sql_value(v1, "PRAGMA user_version"), "1");
 }
 
 TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {

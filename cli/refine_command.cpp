@@ -1,0 +1,225 @@
+// deburr refine and deburr compare: NLopt baselines beside a run's ES, on
+// one axis of evaluations spent.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
+#include "core/genes_file.hpp"
+#include "core/input_error.hpp"
+#include "optimizer/job.hpp"
+#include "optimizer/nlopt_refiner.hpp"
+#include "storage/refinement_recorder.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct RefineOptions {
+  std::string run;
+  std::string db = "deburr.db";
+  std::string from = "best";
+  RefineConfig config;
+  int threads = 0;
+};
+
+// The chromosome a refinement starts from, and its fitness if stored.
+Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) {
+  const int cases = static_cast<int>(run.case_names.size());
+  if (from == "best") {
+    std::optional<StoredIndividual> best = store.best_individual(run.id, cases);
+    if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
+    return best->genes;
+  }
+  if (from == "initial") {
+    std::vector<StoredIndividual> initial = store.individuals(run.id, 0, cases);
+    if (initial.empty()) throw InputError(fmt::format("run {} has no generation 0 yet", run.id));
+    auto best = std::max_element(initial.begin(), initial.end(), [](const auto& a, const auto& b) {
+      return a.fitness < b.fitness;  // the first of the best
+    });
+    return best->genes;
+  }
+  return load_genes_file(from);
+}
+
+int run_refine(const RefineOptions& o) {
+  Database db(o.db, Database::Access::write);
+  RunStore store(db);
+  const RunInfo run = store.find_run(o.run);
+  const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));
+  RefineConfig config = o.config;
+  config.gene_min = job.settings.gene_min;
+  config.gene_max = job.settings.gene_max;
+  config.validate();
+  const Genes start = start_point(store, run, o.from);
+
+  const Problem problem = make_problem(job);
+  ThreadPoolEvaluator evaluator(problem, o.threads);
+  const std::int64_t id = store.create_refinement(
+      {run.id, config.algorithm, o.from, config.max_evals, config.step, config.seed});
+  std::cout << fmt::format("refinement {} of run {}: {} from {}, at most {} evaluations\n", id,
+                           run.id, config.algorithm, o.from, config.max_evals)
+            << std::flush;
+  RefinementRecorder recorder(store, id);
+  RefineResult result;
+  try {
+    StopSignals signals;
+    result = refine(problem, evaluator, start, config, recorder, StopSignals::stop_requested());
+    recorder.flush();
+  } catch (const StorageError&) {
+    throw;
+  } catch (...) {
+    store.finish_refinement(id, true, "error", std::nullopt, std::nullopt, 0, std::nullopt);
+    throw;
+  }
+  const bool evaluated = result.evaluations > 0;
+  store.finish_refinement(
+      id, false, result.return_code, evaluated ? std::optional(result.start_fitness) : std::nullopt,
+      evaluated ? std::optional(result.best_fitness) : std::nullopt, result.evaluations,
+      evaluated ? std::optional(result.best) : std::nullopt);
+  std::cout << fmt::format(
+      "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations\n", id,
+      result.return_code, result.start_fitness, result.best_fitness,
+      result.best_fitness - result.start_fitness, result.evaluations);
+  return result.return_code == "FORCED_STOP" ? 130 : 0;
+}
+
+struct Series {
+  std::string name;
+  std::vector<std::pair<long, double>> points;  // evaluations spent -> best so far
+};
+
+std::vector<Series> comparison(RunStore& store, const RunInfo& run) {
+  std::vector<Series> all;
+  Series es{run.optimizer, {}};
+  double best = 0;
+  for (const GenerationSummary& g : store.generations(run.id)) {
+    best = es.points.empty() ? g.best : std::max(best, g.best);
+    es.points.emplace_back(g.evaluations, best);
+  }
+  all.push_back(es);
+  for (const RefinementInfo& r : store.refinements(run.id)) {
+    Series s{fmt::format("refinement {} {} from {}", r.id, r.algorithm, r.start), {}};
+    for (const RefinementPoint& p : store.refinement_points(r.id)) {
+      s.points.emplace_back(p.evaluation, p.best_so_far);
+    }
+    all.push_back(s);
+  }
+  return all;
+}
+
+// Best so far of `s` after `evaluations`, if it had started by then.
+std::optional<double> best_at(const Series& s, long evaluations) {
+  std::optional<double> best;
+  for (const auto& [spent, value] : s.points) {
+    if (spent > evaluations) break;
+    best = value;
+  }
+  return best;
+}
+
+struct CompareOptions {
+  std::string run;
+  std::string db = "deburr.db";
+  bool json = false;
+  bool csv = false;
+};
+
+int run_compare(const CompareOptions& o) {
+  if (o.json && o.csv) throw InputError("choose one of --json and --csv");
+  Database db(o.db, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run(o.run);
+  const std::vector<Series> series = comparison(store, run);
+  if (o.csv) {
+    std::cout << "series,evaluations,best_so_far\n";
+    for (const Series& s : series) {
+      for (const auto& [spent, best] : s.points)
+        std::cout << fmt::format("{},{},{}\n", s.name, spent, best);
+    }
+    return 0;
+  }
+  if (o.json) {
+    nlohmann::json out = {{"run", run.id}, {"series", nlohmann::json::array()}};
+    for (const Series& s : series)
+      out["series"].push_back({{"name", s.name}, {"points", s.points}});
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  long longest = 0;
+  for (const Series& s : series) {
+    if (!s.points.empty()) longest = std::max(longest, s.points.back().first);
+  }
+  std::cout << fmt::format("run {} ({}): best fitness so far against evaluations spent\n", run.id,
+                           run.name);
+  std::cout << fmt::format("{:>11}", "evaluations");
+  for (std::size_t i = 0; i < series.size(); ++i)
+    std::cout << fmt::format(" {:>12}", i == 0 ? series[0].name : "#" + std::to_string(i));
+  std::cout << '\n';
+  std::vector<long> marks;
+  for (long m = 10; m < longest; m *= 10) {
+    for (long f : {1, 2, 5}) {
+      if (f * m < longest) marks.push_back(f * m);
+    }
+  }
+  marks.push_back(longest);
+  for (long m : marks) {
+    std::cout << fmt::format("{:>11}", m);
+    for (const Series& s : series) {
+      std::optional<double> b = best_at(s, m);
+      std::cout << fmt::format(" {:>12}", b ? fmt::format("{:.6f}", *b) : "-");
+    }
+    std::cout << '\n';
+  }
+  for (std::size_t i = 1; i < series.size(); ++i)
+    std::cout << fmt::format("#{}: {}\n", i, series[i].name);
+  return 0;
+}
+
+}  // namespace
+
+void add_refine_commands(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<RefineOptions>();
+  std::string algorithms;
+  for (std::string_view name : refine_algorithms())
+    algorithms += (algorithms.empty() ? "" : ", ") + std::string(name);
+  CLI::App* refine_cmd = app.add_subcommand(
+      "refine",
+      "Refine a chromosome of a run with NLopt, maximising the run's fitness within the "
+      "gene bounds; every evaluation's best-so-far is stored with the run.");
+  refine_cmd->add_option("RUN", o->run, "Run id or name")->required();
+  refine_cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  refine_cmd
+      ->add_option("--from", o->from,
+                   "Start: best (of the run), initial (best of generation 0) or a genes file")
+      ->capture_default_str();
+  refine_cmd->add_option("--algorithm", o->config.algorithm, "One of " + algorithms)
+      ->capture_default_str();
+  refine_cmd->add_option("--max-evals", o->config.max_evals, "Evaluation budget")
+      ->capture_default_str();
+  refine_cmd
+      ->add_option("--step", o->config.step, "Initial step of the local algorithms [table units]")
+      ->capture_default_str();
+  refine_cmd->add_option("--seed", o->config.seed, "Seed of the stochastic global algorithms")
+      ->capture_default_str();
+  refine_cmd->add_option("--threads", o->threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 1024));
+  refine_cmd->callback([o, &exit_code] { exit_code = run_refine(*o); });
+
+  auto c = std::make_shared<CompareOptions>();
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare",
+      "The run's optimizer and each of its refinements on one axis: evaluations spent "
+      "against the best fitness so far.");
+  compare_cmd->add_option("RUN", c->run, "Run id or name")->required();
+  compare_cmd->add_option("--db", c->db, "Results database")->capture_default_str();
+  compare_cmd->add_flag("--json", c->json, "Every point as JSON");
+  compare_cmd->add_flag("--csv", c->csv, "Every point as CSV: series,evaluations,best_so_far");
+  compare_cmd->callback([c, &exit_code] { exit_code = run_compare(*c); });
+}
+
+}  // namespace deburr::cli

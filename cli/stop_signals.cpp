@@ -1,0 +1,31 @@
+#include "stop_signals.hpp"
+
+#include <csignal>
+
+namespace deburr::cli {
+
+namespace {
+
+std::atomic<bool> requested{false};
+
+extern "C" void on_stop_signal(int signal) {
+  requested.store(true);
+  std::signal(signal, SIG_DFL);  // a second signal stops at once
+}
+
+}  // namespace
+
+StopSignals::StopSignals() {
+  requested.store(false);
+  previous_int_ = std::signal(SIGINT, on_stop_signal);
+  previous_term_ = std::signal(SIGTERM, on_stop_signal);
+}
+
+StopSignals::~StopSignals() {
+  std::signal(SIGINT, previous_int_);
+  std::signal(SIGTERM, previous_term_);
+}
+
+const std::atomic<bool>& StopSignals::stop_requested() { return requested; }
+
+}  // namespace deburr::cli

@@ -1,0 +1,32 @@
+// RefinementRecorder: stores a refinement's best-so-far after every
+// evaluation, committing in batches so that storing stays small beside the
+// simulations.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "optimizer/nlopt_refiner.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr {
+
+class RefinementRecorder : public RefinementObserver {
+ public:
+  static constexpr int kBatch = 20;
+
+  RefinementRecorder(RunStore& store, std::int64_t refinement)
+      : store_(store), refinement_(refinement) {}
+
+  void on_evaluation(int n, const Genes& genes, double fitness, double best_so_far) override;
+
+  // Stores what is still buffered.
+  void flush();
+
+ private:
+  RunStore& store_;
+  std::int64_t refinement_;
+  std::vector<RefinementPoint> pending_;
+};
+
+}  // namespace deburr
