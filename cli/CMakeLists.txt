@@ -5,6 +5,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_executable(deburr
+  evaluate_command.cpp
   main.cpp
   output.cpp
   progress.cpp
@@ -15,6 +16,7 @@ add_executable(deburr
   settings_options.cpp
   simulate_command.cpp
   stop_signals.cpp
+  table1_option.cpp
   train_command.cpp
   training_session.cpp
 )

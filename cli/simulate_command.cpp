@@ -1,13 +1,13 @@
 // deburr simulate: one deburring pass of chosen rules on one case.
 #include <fmt/format.h>
 
-#include <charconv>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.hpp"
 #include "cli/output.hpp"
 #include "cli/settings_options.hpp"
+#include "cli/table1_option.hpp"
 #include "core/burr_case.hpp"
 #include "core/genes_file.hpp"
 #include "core/input_error.hpp"
@@ -38,21 +38,8 @@ std::vector<Candidate> chosen_rules(const SimulateOptions& options) {
   if (!options.genes_file.empty())
     return {{options.genes_file, load_genes_file(options.genes_file)}};
   std::vector<Candidate> candidates;
-  if (options.table1 == "all") {
-    for (int n = 1; n <= kTable1Count; ++n) {
-      candidates.push_back({"table1 " + std::to_string(n), table1_chromosome(n - 1)});
-    }
-    return candidates;
-  }
-  int n = 0;
-  auto [ptr, ec] =
-      std::from_chars(options.table1.data(), options.table1.data() + options.table1.size(), n);
-  if (ec != std::errc() || ptr != options.table1.data() + options.table1.size() || n < 1 ||
-      n > kTable1Count) {
-    throw InputError("--table1 takes a chromosome number from 1 to 10 or 'all', not '" +
-                     options.table1 + "'");
-  }
-  return {{"table1 " + options.table1, table1_chromosome(n - 1)}};
+  for (auto& [label, genes] : table1_choice(options.table1)) candidates.push_back({label, genes});
+  return candidates;
 }
 
 int run_simulate(const SimulateOptions& options) {

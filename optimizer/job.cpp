@@ -136,19 +136,6 @@ std::string read_text_file(const std::filesystem::path& path, const std::string&
   return text.str();
 }
 
-CaseSpec read_case(const std::string& name, const std::filesystem::path& base_dir) {
-  for (std::string_view builtin : builtin_case_names()) {
-    if (builtin == name) return {name, ""};
-  }
-  std::filesystem::path path =
-      std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : base_dir / name;
-  if (!std::filesystem::exists(path)) {
-    throw InputError("unknown case '" + name +
-                     "': use case1, case2, case3 or the path of a profile CSV file");
-  }
-  return {name, read_text_file(path, "profile")};
-}
-
 void read_top_level(Job& job, const toml::table& root, const std::string& source,
                     const std::filesystem::path& base_dir) {
   for (auto&& [key, node] : root) {
@@ -185,7 +172,7 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
       }
       job.cases.clear();
       for (const toml::node& item : *list) {
-        job.cases.push_back(read_case(read_string(item, "each case", source), base_dir));
+        job.cases.push_back(case_spec(read_string(item, "each case", source), base_dir));
       }
     } else if (const NumberKey* number = find_number_key("", name)) {
       set_number(
@@ -239,6 +226,19 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
 }
 
 }  // namespace
+
+CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir) {
+  for (std::string_view builtin : builtin_case_names()) {
+    if (builtin == name) return {name, ""};
+  }
+  std::filesystem::path path =
+      std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : base_dir / name;
+  if (!std::filesystem::exists(path)) {
+    throw InputError("unknown case '" + name +
+                     "': use case1, case2, case3 or the path of a profile CSV file");
+  }
+  return {name, read_text_file(path, "profile")};
+}
 
 void Job::validate() const {
   settings.validate();

@@ -22,6 +22,10 @@ struct CaseSpec {
   std::string profile_csv;  // the profile's text; empty for a built-in case
 };
 
+// A built-in case, or a profile CSV read from `name` (relative to
+// `base_dir`). Throws InputError for a name that is neither.
+CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir);
+
 struct StopCriteria {
   int max_generations = 100;           // reproduction rounds
   std::optional<double> target_score;  // stop once the best reaches it

@@ -137,3 +137,44 @@ TEST_F(Cli, HelpDocumentsTheOptions) {
 
 }  // namespace
 }  // namespace deburr
+
+namespace deburr {
+namespace {
+
+TEST(Evaluate, RulesTimesCasesAgreeWithSimulate) {
+  test::CommandResult r = test::run_deburr(
+      {"evaluate", "--table1", "1", "--table1", "4", "--cases", "case1,case2,case3", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json rows = nlohmann::json::parse(r.out);
+  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows[0]["results"].size(), 3u);
+  for (int row = 0; row < 2; ++row) {
+    double sum = 0, min = 1e300;
+    for (int c = 0; c < 3; ++c) {
+      const std::string n = row == 0 ? "1" : "4";
+      nlohmann::json single =
+          nlohmann::json::parse(test::run_deburr({"simulate", "--table1", n, "--case",
+                                                  "case" + std::to_string(c + 1), "--json"})
+                                    .out);
+      EXPECT_EQ(rows[row]["results"][c]["score"], single["score"]);
+      EXPECT_EQ(rows[row]["results"][c]["count"], single["count"]);
+      sum += single["score"].get<double>() / 3;
+      min = std::min(min, single["score"].get<double>());
+    }
+    EXPECT_EQ(rows[row]["mean"].get<double>(), sum);
+    EXPECT_EQ(rows[row]["min"].get<double>(), min);
+  }
+  test::CommandResult table = test::run_deburr({"evaluate", "--table1", "all", "--cases", "case1"});
+  EXPECT_EQ(count_lines(table.out), 11);
+}
+
+TEST(Evaluate, BadInput) {
+  expect_one_line_error({"evaluate"}, "name the rules");
+  expect_one_line_error({"evaluate", "--table1", "12"}, "--table1");
+  expect_one_line_error({"evaluate", "--table1", "1", "--cases", "case4"}, "unknown case 'case4'");
+  expect_one_line_error({"evaluate", "--run", "1", "--db", "/nonexistent/x.db"},
+                        "no results database");
+}
+
+}  // namespace
+}  // namespace deburr

@@ -1,0 +1,143 @@
+// deburr evaluate: rule bases × cases, e.g. rules trained on one burr scored
+// on the others.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "cli/output.hpp"
+#include "cli/table1_option.hpp"
+#include "core/genes_file.hpp"
+#include "core/input_error.hpp"
+#include "optimizer/job.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct EvaluateOptions {
+  std::vector<std::string> runs;
+  std::vector<std::string> genes_files;
+  std::vector<std::string> table1;
+  std::string cases = "case1,case2,case3";
+  std::vector<std::string> assignments;
+  std::string db = "deburr.db";
+  int threads = 0;
+  bool json = false;
+};
+
+struct RuleRow {
+  std::string label;
+  Genes genes;
+  Settings settings;  // a run's own settings, or the defaults
+};
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t comma = text.find(',', start);
+    std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+std::vector<RuleRow> rule_rows(const EvaluateOptions& o) {
+  Settings defaults;
+  for (const std::string& a : o.assignments) apply_assignment(defaults, a);
+  std::vector<RuleRow> rows;
+  if (!o.runs.empty()) {
+    Database db(o.db, Database::Access::read);
+    RunStore store(db);
+    for (const std::string& name : o.runs) {
+      const RunInfo run = store.find_run(name);
+      std::optional<StoredIndividual> best =
+          store.best_individual(run.id, static_cast<int>(run.case_names.size()));
+      if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
+      Settings settings = job_from_json(nlohmann::json::parse(run.job_resolved)).settings;
+      for (const std::string& a : o.assignments) apply_assignment(settings, a);
+      rows.push_back({fmt::format("run {} ({})", run.id, run.name), best->genes, settings});
+    }
+  }
+  for (const std::string& file : o.genes_files)
+    rows.push_back({file, load_genes_file(file), defaults});
+  for (const std::string& entry : o.table1) {
+    for (auto& [label, genes] : table1_choice(entry)) rows.push_back({label, genes, defaults});
+  }
+  if (rows.empty()) throw InputError("name the rules: --run RUN, --genes FILE or --table1 N");
+  return rows;
+}
+
+int run_evaluate(const EvaluateOptions& o) {
+  const std::vector<std::string> case_names = split_list(o.cases);
+  if (case_names.empty())
+    throw InputError("--cases needs at least one case, e.g. --cases case1,case2");
+  const std::vector<RuleRow> rows = rule_rows(o);
+
+  nlohmann::json out = nlohmann::json::array();
+  std::string header = fmt::format("{:<24}", "rules");
+  for (const std::string& name : case_names) header += fmt::format(" {:>22}", name);
+  header += fmt::format(" {:>10} {:>10}", "mean", "min");
+  if (!o.json) std::cout << header << '\n';
+  for (const RuleRow& row : rows) {
+    Job job;
+    job.settings = row.settings;
+    job.cases.clear();
+    for (const std::string& name : case_names) job.cases.push_back(case_spec(name, "."));
+    const Problem problem = make_problem(job);
+    ThreadPoolEvaluator evaluator(problem, o.threads);
+    std::vector<EvaluationResult> results(case_names.size());
+    evaluator.evaluate(std::span(&row.genes, 1), results);
+    const double mean = aggregate_fitness(results, Aggregation::mean);
+    const double min = aggregate_fitness(results, Aggregation::min);
+    if (o.json) {
+      nlohmann::json entry = {{"rules", row.label}, {"mean", mean}, {"min", min}};
+      for (std::size_t c = 0; c < results.size(); ++c) {
+        nlohmann::json r = result_json(results[c]);
+        r["case"] = case_names[c];
+        entry["results"].push_back(r);
+      }
+      out.push_back(entry);
+      continue;
+    }
+    std::string line = fmt::format("{:<24}", row.label);
+    for (const EvaluationResult& r : results) {
+      line +=
+          fmt::format(" {:>22}", r.failed() ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
+                                            : fmt::format("{:.4f}", r.score));
+    }
+    std::cout << line << fmt::format(" {:>10.4f} {:>10.4f}", mean, min) << '\n';
+  }
+  if (o.json) std::cout << out.dump() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Score rule bases on several cases: one row per rule base, one column per case "
+      "(a failed pass shows its reason).");
+  cmd->add_option("--run", o->runs,
+                  "The best rules of a run, with the run's settings (repeatable)");
+  cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)");
+  cmd->add_option("--table1", o->table1, "Table-1 chromosome N (1-10) or 'all' (repeatable)");
+  cmd->add_option("--cases", o->cases, "Comma-separated cases: built-in names or profile CSV paths")
+      ->capture_default_str();
+  cmd->add_option("--set", o->assignments, "Override a setting, e.g. --set Ke1=1e5 (repeatable)");
+  cmd->add_option("--db", o->db, "Results database, for --run")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->callback([o, &exit_code] { exit_code = run_evaluate(*o); });
+}
+
+}  // namespace deburr::cli
