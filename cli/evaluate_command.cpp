@@ -78,6 +78,8 @@ int run_evaluate(const EvaluateOptions& o) {
   const std::vector<std::string> case_names = split_list(o.cases);
   if (case_names.empty())
     throw InputError("--cases needs at least one case, e.g. --cases case1,case2");
+  std::vector<CaseSpec> cases;
+  for (const std::string& name : case_names) cases.push_back(case_spec(name, "."));
   const std::vector<RuleRow> rows = rule_rows(o);
 
   nlohmann::json out = nlohmann::json::array();
@@ -88,8 +90,7 @@ int run_evaluate(const EvaluateOptions& o) {
   for (const RuleRow& row : rows) {
     Job job;
     job.settings = row.settings;
-    job.cases.clear();
-    for (const std::string& name : case_names) job.cases.push_back(case_spec(name, "."));
+    job.cases = cases;
     const Problem problem = make_problem(job);
     ThreadPoolEvaluator evaluator(problem, o.threads);
     std::vector<EvaluationResult> results(case_names.size());
