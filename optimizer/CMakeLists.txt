@@ -9,6 +9,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
 
 add_library(deburr_optimizer
+  cma_es.cpp
   evolution_strategy.cpp
   job.cpp
   nlopt_refiner.cpp
@@ -20,3 +21,6 @@ target_link_libraries(deburr_optimizer
   PUBLIC deburr_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::NLOPT_CXX)
 target_compile_options(deburr_optimizer PRIVATE ${DEBURR_WARNINGS})
+# Eigen's products stay on the calling thread: the OpenMP pool is the
+# evaluator's, and results must not depend on threads.
+target_compile_definitions(deburr_optimizer PRIVATE EIGEN_DONT_PARALLELIZE)

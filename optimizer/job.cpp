@@ -20,7 +20,9 @@ constexpr std::uint64_t kMaxSeed = 9007199254740991;  // 2^53 - 1: exact in JSON
 struct NumberKey {
   std::string_view table;  // "" for the top level
   std::string_view name;
-  std::variant<int Job::*, double EsConfig::*, int EsConfig::*, int StopCriteria::*> target;
+  std::variant<int Job::*, double EsConfig::*, int EsConfig::*, int StopCriteria::*,
+               int CmaesConfig::*, double CmaesConfig::*>
+      target;
   double min;
   double max;
   std::string_view help;
@@ -39,6 +41,9 @@ const NumberKey kNumberKeys[] = {
      "chance each gene mutates"},
     {"es", "mutation_step", &EsConfig::mutation_step, 0, 1000,
      "a mutation adds U(-step, step) table units"},
+    {"cmaes", "population", &CmaesConfig::lambda, 2, 100000,
+     "samples per generation (lambda; 4 + floor(3 ln 34) = 14)"},
+    {"cmaes", "sigma", &CmaesConfig::sigma, 1e-6, 1000, "initial step size [table units]"},
     {"stop", "max_generations", &StopCriteria::max_generations, 0, 1000000, "reproduction rounds"},
     {"stop", "stall_generations", &StopCriteria::stall_generations, 0, 1000000,
      "stop after this many rounds without a better best; 0: off"},
@@ -74,12 +79,15 @@ double get_number(const Job& job, const NumberKey& key) {
         if constexpr (std::is_same_v<Member, double EsConfig::*>) return job.es.*member;
         if constexpr (std::is_same_v<Member, int EsConfig::*>) return job.es.*member;
         if constexpr (std::is_same_v<Member, int StopCriteria::*>) return job.stop.*member;
+        if constexpr (std::is_same_v<Member, int CmaesConfig::*>) return job.cmaes.*member;
+        if constexpr (std::is_same_v<Member, double CmaesConfig::*>) return job.cmaes.*member;
       },
       key.target);
 }
 
 bool is_integer_key(const NumberKey& key) {
-  return !std::holds_alternative<double EsConfig::*>(key.target);
+  return !std::holds_alternative<double EsConfig::*>(key.target) &&
+         !std::holds_alternative<double CmaesConfig::*>(key.target);
 }
 
 const NumberKey* find_number_key(std::string_view table, std::string_view name) {
@@ -141,9 +149,9 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
   for (auto&& [key, node] : root) {
     const std::string name(key.str());
     if (node.is_table()) {
-      if (name != "es" && name != "stop" && name != "settings") {
+      if (name != "es" && name != "cmaes" && name != "stop" && name != "settings") {
         throw InputError(where(source, node) + ": unknown table [" + name +
-                         "]; the tables are [es], [stop] and [settings]");
+                         "]; the tables are [es], [cmaes], [stop] and [settings]");
       }
       continue;
     }
@@ -153,9 +161,9 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
       job.seed = static_cast<std::uint64_t>(read_number(node, name, 0, kMaxSeed, true, source));
     } else if (name == "optimizer") {
       job.optimizer = read_string(node, name, source);
-      if (job.optimizer != "es") {
+      if (job.optimizer != "es" && job.optimizer != "cmaes") {
         throw InputError(where(source, node) + ": optimizer '" + job.optimizer +
-                         "' is not known; use \"es\"");
+                         "' is not known; use \"es\" or \"cmaes\"");
       }
     } else if (name == "fitness") {
       std::string fitness = read_string(node, name, source);
@@ -269,6 +277,7 @@ Job parse_job_toml(std::string_view text, const std::string& source,
   Job job;
   read_top_level(job, root, source, base_dir);
   if (const toml::table* es = root["es"].as_table()) read_table(job, *es, "es", source);
+  if (const toml::table* cmaes = root["cmaes"].as_table()) read_table(job, *cmaes, "cmaes", source);
   if (const toml::table* stop = root["stop"].as_table()) read_table(job, *stop, "stop", source);
   if (const toml::table* settings = root["settings"].as_table())
     read_settings(job, *settings, source);
@@ -294,7 +303,7 @@ std::string default_job_toml() {
   out += "name = \"" + job.name + "\"          # a label for the run\n";
   out += "seed = " + std::to_string(job.seed) +
          "                 # the same seed gives the same run\n";
-  out += "optimizer = \"es\"        # the paper's evolution strategy\n";
+  out += "optimizer = \"es\"        # \"es\": the paper's evolution strategy; \"cmaes\": CMA-ES\n";
   out +=
       "cases = [\"case1\"]       # built-in case1/case2/case3 or profile CSV paths (relative to "
       "this file)\n";
@@ -309,6 +318,8 @@ std::string default_job_toml() {
   number_lines("");
   out += "\n[es]\n";
   number_lines("es");
+  out += "\n[cmaes]                         # used with optimizer = \"cmaes\"\n";
+  number_lines("cmaes");
   out += "\n[stop]\n";
   number_lines("stop");
   out += fmt::format("{:<32}# stop once the best score reaches this; omit for none\n",
@@ -399,6 +410,12 @@ Problem make_problem(const Job& job) {
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const Job& job) {
+  if (job.optimizer == "cmaes") {
+    CmaesConfig config = job.cmaes;
+    config.gene_min = job.settings.gene_min;
+    config.gene_max = job.settings.gene_max;
+    return std::make_unique<CmaEs>(config, job.seed, table1_chromosomes());
+  }
   EsConfig config = job.es;
   config.gene_min = job.settings.gene_min;
   config.gene_max = job.settings.gene_max;

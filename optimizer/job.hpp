@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/settings.hpp"
+#include "optimizer/cma_es.hpp"
 #include "optimizer/evolution_strategy.hpp"
 #include "optimizer/population_evaluator.hpp"
 
@@ -38,8 +39,9 @@ struct Job {
   int threads = 0;  // 0: one per core; results do not depend on it
   std::vector<CaseSpec> cases = {{"case1", ""}};
   Aggregation fitness = Aggregation::mean;
-  std::string optimizer = "es";
-  EsConfig es;  // gene bounds come from settings
+  std::string optimizer = "es";  // "es" or "cmaes"
+  EsConfig es;                   // gene bounds come from settings
+  CmaesConfig cmaes;
   StopCriteria stop;
   Settings settings;
 

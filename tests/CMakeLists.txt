@@ -19,6 +19,7 @@ add_executable(deburr_tests
   cli/cli_test.cpp
   cli/refine_test.cpp
   cli/train_test.cpp
+  optimizer/cma_es_test.cpp
   optimizer/es_golden_test.cpp
   optimizer/es_operators_test.cpp
   optimizer/job_test.cpp

@@ -301,5 +301,20 @@ TEST_F(Train, JobFilesFromTheCommandLine) {
   EXPECT_NE(missing.err.find("cannot read job file"), std::string::npos);
 }
 
+TEST_F(Train, CmaesKilledAndResumedEqualsAnUninterruptedRun) {
+  const std::string job = dir + "/cma.toml";
+  test::write_file(job, "optimizer = \"cmaes\"\nseed = 12\n[stop]\nmax_generations = 40\n");
+  ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("ref.db"), "--quiet"}).status, 0);
+  const std::string path = db("killed.db");
+  test::Background process =
+      test::start_deburr({"train", "--config", job, "--db", path, "--quiet"});
+  wait_for(path, "SELECT count(*) FROM generations", 10);
+  kill(process.pid, SIGKILL);
+  test::wait_deburr(process);
+  ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
+  EXPECT_EQ(test::run_content(path, 1), test::run_content(db("ref.db"), 1));
+  EXPECT_EQ(test::sql_value(path, "SELECT optimizer FROM runs"), "cmaes");
+}
+
 }  // namespace
 }  // namespace deburr

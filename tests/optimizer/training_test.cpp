@@ -12,8 +12,9 @@ struct Collector : GenerationObserver {
   void on_generation(const GenerationRecord& r) override { records.push_back(r); }
 };
 
-Job small_job() {
+Job small_job(const std::string& optimizer = "es") {
   Job job;
+  job.optimizer = optimizer;
   job.seed = 3;
   job.es.population = 12;
   job.stop.max_generations = 6;
@@ -57,7 +58,10 @@ void expect_identical(const std::vector<GenerationRecord>& a,
 }
 
 TEST(Training, OneAndTwoThreadsGiveBitIdenticalGenerations) {
-  expect_identical(train(small_job(), 1), train(small_job(), 2));
+  for (const char* optimizer : {"es", "cmaes"}) {
+    SCOPED_TRACE(optimizer);
+    expect_identical(train(small_job(optimizer), 1), train(small_job(optimizer), 2));
+  }
 }
 
 TEST(Training, MultiCaseFitnessIsTheMeanOrMin) {
@@ -98,22 +102,25 @@ TEST(Training, StopCriteria) {
 }
 
 TEST(Training, ResumingAfterAnyGenerationContinuesExactly) {
-  const Job job = small_job();
-  const std::vector<GenerationRecord> whole = train(job, 2);
-  for (int stop_after : {0, 2, 5}) {
-    Problem problem = make_problem(job);
-    std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
-    ThreadPoolEvaluator evaluator(problem, 2);
-    Trainer trainer(*optimizer, evaluator, problem, job.stop);
-    std::vector<double> history;
-    for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
-    trainer.resume_after(history, whole[stop_after]);
-    Collector collector;
-    GenerationObserver* observers[] = {&collector};
-    std::atomic<bool> interrupt{false};
-    trainer.run(observers, interrupt);
-    std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
-    expect_identical(collector.records, expected);
+  for (const char* name : {"es", "cmaes"}) {
+    SCOPED_TRACE(name);
+    const Job job = small_job(name);
+    const std::vector<GenerationRecord> whole = train(job, 2);
+    for (int stop_after : {0, 2, 5}) {
+      Problem problem = make_problem(job);
+      std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+      ThreadPoolEvaluator evaluator(problem, 2);
+      Trainer trainer(*optimizer, evaluator, problem, job.stop);
+      std::vector<double> history;
+      for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
+      trainer.resume_after(history, whole[stop_after]);
+      Collector collector;
+      GenerationObserver* observers[] = {&collector};
+      std::atomic<bool> interrupt{false};
+      trainer.run(observers, interrupt);
+      std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
+      expect_identical(collector.records, expected);
+    }
   }
 }
 

@@ -1,0 +1,158 @@
+#include "cma_es.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+
+#include "optimizer/random.hpp"
+
+namespace deburr {
+
+namespace {
+
+constexpr int n = kGeneCount;
+
+// A standard normal draw (Box-Muller on two uniforms of the stream).
+double standard_normal(Rng& rng) {
+  const double u1 = 1.0 - rng.u01();  // in (0, 1]
+  const double u2 = rng.u01();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
+}
+
+Eigen::VectorXd to_vector(const Genes& genes) {
+  return Eigen::Map<const Eigen::VectorXd>(genes.data(), n);
+}
+
+nlohmann::json to_json(const Eigen::MatrixXd& m) {
+  return std::vector<double>(m.data(), m.data() + m.size());
+}
+
+Eigen::MatrixXd from_json(const nlohmann::json& json, int rows, int cols) {
+  std::vector<double> values = json.get<std::vector<double>>();
+  if (static_cast<int>(values.size()) != rows * cols)
+    throw std::invalid_argument("bad CMA-ES state");
+  return Eigen::Map<Eigen::MatrixXd>(values.data(), rows, cols);
+}
+
+}  // namespace
+
+CmaEs::CmaEs(const CmaesConfig& config, std::uint64_t seed, std::span<const Genes> initial)
+    : config_(config), seed_(seed), initial_(initial.begin(), initial.end()) {
+  if (initial_.empty()) throw std::invalid_argument("CMA-ES needs an initial pool");
+  const int lambda = config_.lambda;
+  mu_ = lambda / 2;
+  weights_.resize(mu_);
+  for (int i = 0; i < mu_; ++i) weights_[i] = std::log(mu_ + 0.5) - std::log(i + 1.0);
+  weights_ /= weights_.sum();
+  mu_eff_ = 1.0 / weights_.squaredNorm();
+  c_sigma_ = (mu_eff_ + 2) / (n + mu_eff_ + 5);
+  d_sigma_ = 1 + 2 * std::max(0.0, std::sqrt((mu_eff_ - 1) / (n + 1)) - 1) + c_sigma_;
+  c_c_ = (4 + mu_eff_ / n) / (n + 4 + 2 * mu_eff_ / n);
+  c_1_ = 2 / ((n + 1.3) * (n + 1.3) + mu_eff_);
+  c_mu_ = std::min(1 - c_1_, 2 * (mu_eff_ - 2 + 1 / mu_eff_) / ((n + 2) * (n + 2) + mu_eff_));
+  chi_n_ = std::sqrt(double(n)) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
+  mean_ = Eigen::VectorXd::Zero(n);
+  sigma_ = config_.sigma;
+  C_ = Eigen::MatrixXd::Identity(n, n);
+  p_sigma_ = p_c_ = Eigen::VectorXd::Zero(n);
+  decompose();
+}
+
+void CmaEs::decompose() {
+  // Symmetrise first: rounding in the rank updates must not make C asymmetric.
+  // (Evaluated into a temporary: C_ appears transposed on the right.)
+  C_ = ((C_ + C_.transpose()) / 2).eval();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(C_);
+  B_ = eigen.eigenvectors();
+  D_ = eigen.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
+}
+
+Proposal CmaEs::ask() {
+  Proposal p{next_generation_, {}, {}};
+  if (next_generation_ == 0) {
+    p.population = initial_;
+  } else {
+    Rng rng = Rng::for_generation(seed_, next_generation_);
+    for (int k = 0; k < config_.lambda; ++k) {
+      Eigen::VectorXd z(n);
+      for (int i = 0; i < n; ++i) z[i] = standard_normal(rng);
+      const Eigen::VectorXd x = mean_ + sigma_ * (B_ * D_.cwiseProduct(z));
+      Genes genes{};
+      for (int i = 0; i < n; ++i) genes[i] = std::clamp(x[i], config_.gene_min, config_.gene_max);
+      p.population.push_back(genes);
+    }
+  }
+  p.carried_from.assign(p.population.size(), -1);
+  pending_ = p;
+  return p;
+}
+
+void CmaEs::start_from(std::span<const Genes> population, std::span<const double> fitness) {
+  const auto best = std::max_element(fitness.begin(), fitness.end()) - fitness.begin();
+  mean_ = to_vector(population[best]);
+}
+
+void CmaEs::update(std::span<const Genes> population, std::span<const double> fitness) {
+  std::vector<int> order(population.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return fitness[a] > fitness[b]; });
+
+  Eigen::MatrixXd y(n, mu_);  // steps of the mu best, in units of sigma
+  for (int i = 0; i < mu_; ++i) y.col(i) = (to_vector(population[order[i]]) - mean_) / sigma_;
+  const Eigen::VectorXd y_w = y * weights_;
+  mean_ += sigma_ * y_w;
+
+  // C^(-1/2) y_w = B D^-1 B^T y_w.
+  const Eigen::VectorXd c_inv_sqrt_y = B_ * (B_.transpose() * y_w).cwiseQuotient(D_);
+  p_sigma_ =
+      (1 - c_sigma_) * p_sigma_ + std::sqrt(c_sigma_ * (2 - c_sigma_) * mu_eff_) * c_inv_sqrt_y;
+  const double generations = next_generation_;  // updates so far, this one included
+  const double norm_ratio =
+      p_sigma_.norm() / std::sqrt(1 - std::pow(1 - c_sigma_, 2 * generations)) / chi_n_;
+  const bool h_sigma = norm_ratio < 1.4 + 2.0 / (n + 1);
+  p_c_ = (1 - c_c_) * p_c_ + (h_sigma ? std::sqrt(c_c_ * (2 - c_c_) * mu_eff_) : 0.0) * y_w;
+
+  const double delta_h = h_sigma ? 0.0 : c_c_ * (2 - c_c_);
+  Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < mu_; ++i) rank_mu += weights_[i] * y.col(i) * y.col(i).transpose();
+  C_ = (1 - c_1_ - c_mu_) * C_ + c_1_ * (p_c_ * p_c_.transpose() + delta_h * C_) + c_mu_ * rank_mu;
+  sigma_ *= std::exp((c_sigma_ / d_sigma_) * (p_sigma_.norm() / chi_n_ - 1));
+  decompose();
+}
+
+void CmaEs::tell(std::span<const double> fitness) {
+  if (fitness.size() != pending_.population.size()) {
+    throw std::invalid_argument("tell() needs one fitness per individual");
+  }
+  next_generation_ = pending_.generation + 1;
+  if (pending_.generation == 0) {
+    start_from(pending_.population, fitness);
+  } else {
+    update(pending_.population, fitness);
+  }
+}
+
+nlohmann::json CmaEs::save_state() const {
+  return {{"mean", to_json(mean_)},
+          {"sigma", sigma_},
+          {"C", to_json(C_)},
+          {"p_sigma", to_json(p_sigma_)},
+          {"p_c", to_json(p_c_)}};
+}
+
+void CmaEs::restore(int generation, std::span<const Genes>, std::span<const double>,
+                    const nlohmann::json& state) {
+  mean_ = from_json(state.at("mean"), n, 1);
+  sigma_ = state.at("sigma").get<double>();
+  C_ = from_json(state.at("C"), n, n);
+  p_sigma_ = from_json(state.at("p_sigma"), n, 1);
+  p_c_ = from_json(state.at("p_c"), n, 1);
+  decompose();
+  next_generation_ = generation + 1;
+}
+
+}  // namespace deburr
