@@ -6,6 +6,7 @@ find_package(spdlog REQUIRED)
 
 add_executable(deburr
   evaluate_command.cpp
+  explain_command.cpp
   main.cpp
   output.cpp
   progress.cpp

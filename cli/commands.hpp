@@ -14,5 +14,6 @@ void add_resume_command(CLI::App& app, int& exit_code);
 void add_query_commands(CLI::App& app, int& exit_code);   // runs, show, best, export
 void add_refine_commands(CLI::App& app, int& exit_code);  // refine, compare
 void add_evaluate_command(CLI::App& app, int& exit_code);
+void add_explain_command(CLI::App& app, int& exit_code);
 
 }  // namespace deburr::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   deburr::cli::add_query_commands(app, exit_code);
   deburr::cli::add_refine_commands(app, exit_code);
   deburr::cli::add_evaluate_command(app, exit_code);
+  deburr::cli::add_explain_command(app, exit_code);
   deburr::cli::add_settings_command(app, exit_code);
   try {
     std::vector<CLI::App*> commands = app.get_subcommands({});

@@ -15,6 +15,7 @@ add_library(deburr_optimizer
   nlopt_refiner.cpp
   population_evaluator.cpp
   random.cpp
+  rule_influence.cpp
   training.cpp
 )
 target_link_libraries(deburr_optimizer

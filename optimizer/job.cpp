@@ -369,25 +369,35 @@ nlohmann::json job_to_json(const Job& job) {
 }
 
 Job job_from_json(const nlohmann::json& json) {
+  // A key missing from a run stored by an older version keeps its default.
   Job job;
-  job.name = json.at("name").get<std::string>();
-  job.seed = json.at("seed").get<std::uint64_t>();
-  job.threads = json.at("threads").get<int>();
-  job.optimizer = json.at("optimizer").get<std::string>();
+  job.name = json.value("name", job.name);
+  job.seed = json.value("seed", job.seed);
+  job.threads = json.value("threads", job.threads);
+  job.optimizer = json.value("optimizer", job.optimizer);
   job.fitness =
-      json.at("fitness").get<std::string>() == "min" ? Aggregation::min : Aggregation::mean;
-  job.cases.clear();
-  for (const nlohmann::json& entry : json.at("cases")) {
-    job.cases.push_back({entry.at("name").get<std::string>(), entry.value("profile_csv", "")});
+      json.value("fitness", std::string("mean")) == "min" ? Aggregation::min : Aggregation::mean;
+  if (json.contains("cases")) {
+    job.cases.clear();
+    for (const nlohmann::json& entry : json.at("cases")) {
+      job.cases.push_back({entry.at("name").get<std::string>(), entry.value("profile_csv", "")});
+    }
   }
   for (const NumberKey& key : kNumberKeys) {
     if (key.table.empty()) continue;
-    set_number(job, key, json.at(std::string(key.table)).at(std::string(key.name)).get<double>());
+    const std::string table(key.table), name(key.name);
+    if (json.contains(table) && json[table].contains(name)) {
+      set_number(job, key, json[table][name].get<double>());
+    }
   }
-  const nlohmann::json& target = json.at("stop").at("target_score");
-  if (!target.is_null()) job.stop.target_score = target.get<double>();
+  if (json.contains("stop") && json["stop"].contains("target_score") &&
+      !json["stop"]["target_score"].is_null()) {
+    job.stop.target_score = json["stop"]["target_score"].get<double>();
+  }
   for (const SettingField& field : setting_fields()) {
-    double value = json.at("settings").at(std::string(field.name)).get<double>();
+    const std::string name(field.name);
+    if (!json.contains("settings") || !json["settings"].contains(name)) continue;
+    const double value = json["settings"][name].get<double>();
     std::visit(
         [&](auto member) {
           job.settings.*member =

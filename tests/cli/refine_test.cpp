@@ -1,6 +1,7 @@
 // deburr refine and compare as a user runs them.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -88,6 +89,50 @@ TEST_F(Refine, BadInputIsOneLine) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM refinements"), "0");
+}
+
+}  // namespace
+}  // namespace deburr
+
+namespace deburr {
+namespace {
+
+TEST_F(Refine, ExplainRanksRulesAndStatesThem) {
+  test::CommandResult r = test::run_deburr({"explain", "1", "--db", db, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["influence"].size(), 8u + 34u);
+  ASSERT_EQ(j["rules"].size(), 34u);
+  for (std::size_t k = 1; k < j["influence"].size(); ++k) {
+    auto size = [&](std::size_t i) {
+      return std::max(std::abs(j["influence"][i]["up"].get<double>()),
+                      std::abs(j["influence"][i]["down"].get<double>()));
+    };
+    EXPECT_GE(size(k - 1), size(k));
+  }
+  // One entry checked by hand: the best rules with one gene raised by 3.
+  const nlohmann::json best =
+      nlohmann::json::parse(test::run_deburr({"best", "1", "--db", db, "--json"}).out);
+  std::vector<double> genes = best["genes"].get<std::vector<double>>();
+  genes[30] = std::min(genes[30] + 3, 100.0);  // X1d rule 4
+  std::string text;
+  for (double g : genes) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g ", g);
+    text += buffer;
+  }
+  test::write_file(dir + "/up.txt", text);
+  const double raised = nlohmann::json::parse(
+      test::run_deburr({"simulate", "--genes", dir + "/up.txt", "--json"}).out)["score"];
+  for (const nlohmann::json& entry : j["influence"]) {
+    if (entry["table"] == "X1d" && entry["rule"] == 4) {
+      EXPECT_DOUBLE_EQ(entry["up"].get<double>(), raised - j["fitness"].get<double>());
+    }
+  }
+  EXPECT_EQ(j["rules"][0]["statement"].get<std::string>().rfind("IF e1 < -0.5 mm THEN M1 ", 0), 0u);
+  test::CommandResult text_out = test::run_deburr({"explain", "paper", "--db", db, "--gen", "0"});
+  ASSERT_EQ(text_out.status, 0) << text_out.err;
+  EXPECT_NE(text_out.out.find("IF v2 >= 25 mm/s THEN K2"), std::string::npos) << text_out.out;
 }
 
 }  // namespace

@@ -48,6 +48,18 @@ TEST(JobFile, ValuesAreRead) {
   EXPECT_EQ(job_to_json(job_from_json(job_to_json(job))), job_to_json(job));
 }
 
+TEST(JobFile, AJobStoredByAnOlderVersionReadsWithDefaultsForNewKeys) {
+  nlohmann::json old = job_to_json(Job{});
+  old.erase("threads");
+  old["es"].erase("mutation_step");
+  old["settings"].erase("tol");
+  old["settings"]["kb"] = 3e-4;
+  Job job = job_from_json(old);
+  EXPECT_EQ(job.es.mutation_step, EsConfig{}.mutation_step);
+  EXPECT_EQ(job.settings.tol, Settings{}.tol);
+  EXPECT_EQ(job.settings.kb, 3e-4);
+}
+
 TEST(JobFile, ProfileCasesAreReadRelativeToTheJobFile) {
   std::string dir = test::temp_dir();
   test::write_file(dir + "/burr.csv", "0.005,0\n0.025,0.002\n0.045,0\n");

@@ -1,0 +1,188 @@
+// deburr explain: the learned rule base as statements a process engineer can
+// read, ranked by how much each rule matters.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "core/input_error.hpp"
+#include "core/rule_base.hpp"
+#include "optimizer/job.hpp"
+#include "optimizer/rule_influence.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct ExplainOptions {
+  std::string run;
+  std::string db = "deburr.db";
+  std::optional<int> gen;
+  double shift = 3;
+  int threads = 0;
+  bool json = false;
+};
+
+// Inputs and changes in the units an engineer reads: millimetres for
+// positions (and mm/s for the speed), SI otherwise.
+struct DisplayUnit {
+  double factor;
+  std::string_view unit;
+};
+
+DisplayUnit input_unit(RuleInput input) {
+  return input == RuleInput::v2 ? DisplayUnit{1e3, "mm/s"} : DisplayUnit{1e3, "mm"};
+}
+
+DisplayUnit output_unit(const RuleTableLayout& table) {
+  return table.si_unit == "m" ? DisplayUnit{1e3, "mm"} : DisplayUnit{1, table.si_unit};
+}
+
+std::string adjusted_name(const RuleTableLayout& table) {
+  if (table.name == "X1d") return "xd1";
+  if (table.name == "X2d") return "xd2";
+  return std::string(table.name);
+}
+
+std::string rule_label(const RuleInfluence& r) {
+  const RuleTableLayout& table = rule_tables()[r.table];
+  return r.region < 0 ? fmt::format("{} (all {} rules)", table.name, table.regions)
+                      : fmt::format("{} rule {}", table.name, r.region + 1);
+}
+
+struct Statement {
+  std::string text;
+  nlohmann::json json;
+};
+
+Statement rule_statement(const RuleBase& rules, const Genes& genes, const Settings& settings, int t,
+                         int r) {
+  const RuleTableLayout& table = rule_tables()[t];
+  const DisplayUnit in = input_unit(table.input), out = output_unit(table);
+  const std::string var(input_name(table.input));
+  std::span<const double> b = table.boundaries();
+  auto x = [&](double v) { return fmt::format("{:g}", v * in.factor); };
+  std::string condition;
+  if (r == 0) {
+    condition = fmt::format("{} < {} {}", var, x(b[0]), in.unit);
+  } else if (r + 1 == table.regions) {
+    condition = fmt::format("{} >= {} {}", var, x(b[r - 1]), in.unit);
+  } else {
+    condition = fmt::format("{} in [{}, {}) {}", var, x(b[r - 1]), x(b[r]), in.unit);
+  }
+  const double consequent = genes[table.first_gene + r];
+  const double change = consequent * settings.scales()[t];
+  std::string text =
+      fmt::format("IF {} THEN {} {}= {:.4g} {} per control step", condition, adjusted_name(table),
+                  change < 0 ? "-" : "+", std::abs(change * out.factor), out.unit);
+  nlohmann::json edges = nlohmann::json::array();
+  std::vector<std::string> edge_text;
+  for (int j : {r - 1, r}) {
+    if (j < 0 || j + 1 >= table.regions || rules.crisp()) continue;
+    const RuleBase::Ramp& ramp = rules.ramp(t, j);
+    edges.push_back({ramp.lo, ramp.lo + ramp.span});
+    edge_text.push_back(fmt::format("{} to {}", x(ramp.lo), x(ramp.lo + ramp.span)));
+  }
+  if (!edge_text.empty()) {
+    text += fmt::format("  (blends with its neighbours over {} {})", fmt::join(edge_text, " and "),
+                        in.unit);
+  }
+  return {text,
+          {{"table", table.name},
+           {"rule", r + 1},
+           {"input", var},
+           {"lower", r == 0 ? nlohmann::json(nullptr) : nlohmann::json(b[r - 1])},
+           {"upper", r + 1 == table.regions ? nlohmann::json(nullptr) : nlohmann::json(b[r])},
+           {"blend_intervals", edges},
+           {"table_units", consequent},
+           {"si", change},
+           {"unit", table.si_unit},
+           {"statement", text}}};
+}
+
+int run_explain(const ExplainOptions& o) {
+  if (!(o.shift > 0)) throw InputError("--shift must be above 0");
+  Database db(o.db, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run(o.run);
+  const int cases = static_cast<int>(run.case_names.size());
+  std::optional<StoredIndividual> chosen;
+  if (o.gen) {
+    std::vector<StoredIndividual> generation = store.individuals(run.id, *o.gen, cases);
+    if (generation.empty())
+      throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
+    chosen = *std::max_element(generation.begin(), generation.end(),
+                               [](const auto& a, const auto& b) { return a.fitness < b.fitness; });
+  } else {
+    chosen = store.best_individual(run.id, cases);
+    if (!chosen) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
+  }
+  const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));
+  const Problem problem = make_problem(job);
+  ThreadPoolEvaluator evaluator(problem, o.threads);
+  const InfluenceReport report = rule_influence(problem, evaluator, chosen->genes, o.shift,
+                                                job.settings.gene_min, job.settings.gene_max);
+  const RuleBase rules(job.settings);
+
+  std::vector<Statement> statements;
+  for (int t = 0; t < kTableCount; ++t) {
+    for (int r = 0; r < rule_tables()[t].regions; ++r) {
+      statements.push_back(rule_statement(rules, chosen->genes, job.settings, t, r));
+    }
+  }
+  if (o.json) {
+    nlohmann::json out = {{"run", run.id},
+                          {"gen", chosen->gen},
+                          {"idx", chosen->idx},
+                          {"fitness", report.fitness},
+                          {"shift", o.shift}};
+    for (const RuleInfluence& r : report.rules) {
+      out["influence"].push_back(
+          {{"table", rule_tables()[r.table].name},
+           {"rule", r.region < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.region + 1)},
+           {"up", r.up},
+           {"down", r.down}});
+    }
+    for (const Statement& s : statements) out["rules"].push_back(s.json);
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << fmt::format("run {} ({}), generation {} individual {}: fitness {:.6f} on {}\n\n",
+                           run.id, run.name, chosen->gen, chosen->idx, report.fitness,
+                           fmt::join(run.case_names, ", "));
+  std::cout << fmt::format(
+      "Influence: fitness change when a rule's consequents move by ±{:g} table units\n", o.shift);
+  std::cout << fmt::format("  {:>4}  {:<20} {:>11} {:>11}\n", "rank", "rule", "+", "-");
+  int rank = 1;
+  for (const RuleInfluence& r : report.rules) {
+    std::cout << fmt::format("  {:>4}  {:<20} {:>+11.5f} {:>+11.5f}\n", rank++, rule_label(r), r.up,
+                             r.down);
+  }
+  std::cout << fmt::format("\nThe rules (softness {:g}){}:\n", job.settings.softness,
+                           rules.crisp() ? ", crisp" : "");
+  for (const Statement& s : statements) std::cout << "  " << s.text << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_explain_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<ExplainOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("explain",
+                         "The best rules of a run as readable statements, ranked by influence: the "
+                         "fitness change when each rule (and each whole table) moves by ±shift.");
+  cmd->add_option("RUN", o->run, "Run id or name")->required();
+  cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  cmd->add_option("--gen", o->gen, "Explain the best of this generation (default: of the run)");
+  cmd->add_option("--shift", o->shift, "Perturbation [table units]")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->callback([o, &exit_code] { exit_code = run_explain(*o); });
+}
+
+}  // namespace deburr::cli
