@@ -38,3 +38,6 @@ target_compile_definitions(deburr_tests PRIVATE
   DEBURR_BINARY="$<TARGET_FILE:deburr>")
 add_dependencies(deburr_tests deburr)
 gtest_discover_tests(deburr_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME Scripts.PlotsDrawFromRealOutput
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_test.sh $<TARGET_FILE:deburr> ${PROJECT_SOURCE_DIR})
