@@ -60,7 +60,7 @@ int run_refine(const RefineOptions& o) {
   const Problem problem = make_problem(job);
   ThreadPoolEvaluator evaluator(problem, o.threads);
   const std::int64_t id = store.create_refinement(
-      {run.id, config.algorithm, o.from, config.max_evals, config.step, config.seed});
+      {run.id, config.algorithm, o.from, start, config.max_evals, config.step, config.seed});
   std::cout << fmt::format("refinement {} of run {}: {} from {}, at most {} evaluations\n", id,
                            run.id, config.algorithm, o.from, config.max_evals)
             << std::flush;

@@ -331,10 +331,11 @@ std::int64_t RunStore::create_refinement(const NewRefinement& r) {
   std::int64_t id = 0;
   db_.transaction([&] {
     Statement insert = db_.prepare(with_now(
-        "INSERT INTO refinements (run_id, algorithm, start, max_evals, step, seed, status, "
-        "started_at) VALUES (?, ?, ?, ?, ?, ?, 'running', NOW) RETURNING id"));
-    insert.bind(1, r.run).bind(2, r.algorithm).bind(3, r.start).bind(4, r.max_evals);
-    insert.bind(5, r.step).bind(6, static_cast<std::int64_t>(r.seed));
+        "INSERT INTO refinements (run_id, algorithm, start, start_genes, max_evals, step, seed, "
+        "status, started_at) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', NOW) RETURNING id"));
+    insert.bind(1, r.run).bind(2, r.algorithm).bind(3, r.start);
+    insert.bind(4, nlohmann::json(r.start_genes).dump()).bind(5, r.max_evals);
+    insert.bind(6, r.step).bind(7, static_cast<std::int64_t>(r.seed));
     insert.step();
     id = insert.column_int(0);
     insert.step();
@@ -394,7 +395,8 @@ std::vector<RefinementInfo> RunStore::refinements(std::int64_t run) {
   if (db_.schema_version() < 2) return all;
   Statement select = db_.prepare(
       "SELECT id, run_id, algorithm, start, status, coalesce(return_code, ''), started_at, "
-      "coalesce(ended_at, ''), max_evals, step, seed, start_fitness, best_fitness, evaluations, " +
+      "coalesce(ended_at, ''), max_evals, step, seed, start_fitness, best_fitness, evaluations, "
+      "start_genes, " +
       gene_columns() + " FROM refinements WHERE run_id = ? ORDER BY id");
   select.bind(1, run);
   while (select.step()) {
@@ -413,9 +415,13 @@ std::vector<RefinementInfo> RunStore::refinements(std::int64_t run) {
     if (!select.column_is_null(11)) r.start_fitness = select.column_double(11);
     if (!select.column_is_null(12)) r.best_fitness = select.column_double(12);
     r.evaluations = static_cast<int>(select.column_int(13));
-    if (!select.column_is_null(14)) {
+    const std::vector<double> start =
+        nlohmann::json::parse(select.column_text(14)).get<std::vector<double>>();
+    std::copy_n(start.begin(), std::min<std::size_t>(start.size(), kGeneCount),
+                r.start_genes.begin());
+    if (!select.column_is_null(15)) {
       Genes genes{};
-      for (int g = 0; g < kGeneCount; ++g) genes[g] = select.column_double(14 + g);
+      for (int g = 0; g < kGeneCount; ++g) genes[g] = select.column_double(15 + g);
       r.best = genes;
     }
     all.push_back(std::move(r));

@@ -68,6 +68,7 @@ struct NewRefinement {
   std::int64_t run = 0;
   std::string algorithm;
   std::string start;  // "best", "initial" or the genes file
+  Genes start_genes{};
   int max_evals = 0;
   double step = 0;
   std::uint64_t seed = 0;
@@ -82,6 +83,7 @@ struct RefinementInfo {
   std::uint64_t seed = 0;
   std::optional<double> start_fitness, best_fitness;
   int evaluations = 0;
+  Genes start_genes{};
   std::optional<Genes> best;
 };
 

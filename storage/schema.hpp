@@ -120,6 +120,7 @@ CREATE TABLE refinements (
   run_id        INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
   algorithm     TEXT    NOT NULL,
   start         TEXT    NOT NULL,
+  start_genes   TEXT    NOT NULL,
   max_evals     INTEGER NOT NULL,
   step          REAL    NOT NULL,
   seed          INTEGER NOT NULL,

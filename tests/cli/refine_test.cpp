@@ -37,6 +37,11 @@ TEST_F(Refine, StoresEveryEvaluationAndTheResult) {
                       "' ' || evaluations FROM refinements"),
       "LN_BOBYQA best finished MAXEVAL_REACHED 60");
   // It started from the run's best, and best-so-far never falls.
+  EXPECT_EQ(
+      test::sql_value(db,
+                      "SELECT json_extract(start_genes, '$[33]') = (SELECT g34 FROM individuals "
+                      "ORDER BY fitness DESC, gen, idx LIMIT 1) FROM refinements"),
+      "1");
   EXPECT_EQ(test::sql_value(
                 db, "SELECT start_fitness = (SELECT max(best) FROM generations) FROM refinements"),
             "1");
