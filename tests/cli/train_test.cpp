@@ -151,12 +151,17 @@ TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
     kill(process.pid, SIGKILL);
     test::wait_deburr(process);
     if (!std::filesystem::exists(path)) continue;  // killed before it made the file
+    EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok") << point.what;
+    // Killed while the schema or the run was being created: there is nothing
+    // to resume, and the file is consistent.
+    if (test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'") == "0" ||
+        test::sql_value(path, "SELECT count(*) FROM runs") == "0") {
+      continue;
+    }
     const std::string stored = test::sql_value(path, "SELECT count(*) FROM generations");
     if (point.generations_stored < 0) {
       EXPECT_EQ(stored, "0") << point.what;
     }
-    EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok") << point.what;
-    if (test::sql_value(path, "SELECT count(*) FROM runs") == "0") continue;
     test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
     ASSERT_EQ(resumed.status, 0) << point.what << ": " << resumed.err;
     EXPECT_EQ(test::run_content(path, 1), reference) << point.what << " (" << stored << " stored)";
@@ -201,11 +206,17 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
 }
 
 TEST_F(Train, SigtermAndSigintFinishTheGenerationAndMarkTheRunInterrupted) {
-  ASSERT_EQ(run_deburr(small_job(db("reference.db"))).status, 0);
+  // 60 generations: a margin, so that the signal lands before the run ends.
+  auto long_job = [&](const std::string& path) {
+    std::vector<std::string> args = small_job(path);
+    args[6] = "60";
+    return args;
+  };
+  ASSERT_EQ(run_deburr(long_job(db("reference.db"))).status, 0);
   const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
   for (int signal : {SIGTERM, SIGINT}) {
     const std::string path = db("signal-" + std::to_string(signal) + ".db");
-    test::Background process = test::start_deburr(small_job(path));
+    test::Background process = test::start_deburr(long_job(path));
     wait_for(path, "SELECT count(*) FROM generations", 3);
     kill(process.pid, signal);
     test::CommandResult stopped = test::wait_deburr(process);
@@ -215,7 +226,7 @@ TEST_F(Train, SigtermAndSigintFinishTheGenerationAndMarkTheRunInterrupted) {
               "interrupted interrupted");
     const int stored = std::stoi(test::sql_value(path, "SELECT count(*) FROM generations"));
     EXPECT_GE(stored, 3);
-    if (stored < 11) {
+    if (stored < 61) {
       ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
     }
     EXPECT_EQ(test::run_content(path, 1), reference);
