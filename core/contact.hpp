@@ -31,8 +31,9 @@ inline Footprint footprint(const Grid& g, double x2) {
   // The closed-form range is exact up to rounding; one step of correction at
   // each end makes it agree with the defining test footprint_covers().
   const double half = g.w / 2;
-  const double lo = std::ceil((x2 - half) / g.dx - 0.5);
-  const double hi = std::floor((x2 + half) / g.dx - 0.5);
+  const double inverse_dx = 1 / g.dx;
+  const double lo = std::ceil((x2 - half) * inverse_dx - 0.5);
+  const double hi = std::floor((x2 + half) * inverse_dx - 0.5);
   Footprint fp{static_cast<int>(std::clamp(lo, 0.0, double(g.cells))),
                static_cast<int>(std::clamp(hi, -1.0, double(g.cells - 1)))};
   if (fp.first > 0 && footprint_covers(g, fp.first - 1, x2)) {
@@ -46,6 +47,15 @@ inline Footprint footprint(const Grid& g, double x2) {
     --fp.last;
   }
   return fp;
+}
+
+// Whether `fp` is still the footprint of a tool at x2: the tool moves about a
+// micrometre per physics step, so the footprint changes only every hundred
+// steps or so, and four tests are cheaper than computing it again.
+inline bool footprint_holds(const Grid& g, Footprint fp, double x2) {
+  return !fp.empty() && footprint_covers(g, fp.first, x2) && footprint_covers(g, fp.last, x2) &&
+         (fp.first == 0 || !footprint_covers(g, fp.first - 1, x2)) &&
+         (fp.last == g.cells - 1 || !footprint_covers(g, fp.last + 1, x2));
 }
 
 // The lowest surface height over the footprint (+inf when it is empty).
@@ -81,9 +91,10 @@ inline ContactForces contact_forces(const Settings& s, Footprint fp, double surf
   return c;
 }
 
-// How much one physics step raises the surface: dt kb |F1| / (|v2| + sigma).
-inline double removal_growth(const Settings& s, double f1, double v2) {
-  return s.dt * s.kb * std::abs(f1) / (std::abs(v2) + s.sigma);
+// How much one physics step raises the surface: dt kb |F1| / (|v2| + sigma),
+// with dt kb given (it is the same at every step).
+inline double removal_growth(double dt_kb, double sigma, double f1, double v2) {
+  return dt_kb * std::abs(f1) / (std::abs(v2) + sigma);
 }
 
 // Raises every footprint cell below x1 by `growth`, never past x1, and

@@ -49,6 +49,8 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
 
   EvaluationResult result;
   const int steps = model.steps_per_control();
+  const double dt_kb = s.dt * s.kb;  // the removal rate's constant prefix
+  Array2d damping;                   // 1 + dt B / M, constant over a control period
   int k = 0;
   for (;; ++k) {
     if (x[1] >= grid.L) break;
@@ -66,6 +68,7 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
     B = (B + Array2d(d[2], d[3])).max(B_min).min(B_max);
     K = (K + Array2d(d[4], d[5])).max(K_min).min(K_max);
     xd += Array2d(d[6], d[7]);
+    damping = 1.0 + s.dt * B / M;
     if (trace) {
       trace->push_back({k * steps * s.dt, x[0], x[1], v[0], v[1], xd[0], xd[1], M[0], M[1], B[0],
                         B[1], K[0], K[1], sample.f1, sample.f2, surface[grid.cell_under(x[1])]});
@@ -82,10 +85,16 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
       }
       // Impedance damping taken implicitly, so that large B/M stays stable.
       const Array2d F(f.f1, f.f2);
-      v = (v + s.dt * (F - K * (x - xd)) / M) / (1.0 + s.dt * B / M);
+      v = (v + s.dt * (F - K * (x - xd)) / M) / damping;
       x = x + s.dt * v;
-      fp = footprint(grid, x[1]);
-      surface_low = remove_material(surface, fp, x[0], removal_growth(s, f.f1, v[1]));
+      const bool moved_off = !footprint_holds(grid, fp, x[1]);
+      if (moved_off) fp = footprint(grid, x[1]);
+      const double growth = removal_growth(dt_kb, s.sigma, f.f1, v[1]);
+      if (growth > 0) {
+        surface_low = remove_material(surface, fp, x[0], growth);
+      } else if (moved_off) {
+        surface_low = lowest(surface, fp);  // nothing removed: only the footprint changed
+      }
       if (unstable(x, v, f)) {
         result.fail_reason = FailReason::unstable;
         break;

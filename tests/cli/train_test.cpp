@@ -125,19 +125,21 @@ TEST_F(Train, OneAndTwoThreadsStoreIdenticalResults) {
 }
 
 TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
+  const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(run_deburr(small_job(db("reference.db"))).status, 0);
+  const auto length = std::chrono::steady_clock::now() - started;
   const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
 
   struct KillPoint {
     std::string what;
     int generations_stored;  // kill once this many are stored (-1: when the run exists)
-    int delay_ms;
+    double fraction;         // or after this share of the reference run's time
   };
   const KillPoint points[] = {{"before the first commit", -1, 0},
                               {"between generations", 4, 0},
-                              {"at 37 ms", 0, 37},
-                              {"at 113 ms", 0, 113},
-                              {"at 171 ms", 0, 171}};
+                              {"at 20% of the run", 0, 0.2},
+                              {"at 50% of the run", 0, 0.5},
+                              {"at 80% of the run", 0, 0.8}};
   for (const KillPoint& point : points) {
     const std::string path = db("killed-" + std::to_string(&point - points) + ".db");
     test::Background process = test::start_deburr(small_job(path));
@@ -146,7 +148,7 @@ TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
     } else if (point.generations_stored > 0) {
       wait_for(path, "SELECT count(*) FROM generations", point.generations_stored);
     } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(point.delay_ms));
+      std::this_thread::sleep_for(length * point.fraction);
     }
     kill(process.pid, SIGKILL);
     test::wait_deburr(process);
@@ -162,8 +164,11 @@ TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
     if (point.generations_stored < 0) {
       EXPECT_EQ(stored, "0") << point.what;
     }
-    test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
-    ASSERT_EQ(resumed.status, 0) << point.what << ": " << resumed.err;
+    // A late kill may come after the run finished.
+    if (test::sql_value(path, "SELECT status FROM runs") != "finished") {
+      test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+      ASSERT_EQ(resumed.status, 0) << point.what << ": " << resumed.err;
+    }
     EXPECT_EQ(test::run_content(path, 1), reference) << point.what << " (" << stored << " stored)";
     EXPECT_EQ(test::sql_value(path, "SELECT status FROM runs"), "finished");
   }

@@ -41,6 +41,19 @@ TEST_F(Contact, FootprintMatchesItsDefinitionEverywhere) {
   }
 }
 
+TEST_F(Contact, AFootprintHoldsExactlyWhileItIsStillTheFootprint) {
+  std::mt19937_64 random(9);
+  std::uniform_real_distribution<double> position(-0.002, 0.053), step(-2e-4, 2e-4);
+  for (int i = 0; i < 20000; ++i) {
+    const double a = position(random), b = a + step(random);
+    const Footprint at_a = footprint(grid, a), at_b = footprint(grid, b);
+    const bool same = at_a.first == at_b.first && at_a.last == at_b.last;
+    if (!at_a.empty()) {
+      EXPECT_EQ(footprint_holds(grid, at_a, b), same) << a << " -> " << b;
+    }
+  }
+}
+
 TEST_F(Contact, FootprintAtTheStartAndOffTheGrid) {
   Footprint start = footprint(grid, 0.0);  // centres 0.5 dx .. 4.5 dx
   EXPECT_EQ(start.first, 0);
@@ -93,7 +106,7 @@ TEST_F(Contact, FrictionSlipsAboveTheLimitBothWays) {
 }
 
 TEST_F(Contact, RemovalRaisesCellsBelowTheToolButNeverPastIt) {
-  const double growth = removal_growth(s, -10, 0.01);
+  const double growth = removal_growth(s.dt * s.kb, s.sigma, -10, 0.01);
   EXPECT_NEAR(growth, 1e-4 * 5e-4 * 10 / 0.011, 1e-20);  // 4.545e-7 m
   std::vector<double> surface = {0.3995, 0.4009999, 0.401, 0.402};
   double low = remove_material(surface, Footprint{0, 3}, 0.401, growth);
