@@ -46,6 +46,31 @@ void BM_StoreGeneration(benchmark::State& state) {
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
 }
 
+// What `deburr resume` does before it trains: open the file, find the run,
+// read its generation history and load the last generation in full (a run of
+// 101 generations of 10).
+void BM_OpenRunForResume(benchmark::State& state) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "deburr-bench-resume.db").string();
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  {
+    Database db(path, Database::Access::write);
+    RunStore store(db);
+    const std::int64_t run = store.create_run({"bench", "es", 1, "", "{}", {"case1"}, "bench", 1});
+    GenerationRecord record = synthetic_generation(10);
+    for (int g = 0; g <= 100; ++g, ++record.generation) store.write_generation(run, record, 0.0);
+  }
+  for (auto _ : state) {
+    Database db(path, Database::Access::write);
+    RunStore store(db);
+    const RunInfo info = store.find_run("1");
+    const std::vector<GenerationSummary> history = store.generations(info.id);
+    benchmark::DoNotOptimize(store.load_generation(info.id, history.back().gen, 1));
+  }
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+}
+BENCHMARK(BM_OpenRunForResume)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_StoreGeneration)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

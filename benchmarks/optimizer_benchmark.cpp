@@ -1,0 +1,65 @@
+// The evaluation side of training: rule inference per control step, and one
+// generation of the paper's ES evaluated at population 10, 100 and 1000 on
+// 1 and 2 threads.
+#include <benchmark/benchmark.h>
+
+#include "core/rule_base.hpp"
+#include "optimizer/job.hpp"
+
+namespace deburr {
+namespace {
+
+// A control step's rule inference: the eight tables' deltas.
+void BM_ControlStep(benchmark::State& state) {
+  const Settings settings;
+  const RuleBase rules(settings);
+  const Genes& genes = table1_chromosome(0);
+  double e1 = -1e-3;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rules.deltas(genes, e1, 0.02, 0.015));
+    e1 = e1 > 4e-3 ? -1e-3 : e1 + 1.3e-5;  // sweep the regions and ramps
+  }
+}
+BENCHMARK(BM_ControlStep);
+
+// The chromosomes a real generation evaluates: generation 1 of the paper's ES
+// at this population (its children; the elite is carried).
+std::vector<Genes> generation_one(const Problem& problem, int population) {
+  Job job;
+  job.es.population = population;
+  std::unique_ptr<Optimizer> es = make_optimizer(job);
+  const Proposal initial = es->ask();
+  ThreadPoolEvaluator evaluator(problem, 2);
+  std::vector<EvaluationResult> results(initial.population.size());
+  evaluator.evaluate(initial.population, results);
+  std::vector<double> fitness;
+  for (const EvaluationResult& r : results) fitness.push_back(r.score);
+  es->tell(fitness);
+  const Proposal next = es->ask();
+  std::vector<Genes> children;
+  for (std::size_t i = 0; i < next.population.size(); ++i) {
+    if (next.carried_from[i] < 0) children.push_back(next.population[i]);
+  }
+  return children;
+}
+
+void BM_Generation(benchmark::State& state) {
+  const int population = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const Problem problem = make_problem(Job{});
+  const std::vector<Genes> batch = generation_one(problem, population);
+  ThreadPoolEvaluator evaluator(problem, threads);
+  std::vector<EvaluationResult> results(batch.size());
+  for (auto _ : state) evaluator.evaluate(batch, results);
+  state.counters["evaluations"] = static_cast<double>(batch.size());
+  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(batch.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Generation)
+    ->ArgNames({"population", "threads"})
+    ->ArgsProduct({{10, 100, 1000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace deburr

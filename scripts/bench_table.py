@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Turns Google Benchmark JSON from deburr_benchmarks into bench.sh's table."""
+import argparse
+import json
+import statistics
+
+
+def medians(path):
+    """Median real time (ms) and counters of each benchmark over its repetitions."""
+    data = json.load(open(path))
+    runs = {}
+    for b in data["benchmarks"]:
+        if b.get("run_type") != "iteration" or b.get("error_occurred"):
+            continue
+        name = b.get("run_name", b["name"])
+        scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+        runs.setdefault(name, []).append((b["real_time"] * scale, b))
+    result = {}
+    for name, entries in runs.items():
+        times = [t for t, _ in entries]
+        counters = {k: statistics.median(float(e[k]) for _, e in entries)
+                    for k, v in entries[0][1].items() if isinstance(v, (int, float))}
+        result[name] = {"ms": statistics.median(times), "spread": max(times) - min(times),
+                        **counters}
+    return data["context"], result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("raw")
+    parser.add_argument("--json")
+    args = parser.parse_args()
+    context, b = medians(args.raw)
+    rows = []  # (measure, value, target, met)
+
+    for case in ("case1", "case2", "case3"):
+        e = b[f"BM_Evaluate/{case}"]
+        ns = 1e9 / e["steps_per_s"]
+        rows.append((f"ns per physics step ({case}, one evaluation {e['ms']:.2f} ms)", f"{ns:.1f}",
+                     "as low as the model allows", None))
+    rows.append(("ns per control step (rule inference, 8 tables)",
+                 f"{b['BM_ControlStep']['ms'] * 1e6:.1f}", "", None))
+    for population, target in ((10, 0.85), (100, 0.95), (1000, 0.95)):
+        one = b[f"BM_Generation/population:{population}/threads:1/real_time"]
+        two = b[f"BM_Generation/population:{population}/threads:2/real_time"]
+        speedup = one["ms"] / two["ms"]
+        efficiency = speedup / 2
+        rows.append((f"population {population}: evaluations/s at 1 / 2 threads",
+                     f"{one['evals_per_s']:.0f} / {two['evals_per_s']:.0f}", "", None))
+        rows.append((f"population {population}: speedup, parallel efficiency",
+                     f"{speedup:.3f}, {efficiency:.1%}", f">= {target:.0%}",
+                     efficiency >= target))
+        rows.append((f"population {population}: ms per evaluation at 1 thread",
+                     f"{one['ms'] / one['evaluations']:.3f}", "not growing with population", None))
+    for population in (10, 100):
+        bare = b[f"BM_Training/store:0/population:{population}/real_time"]["ms"]
+        stored = b[f"BM_Training/store:1/population:{population}/real_time"]["ms"]
+        share = (stored - bare) / bare
+        rows.append((f"storage share of a training run's wall time (population {population})",
+                     f"{share:.1%} ({stored - bare:+.0f} ms on {bare:.0f} ms)", "<= 1%",
+                     share <= 0.01))
+    for n in (10, 100, 1000):
+        s = b[f"BM_StoreGeneration/{n}"]
+        rows.append((f"storing one generation of {n}", f"{s['ms'] * 1e3:.0f} us", "", None))
+    rows.append(("opening a run for resume (101 generations)",
+                 f"{b['BM_OpenRunForResume']['ms'] * 1e3:.0f} us", "", None))
+    def sweep_order(item):
+        args = item[0].replace("BM_EvaluateSweep/", "").split("/")
+        return tuple(int(a.split(":")[1]) for a in args)
+
+    sweeps = [(n, e) for n, e in b.items() if n.startswith("BM_EvaluateSweep")]
+    for name, e in sorted(sweeps, key=sweep_order):
+        rows.append((name.replace("BM_EvaluateSweep/", "sweep "),
+                     f"{e['physics_steps']:.0f} steps, {e['ms']:.2f} ms, "
+                     f"{1e9 / e['steps_per_s']:.1f} ns/step", "linear: ns/step flat", None))
+
+    width = max(len(r[0]) for r in rows)
+    print(f"deburr benchmarks on {context.get('host_name', '?')}: {context.get('num_cpus')} CPUs, "
+          f"medians of 3 repetitions")
+    print(f"{'measure':<{width}}  {'measured':<34} {'target':<28} met")
+    for measure, value, target, met in rows:
+        verdict = "" if met is None else ("yes" if met else "NO")
+        print(f"{measure:<{width}}  {value:<34} {target:<28} {verdict}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"context": context,
+                       "rows": [{"measure": m, "measured": v, "target": t, "met": ok}
+                                for m, v, t, ok in rows]}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
