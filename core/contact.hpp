@@ -58,6 +58,34 @@ inline bool footprint_holds(const Grid& g, Footprint fp, double x2) {
          (fp.last == g.cells - 1 || !footprint_covers(g, fp.last + 1, x2));
 }
 
+// A footprint with the interval of x2 over which it certainly stays the same.
+// Inside the interval no test is needed; near its ends (within a margin far
+// above any rounding) footprint_holds() decides exactly.
+struct TrackedFootprint {
+  Footprint fp;
+  double sure_lo = 0;
+  double sure_hi = -1;  // empty interval: always test
+};
+
+inline TrackedFootprint track_footprint(const Grid& g, double x2) {
+  TrackedFootprint t{footprint(g, x2)};
+  if (t.fp.empty()) return t;
+  constexpr double margin = 1e-12;  // metres; rounding here is below 1e-15
+  const double half = g.w / 2;
+  double lo = g.centre(t.fp.last) - half;   // the last cell stays covered
+  double hi = g.centre(t.fp.first) + half;  // the first cell stays covered
+  if (t.fp.first > 0) lo = std::max(lo, g.centre(t.fp.first - 1) + half);
+  if (t.fp.last < g.cells - 1) hi = std::min(hi, g.centre(t.fp.last + 1) - half);
+  t.sure_lo = lo + margin;
+  t.sure_hi = hi - margin;
+  return t;
+}
+
+// Whether `t` is still the footprint of a tool at x2.
+inline bool footprint_still_holds(const Grid& g, const TrackedFootprint& t, double x2) {
+  return (x2 > t.sure_lo && x2 < t.sure_hi) || footprint_holds(g, t.fp, x2);
+}
+
 // The lowest surface height over the footprint (+inf when it is empty).
 inline double lowest(std::span<const double> surface, Footprint fp) {
   double low = std::numeric_limits<double>::infinity();

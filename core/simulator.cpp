@@ -44,8 +44,8 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
   const Array2d B_min = Array2d::Constant(s.B_min), B_max = Array2d::Constant(s.B_max);
   const Array2d K_min = Array2d::Constant(s.K_min), K_max = Array2d::Constant(s.K_max);
   double anchor = x[1];
-  Footprint fp = footprint(grid, x[1]);
-  double surface_low = lowest(surface, fp);
+  TrackedFootprint under = track_footprint(grid, x[1]);
+  double surface_low = lowest(surface, under.fp);
 
   EvaluationResult result;
   const int steps = model.steps_per_control();
@@ -58,7 +58,7 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
       result.fail_reason = FailReason::too_slow;
       break;
     }
-    const ContactForces sample = contact_forces(s, fp, surface_low, x, v, anchor);
+    const ContactForces sample = contact_forces(s, under.fp, surface_low, x, v, anchor);
     ws.sample_x2_[k] = x[1];
     ws.sample_f1_[k] = sample.f1;
     ws.sample_f2_[k] = sample.f2;
@@ -75,7 +75,7 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
     }
 
     for (int step = 0; step < steps; ++step) {
-      const ContactForces f = contact_forces(s, fp, surface_low, x, v, anchor);
+      const ContactForces f = contact_forces(s, under.fp, surface_low, x, v, anchor);
       anchor = f.anchor;
       raise_max(result.max_abs_f1, std::abs(f.f1));
       raise_max(result.max_abs_f2, std::abs(f.f2));
@@ -87,13 +87,13 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
       const Array2d F(f.f1, f.f2);
       v = (v + s.dt * (F - K * (x - xd)) / M) / damping;
       x = x + s.dt * v;
-      const bool moved_off = !footprint_holds(grid, fp, x[1]);
-      if (moved_off) fp = footprint(grid, x[1]);
+      const bool moved_off = !footprint_still_holds(grid, under, x[1]);
+      if (moved_off) under = track_footprint(grid, x[1]);
       const double growth = removal_growth(dt_kb, s.sigma, f.f1, v[1]);
       if (growth > 0) {
-        surface_low = remove_material(surface, fp, x[0], growth);
+        surface_low = remove_material(surface, under.fp, x[0], growth);
       } else if (moved_off) {
-        surface_low = lowest(surface, fp);  // nothing removed: only the footprint changed
+        surface_low = lowest(surface, under.fp);  // nothing removed: only the footprint changed
       }
       if (unstable(x, v, f)) {
         result.fail_reason = FailReason::unstable;

@@ -50,6 +50,21 @@ TEST_F(Contact, AFootprintHoldsExactlyWhileItIsStillTheFootprint) {
     const bool same = at_a.first == at_b.first && at_a.last == at_b.last;
     if (!at_a.empty()) {
       EXPECT_EQ(footprint_holds(grid, at_a, b), same) << a << " -> " << b;
+      EXPECT_EQ(footprint_still_holds(grid, track_footprint(grid, a), b), same) << a << " -> " << b;
+    }
+  }
+}
+
+TEST_F(Contact, TheSureIntervalIsInsideTheExactOne) {
+  for (int i = 0; i < 520; ++i) {
+    for (double x2 : {i * s.dx, grid.centre(i % grid.cells) + s.w / 2, i * s.dx + 3.3e-6}) {
+      const TrackedFootprint t = track_footprint(grid, x2);
+      if (t.fp.empty()) continue;
+      for (double probe : {t.sure_lo + 1e-13, t.sure_hi - 1e-13, (t.sure_lo + t.sure_hi) / 2}) {
+        if (probe > t.sure_lo && probe < t.sure_hi) {
+          EXPECT_TRUE(footprint_holds(grid, t.fp, probe)) << x2 << " probe " << probe;
+        }
+      }
     }
   }
 }
