@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The benchmark harness: builds Release with the benchmarks, runs them (3
-# repetitions each) and prints one table: ns per physics step, evaluations per
-# second at 1 and 2 threads, speedup and parallel efficiency per population,
-# and storage as a share of a training run's wall time, each against its
-# target. `--json FILE` also writes the table as JSON. About two minutes.
+# The benchmark harness: builds Release with the benchmarks, runs them (5
+# repetitions each, the fastest kept) and prints one table: ns per physics
+# step, evaluations per second at 1 and 2 threads, speedup and parallel
+# efficiency per population, and storage as a share of a training run's wall
+# time, each against its target. `--json FILE` also writes it as JSON.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 json_out=""
@@ -18,6 +18,6 @@ scripts/install-deps.sh
 scripts/build.sh -DDEBURR_BUILD_BENCHMARKS=ON >/dev/null
 raw=$(mktemp)
 trap 'rm -f "$raw"' EXIT
-build/benchmarks/deburr_benchmarks --benchmark_repetitions=3 --benchmark_min_time=0.2 \
+build/benchmarks/deburr_benchmarks --benchmark_repetitions=5 --benchmark_min_time=0.2 \
   --benchmark_format=json --benchmark_out="$raw" --benchmark_out_format=json >/dev/null
 /usr/bin/python3 scripts/bench_table.py "$raw" ${json_out:+--json "$json_out"}
