@@ -111,11 +111,8 @@ int run_explain(const ExplainOptions& o) {
   const int cases = static_cast<int>(run.case_names.size());
   std::optional<StoredIndividual> chosen;
   if (o.gen) {
-    std::vector<StoredIndividual> generation = store.individuals(run.id, *o.gen, cases);
-    if (generation.empty())
-      throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
-    chosen = *std::max_element(generation.begin(), generation.end(),
-                               [](const auto& a, const auto& b) { return a.fitness < b.fitness; });
+    chosen = store.best_of_generation(run.id, *o.gen, cases);
+    if (!chosen) throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
   } else {
     chosen = store.best_individual(run.id, cases);
     if (!chosen) throw InputError(fmt::format("run {} has no stored generation yet", run.id));

@@ -36,11 +36,8 @@ Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) 
     return best->genes;
   }
   if (from == "initial") {
-    std::vector<StoredIndividual> initial = store.individuals(run.id, 0, cases);
-    if (initial.empty()) throw InputError(fmt::format("run {} has no generation 0 yet", run.id));
-    auto best = std::max_element(initial.begin(), initial.end(), [](const auto& a, const auto& b) {
-      return a.fitness < b.fitness;  // the first of the best
-    });
+    std::optional<StoredIndividual> best = store.best_of_generation(run.id, 0, cases);
+    if (!best) throw InputError(fmt::format("run {} has no generation 0 yet", run.id));
     return best->genes;
   }
   return load_genes_file(from);

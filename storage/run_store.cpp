@@ -442,6 +442,14 @@ std::vector<RefinementPoint> RunStore::refinement_points(std::int64_t refinement
   return points;
 }
 
+std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, int gen,
+                                                             int case_count) {
+  std::vector<StoredIndividual> generation = individuals(run, gen, case_count);
+  if (generation.empty()) return std::nullopt;
+  return *std::max_element(generation.begin(), generation.end(),
+                           [](const auto& a, const auto& b) { return a.fitness < b.fitness; });
+}
+
 GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
   Statement select = db_.prepare("SELECT " + std::string(kGenerationColumns) +
                                  ", optimizer_state FROM generations WHERE run_id = ? AND gen = ?");

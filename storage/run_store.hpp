@@ -129,6 +129,9 @@ class RunStore {
   // The best individual over all generations (the first of the best).
   std::optional<StoredIndividual> best_individual(std::int64_t run, int case_count);
 
+  // The best individual of generation `gen` (the first of the best), if stored.
+  std::optional<StoredIndividual> best_of_generation(std::int64_t run, int gen, int case_count);
+
   // Adds a refinement of a run with status running; returns its id.
   std::int64_t create_refinement(const NewRefinement& refinement);
 
