@@ -131,14 +131,4 @@ Case load_profile_case(const std::string& path, const Settings& settings) {
   return parse_profile_case(text.str(), path, settings);
 }
 
-Case make_case(const std::string& name_or_path, const Settings& settings) {
-  auto it = std::find(kBuiltinNames.begin(), kBuiltinNames.end(), name_or_path);
-  if (it != kBuiltinNames.end()) return make_builtin_case(name_or_path, settings);
-  if (!std::filesystem::exists(name_or_path)) {
-    throw InputError("unknown case '" + name_or_path +
-                     "': use case1, case2, case3 or the path of a profile CSV file");
-  }
-  return load_profile_case(name_or_path, settings);
-}
-
 }  // namespace deburr

@@ -48,7 +48,4 @@ Case load_profile_case(const std::string& path, const Settings& settings);
 // The same from text already read (`source` names it in errors).
 Case parse_profile_case(std::string_view text, const std::string& source, const Settings& settings);
 
-// A built-in case name or, failing that, a profile file path.
-Case make_case(const std::string& name_or_path, const Settings& settings);
-
 }  // namespace deburr

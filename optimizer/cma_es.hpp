@@ -31,14 +31,12 @@ class CmaEs : public Optimizer {
  public:
   CmaEs(const CmaesConfig& config, std::uint64_t seed, std::span<const Genes> initial);
 
-  std::string_view name() const override { return "cmaes"; }
   Proposal ask() override;
   void tell(std::span<const double> fitness) override;
   nlohmann::json save_state() const override;
   void restore(int generation, std::span<const Genes> population, std::span<const double> fitness,
                const nlohmann::json& state) override;
 
-  double sigma() const { return sigma_; }
   const Eigen::VectorXd& mean() const { return mean_; }
 
  private:

@@ -38,7 +38,6 @@ class EvolutionStrategy : public Optimizer {
   // `initial` is the pool a population is seeded from (Table 1 for the paper).
   EvolutionStrategy(const EsConfig& config, std::uint64_t seed, std::span<const Genes> initial);
 
-  std::string_view name() const override { return "es"; }
   Proposal ask() override;
   void tell(std::span<const double> fitness) override;
   nlohmann::json save_state() const override { return nlohmann::json::object(); }

@@ -6,7 +6,6 @@
 
 #include <nlohmann/json.hpp>
 #include <span>
-#include <string_view>
 #include <vector>
 
 #include "core/rule_layout.hpp"
@@ -24,8 +23,6 @@ struct Proposal {
 class Optimizer {
  public:
   virtual ~Optimizer() = default;
-
-  virtual std::string_view name() const = 0;
 
   // The next generation's population.
   virtual Proposal ask() = 0;
