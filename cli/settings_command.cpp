@@ -42,8 +42,8 @@ int run_settings(bool json) {
 
 void add_settings_command(CLI::App& app, int& exit_code) {
   auto json = std::make_shared<bool>(false);
-  CLI::App* cmd = app.add_subcommand(
-      "settings", "List every setting (name, SPEC default, allowed range, meaning).");
+  CLI::App* cmd =
+      app.add_subcommand("settings", "List every setting (name, default, allowed range, meaning).");
   cmd->add_flag("--json", *json, "Print the list as JSON");
   cmd->callback([json, &exit_code] { exit_code = run_settings(*json); });
 }

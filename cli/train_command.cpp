@@ -132,8 +132,9 @@ void add_train_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand(
       "train",
-      "Train rules with the evolution strategy, storing every generation. Without --config: the "
-      "paper's job (case1, the ten Table-1 chromosomes, 100 generations). SIGINT/SIGTERM finish "
+      "Train rules with the evolution strategy (or CMA-ES: optimizer = \"cmaes\" in a job file), "
+      "storing every generation. Without --config: the paper's job (case1, the ten Table-1 "
+      "chromosomes, 100 generations). SIGINT/SIGTERM finish "
       "the generation in flight, store it and exit with status 130; 'deburr resume' continues.");
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
   cmd->add_option("--db", o->db, "Results database (SQLite), created if missing")
