@@ -90,6 +90,18 @@ def best_of(run):
     return deburr_json(["best", str(run), "--db", DB, "--json"])["fitness"]
 
 
+def evaluation_table(rows, with_min):
+    """Markdown lines of a `deburr evaluate --json` result: rules x cases."""
+    lines = ["| rules | " + " | ".join(CASES) + " | mean |" + (" min |" if with_min else ""),
+             "| --- | " + " | ".join("---" for _ in CASES) + " | --- |" + (" --- |" if with_min else "")]
+    for row in rows:
+        cells = [f"{r['score']:.4f}" if r["fail_reason"] == "none" else f"0 ({r['fail_reason']})"
+                 for r in row["results"]]
+        lines.append(f"| {row['rules']} | " + " | ".join(cells) + f" | {row['mean']:.4f} |" +
+                     (f" {row['min']:.4f} |" if with_min else ""))
+    return lines
+
+
 def spread(values):
     return (statistics.mean(values), statistics.pstdev(values), min(values), max(values))
 
@@ -149,12 +161,7 @@ def main():
                         str(trained["case2"]), "--run", str(trained["case3"]), "--table1", "all",
                         "--cases", ",".join(CASES), "--json"],
                        "trained and initial rules on every case")
-    md.append("| rules | " + " | ".join(CASES) + " | mean |")
-    md.append("| --- | " + " | ".join("---" for _ in CASES) + " | --- |")
-    for row in rows:
-        cells = [f"{r['score']:.4f}" if r["fail_reason"] == "none" else f"0 ({r['fail_reason']})"
-                 for r in row["results"]]
-        md.append(f"| {row['rules']} | " + " | ".join(cells) + f" | {row['mean']:.4f} |")
+    md.extend(evaluation_table(rows, with_min=False))
     best_initial = {c: max(r["results"][i]["score"] for r in rows[3:]) for i, c in enumerate(CASES)}
     beats = all(rows[k]["results"][i]["score"] > best_initial[c]
                 for k in range(3) for i, c in enumerate(CASES))
@@ -231,13 +238,7 @@ def main():
                         "--run", str(trained["case2"]), "--run", str(trained["case3"]),
                         "--cases", ",".join(CASES), "--json"],
                        "rules trained on all cases and on one, on every case")
-    md.append("| rules | " + " | ".join(CASES) + " | mean | min |")
-    md.append("| --- | " + " | ".join("---" for _ in CASES) + " | --- | --- |")
-    for row in rows:
-        cells = [f"{r['score']:.4f}" if r["fail_reason"] == "none" else f"0 ({r['fail_reason']})"
-                 for r in row["results"]]
-        md.append(f"| {row['rules']} | " + " | ".join(cells) +
-                  f" | {row['mean']:.4f} | {row['min']:.4f} |")
+    md.extend(evaluation_table(rows, with_min=True))
 
     elapsed = time.time() - start
     header = [
