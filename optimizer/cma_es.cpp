@@ -30,6 +30,29 @@ nlohmann::json to_json(const Eigen::MatrixXd& m) {
   return std::vector<double>(m.data(), m.data() + m.size());
 }
 
+// C is exactly symmetric (symmetrised before each decomposition): its upper
+// triangle, row by row, is all of it.
+nlohmann::json upper_triangle_json(const Eigen::MatrixXd& m) {
+  std::vector<double> values;
+  for (int i = 0; i < m.rows(); ++i) {
+    for (int j = i; j < m.cols(); ++j) values.push_back(m(i, j));
+  }
+  return values;
+}
+
+Eigen::MatrixXd symmetric_from_json(const nlohmann::json& json, int size) {
+  std::vector<double> values = json.get<std::vector<double>>();
+  if (static_cast<int>(values.size()) != size * (size + 1) / 2) {
+    throw std::invalid_argument("bad CMA-ES state");
+  }
+  Eigen::MatrixXd m(size, size);
+  std::size_t k = 0;
+  for (int i = 0; i < size; ++i) {
+    for (int j = i; j < size; ++j) m(i, j) = m(j, i) = values[k++];
+  }
+  return m;
+}
+
 Eigen::MatrixXd from_json(const nlohmann::json& json, int rows, int cols) {
   std::vector<double> values = json.get<std::vector<double>>();
   if (static_cast<int>(values.size()) != rows * cols)
@@ -139,7 +162,7 @@ void CmaEs::tell(std::span<const double> fitness) {
 nlohmann::json CmaEs::save_state() const {
   return {{"mean", to_json(mean_)},
           {"sigma", sigma_},
-          {"C", to_json(C_)},
+          {"C_upper", upper_triangle_json(C_)},
           {"p_sigma", to_json(p_sigma_)},
           {"p_c", to_json(p_c_)}};
 }
@@ -148,7 +171,7 @@ void CmaEs::restore(int generation, std::span<const Genes>, std::span<const doub
                     const nlohmann::json& state) {
   mean_ = from_json(state.at("mean"), n, 1);
   sigma_ = state.at("sigma").get<double>();
-  C_ = from_json(state.at("C"), n, n);
+  C_ = symmetric_from_json(state.at("C_upper"), n);
   p_sigma_ = from_json(state.at("p_sigma"), n, 1);
   p_c_ = from_json(state.at("p_c"), n, 1);
   decompose();

@@ -7,9 +7,9 @@
 // x = m + sigma B D z, z ~ N(0, I) from the generation's own random stream.
 // Bounds: a sample outside [gene_min, gene_max] is projected onto the box,
 // and the projected point is both evaluated and used in the update, so the
-// distribution learns from what was evaluated. The state (mean, sigma, C and
-// both evolution paths) is saved after every generation, so a resumed run
-// continues exactly.
+// distribution learns from what was evaluated. The state (mean, sigma, the
+// upper triangle of C and both evolution paths) is saved after every
+// generation, so a resumed run continues exactly.
 #pragma once
 
 #include <Eigen/Core>
