@@ -173,9 +173,16 @@ int run_best(const QueryOptions& o) {
   return 0;
 }
 
-int run_export(const QueryOptions& o) {
+int run_export(QueryOptions o) {
+  if (o.json) {
+    if (!o.format.empty() && o.format != "json") {
+      throw InputError("--json and --format " + o.format + " contradict each other: choose one");
+    }
+    o.format = "json";
+  }
   if (o.format != "csv" && o.format != "json") {
-    throw InputError("--format must be csv or json, not '" + o.format + "'");
+    throw InputError(o.format.empty() ? "choose the output: --format csv, --format json or --json"
+                                      : "--format must be csv or json, not '" + o.format + "'");
   }
   Database db(o.db, Database::Access::read);
   RunStore store(db);
@@ -252,9 +259,9 @@ void add_query_commands(CLI::App& app, int& exit_code) {
       app, "export", "Every individual of a run (or of one generation) with its genes and results.",
       exported, true);
   export_cmd->add_option("--gen", exported->gen, "Only this generation");
-  export_cmd
-      ->add_option("--format", exported->format, "csv (one row per individual and case) or json")
-      ->required();
+  export_cmd->add_option("--format", exported->format,
+                         "csv (one row per individual and case) or json");
+  export_cmd->add_flag("--json", exported->json, "The same as --format json");
   export_cmd->callback([exported, &exit_code] { exit_code = run_export(*exported); });
 }
 

@@ -100,6 +100,7 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
   test::CommandResult one_gen =
       run_deburr({"export", "1", "--db", path, "--gen", "10", "--format", "json"});
   EXPECT_EQ(nlohmann::json::parse(one_gen.out)["individuals"].size(), 20u);
+  EXPECT_EQ(run_deburr({"export", "1", "--db", path, "--gen", "10", "--json"}).out, one_gen.out);
 
   for (std::vector<std::string> bad : {std::vector<std::string>{"show", "99", "--db", path},
                                        {"show", "1", "--gen", "50", "--db", path},
