@@ -35,11 +35,16 @@ def main():
     context, b = fastest(args.raw)
     rows = []  # (measure, value, target, met)
 
+    def spread(name):
+        """Slowest minus fastest repetition, as a share of the fastest."""
+        return f"spread {b[name]['spread'] / b[name]['ms']:.1%}"
+
     for case in ("case1", "case2", "case3"):
         e = b[f"BM_Evaluate/{case}"]
         ns = 1e9 / e["steps_per_s"]
-        rows.append((f"ns per physics step ({case}, one evaluation {e['ms']:.2f} ms)", f"{ns:.1f}",
-                     "as low as the model allows", None))
+        rows.append((f"ns per physics step ({case}, one evaluation {e['ms']:.2f} ms)",
+                     f"{ns:.1f} ({spread(f'BM_Evaluate/{case}')})", "as low as the model allows",
+                     None))
     rows.append(("ns per control step (rule inference, 8 tables)",
                  f"{b['BM_ControlStep']['ms'] * 1e6:.1f}", "", None))
     for population, target in ((10, 0.85), (100, 0.95), (1000, 0.95)):
@@ -48,7 +53,9 @@ def main():
         speedup = one["ms"] / two["ms"]
         efficiency = speedup / 2
         rows.append((f"population {population}: evaluations/s at 1 / 2 threads",
-                     f"{one['evals_per_s']:.0f} / {two['evals_per_s']:.0f}", "", None))
+                     f"{one['evals_per_s']:.0f} / {two['evals_per_s']:.0f} "
+                     f"({spread(f'BM_Generation/population:{population}/threads:2/real_time')})",
+                     "", None))
         rows.append((f"population {population}: speedup, parallel efficiency",
                      f"{speedup:.3f}, {efficiency:.1%}", f">= {target:.0%}",
                      efficiency >= target))
