@@ -44,9 +44,10 @@ int run_session(RunStore& store, std::int64_t run, const Job& job, const Session
     spdlog::info("run {}: continuing after generation {} ({} stored)", run, stored.back().gen,
                  stored.size());
   }
+  std::vector<std::string> case_names;
+  for (const CaseSpec& c : job.cases) case_names.push_back(c.name);
   spdlog::info("run {}: {} on {} with {} thread(s)", run, job.optimizer,
-               fmt::join(store.find_run(std::to_string(run)).case_names, ", "),
-               evaluator.threads());
+               fmt::join(case_names, ", "), evaluator.threads());
 
   RunRecorder recorder(store, run);
   ProgressLine progress(job.stop.max_generations, isatty(STDERR_FILENO) == 1);
@@ -76,6 +77,13 @@ int run_session(RunStore& store, std::int64_t run, const Job& job, const Session
   progress.end_line();
 
   const std::vector<GenerationSummary> generations = store.generations(run);
+  if (generations.empty()) {  // interrupted before the first generation
+    std::cerr << fmt::format(
+        "deburr: interrupted before generation 0; start it again with: "
+        "deburr resume {} --db {}\n",
+        run, options.db_path);
+    return 130;
+  }
   const double initial = generations.front().best;
   const double best = trainer.best_so_far().value_or(initial);
   std::cout << fmt::format(
