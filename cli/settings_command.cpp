@@ -30,10 +30,9 @@ int run_settings(bool json) {
   }
   std::cout << fmt::format("{:<11} {:>10}  {:<20} {}\n", "name", "default", "range", "meaning");
   for (const SettingField& field : setting_fields()) {
-    std::string range = std::string(field.min_exclusive ? "(" : "[") + format_number(field.min) +
-                        ", " + format_number(field.max) + "]";
     std::cout << fmt::format("{:<11} {:>10}  {:<20} {}\n", field.name,
-                             format_number(setting_value(defaults, field)), range, field.help);
+                             format_number(setting_value(defaults, field)), range_text(field),
+                             field.help);
   }
   return 0;
 }

@@ -4,15 +4,14 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <thread>
 
 #include "cli/commands.hpp"
 #include "cli/training_session.hpp"
 #include "core/input_error.hpp"
+#include "core/text_file.hpp"
 #include "optimizer/job.hpp"
 #include "storage/run_store.hpp"
 
@@ -35,17 +34,10 @@ struct TrainOptions {
   bool print_default_job = false;
 };
 
-std::string read_whole_file(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
 // The job as the user gave it: the job file's text and the flags that
 // override it.
 std::string job_as_given(const TrainOptions& o) {
-  std::string given = o.config.empty() ? "" : read_whole_file(o.config);
+  std::string given = o.config.empty() ? "" : read_text_file(o.config, "job file");
   std::string flags;
   if (o.threads) flags += fmt::format(" --threads {}", *o.threads);
   if (o.name) flags += fmt::format(" --name '{}'", *o.name);

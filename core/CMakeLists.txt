@@ -11,6 +11,7 @@ add_library(deburr_core
   score.cpp
   settings.cpp
   simulator.cpp
+  text_file.cpp
 )
 target_include_directories(deburr_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(deburr_core PUBLIC Eigen3::Eigen)

@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "input_error.hpp"
 #include "numbers.hpp"
+#include "text_file.hpp"
 
 namespace deburr {
 
@@ -122,13 +120,7 @@ Case parse_profile_case(std::string_view text, const std::string& source,
 }
 
 Case load_profile_case(const std::string& path, const Settings& settings) {
-  std::ifstream file(path);
-  if (!file || std::filesystem::is_directory(path))
-    throw InputError("cannot read profile '" + path + "': check the path");
-  std::stringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw InputError("cannot read profile '" + path + "'");
-  return parse_profile_case(text.str(), path, settings);
+  return parse_profile_case(read_text_file(path, "profile"), path, settings);
 }
 
 }  // namespace deburr

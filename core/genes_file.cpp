@@ -1,11 +1,8 @@
 #include "genes_file.hpp"
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include "input_error.hpp"
 #include "numbers.hpp"
+#include "text_file.hpp"
 
 namespace deburr {
 
@@ -28,13 +25,7 @@ Genes parse_genes(std::string_view text, const std::string& source) {
 }
 
 Genes load_genes_file(const std::string& path) {
-  std::ifstream file(path);
-  if (!file || std::filesystem::is_directory(path)) {
-    throw InputError("cannot read genes file '" + path + "': check the path");
-  }
-  std::stringstream text;
-  text << file.rdbuf();
-  return parse_genes(text.str(), path);
+  return parse_genes(read_text_file(path, "genes file"), path);
 }
 
 }  // namespace deburr

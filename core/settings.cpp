@@ -75,10 +75,14 @@ const SettingField kFields[] = {
     {"tol", &Settings::tol, 0, 1, false, "distance from the line that counts as on it [m]"},
 };
 
+}  // namespace
+
 std::string range_text(const SettingField& field) {
   return (field.min_exclusive ? "(" : "[") + format_number(field.min) + ", " +
          format_number(field.max) + "]";
 }
+
+namespace {
 
 bool in_range(const SettingField& field, double value) {
   bool above_min = field.min_exclusive ? value > field.min : value >= field.min;

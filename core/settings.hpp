@@ -97,6 +97,9 @@ void apply_setting(Settings& settings, std::string_view name, std::string_view v
 // Parses "name=value" and applies it as above.
 void apply_assignment(Settings& settings, std::string_view assignment);
 
+// The field's allowed range, e.g. "(0, 0.01]" or "[0, 1]".
+std::string range_text(const SettingField& field);
+
 // The current value of a field, as a double.
 double setting_value(const Settings& settings, const SettingField& field);
 

@@ -3,11 +3,10 @@
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
-#include <fstream>
-#include <sstream>
 
 #include "core/input_error.hpp"
 #include "core/numbers.hpp"
+#include "core/text_file.hpp"
 
 namespace deburr {
 
@@ -132,16 +131,6 @@ std::string read_string(const toml::node& node, const std::string& name,
   std::optional<std::string> value = node.value<std::string>();
   if (!value) throw InputError(where(source, node) + ": " + name + " must be a string");
   return *value;
-}
-
-std::string read_text_file(const std::filesystem::path& path, const std::string& what) {
-  std::ifstream file(path);
-  if (!file || std::filesystem::is_directory(path)) {
-    throw InputError("cannot read " + what + " '" + path.string() + "': check the path");
-  }
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
 }
 
 void read_top_level(Job& job, const toml::table& root, const std::string& source,
