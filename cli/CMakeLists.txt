@@ -13,6 +13,7 @@ add_executable(deburr
   query_commands.cpp
   refine_command.cpp
   rules_view.cpp
+  run_lookup.cpp
   settings_command.cpp
   settings_options.cpp
   simulate_command.cpp

@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/output.hpp"
+#include "cli/run_lookup.hpp"
 #include "cli/table1_option.hpp"
 #include "core/genes_file.hpp"
 #include "core/input_error.hpp"
@@ -57,12 +58,10 @@ std::vector<RuleRow> rule_rows(const EvaluateOptions& o) {
     RunStore store(db);
     for (const std::string& name : o.runs) {
       const RunInfo run = store.find_run(name);
-      std::optional<StoredIndividual> best =
-          store.best_individual(run.id, static_cast<int>(run.case_names.size()));
-      if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
       Settings settings = job_from_json(nlohmann::json::parse(run.job_resolved)).settings;
       for (const std::string& a : o.assignments) apply_assignment(settings, a);
-      rows.push_back({fmt::format("run {} ({})", run.id, run.name), best->genes, settings});
+      rows.push_back(
+          {fmt::format("run {} ({})", run.id, run.name), best_of_run(store, run).genes, settings});
     }
   }
   for (const std::string& file : o.genes_files)

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/run_lookup.hpp"
 #include "core/input_error.hpp"
 #include "core/rule_base.hpp"
 #include "optimizer/job.hpp"
@@ -108,32 +109,25 @@ int run_explain(const ExplainOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
   const RunInfo run = store.find_run(o.run);
-  const int cases = static_cast<int>(run.case_names.size());
-  std::optional<StoredIndividual> chosen;
-  if (o.gen) {
-    chosen = store.best_of_generation(run.id, *o.gen, cases);
-    if (!chosen) throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
-  } else {
-    chosen = store.best_individual(run.id, cases);
-    if (!chosen) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
-  }
+  const StoredIndividual chosen =
+      o.gen ? best_of_generation(store, run, *o.gen) : best_of_run(store, run);
   const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));
   const Problem problem = make_problem(job);
   ThreadPoolEvaluator evaluator(problem, o.threads);
-  const InfluenceReport report = rule_influence(problem, evaluator, chosen->genes, o.shift,
+  const InfluenceReport report = rule_influence(problem, evaluator, chosen.genes, o.shift,
                                                 job.settings.gene_min, job.settings.gene_max);
   const RuleBase rules(job.settings);
 
   std::vector<Statement> statements;
   for (int t = 0; t < kTableCount; ++t) {
     for (int r = 0; r < rule_tables()[t].regions; ++r) {
-      statements.push_back(rule_statement(rules, chosen->genes, job.settings, t, r));
+      statements.push_back(rule_statement(rules, chosen.genes, job.settings, t, r));
     }
   }
   if (o.json) {
     nlohmann::json out = {{"run", run.id},
-                          {"gen", chosen->gen},
-                          {"idx", chosen->idx},
+                          {"gen", chosen.gen},
+                          {"idx", chosen.idx},
                           {"fitness", report.fitness},
                           {"shift", o.shift}};
     for (const RuleInfluence& r : report.rules) {
@@ -148,7 +142,7 @@ int run_explain(const ExplainOptions& o) {
     return 0;
   }
   std::cout << fmt::format("run {} ({}), generation {} individual {}: fitness {:.6f} on {}\n\n",
-                           run.id, run.name, chosen->gen, chosen->idx, report.fitness,
+                           run.id, run.name, chosen.gen, chosen.idx, report.fitness,
                            fmt::join(run.case_names, ", "));
   std::cout << fmt::format(
       "Influence: fitness change when a rule's consequents move by ±{:g} table units\n", o.shift);

@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/output.hpp"
 #include "cli/rules_view.hpp"
+#include "cli/run_lookup.hpp"
 #include "core/input_error.hpp"
 #include "optimizer/job.hpp"
 #include "storage/run_store.hpp"
@@ -151,25 +152,23 @@ int run_best(const QueryOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
   const RunInfo run = store.find_run(o.run);
-  std::optional<StoredIndividual> best =
-      store.best_individual(run.id, static_cast<int>(run.case_names.size()));
-  if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
+  const StoredIndividual best = best_of_run(store, run);
   const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));
   if (o.json) {
-    nlohmann::json out = individual_json(*best, run);
+    nlohmann::json out = individual_json(best, run);
     out["run"] = run.id;
-    if (o.rules) out["rules"] = rule_tables_json(best->genes, job.settings);
+    if (o.rules) out["rules"] = rule_tables_json(best.genes, job.settings);
     std::cout << out.dump() << '\n';
     return 0;
   }
   std::cout << fmt::format("run {} ({}): best fitness {:.6f}, generation {}, individual {}\n",
-                           run.id, run.name, best->fitness, best->gen, best->idx);
+                           run.id, run.name, best.fitness, best.gen, best.idx);
   std::cout << "  " << result_table_header("case") << '\n';
-  for (std::size_t c = 0; c < best->results.size(); ++c) {
-    std::cout << "  " << result_table_row(run.case_names[c], best->results[c]) << '\n';
+  for (std::size_t c = 0; c < best.results.size(); ++c) {
+    std::cout << "  " << result_table_row(run.case_names[c], best.results[c]) << '\n';
   }
-  std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best->genes, " ")) << '\n';
-  if (o.rules) std::cout << '\n' << rule_tables_text(best->genes, job.settings);
+  std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best.genes, " ")) << '\n';
+  if (o.rules) std::cout << '\n' << rule_tables_text(best.genes, job.settings);
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/run_lookup.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/genes_file.hpp"
 #include "core/input_error.hpp"
@@ -29,17 +30,8 @@ struct RefineOptions {
 
 // The chromosome a refinement starts from, and its fitness if stored.
 Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) {
-  const int cases = static_cast<int>(run.case_names.size());
-  if (from == "best") {
-    std::optional<StoredIndividual> best = store.best_individual(run.id, cases);
-    if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
-    return best->genes;
-  }
-  if (from == "initial") {
-    std::optional<StoredIndividual> best = store.best_of_generation(run.id, 0, cases);
-    if (!best) throw InputError(fmt::format("run {} has no generation 0 yet", run.id));
-    return best->genes;
-  }
+  if (from == "best") return best_of_run(store, run).genes;
+  if (from == "initial") return best_of_generation(store, run, 0).genes;
   return load_genes_file(from);
 }
 

@@ -1,0 +1,26 @@
+#include "run_lookup.hpp"
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+
+namespace deburr::cli {
+
+StoredIndividual best_of_run(RunStore& store, const RunInfo& run) {
+  std::optional<StoredIndividual> best =
+      store.best_individual(run.id, static_cast<int>(run.case_names.size()));
+  if (!best) throw InputError(fmt::format("run {} has no stored generation yet", run.id));
+  return *best;
+}
+
+StoredIndividual best_of_generation(RunStore& store, const RunInfo& run, int gen) {
+  std::optional<StoredIndividual> best =
+      store.best_of_generation(run.id, gen, static_cast<int>(run.case_names.size()));
+  if (!best) {
+    throw InputError(
+        fmt::format("run {} has no generation {} ({} stored)", run.id, gen, run.generations));
+  }
+  return *best;
+}
+
+}  // namespace deburr::cli
