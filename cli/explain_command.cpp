@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/rules_view.hpp"
 #include "cli/run_lookup.hpp"
 #include "core/input_error.hpp"
 #include "core/rule_base.hpp"
@@ -64,15 +65,15 @@ Statement rule_statement(const RuleBase& rules, const Genes& genes, const Settin
   const RuleTableLayout& table = rule_tables()[t];
   const DisplayUnit in = input_unit(table.input), out = output_unit(table);
   const std::string var(input_name(table.input));
-  std::span<const double> b = table.boundaries();
   auto x = [&](double v) { return fmt::format("{:g}", v * in.factor); };
   std::string condition;
   if (r == 0) {
-    condition = fmt::format("{} < {} {}", var, x(b[0]), in.unit);
+    condition = fmt::format("{} < {} {}", var, x(table.upper(r)), in.unit);
   } else if (r + 1 == table.regions) {
-    condition = fmt::format("{} >= {} {}", var, x(b[r - 1]), in.unit);
+    condition = fmt::format("{} >= {} {}", var, x(table.lower(r)), in.unit);
   } else {
-    condition = fmt::format("{} in [{}, {}) {}", var, x(b[r - 1]), x(b[r]), in.unit);
+    condition =
+        fmt::format("{} in [{}, {}) {}", var, x(table.lower(r)), x(table.upper(r)), in.unit);
   }
   const double consequent = genes[table.first_gene + r];
   const double change = consequent * settings.scales()[t];
@@ -95,8 +96,8 @@ Statement rule_statement(const RuleBase& rules, const Genes& genes, const Settin
           {{"table", table.name},
            {"rule", r + 1},
            {"input", var},
-           {"lower", r == 0 ? nlohmann::json(nullptr) : nlohmann::json(b[r - 1])},
-           {"upper", r + 1 == table.regions ? nlohmann::json(nullptr) : nlohmann::json(b[r])},
+           {"lower", bound_json(table.lower(r))},
+           {"upper", bound_json(table.upper(r))},
            {"blend_intervals", edges},
            {"table_units", consequent},
            {"si", change},

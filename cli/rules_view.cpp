@@ -30,12 +30,9 @@ struct Region {
 
 std::vector<Region> regions(const RuleTableLayout& table, const Genes& genes, double scale) {
   std::vector<Region> out;
-  std::span<const double> b = table.boundaries();
   for (int r = 0; r < table.regions; ++r) {
-    double lower = r == 0 ? -INFINITY : b[r - 1];
-    double upper = r + 1 == table.regions ? INFINITY : b[r];
     double value = genes[table.first_gene + r];
-    out.push_back({lower, upper, value, value * scale});
+    out.push_back({table.lower(r), table.upper(r), value, value * scale});
   }
   return out;
 }
@@ -60,6 +57,10 @@ std::string rule_tables_text(const Genes& genes, const Settings& settings) {
   return text;
 }
 
+nlohmann::json bound_json(double bound) {
+  return std::isinf(bound) ? nlohmann::json(nullptr) : nlohmann::json(bound);
+}
+
 nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings) {
   nlohmann::json out = nlohmann::json::array();
   for (int t = 0; t < kTableCount; ++t) {
@@ -69,11 +70,10 @@ nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings) {
                             {"scale", settings.scales()[t]},
                             {"unit", table.si_unit}};
     for (const Region& r : regions(table, genes, settings.scales()[t])) {
-      entry["regions"].push_back(
-          {{"lower", std::isinf(r.lower) ? nlohmann::json(nullptr) : nlohmann::json(r.lower)},
-           {"upper", std::isinf(r.upper) ? nlohmann::json(nullptr) : nlohmann::json(r.upper)},
-           {"table_units", r.table_value},
-           {"si", r.si_value}});
+      entry["regions"].push_back({{"lower", bound_json(r.lower)},
+                                  {"upper", bound_json(r.upper)},
+                                  {"table_units", r.table_value},
+                                  {"si", r.si_value}});
     }
     out.push_back(entry);
   }

@@ -14,4 +14,7 @@ std::string rule_tables_text(const Genes& genes, const Settings& settings);
 
 nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings);
 
+// A region bound as JSON: the number, or null for an open end (±inf).
+nlohmann::json bound_json(double bound);
+
 }  // namespace deburr::cli

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -32,6 +33,13 @@ struct RuleTableLayout {
   std::array<double, kMaxRegions - 1> bounds;  // ascending boundaries; regions-1 used
 
   std::span<const double> boundaries() const { return {bounds.data(), std::size_t(regions - 1)}; }
+  // Region r's bounds, lower inclusive; -inf and inf at the open ends.
+  double lower(int r) const {
+    return r == 0 ? -std::numeric_limits<double>::infinity() : bounds[r - 1];
+  }
+  double upper(int r) const {
+    return r + 1 == regions ? std::numeric_limits<double>::infinity() : bounds[r];
+  }
 };
 
 // The eight tables in chromosome order.

@@ -49,10 +49,8 @@ TEST(Table1, EmbeddedTableEqualsThePapersCsv) {
     EXPECT_EQ(f[0], layout.name) << line;
     EXPECT_EQ(std::stoi(f[1]), region + 1) << line;
     EXPECT_EQ(f[2], input_name(layout.input)) << line;
-    double lower = region == 0 ? -INFINITY : layout.boundaries()[region - 1];
-    double upper = region + 1 == layout.regions ? INFINITY : layout.boundaries()[region];
-    EXPECT_EQ(bound(f[3]), lower) << line;
-    EXPECT_EQ(bound(f[4]), upper) << line;
+    EXPECT_EQ(bound(f[3]), layout.lower(region)) << line;
+    EXPECT_EQ(bound(f[4]), layout.upper(region)) << line;
     for (int c = 0; c < kTable1Count; ++c) {
       EXPECT_EQ(parse_finite(f[5 + c]).value(), table1_chromosome(c)[gene])
           << line << " chromosome " << c + 1;
