@@ -2,8 +2,7 @@
 // case), as a training run does after every generation.
 #include <benchmark/benchmark.h>
 
-#include <filesystem>
-
+#include "benchmarks/temporary_database.hpp"
 #include "optimizer/generation_record.hpp"
 #include "storage/run_store.hpp"
 
@@ -30,9 +29,8 @@ GenerationRecord synthetic_generation(int population) {
 }
 
 void BM_StoreGeneration(benchmark::State& state) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "deburr-bench-store.db").string();
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  const TemporaryDatabase file("deburr-bench-store.db");
+  const std::string& path = file.path();
   Database db(path, Database::Access::write);
   RunStore store(db);
   const std::int64_t run = store.create_run({"bench", "es", 1, "", "{}", {"case1"}, "bench", 1});
@@ -43,16 +41,14 @@ void BM_StoreGeneration(benchmark::State& state) {
   }
   state.counters["individuals_per_s"] = benchmark::Counter(
       static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
 }
 
 // What `deburr resume` does before it trains: open the file, find the run,
 // read its generation history and load the last generation in full (a run of
 // 101 generations of 10).
 void BM_OpenRunForResume(benchmark::State& state) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "deburr-bench-resume.db").string();
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  const TemporaryDatabase file("deburr-bench-resume.db");
+  const std::string& path = file.path();
   {
     Database db(path, Database::Access::write);
     RunStore store(db);
@@ -67,7 +63,6 @@ void BM_OpenRunForResume(benchmark::State& state) {
     const std::vector<GenerationSummary> history = store.generations(info.id);
     benchmark::DoNotOptimize(store.load_generation(info.id, history.back().gen, 1));
   }
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
 }
 BENCHMARK(BM_OpenRunForResume)->Unit(benchmark::kMicrosecond);
 

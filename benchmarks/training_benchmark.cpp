@@ -4,8 +4,7 @@
 // observer at all. The difference of the two wall times is storage's cost.
 #include <benchmark/benchmark.h>
 
-#include <filesystem>
-
+#include "benchmarks/temporary_database.hpp"
 #include "optimizer/training.hpp"
 #include "storage/run_recorder.hpp"
 
@@ -18,11 +17,11 @@ void BM_Training(benchmark::State& state) {
   job.es.population = static_cast<int>(state.range(1));
   job.stop.max_generations = 1000 / job.es.population;
   const Problem problem = make_problem(job);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "deburr-bench-train.db").string();
+  const TemporaryDatabase file("deburr-bench-train.db");
+  const std::string& path = file.path();
   double store_seconds = 0;
   for (auto _ : state) {
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+    file.remove();
     std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
     ThreadPoolEvaluator evaluator(problem, 2);
     Trainer trainer(*optimizer, evaluator, problem, job.stop);
@@ -42,7 +41,6 @@ void BM_Training(benchmark::State& state) {
   }
   state.counters["writer_s"] =
       benchmark::Counter(store_seconds, benchmark::Counter::kAvgIterations);
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
 }
 
 BENCHMARK(BM_Training)
