@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "cli/run_lookup.hpp"
 #include "cli/table1_option.hpp"
@@ -24,7 +25,7 @@ struct EvaluateOptions {
   std::vector<std::string> table1;
   std::string cases = "case1,case2,case3";
   std::vector<std::string> assignments;
-  std::string db = "deburr.db";
+  std::string db = kDefaultDatabase;
   int threads = 0;
   bool json = false;
 };
@@ -133,9 +134,8 @@ void add_evaluate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--cases", o->cases, "Comma-separated cases: built-in names or profile CSV paths")
       ->capture_default_str();
   cmd->add_option("--set", o->assignments, "Override a setting, e.g. --set Ke1=1e5 (repeatable)");
-  cmd->add_option("--db", o->db, "Results database, for --run")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: one per core)")
-      ->check(CLI::Range(0, 1024));
+  add_db_option(cmd, o->db, "Results database, for --run");
+  add_threads_option(cmd, o->threads);
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->callback([o, &exit_code] { exit_code = run_evaluate(*o); });
 }

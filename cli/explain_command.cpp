@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "cli/rules_view.hpp"
 #include "cli/run_lookup.hpp"
 #include "core/input_error.hpp"
@@ -21,7 +22,7 @@ namespace {
 
 struct ExplainOptions {
   std::string run;
-  std::string db = "deburr.db";
+  std::string db = kDefaultDatabase;
   std::optional<int> gen;
   double shift = 3;
   int threads = 0;
@@ -168,11 +169,10 @@ void add_explain_command(CLI::App& app, int& exit_code) {
                          "The best rules of a run as readable statements, ranked by influence: the "
                          "fitness change when each rule (and each whole table) moves by ±shift.");
   cmd->add_option("RUN", o->run, "Run id or name")->required();
-  cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  add_db_option(cmd, o->db);
   cmd->add_option("--gen", o->gen, "Explain the best of this generation (default: of the run)");
   cmd->add_option("--shift", o->shift, "Perturbation [table units]")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: one per core)")
-      ->check(CLI::Range(0, 1024));
+  add_threads_option(cmd, o->threads);
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->callback([o, &exit_code] { exit_code = run_explain(*o); });
 }

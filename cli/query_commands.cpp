@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "cli/rules_view.hpp"
 #include "cli/run_lookup.hpp"
@@ -18,7 +19,7 @@ namespace deburr::cli {
 namespace {
 
 struct QueryOptions {
-  std::string db = "deburr.db";
+  std::string db = kDefaultDatabase;
   std::string run;
   std::optional<int> gen;
   bool json = false;
@@ -221,7 +222,7 @@ int run_export(QueryOptions o) {
 CLI::App* add_query(CLI::App& app, const std::string& name, const std::string& help,
                     std::shared_ptr<QueryOptions> o, bool takes_run) {
   CLI::App* cmd = app.add_subcommand(name, help);
-  cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  add_db_option(cmd, o->db);
   if (takes_run)
     cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
   return cmd;

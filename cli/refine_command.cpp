@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "cli/run_lookup.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/genes_file.hpp"
@@ -22,7 +23,7 @@ namespace {
 
 struct RefineOptions {
   std::string run;
-  std::string db = "deburr.db";
+  std::string db = kDefaultDatabase;
   std::string from = "best";
   RefineConfig config;
   int threads = 0;
@@ -113,7 +114,7 @@ std::optional<double> best_at(const Series& s, long evaluations) {
 
 struct CompareOptions {
   std::string run;
-  std::string db = "deburr.db";
+  std::string db = kDefaultDatabase;
   bool json = false;
   bool csv = false;
 };
@@ -181,7 +182,7 @@ void add_refine_commands(CLI::App& app, int& exit_code) {
       "Refine a chromosome of a run with NLopt, maximising the run's fitness within the "
       "gene bounds; every evaluation's best-so-far is stored with the run.");
   refine_cmd->add_option("RUN", o->run, "Run id or name")->required();
-  refine_cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  add_db_option(refine_cmd, o->db);
   refine_cmd
       ->add_option("--from", o->from,
                    "Start: best (of the run), initial (best of generation 0) or a genes file")
@@ -195,8 +196,7 @@ void add_refine_commands(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   refine_cmd->add_option("--seed", o->config.seed, "Seed of the stochastic global algorithms")
       ->capture_default_str();
-  refine_cmd->add_option("--threads", o->threads, "Worker threads (0: one per core)")
-      ->check(CLI::Range(0, 1024));
+  add_threads_option(refine_cmd, o->threads);
   refine_cmd->callback([o, &exit_code] { exit_code = run_refine(*o); });
 
   auto c = std::make_shared<CompareOptions>();
@@ -205,7 +205,7 @@ void add_refine_commands(CLI::App& app, int& exit_code) {
       "The run's optimizer and each of its refinements on one axis: evaluations spent "
       "against the best fitness so far.");
   compare_cmd->add_option("RUN", c->run, "Run id or name")->required();
-  compare_cmd->add_option("--db", c->db, "Results database")->capture_default_str();
+  add_db_option(compare_cmd, c->db);
   compare_cmd->add_flag("--json", c->json, "Every point as JSON");
   compare_cmd->add_flag("--csv", c->csv, "Every point as CSV: series,evaluations,best_so_far");
   compare_cmd->callback([c, &exit_code] { exit_code = run_compare(*c); });

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "cli/training_session.hpp"
 #include "core/input_error.hpp"
 #include "core/text_file.hpp"
@@ -19,11 +20,9 @@ namespace deburr::cli {
 
 namespace {
 
-constexpr const char* kDefaultDb = "deburr.db";
-
 struct TrainOptions {
   std::string config;
-  std::string db = kDefaultDb;
+  std::string db = kDefaultDatabase;
   std::optional<int> threads;
   std::optional<std::string> name;
   std::optional<std::uint64_t> seed;
@@ -86,7 +85,7 @@ bool process_alive(std::int64_t pid) {
 
 struct ResumeOptions {
   std::string run;
-  std::string db = kDefaultDb;
+  std::string db = kDefaultDatabase;
   std::optional<int> threads;
   std::string log_level = "info";
   bool quiet = false;
@@ -129,8 +128,7 @@ void add_train_command(CLI::App& app, int& exit_code) {
       "chromosomes, 100 generations). SIGINT/SIGTERM finish "
       "the generation in flight, store it and exit with status 130; 'deburr resume' continues.");
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
-  cmd->add_option("--db", o->db, "Results database (SQLite), created if missing")
-      ->capture_default_str();
+  add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
   cmd->add_option("--threads", o->threads,
                   "Worker threads (0: one per core); results do not depend on it")
       ->check(CLI::Range(0, 1024));
@@ -154,7 +152,7 @@ void add_resume_command(CLI::App& app, int& exit_code) {
       "Continue an interrupted run from its last stored generation, exactly as if it "
       "had never stopped.");
   cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
-  cmd->add_option("--db", o->db, "Results database")->capture_default_str();
+  add_db_option(cmd, o->db);
   cmd->add_option("--threads", o->threads, "Worker threads (default: as the run had)")
       ->check(CLI::Range(0, 1024));
   add_logging_options(cmd, o->log_level, o->quiet);
