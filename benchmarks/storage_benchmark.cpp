@@ -33,7 +33,8 @@ void BM_StoreGeneration(benchmark::State& state) {
   const std::string& path = file.path();
   Database db(path, Database::Access::write);
   RunStore store(db);
-  const std::int64_t run = store.create_run({"bench", "es", 1, "", "{}", {"case1"}, "bench", 1});
+  const std::int64_t run =
+      store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1});
   GenerationRecord record = synthetic_generation(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     store.write_generation(run, record, 0.0);
@@ -52,7 +53,8 @@ void BM_OpenRunForResume(benchmark::State& state) {
   {
     Database db(path, Database::Access::write);
     RunStore store(db);
-    const std::int64_t run = store.create_run({"bench", "es", 1, "", "{}", {"case1"}, "bench", 1});
+    const std::int64_t run =
+        store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1});
     GenerationRecord record = synthetic_generation(10);
     for (int g = 0; g <= 100; ++g, ++record.generation) store.write_generation(run, record, 0.0);
   }

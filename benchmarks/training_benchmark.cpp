@@ -30,7 +30,8 @@ void BM_Training(benchmark::State& state) {
       Database db(path, Database::Access::write);
       RunStore runs(db);
       RunRecorder recorder(
-          runs, runs.create_run({"bench", "es", job.seed, "", "{}", {"case1"}, "bench", 2}));
+          runs,
+          runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2}));
       GenerationObserver* observers[] = {&recorder};
       trainer.run(observers, interrupt);
       recorder.finish();

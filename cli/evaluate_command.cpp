@@ -109,9 +109,10 @@ int run_evaluate(const EvaluateOptions& o) {
     }
     std::string line = fmt::format("{:<24}", row.label);
     for (const EvaluationResult& r : results) {
-      line +=
-          fmt::format(" {:>22}", r.failed() ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
-                                            : fmt::format("{:.4f}", r.score));
+      line += fmt::format(" {:>22}",
+                          r.failed()
+                              ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
+                              : fmt::format("{:.4f} ({})", r.score, percent_text(r.removed_frac)));
     }
     std::cout << line << fmt::format(" {:>10.4f} {:>10.4f}", mean, min) << '\n';
   }
@@ -125,8 +126,8 @@ void add_evaluate_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<EvaluateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "evaluate",
-      "Score rule bases on several cases: one row per rule base, one column per case "
-      "(a failed pass shows its reason).");
+      "Score rule bases on several cases: one row per rule base, one column per case with the "
+      "score and the burr removed (a failed pass shows its reason).");
   cmd->add_option("--run", o->runs,
                   "The best rules of a run, with the run's settings (repeatable)");
   cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)");

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "core/input_error.hpp"
@@ -27,42 +28,64 @@ void finish_writing(std::ofstream& file, const std::string& path) {
 
 nlohmann::json result_json(const EvaluationResult& r) {
   return {
-      {"score", r.score},           {"score1", r.score1},
-      {"score2", r.score2},         {"position_part", r.position_part},
-      {"force_part", r.force_part}, {"time_term", r.time_term},
-      {"count", r.count},           {"fail_reason", std::string(fail_reason_name(r.fail_reason))},
-      {"max_abs_f1", r.max_abs_f1}, {"max_abs_f2", r.max_abs_f2},
-      {"max_gouge", r.max_gouge},   {"max_burr_left", r.max_burr_left},
+      {"score", r.score},
+      {"score1", r.score1},
+      {"score2", r.score2},
+      {"position_part", r.position_part},
+      {"force_part", r.force_part},
+      {"time_term", r.time_term},
+      {"q", r.q},
+      {"count", r.count},
+      {"fail_reason", std::string(fail_reason_name(r.fail_reason))},
+      {"max_abs_f1", r.max_abs_f1},
+      {"max_abs_f2", r.max_abs_f2},
+      {"max_gouge", r.max_gouge},
+      {"max_burr_left", r.max_burr_left},
+      // NaN (unknown, in a run stored before it was kept) prints as null.
+      {"removed_frac", r.removed_frac},
   };
 }
 
-std::string result_summary(const EvaluationResult& r, double control_period) {
+std::string percent_text(double fraction) {
+  return std::isnan(fraction) ? "-" : fmt::format("{:.1f}%", 100 * fraction);
+}
+
+std::string removal_text(const BurrRemoval& removal) {
+  return fmt::format("burr removed {}, max burr left {:.3f} mm", percent_text(removal.removed_frac),
+                     removal.max_burr_left * 1e3);
+}
+
+std::string result_summary(const EvaluationResult& r, Objective objective, double control_period) {
   std::string text;
-  text += fmt::format("  score          {:.6f}  (position {:.6f} + force {:.6f} + time {:.6f})\n",
-                      r.score, r.position_part, r.force_part, r.time_term);
+  text += fmt::format(
+      "  score          {:.6f}  ({} objective: position {:.6f} + force {:.6f} + "
+      "time {:.6f}; q {:.6f})\n",
+      r.score, objective_name(objective), r.position_part, r.force_part, r.time_term, r.q);
+  text += fmt::format("  burr removed   {}\n", percent_text(r.removed_frac));
+  text += fmt::format("  max burr left  {:.4f} mm\n", r.max_burr_left * 1e3);
+  text += fmt::format("  max gouge      {:.4f} mm\n", r.max_gouge * 1e3);
   text += fmt::format("  score1, score2 {:.6f}, {:.6f}\n", r.score1, r.score2);
   text += fmt::format("  count          {} control instants ({:.2f} s)\n", r.count,
                       r.count * control_period);
   text += fmt::format("  fail reason    {}\n", fail_reason_name(r.fail_reason));
   text += fmt::format("  max |F1|, |F2| {:.4f} N, {:.4f} N\n", r.max_abs_f1, r.max_abs_f2);
-  text += fmt::format("  max gouge      {:.4f} mm\n", r.max_gouge * 1e3);
-  text += fmt::format("  max burr left  {:.4f} mm\n", r.max_burr_left * 1e3);
   return text;
 }
 
 std::string result_table_header(std::string_view first_column) {
-  return fmt::format("{:<12} {:>10} {:>11} {:>10} {:>8} {:>6} {:<12} {:>8} {:>8} {:>9} {:>9}",
-                     first_column, "score", "score1", "score2", "time", "count", "fail_reason",
-                     "|F1| N", "|F2| N", "gouge mm", "burr mm");
+  return fmt::format(
+      "{:<12} {:>10} {:>8} {:>8} {:>9} {:>9} {:>11} {:>10} {:>8} {:>6} {:<12} {:>8} {:>8}",
+      first_column, "score", "q", "removed", "burr mm", "gouge mm", "score1", "score2", "time",
+      "count", "fail_reason", "|F1| N", "|F2| N");
 }
 
 std::string result_table_row(std::string_view first_column, const EvaluationResult& r) {
   return fmt::format(
-      "{:<12} {:>10.4f} {:>11.4f} {:>10.4f} {:>8.4f} {:>6} {:<12} {:>8.3f} {:>8.3f} {:>9.4f} "
-      "{:>9.4f}",
-      first_column, r.score, r.score1, r.score2, r.time_term, r.count,
-      fail_reason_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge * 1e3,
-      r.max_burr_left * 1e3);
+      "{:<12} {:>10.4f} {:>8.4f} {:>8} {:>9.4f} {:>9.4f} {:>11.4f} {:>10.4f} {:>8.4f} {:>6} "
+      "{:<12} {:>8.3f} {:>8.3f}",
+      first_column, r.score, r.q, percent_text(r.removed_frac), r.max_burr_left * 1e3,
+      r.max_gouge * 1e3, r.score1, r.score2, r.time_term, r.count, fail_reason_name(r.fail_reason),
+      r.max_abs_f1, r.max_abs_f2);
 }
 
 void write_trace_csv(const std::string& path, const Trace& trace) {

@@ -7,6 +7,7 @@
 
 #include "core/burr_case.hpp"
 #include "core/evaluation_result.hpp"
+#include "core/settings.hpp"
 #include "core/simulator.hpp"
 
 namespace deburr::cli {
@@ -14,8 +15,15 @@ namespace deburr::cli {
 // Every field of an evaluation result; fail_reason as its name.
 nlohmann::json result_json(const EvaluationResult& result);
 
-// A multi-line readable summary of one evaluation.
-std::string result_summary(const EvaluationResult& result, double control_period);
+// A share as a percentage with one decimal, e.g. "95.3%"; "-" for NaN (unknown).
+std::string percent_text(double fraction);
+
+// "burr removed 95.3%, max burr left 0.012 mm": what to print beside a score.
+std::string removal_text(const BurrRemoval& removal);
+
+// A multi-line readable summary of one evaluation under `objective`.
+std::string result_summary(const EvaluationResult& result, Objective objective,
+                           double control_period);
 
 // The header and the row of a one-line-per-result table.
 std::string result_table_header(std::string_view first_column);

@@ -2,6 +2,7 @@
 // a run is being written to it.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -31,6 +32,7 @@ nlohmann::json run_json(const RunInfo& r) {
   return {{"id", r.id},
           {"name", r.name},
           {"optimizer", r.optimizer},
+          {"objective", r.objective},
           {"status", r.status},
           {"stop_reason", r.stop_reason},
           {"seed", r.seed},
@@ -51,6 +53,8 @@ nlohmann::json generation_json(const GenerationSummary& g) {
           {"mean", g.mean},
           {"stddev", g.stddev},
           {"best_index", g.best_index},
+          {"best_removed_frac", g.best_removed_frac},
+          {"best_max_burr_left", g.best_max_burr_left},
           {"evaluated", g.evaluated},
           {"evaluations", g.evaluations},
           {"wall_seconds", g.wall_seconds},
@@ -83,14 +87,14 @@ int run_runs(const QueryOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  std::cout << fmt::format("{:>4}  {:<16} {:<11} {:<5} {:>5} {:>11} {:>12}  {:<24} {}\n", "id",
-                           "name", "status", "opt", "gens", "evaluations", "best", "started",
-                           "cases");
+  constexpr std::string_view kRow =
+      "{:>4}  {:<16} {:<11} {:<5} {:<9} {:>5} {:>11} {:>12}  {:<24} {}\n";
+  std::cout << fmt::format(kRow, "id", "name", "status", "opt", "objective", "gens", "evaluations",
+                           "best", "started", "cases");
   for (const RunInfo& r : runs) {
-    std::cout << fmt::format("{:>4}  {:<16} {:<11} {:<5} {:>5} {:>11} {:>12}  {:<24} {}\n", r.id,
-                             r.name, r.status, r.optimizer, r.generations, r.evaluations,
-                             r.best ? fmt::format("{:.6f}", *r.best) : "-", r.started_at,
-                             fmt::join(r.case_names, ","));
+    std::cout << fmt::format(kRow, r.id, r.name, r.status, r.optimizer, r.objective, r.generations,
+                             r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
+                             r.started_at, fmt::join(r.case_names, ","));
   }
   return 0;
 }
@@ -133,18 +137,22 @@ int run_show(const QueryOptions& o) {
     return 0;
   }
   std::cout << fmt::format(
-      "run {} ({}): {}{}, {} on {}, seed {}, {} thread(s), deburr {}\n  started {}, {} {}\n",
+      "run {} ({}): {}{}, {} on {}, {} objective, seed {}, {} thread(s), deburr {}\n"
+      "  started {}, {} {}\n",
       run.id, run.name, run.status, run.stop_reason.empty() ? "" : " (" + run.stop_reason + ")",
-      run.optimizer, fmt::join(run.case_names, ", "), run.seed, run.threads, run.program_version,
-      run.started_at, run.ended_at.empty() ? "updated" : "ended",
+      run.optimizer, fmt::join(run.case_names, ", "), run.objective, run.seed, run.threads,
+      run.program_version, run.started_at, run.ended_at.empty() ? "updated" : "ended",
       run.ended_at.empty() ? run.updated_at : run.ended_at);
-  std::cout << fmt::format("{:>5} {:>12} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n", "gen", "best",
-                           "mean", "stddev", "new", "evaluations", "wall s", "store s");
+  constexpr std::string_view kHeader =
+      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n";
+  std::cout << fmt::format(kHeader, "gen", "best", "removed", "burr mm", "mean", "stddev", "new",
+                           "evaluations", "wall s", "store s");
   for (const GenerationSummary& g : generations) {
-    std::cout << fmt::format("{:>5} {:>12.6f} {:>12.6f} {:>10.6f} {:>5} {:>11} {:>9.3f} {:>9}\n",
-                             g.gen, g.best, g.mean, g.stddev, g.evaluated, g.evaluations,
-                             g.wall_seconds,
-                             g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
+    std::cout << fmt::format(
+        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12.6f} {:>10.6f} {:>5} {:>11} {:>9.3f} {:>9}\n", g.gen,
+        g.best, percent_text(g.best_removed_frac), g.best_max_burr_left * 1e3, g.mean, g.stddev,
+        g.evaluated, g.evaluations, g.wall_seconds,
+        g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
   }
   return 0;
 }
@@ -162,8 +170,10 @@ int run_best(const QueryOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  std::cout << fmt::format("run {} ({}): best fitness {:.6f}, generation {}, individual {}\n",
-                           run.id, run.name, best.fitness, best.gen, best.idx);
+  std::cout << fmt::format(
+      "run {} ({}): best fitness {:.6f} ({} objective; {}), generation {}, individual {}\n", run.id,
+      run.name, best.fitness, run.objective, removal_text(burr_removal(best.results)), best.gen,
+      best.idx);
   std::cout << "  " << result_table_header("case") << '\n';
   for (std::size_t c = 0; c < best.results.size(); ++c) {
     std::cout << "  " << result_table_row(run.case_names[c], best.results[c]) << '\n';
@@ -200,18 +210,19 @@ int run_export(QueryOptions o) {
     return 0;
   }
   std::cout << "gen,idx,fitness,carried_from,case,score,score1,score2,position_part,force_part,"
-               "time_term,count,fail_reason,max_abs_f1,max_abs_f2,max_gouge,max_burr_left";
+               "time_term,q,count,fail_reason,max_abs_f1,max_abs_f2,max_gouge,max_burr_left,"
+               "removed_frac";
   for (int g = 1; g <= kGeneCount; ++g) std::cout << ",g" << g;
   std::cout << '\n';
   for (const StoredIndividual& ind : individuals) {
     for (std::size_t c = 0; c < ind.results.size(); ++c) {
       const EvaluationResult& r = ind.results[c];
-      std::cout << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", ind.gen,
-                               ind.idx, ind.fitness,
-                               ind.carried_from ? std::to_string(*ind.carried_from) : "",
-                               run.case_names[c], r.score, r.score1, r.score2, r.position_part,
-                               r.force_part, r.time_term, r.count, fail_reason_name(r.fail_reason),
-                               r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left);
+      std::cout << fmt::format(
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", ind.gen, ind.idx, ind.fitness,
+          ind.carried_from ? std::to_string(*ind.carried_from) : "", run.case_names[c], r.score,
+          r.score1, r.score2, r.position_part, r.force_part, r.time_term, r.q, r.count,
+          fail_reason_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
+          std::isnan(r.removed_frac) ? "" : fmt::format("{}", r.removed_frac));
       for (double gene : ind.genes) std::cout << ',' << fmt::format("{}", gene);
       std::cout << '\n';
     }

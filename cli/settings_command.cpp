@@ -18,12 +18,17 @@ int run_settings(bool json) {
   if (json) {
     nlohmann::json out = nlohmann::json::array();
     for (const SettingField& field : setting_fields()) {
-      out.push_back({{"name", field.name},
-                     {"default", setting_value(defaults, field)},
-                     {"min", field.min},
-                     {"min_exclusive", field.min_exclusive},
-                     {"max", field.max},
-                     {"help", field.help}});
+      nlohmann::json entry = {{"name", field.name}, {"help", field.help}};
+      if (field.is_choice()) {
+        entry["default"] = setting_text(defaults, field);
+        entry["choices"] = field.choices();
+      } else {
+        entry["default"] = setting_value(defaults, field);
+        entry["min"] = field.min;
+        entry["min_exclusive"] = field.min_exclusive;
+        entry["max"] = field.max;
+      }
+      out.push_back(entry);
     }
     std::cout << out.dump() << '\n';
     return 0;
@@ -31,8 +36,7 @@ int run_settings(bool json) {
   std::cout << fmt::format("{:<11} {:>10}  {:<20} {}\n", "name", "default", "range", "meaning");
   for (const SettingField& field : setting_fields()) {
     std::cout << fmt::format("{:<11} {:>10}  {:<20} {}\n", field.name,
-                             format_number(setting_value(defaults, field)), range_text(field),
-                             field.help);
+                             setting_text(defaults, field), range_text(field), field.help);
   }
   return 0;
 }

@@ -69,9 +69,11 @@ int run_simulate(const SimulateOptions& options) {
     nlohmann::json out;
     if (candidates.size() == 1) {
       out = result_json(results.front());
+      out["objective"] = objective_name(settings.objective);
       out["case"] = c.name;
       out["rules"] = candidates.front().label;
     } else {
+      out["objective"] = objective_name(settings.objective);
       out["case"] = c.name;
       for (std::size_t i = 0; i < results.size(); ++i) {
         nlohmann::json entry = result_json(results[i]);
@@ -83,10 +85,10 @@ int run_simulate(const SimulateOptions& options) {
   } else if (candidates.size() == 1) {
     std::cout << fmt::format("{} on {} (softness {}):\n", candidates.front().label, c.name,
                              settings.softness)
-              << result_summary(results.front(), settings.Tc);
+              << result_summary(results.front(), settings.objective, settings.Tc);
   } else {
-    std::cout << fmt::format("Table-1 chromosomes on {} (softness {}):\n", c.name,
-                             settings.softness)
+    std::cout << fmt::format("Table-1 chromosomes on {} (softness {}, {} objective):\n", c.name,
+                             settings.softness, objective_name(settings.objective))
               << result_table_header("rules") << '\n';
     for (std::size_t i = 0; i < results.size(); ++i) {
       std::cout << result_table_row(candidates[i].label, results[i]) << '\n';

@@ -28,6 +28,7 @@ struct TrainOptions {
   std::optional<std::uint64_t> seed;
   std::optional<int> generations;
   std::optional<int> population;
+  std::vector<std::string> assignments;  // --set name=value
   std::string log_level = "info";
   bool quiet = false;
   bool print_default_job = false;
@@ -43,6 +44,7 @@ std::string job_as_given(const TrainOptions& o) {
   if (o.seed) flags += fmt::format(" --seed {}", *o.seed);
   if (o.generations) flags += fmt::format(" --generations {}", *o.generations);
   if (o.population) flags += fmt::format(" --population {}", *o.population);
+  for (const std::string& assignment : o.assignments) flags += " --set " + assignment;
   if (!flags.empty()) given += "# command-line overrides:" + flags + "\n";
   return given;
 }
@@ -65,14 +67,16 @@ int run_train(const TrainOptions& o) {
   if (o.seed) job.seed = *o.seed;
   if (o.generations) job.stop.max_generations = *o.generations;
   if (o.population) job.es.population = *o.population;
+  for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
   job.validate();
   make_problem(job);  // reject a bad case before anything is stored
 
   Database db(o.db, Database::Access::write);
   RunStore store(db);
   const int threads = resolved_threads(job.threads);
-  NewRun run{job.name, job.optimizer,  job.seed, job_as_given(o), job_to_json(job).dump(),
-             {},       DEBURR_VERSION, threads};
+  NewRun run{job.name, job.optimizer,   std::string(objective_name(job.settings.objective)),
+             job.seed, job_as_given(o), job_to_json(job).dump(),
+             {},       DEBURR_VERSION,  threads};
   for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
   const std::int64_t id = store.create_run(run);
   std::cout << fmt::format("run {} ({}) in {}\n", id, job.name, o.db) << std::flush;
@@ -125,7 +129,8 @@ void add_train_command(CLI::App& app, int& exit_code) {
       "train",
       "Train rules with the evolution strategy (or CMA-ES: optimizer = \"cmaes\" in a job file), "
       "storing every generation. Without --config: the paper's job (case1, the ten Table-1 "
-      "chromosomes, 100 generations). SIGINT/SIGTERM finish "
+      "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
+      "the paper's score). SIGINT/SIGTERM finish "
       "the generation in flight, store it and exit with status 130; 'deburr resume' continues.");
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
   add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
@@ -139,6 +144,9 @@ void add_train_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--population", o->population, "Individuals per generation (es.population)")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--set", o->assignments,
+                  "Override a setting after the job file, e.g. --set objective=paper (repeatable; "
+                  "'deburr settings' lists them)");
   add_logging_options(cmd, o->log_level, o->quiet);
   cmd->add_flag("--print-default-job", o->print_default_job,
                 "Print a complete, commented job file with every default, and exit");

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "cli/output.hpp"
 #include "cli/progress.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/input_error.hpp"
@@ -84,16 +85,25 @@ int run_session(RunStore& store, std::int64_t run, const Job& job, const Session
         run, options.db_path);
     return 130;
   }
-  const double initial = generations.front().best;
-  const double best = trainer.best_so_far().value_or(initial);
+  const int cases = problem.case_count();
+  const std::optional<StoredIndividual> initial = store.best_of_generation(run, 0, cases);
+  const std::optional<StoredIndividual> best = store.best_individual(run, cases);
   std::cout << fmt::format(
-      "run {} {} after generation {} ({}): best score {:.6f}, best initial chromosome {:.6f} "
-      "({:+.6f}); {} evaluations in {:.2f} s; storing held training up {:.4f} s ({:.2f}%), "
-      "the writer thread took {:.3f} s\n",
+      "run {} {} after generation {} ({}): {} evaluations in {:.2f} s; storing held training up "
+      "{:.4f} s ({:.2f}%), the writer thread took {:.3f} s\n",
       run, interrupted ? "interrupted" : "finished", generations.back().gen,
-      stop_reason_name(reason), best, initial, best - initial, generations.back().evaluations, wall,
-      recorder.blocked_seconds(), wall > 0 ? 100 * recorder.blocked_seconds() / wall : 0.0,
-      recorder.store_seconds());
+      stop_reason_name(reason), generations.back().evaluations, wall, recorder.blocked_seconds(),
+      wall > 0 ? 100 * recorder.blocked_seconds() / wall : 0.0, recorder.store_seconds());
+  std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "",
+                           "score (" + std::string(objective_name(job.settings.objective)) + ")",
+                           "burr removed", "max burr left");
+  auto row = [&](const std::string& label, const StoredIndividual& individual) {
+    const BurrRemoval removal = burr_removal(individual.results);
+    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm\n", label, individual.fitness,
+                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
+  };
+  row("best initial chromosome", *initial);
+  row(fmt::format("trained rules (gen {})", best->gen), *best);
   if (interrupted) {
     std::cerr << fmt::format("deburr: interrupted; continue with: deburr resume {} --db {}\n", run,
                              options.db_path);

@@ -1,5 +1,6 @@
 #include "evaluation_result.hpp"
 
+#include <algorithm>
 #include <array>
 
 namespace deburr {
@@ -15,6 +16,16 @@ std::optional<FailReason> parse_fail_reason(std::string_view name) {
     if (kNames[i] == name) return static_cast<FailReason>(i);
   }
   return std::nullopt;
+}
+
+BurrRemoval burr_removal(std::span<const EvaluationResult> results) {
+  BurrRemoval removal;
+  const double n = static_cast<double>(results.size());
+  for (const EvaluationResult& r : results) {
+    removal.removed_frac += r.removed_frac / n;
+    removal.max_burr_left = std::max(removal.max_burr_left, r.max_burr_left);
+  }
+  return removal;
 }
 
 }  // namespace deburr

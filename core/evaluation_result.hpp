@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace deburr {
@@ -13,21 +14,35 @@ std::string_view fail_reason_name(FailReason reason);
 // The reason called `name` ("none", "too_slow", ...), or nothing.
 std::optional<FailReason> parse_fail_reason(std::string_view name);
 
+// One pass's result. A failed pass scores 0 (score, its parts and q) but
+// keeps its diagnostics: count, forces and the surface measures.
 struct EvaluationResult {
   double score = 0;          // total: position_part + force_part + time_term
-  double score1 = 0;         // raw position sum
-  double score2 = 0;         // raw force sum
-  double position_part = 0;  // W1 score1 / (2 count)
-  double force_part = 0;     // W2 score2 / (2 count)
-  double time_term = 0;      // (100 - W1 - W2) exp(-p2 count)
+  double score1 = 0;         // raw position sum: over the samples (paper), the line cells (line)
+  double score2 = 0;         // raw force sum over the samples
+  double position_part = 0;  // paper: W1 score1 / (2 count); line: W1 score1 / (2 n)
+  double force_part = 0;     // W2 score2 / (2 count), times q
+  double time_term = 0;      // (100 - W1 - W2) exp(-p2 count), times q
+  double q = 0;              // share of the possible improvement achieved (1 for paper)
   int count = 0;             // control instants used (see SPEC 4 for failures)
   FailReason fail_reason = FailReason::none;
   double max_abs_f1 = 0;     // over all physics steps [N]
   double max_abs_f2 = 0;     // over all physics steps [N]
   double max_gouge = 0;      // deepest cut below the line, cells in [0, L] [m]
   double max_burr_left = 0;  // highest material left above the line [m]
+  double removed_frac = 0;   // share of the initial burr removed from the line (1: none was there)
 
   bool failed() const { return fail_reason != FailReason::none; }
 };
+
+// What the passes of one rule base (one per case) did to the burr: the mean
+// share removed, Σ (removed_frac_c / n) in case order, and the highest burr
+// left on any case [m].
+struct BurrRemoval {
+  double removed_frac = 0;
+  double max_burr_left = 0;
+};
+
+BurrRemoval burr_removal(std::span<const EvaluationResult> results);
 
 }  // namespace deburr

@@ -1,12 +1,42 @@
 #include "score.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace deburr {
 
+namespace {
+
+// The number of cells of the line: those whose centre (i + 1/2) dx <= L.
+int line_cells(const Grid& grid) {
+  int n = 0;
+  while (n < grid.cells && grid.centre(n) <= grid.L) ++n;
+  return n;
+}
+
+// Σ of the position terms over the first n cells of `surface`, in ascending order.
+double line_sum(std::span<const double> surface, int n, const Settings& settings) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i) sum += position_term(kDesiredLine - surface[i], settings);
+  return sum;
+}
+
+double force_sum(const PassSamples& samples, const Settings& settings) {
+  double sum = 0;
+  for (std::size_t k = 0; k < samples.f1.size(); ++k) {
+    sum += force_term(samples.f1[k], samples.f2[k], settings);
+  }
+  return sum;
+}
+
+}  // namespace
+
 double position_term(double d, const Settings& settings) {
   if (std::abs(d) < settings.tol) return 1;
-  if (d > 0) return std::exp(-settings.p3_burr * d);
+  if (d > 0) {
+    const double p3 = settings.objective == Objective::line ? settings.p3_line : settings.p3_burr;
+    return std::exp(-p3 * d);
+  }
   return -std::exp(settings.p3_gouge * std::abs(d));
 }
 
@@ -16,36 +46,53 @@ double force_term(double f1, double f2, const Settings& settings) {
   return std::exp(-settings.p1 * (e1 * e1)) * std::exp(-settings.p1 * (e2 * e2));
 }
 
-void score_pass(std::span<const double> sample_x2, std::span<const double> sample_f1,
-                std::span<const double> sample_f2, std::span<const double> final_surface,
-                const Grid& grid, const Settings& settings, EvaluationResult& result) {
-  const std::size_t count = sample_x2.size();
-  double score1 = 0;
-  double score2 = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    double x01 = final_surface[grid.cell_under(sample_x2[i])];
-    score1 += position_term(kDesiredLine - x01, settings);
-    score2 += force_term(sample_f1[i], sample_f2[i], settings);
+void score_pass(const PassSamples& samples, std::span<const double> initial,
+                std::span<const double> final_surface, const Grid& grid, const Settings& s,
+                EvaluationResult& result) {
+  const double count = static_cast<double>(samples.x2.size());
+  result.score2 = force_sum(samples, s);
+  const double force_part = s.W2 * result.score2 / (2 * count);
+  const double time_term = (100 - s.W1 - s.W2) * std::exp(-s.p2 * count);
+  if (s.objective == Objective::paper) {
+    double score1 = 0;
+    for (double x2 : samples.x2) {
+      score1 += position_term(kDesiredLine - final_surface[grid.cell_under(x2)], s);
+    }
+    result.score1 = score1;
+    result.position_part = s.W1 * score1 / (2 * count);
+    result.q = 1;
+  } else {
+    const int n = line_cells(grid);
+    const double s1 = line_sum(final_surface, n, s);
+    const double s10 = line_sum(initial, n, s);
+    result.score1 = s1;
+    result.position_part = s.W1 * s1 / (2 * n);
+    const double m = s1 / n;
+    const double m0 = s10 / n;
+    result.q = m0 == 1 ? 1 : std::min(1.0, std::max(0.0, (m - m0) / (1 - m0)));
   }
-  const double n = static_cast<double>(count);
-  result.score1 = score1;
-  result.score2 = score2;
-  result.position_part = settings.W1 * score1 / (2 * n);
-  result.force_part = settings.W2 * score2 / (2 * n);
-  result.time_term = (100 - settings.W1 - settings.W2) * std::exp(-settings.p2 * n);
+  result.force_part = force_part * result.q;
+  result.time_term = time_term * result.q;
   result.score = result.position_part + result.force_part + result.time_term;
 }
 
-void measure_surface(std::span<const double> surface, const Grid& grid, EvaluationResult& result) {
+void measure_surface(std::span<const double> initial, std::span<const double> surface,
+                     const Grid& grid, EvaluationResult& result) {
   double gouge = 0;
   double burr = 0;
-  for (int i = 0; i < grid.cells && grid.centre(i) <= grid.L; ++i) {
-    double d = kDesiredLine - surface[i];
-    if (d > burr) burr = d;
-    if (-d > gouge) gouge = -d;
+  double left = 0;
+  double initial_burr = 0;
+  const int n = line_cells(grid);
+  for (int i = 0; i < n; ++i) {
+    const double d = kDesiredLine - surface[i];
+    burr = std::max(burr, d);
+    gouge = std::max(gouge, -d);
+    left += std::max(0.0, d);
+    initial_burr += kDesiredLine - initial[i];
   }
   result.max_gouge = gouge;
   result.max_burr_left = burr;
+  result.removed_frac = initial_burr == 0 ? 1 : 1 - left / initial_burr;
 }
 
 }  // namespace deburr

@@ -1,4 +1,5 @@
-// The paper's evaluation score (SPEC 6) of one finished pass.
+// The score of one finished pass (SPEC 6), under either objective, and the
+// measures of the finished surface that every result carries.
 #pragma once
 
 #include <span>
@@ -9,22 +10,31 @@
 
 namespace deburr {
 
-// The position term of one sample, for d = 0.4 - X01: +1 on the line
-// (|d| < tol), exp(-p3_burr d) where burr is left, -exp(p3_gouge |d|) where gouged.
+// The position term of a deviation d = 0.4 - X01 of the surface from the
+// line: +1 on the line (|d| < tol), exp(-p3 d) where burr is left (p3 is
+// p3_line or p3_burr, by the objective), -exp(p3_gouge |d|) where gouged.
 double position_term(double d, const Settings& settings);
 
 // The force term of one sample: exp(-p1 (F1 - Flmt)^2) exp(-p1 (F2 - Flmt)^2).
 double force_term(double f1, double f2, const Settings& settings);
 
-// Fills score, score1, score2, the weighted parts and the time term of
-// `result` from the samples of a successful pass (sample i: the tool's x2 and
-// the forces at control instant i) and the final surface.
-void score_pass(std::span<const double> sample_x2, std::span<const double> sample_f1,
-                std::span<const double> sample_f2, std::span<const double> final_surface,
-                const Grid& grid, const Settings& settings, EvaluationResult& result);
+// The samples of a pass, one per control instant: the tool's x2 and the forces.
+struct PassSamples {
+  std::span<const double> x2, f1, f2;
+};
 
-// Sets max_gouge and max_burr_left of `result` from `surface`, over the cells
-// with centres in [0, L].
-void measure_surface(std::span<const double> surface, const Grid& grid, EvaluationResult& result);
+// Fills score, score1, score2, the weighted parts, the time term and q of
+// `result` for a successful pass, under the settings' objective: `paper`
+// samples the final surface under the tool at each control instant, `line`
+// samples it once per cell of the line and weighs the force and time rewards
+// by q, the share of the possible improvement over `initial` achieved.
+void score_pass(const PassSamples& samples, std::span<const double> initial,
+                std::span<const double> final_surface, const Grid& grid, const Settings& settings,
+                EvaluationResult& result);
+
+// Sets max_gouge, max_burr_left and removed_frac of `result` from the cells
+// of the line (centres in [0, L]) of `surface`, against `initial`.
+void measure_surface(std::span<const double> initial, std::span<const double> surface,
+                     const Grid& grid, EvaluationResult& result);
 
 }  // namespace deburr

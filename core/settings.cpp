@@ -1,5 +1,6 @@
 #include "settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +12,9 @@ namespace deburr {
 namespace {
 
 constexpr double kBig = 1e9;
+
+// Objective names in enum order.
+constexpr std::array<std::string_view, 2> kObjectiveNames = {"line", "paper"};
 
 // Every field with its allowed range. A range that is open at the bottom is
 // marked by min_exclusive; the top is always inclusive.
@@ -63,12 +67,16 @@ const SettingField kFields[] = {
     {"scale_X2d", &Settings::scale_X2d, -kBig, kBig, false, "SI value of one X2d table unit [m]"},
     {"gene_min", &Settings::gene_min, -1e6, 1e6, false, "lower gene bound [table units]"},
     {"gene_max", &Settings::gene_max, -1e6, 1e6, false, "upper gene bound [table units]"},
+    {"objective", &Settings::objective, 0, 1, false,
+     "the score: line (the finished line, default) or paper (the paper's, sampled in time)"},
     {"W1", &Settings::W1, 0, 100, false, "weight of the position score"},
     {"W2", &Settings::W2, 0, 100, false, "weight of the force score"},
     {"p1", &Settings::p1, 0, kBig, false, "force score multiplier [1/N^2]"},
     {"p2", &Settings::p2, 0, kBig, false, "time term multiplier"},
     {"p3_burr", &Settings::p3_burr, 0, kBig, false,
-     "position score multiplier where burr is left [1/m]"},
+     "position score multiplier where burr is left, objective paper [1/m]"},
+    {"p3_line", &Settings::p3_line, 0, kBig, false,
+     "position score multiplier where burr is left, objective line [1/m]"},
     {"p3_gouge", &Settings::p3_gouge, 0, kBig, false,
      "position score multiplier where gouged [1/m]"},
     {"Flmt", &Settings::Flmt, -kBig, kBig, false, "desired force [N]"},
@@ -77,7 +85,23 @@ const SettingField kFields[] = {
 
 }  // namespace
 
+std::string_view objective_name(Objective objective) {
+  return kObjectiveNames[static_cast<std::size_t>(objective)];
+}
+
+std::span<const std::string_view> SettingField::choices() const {
+  if (std::holds_alternative<Objective Settings::*>(member)) return kObjectiveNames;
+  return {};
+}
+
 std::string range_text(const SettingField& field) {
+  if (field.is_choice()) {
+    std::string names;
+    for (std::string_view name : field.choices()) {
+      names += (names.empty() ? "" : " | ") + std::string(name);
+    }
+    return names;
+  }
   return (field.min_exclusive ? "(" : "[") + format_number(field.min) + ", " +
          format_number(field.max) + "]";
 }
@@ -127,6 +151,10 @@ void Settings::validate() const {
   require_order(gene_min, gene_max, "gene_min", "gene_max");
   require_order(dt, Tc, "dt", "Tc");
   require_order(W1 + W2, 100, "W1 + W2", "100");
+  if (0.5 * dx > L) {
+    throw InputError("setting L = " + format_number(L) + " leaves the line no cell of dx = " +
+                     format_number(dx) + ": L must be at least dx/2");
+  }
   if (x2_init >= L) {
     throw InputError("setting x2_init = " + format_number(x2_init) +
                      " must be below L = " + format_number(L) + " (the pass would be over)");
@@ -152,11 +180,27 @@ double setting_value(const Settings& settings, const SettingField& field) {
                     field.member);
 }
 
+std::string setting_text(const Settings& settings, const SettingField& field) {
+  const double value = setting_value(settings, field);
+  if (field.is_choice()) return std::string(field.choices()[static_cast<std::size_t>(value)]);
+  return format_number(value);
+}
+
 void apply_setting(Settings& settings, std::string_view name, std::string_view value) {
   const SettingField* field = find_setting(name);
   if (field == nullptr) {
     throw InputError("unknown setting '" + std::string(name) +
                      "': run 'deburr settings' for the list of names");
+  }
+  if (auto* choice = std::get_if<Objective Settings::*>(&field->member)) {
+    const auto names = field->choices();
+    const auto found = std::find(names.begin(), names.end(), value);
+    if (found == names.end()) {
+      throw InputError("setting " + std::string(name) + " = '" + std::string(value) +
+                       "' is not one of its choices: " + range_text(*field));
+    }
+    settings.*(*choice) = static_cast<Objective>(found - names.begin());
+    return;
   }
   std::optional<double> number = parse_finite(value);
   if (!number) {
@@ -167,7 +211,7 @@ void apply_setting(Settings& settings, std::string_view name, std::string_view v
     throw InputError("setting " + std::string(name) + " = " + std::string(value) +
                      " is out of range: it must be in " + range_text(*field));
   }
-  if (auto* int_member = std::get_if<int Settings::*>(&field->member)) {
+  if (const auto* int_member = std::get_if<int Settings::*>(&field->member)) {
     if (*number != std::floor(*number)) {
       throw InputError("setting " + std::string(name) + " = " + std::string(value) +
                        " must be a whole number");

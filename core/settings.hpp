@@ -11,6 +11,15 @@
 
 namespace deburr {
 
+// The score a pass is judged by (SPEC 6).
+enum class Objective {
+  line,   // the finished line, sampled along x2 and quality-weighted (SPEC 6b)
+  paper,  // the paper's score, sampled in time (SPEC 6a)
+};
+
+// "line" or "paper".
+std::string_view objective_name(Objective objective);
+
 struct Settings {
   // Workpiece and grid (SPEC 1).
   double L = 0.05;            // length of the line along x2 [m]
@@ -56,10 +65,12 @@ struct Settings {
   double gene_min = -100, gene_max = 100;  // gene bounds [table units]
 
   // Score (SPEC 6, the paper's Table 2).
+  Objective objective = Objective::line;
   double W1 = 50, W2 = 30;
   double p1 = 0.005, p2 = 0.005;
-  double p3_burr = 500;   // p3 where material is left (0.4 - X01 > 0)
-  double p3_gouge = 200;  // p3 where the line is gouged (0.4 - X01 < 0)
+  double p3_burr = 500;   // p3 where material is left, objective paper [1/m]
+  double p3_line = 5000;  // p3 where material is left, objective line [1/m]
+  double p3_gouge = 200;  // p3 where the line is gouged, both objectives [1/m]
   double Flmt = -15;      // desired force [N]
   double tol = 1e-5;      // |0.4 - X01| below this counts as on the line [m]
 
@@ -75,13 +86,20 @@ struct Settings {
 };
 
 // One named, range-checked field of Settings, for --set, job files and docs.
+// A number, a whole number, or one of a few names (a choice, such as the
+// objective), whose value as a number is the index of the name.
 struct SettingField {
   std::string_view name;
-  std::variant<double Settings::*, int Settings::*> member;
+  std::variant<double Settings::*, int Settings::*, Objective Settings::*> member;
   double min;
   double max;
   bool min_exclusive;  // the range is (min, max] rather than [min, max]
   std::string_view help;
+
+  // The names a choice takes, in index order; empty for a number.
+  std::span<const std::string_view> choices() const;
+  bool is_choice() const { return !choices().empty(); }
+  bool is_integer() const { return std::holds_alternative<int Settings::*>(member); }
 };
 
 // Every field of Settings, in declaration order.
@@ -90,17 +108,23 @@ std::span<const SettingField> setting_fields();
 // The field called `name`, or nullptr.
 const SettingField* find_setting(std::string_view name);
 
-// Sets field `name` to the number in `value` (range-checked). Throws
-// InputError for an unknown name, a non-number or an out-of-range value.
+// Sets field `name` to the number in `value` (range-checked), or for a
+// choice to the name in `value`. Throws InputError for an unknown field, a
+// non-number, an out-of-range value or a name the choice does not have.
 void apply_setting(Settings& settings, std::string_view name, std::string_view value);
 
 // Parses "name=value" and applies it as above.
 void apply_assignment(Settings& settings, std::string_view assignment);
 
-// The field's allowed range, e.g. "(0, 0.01]" or "[0, 1]".
+// The field's allowed range, e.g. "(0, 0.01]" or "[0, 1]"; for a choice its
+// names, e.g. "line | paper".
 std::string range_text(const SettingField& field);
 
-// The current value of a field, as a double.
+// The current value of a field, as a double (a choice: the name's index).
 double setting_value(const Settings& settings, const SettingField& field);
+
+// The current value as written in a job file or after --set: the number, or
+// the choice's name.
+std::string setting_text(const Settings& settings, const SettingField& field);
 
 }  // namespace deburr

@@ -107,10 +107,11 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
   }
   result.count = k;
   if (!result.failed()) {
-    score_pass(std::span(ws.sample_x2_).first(k), std::span(ws.sample_f1_).first(k),
-               std::span(ws.sample_f2_).first(k), surface, grid, s, result);
+    const PassSamples samples{std::span(ws.sample_x2_).first(k), std::span(ws.sample_f1_).first(k),
+                              std::span(ws.sample_f2_).first(k)};
+    score_pass(samples, c.surface, surface, grid, s, result);
   }
-  measure_surface(surface, grid, result);
+  measure_surface(c.surface, surface, grid, result);
   return result;
 }
 

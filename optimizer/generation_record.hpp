@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <span>
 #include <vector>
 
 #include "core/evaluation_result.hpp"
@@ -23,6 +24,12 @@ struct GenerationRecord {
   int best_index = 0;                     // first individual with the best fitness
   double seconds = 0;                     // wall time to produce and evaluate it
   nlohmann::json optimizer_state;
+
+  // The results of individual i, one per case.
+  std::span<const EvaluationResult> results_of(int i) const {
+    const std::size_t cases = population.empty() ? 0 : results.size() / population.size();
+    return std::span(results).subspan(static_cast<std::size_t>(i) * cases, cases);
+  }
 };
 
 // Fills best, mean, stddev (population) and best_index from fitness.

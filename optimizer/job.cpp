@@ -212,10 +212,12 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
       throw InputError(where(source, node) + ": unknown setting '" + name +
                        "' in [settings]; run 'deburr settings' for the list");
     }
-    bool integer = std::holds_alternative<int Settings::*>(field->member);
-    double value = read_number(node, "settings." + name, -1e300, 1e300, integer, source);
+    const std::string value = field->is_choice()
+                                  ? read_string(node, "settings." + name, source)
+                                  : format_number(read_number(node, "settings." + name, -1e300,
+                                                              1e300, field->is_integer(), source));
     try {
-      apply_setting(job.settings, name, format_number(value));
+      apply_setting(job.settings, name, value);
     } catch (const InputError& e) {
       throw InputError(where(source, node) + ": " + e.what());
     }
@@ -287,8 +289,9 @@ std::string default_job_toml() {
   const Job job;
   std::string out;
   out += "# deburr training job. Every key is optional; the values shown are the defaults,\n";
-  out += "# which together are the paper's job: case1, the ten Table-1 chromosomes, 100\n";
-  out += "# generations of the evolution strategy.\n\n";
+  out += "# which together are the paper's job (case1, the ten Table-1 chromosomes, 100\n";
+  out += "# generations of the evolution strategy) scored by the finished line. For the\n";
+  out += "# paper's own score, set objective = \"paper\" under [settings].\n\n";
   out += "name = \"" + job.name + "\"          # a label for the run\n";
   out += "seed = " + std::to_string(job.seed) +
          "                 # the same seed gives the same run\n";
@@ -315,11 +318,14 @@ std::string default_job_toml() {
                      "# target_score = 30.0");
   out += "\n[settings]\n# The model, the rule base and the score (SPEC defaults).\n";
   for (const SettingField& field : setting_fields()) {
-    std::string line =
-        std::string(field.name) + " = " + format_number(setting_value(job.settings, field));
-    if (std::holds_alternative<double Settings::*>(field.member) &&
-        line.find_first_of(".e", line.find('=')) == std::string::npos) {
-      line += ".0";  // keep it a TOML float
+    const std::string value = setting_text(job.settings, field);
+    std::string line = std::string(field.name) + " = ";
+    if (field.is_choice()) {
+      line += "\"" + value + "\"";
+    } else if (!field.is_integer() && value.find_first_of(".e") == std::string::npos) {
+      line += value + ".0";  // keep it a TOML float
+    } else {
+      line += value;
     }
     out += fmt::format("{:<32}# {}\n", line, field.help);
   }
@@ -349,10 +355,14 @@ nlohmann::json job_to_json(const Job& job) {
       job.stop.target_score ? nlohmann::json(*job.stop.target_score) : nlohmann::json(nullptr);
   for (const SettingField& field : setting_fields()) {
     const double value = setting_value(job.settings, field);
-    json["settings"][std::string(field.name)] =
-        std::holds_alternative<int Settings::*>(field.member)
-            ? nlohmann::json(static_cast<std::int64_t>(value))
-            : nlohmann::json(value);
+    nlohmann::json& entry = json["settings"][std::string(field.name)];
+    if (field.is_choice()) {
+      entry = setting_text(job.settings, field);
+    } else if (field.is_integer()) {
+      entry = static_cast<std::int64_t>(value);
+    } else {
+      entry = value;
+    }
   }
   return json;
 }
@@ -383,10 +393,17 @@ Job job_from_json(const nlohmann::json& json) {
       !json["stop"]["target_score"].is_null()) {
     job.stop.target_score = json["stop"]["target_score"].get<double>();
   }
+  // Runs stored before the objective existed were scored by the paper's score.
+  job.settings.objective = Objective::paper;
   for (const SettingField& field : setting_fields()) {
     const std::string name(field.name);
     if (!json.contains("settings") || !json["settings"].contains(name)) continue;
-    const double value = json["settings"][name].get<double>();
+    const nlohmann::json& entry = json["settings"][name];
+    if (field.is_choice()) {
+      apply_setting(job.settings, name, entry.get<std::string>());
+      continue;
+    }
+    const double value = entry.get<double>();
     std::visit(
         [&](auto member) {
           job.settings.*member =

@@ -34,7 +34,7 @@ struct StopCriteria {
 };
 
 struct Job {
-  std::string name = "paper";
+  std::string name = "default";
   std::uint64_t seed = 1;
   int threads = 0;  // 0: one per core; results do not depend on it
   std::vector<CaseSpec> cases = {{"case1", ""}};

@@ -62,7 +62,7 @@ std::string result_name(nlopt::result result) {
 }
 
 // The objective NLopt calls: one chromosome on all the problem's cases.
-struct Objective {
+struct RefineObjective {
   const Problem& problem;
   PopulationEvaluator& evaluator;
   RefinementObserver& observer;
@@ -91,7 +91,7 @@ struct Objective {
   }
 
   static double call(const std::vector<double>& x, std::vector<double>&, void* self) {
-    return (*static_cast<Objective*>(self))(x);
+    return (*static_cast<RefineObjective*>(self))(x);
   }
 };
 
@@ -130,10 +130,11 @@ RefineResult refine(const Problem& problem, PopulationEvaluator& evaluator, cons
   // refinement is repeatable.
   nlopt::srand(config.seed);
 
-  Objective objective{problem,   evaluator, observer,
-                      interrupt, &opt,      std::vector<EvaluationResult>(problem.case_count()),
-                      {}};
-  opt.set_max_objective(Objective::call, &objective);
+  RefineObjective objective{problem,  evaluator,
+                            observer, interrupt,
+                            &opt,     std::vector<EvaluationResult>(problem.case_count()),
+                            {}};
+  opt.set_max_objective(RefineObjective::call, &objective);
   std::vector<double> x(kGeneCount);
   for (int i = 0; i < kGeneCount; ++i)
     x[i] = std::clamp(start[i], config.gene_min, config.gene_max);

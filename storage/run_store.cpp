@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace deburr {
@@ -27,9 +28,20 @@ std::string gene_columns() {
 
 constexpr std::string_view kResultColumns =
     "score, score1, score2, position_part, force_part, time_term, count, fail_reason, "
-    "max_abs_f1, max_abs_f2, max_gouge, max_burr_left";
+    "max_abs_f1, max_abs_f2, max_gouge, max_burr_left, q, removed_frac";
+constexpr int kResultColumnCount = 14;
 
-// Reads the kResultColumns starting at column `first`.
+// The kResultColumns as a file of schema `version` can give them: before
+// version 3 every run was a paper run (q = 1 for a pass, 0 for a failure)
+// and removed_frac was not kept.
+std::string result_select(int version) {
+  if (version >= 3) return std::string(kResultColumns);
+  const std::string_view stored = kResultColumns.substr(0, kResultColumns.find(", q,"));
+  return std::string(stored) + ", CASE WHEN fail_reason = 'none' THEN 1.0 ELSE 0.0 END, NULL";
+}
+
+// Reads the kResultColumns starting at column `first`; an unknown
+// removed_frac reads as NaN.
 EvaluationResult read_result(const Statement& row, int first) {
   EvaluationResult r;
   r.score = row.column_double(first);
@@ -44,13 +56,24 @@ EvaluationResult read_result(const Statement& row, int first) {
   r.max_abs_f2 = row.column_double(first + 9);
   r.max_gouge = row.column_double(first + 10);
   r.max_burr_left = row.column_double(first + 11);
+  r.q = row.column_double(first + 12);
+  r.removed_frac = row.column_is_null(first + 13) ? std::nan("") : row.column_double(first + 13);
   return r;
 }
 
-constexpr std::string_view kGenerationColumns =
-    "gen, best, mean, stddev, best_index, evaluated, evaluations, wall_seconds, store_seconds";
+// The columns of generations g, then its best individual's burr removed
+// (mean over cases; NULL in a file of schema < 3) and max burr left (max over
+// cases), looked up by primary key.
+std::string generation_select(int version) {
+  const std::string best_results =
+      " FROM results r WHERE r.run_id = g.run_id AND r.gen = g.gen AND r.idx = g.best_index)";
+  return "g.gen, g.best, g.mean, g.stddev, g.best_index, g.evaluated, g.evaluations, "
+         "g.wall_seconds, g.store_seconds, " +
+         (version >= 3 ? "(SELECT avg(r.removed_frac)" + best_results : std::string("NULL")) +
+         ", (SELECT max(r.max_burr_left)" + best_results;
+}
 
-// Reads the kGenerationColumns.
+// Reads the columns of generation_select().
 GenerationSummary read_generation(const Statement& row) {
   GenerationSummary g;
   g.gen = static_cast<int>(row.column_int(0));
@@ -62,6 +85,8 @@ GenerationSummary read_generation(const Statement& row) {
   g.evaluations = static_cast<long>(row.column_int(6));
   g.wall_seconds = row.column_double(7);
   if (!row.column_is_null(8)) g.store_seconds = row.column_double(8);
+  g.best_removed_frac = row.column_is_null(9) ? std::nan("") : row.column_double(9);
+  g.best_max_burr_left = row.column_double(10);
   return g;
 }
 
@@ -72,6 +97,11 @@ constexpr std::string_view kRunColumns =
     "(SELECT count(*) FROM generations g WHERE g.run_id = r.id), "
     "(SELECT max(best) FROM generations g WHERE g.run_id = r.id), "
     "(SELECT coalesce(max(evaluations), 0) FROM generations g WHERE g.run_id = r.id)";
+
+// The kRunColumns and the objective (every run of a file of schema < 3 is a paper run).
+std::string run_select(int version) {
+  return std::string(kRunColumns) + (version >= 3 ? ", r.objective" : ", 'paper'");
+}
 
 }  // namespace
 
@@ -94,8 +124,8 @@ std::int64_t RunStore::create_run(const NewRun& run) {
   db_.transaction([&] {
     Statement insert = db_.prepare(with_now(
         "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, status, "
-        "program_version, threads, pid, started_at, updated_at) "
-        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, NOW, NOW) RETURNING id"));
+        "program_version, threads, pid, objective, started_at, updated_at) "
+        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, NOW, NOW) RETURNING id"));
     insert.bind(1, run.name)
         .bind(2, run.optimizer)
         .bind(3, static_cast<std::int64_t>(run.seed))
@@ -104,7 +134,8 @@ std::int64_t RunStore::create_run(const NewRun& run) {
         .bind(6, nlohmann::json(run.case_names).dump())
         .bind(7, run.program_version)
         .bind(8, run.threads)
-        .bind(9, static_cast<std::int64_t>(getpid()));
+        .bind(9, static_cast<std::int64_t>(getpid()))
+        .bind(10, run.objective);
     insert.step();
     id = insert.column_int(0);
     insert.step();
@@ -186,6 +217,7 @@ void RunStore::write_generation(std::int64_t run, const GenerationRecord& record
         results.add(r.position_part).add(r.force_part).add(r.time_term);
         results.add(r.count).add(fail_reason_name(r.fail_reason));
         results.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
+        results.add(r.q).add(r.removed_frac);
         results.end_row();
       }
     }
@@ -207,8 +239,8 @@ BatchInsert& RunStore::individuals_batch() {
 BatchInsert& RunStore::results_batch() {
   if (!results_batch_) {
     results_batch_.emplace(
-        db_, "results (run_id, gen, idx, case_index, " + std::string(kResultColumns) + ")", 16,
-        100);
+        db_, "results (run_id, gen, idx, case_index, " + std::string(kResultColumns) + ")",
+        4 + kResultColumnCount, 100);
   }
   return *results_batch_;
 }
@@ -246,12 +278,12 @@ RunInfo RunStore::read_run(Statement& row) {
   info.generations = static_cast<int>(row.column_int(15));
   if (!row.column_is_null(16)) info.best = row.column_double(16);
   info.evaluations = static_cast<long>(row.column_int(17));
+  info.objective = row.column_text(18);
   return info;
 }
 
 std::vector<RunInfo> RunStore::runs() {
-  Statement select =
-      db_.prepare("SELECT " + std::string(kRunColumns) + " FROM runs r ORDER BY r.id");
+  Statement select = db_.prepare("SELECT " + run_select(version_) + " FROM runs r ORDER BY r.id");
   std::vector<RunInfo> all;
   while (select.step()) all.push_back(read_run(select));
   return all;
@@ -262,7 +294,7 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
                        std::all_of(id_or_name.begin(), id_or_name.end(), ::isdigit) &&
                        id_or_name.size() < 19;
   Statement select = db_.prepare(
-      "SELECT " + std::string(kRunColumns) +
+      "SELECT " + run_select(version_) +
       " FROM runs r WHERE r.id = ? OR r.name = ? ORDER BY (r.id = ?) DESC, r.id DESC LIMIT 1");
   std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
   select.bind(1, id).bind(2, id_or_name).bind(3, id);
@@ -274,8 +306,8 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
 }
 
 std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
-  Statement select = db_.prepare("SELECT " + std::string(kGenerationColumns) +
-                                 " FROM generations WHERE run_id = ? ORDER BY gen");
+  Statement select = db_.prepare("SELECT " + generation_select(version_) +
+                                 " FROM generations g WHERE g.run_id = ? ORDER BY g.gen");
   select.bind(1, run);
   std::vector<GenerationSummary> all;
   while (select.step()) all.push_back(read_generation(select));
@@ -285,8 +317,8 @@ std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
 std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optional<int> gen,
                                                     int case_count) {
   Statement select = db_.prepare(
-      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " +
-      std::string(kResultColumns) + ", " + gene_columns() +
+      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " + result_select(version_) +
+      ", " + gene_columns() +
       " FROM individuals i JOIN results r USING (run_id, gen, idx)"
       " WHERE i.run_id = ? AND (? IS NULL OR i.gen = ?) ORDER BY i.gen, i.idx, r.case_index");
   select.bind(1, run);
@@ -305,7 +337,9 @@ std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optio
       ind.idx = idx;
       ind.fitness = select.column_double(2);
       if (!select.column_is_null(3)) ind.carried_from = static_cast<int>(select.column_int(3));
-      for (int g = 0; g < kGeneCount; ++g) ind.genes[g] = select.column_double(17 + g);
+      for (int g = 0; g < kGeneCount; ++g) {
+        ind.genes[g] = select.column_double(5 + kResultColumnCount + g);
+      }
       ind.results.reserve(case_count);
       all.push_back(std::move(ind));
     }
@@ -392,7 +426,7 @@ void RunStore::finish_refinement(std::int64_t refinement, bool failed,
 
 std::vector<RefinementInfo> RunStore::refinements(std::int64_t run) {
   std::vector<RefinementInfo> all;
-  if (db_.schema_version() < 2) return all;
+  if (version_ < 2) return all;
   Statement select = db_.prepare(
       "SELECT id, run_id, algorithm, start, status, coalesce(return_code, ''), started_at, "
       "coalesce(ended_at, ''), max_evals, step, seed, start_fitness, best_fitness, evaluations, "
@@ -451,8 +485,9 @@ std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, i
 }
 
 GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
-  Statement select = db_.prepare("SELECT " + std::string(kGenerationColumns) +
-                                 ", optimizer_state FROM generations WHERE run_id = ? AND gen = ?");
+  Statement select =
+      db_.prepare("SELECT " + generation_select(version_) +
+                  ", g.optimizer_state FROM generations g WHERE g.run_id = ? AND g.gen = ?");
   select.bind(1, run).bind(2, gen);
   if (!select.step()) {
     throw StorageError("run " + std::to_string(run) + " has no generation " + std::to_string(gen));
@@ -467,7 +502,7 @@ GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_c
   record.evaluated = summary.evaluated;
   record.evaluations = summary.evaluations;
   record.seconds = summary.wall_seconds;
-  record.optimizer_state = nlohmann::json::parse(select.column_text(9));
+  record.optimizer_state = nlohmann::json::parse(select.column_text(11));
   for (StoredIndividual& ind : individuals(run, gen, case_count)) {
     record.population.push_back(ind.genes);
     record.carried_from.push_back(ind.carried_from.value_or(-1));

@@ -23,6 +23,7 @@ std::string_view run_status_name(RunStatus status);
 struct NewRun {
   std::string name;
   std::string optimizer;
+  std::string objective;  // "line" or "paper"
   std::uint64_t seed = 0;
   std::string job_given;     // the job file's text and the overriding flags
   std::string job_resolved;  // JSON, every value filled in
@@ -33,7 +34,7 @@ struct NewRun {
 
 struct RunInfo {
   std::int64_t id = 0;
-  std::string name, optimizer, status, stop_reason, program_version;
+  std::string name, optimizer, objective, status, stop_reason, program_version;
   std::string started_at, updated_at, ended_at;
   std::string job_given, job_resolved;
   std::vector<std::string> case_names;
@@ -48,6 +49,9 @@ struct RunInfo {
 struct GenerationSummary {
   int gen = 0;
   double best = 0, mean = 0, stddev = 0;
+  // The best individual's burr removed (mean over cases; NaN where a file of
+  // schema < 3 does not know it) and max burr left (max over cases) [m].
+  double best_removed_frac = 0, best_max_burr_left = 0;
   int best_index = 0;
   int evaluated = 0;
   long evaluations = 0;
@@ -96,7 +100,7 @@ struct RefinementPoint {
 
 class RunStore {
  public:
-  explicit RunStore(Database& db) : db_(db) {}
+  explicit RunStore(Database& db) : db_(db), version_(db.schema_version()) {}
 
   // Adds a run with status running, owned by this process; returns its id.
   std::int64_t create_run(const NewRun& run);
@@ -159,6 +163,7 @@ class RunStore {
   Statement& cached(std::optional<Statement>& slot, std::string_view sql);
 
   Database& db_;
+  int version_;  // the file's schema version: older files are read with defaults
   BatchInsert& individuals_batch();
   BatchInsert& results_batch();
 

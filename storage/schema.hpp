@@ -7,7 +7,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 2> kMigrations = {
+inline constexpr std::array<std::string_view, 3> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -173,6 +173,16 @@ CREATE TABLE refinement_evaluations (
   best_so_far   REAL    NOT NULL,
   PRIMARY KEY (refinement_id, evaluation)
 ) WITHOUT ROWID;
+)sql",
+    // Version 3: the objective a run is scored by, and each result's q and
+    // share of burr removed. Earlier runs were scored by the paper's score
+    // (q = 1 for a pass, 0 for a failure); their removed_frac is unknown.
+    R"sql(
+ALTER TABLE runs ADD COLUMN objective TEXT NOT NULL DEFAULT 'paper'
+  CHECK (objective IN ('line', 'paper'));
+ALTER TABLE results ADD COLUMN q REAL NOT NULL DEFAULT 1;
+ALTER TABLE results ADD COLUMN removed_frac REAL;
+UPDATE results SET q = 0 WHERE fail_reason <> 'none';
 )sql",
 };
 

@@ -2,8 +2,8 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
-# ../shared beside the checkout holds the reference results and the paper's
-# Table 1; tests that need them skip when it is absent.
+# tests/data holds copies of the reference results and the paper's Table 1;
+# where ../shared sits beside the checkout, a test checks the copies equal it.
 set(DEBURR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 
 add_executable(deburr_tests
@@ -16,6 +16,7 @@ add_executable(deburr_tests
   core/score_test.cpp
   core/settings_test.cpp
   core/table1_test.cpp
+  core/test_data_test.cpp
   cli/cli_test.cpp
   cli/refine_test.cpp
   cli/train_test.cpp
@@ -26,7 +27,7 @@ add_executable(deburr_tests
   optimizer/nlopt_refiner_test.cpp
   optimizer/training_test.cpp
   storage/database_test.cpp
-  support/shared_files.cpp
+  support/test_data.cpp
   support/run_command.cpp
   support/sql.cpp
 )
@@ -35,6 +36,7 @@ target_link_libraries(deburr_tests PRIVATE deburr_core deburr_optimizer deburr_s
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
 target_compile_definitions(deburr_tests PRIVATE
   DEBURR_SHARED_DIR="${DEBURR_SHARED_DIR}"
+  DEBURR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   DEBURR_BINARY="$<TARGET_FILE:deburr>")
 add_dependencies(deburr_tests deburr)
 gtest_discover_tests(deburr_tests DISCOVERY_TIMEOUT 60)

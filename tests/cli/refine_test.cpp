@@ -135,7 +135,7 @@ TEST_F(Refine, ExplainRanksRulesAndStatesThem) {
     }
   }
   EXPECT_EQ(j["rules"][0]["statement"].get<std::string>().rfind("IF e1 < -0.5 mm THEN M1 ", 0), 0u);
-  test::CommandResult text_out = test::run_deburr({"explain", "paper", "--db", db, "--gen", "0"});
+  test::CommandResult text_out = test::run_deburr({"explain", "default", "--db", db, "--gen", "0"});
   ASSERT_EQ(text_out.status, 0) << text_out.err;
   EXPECT_NE(text_out.out.find("IF v2 >= 25 mm/s THEN K2"), std::string::npos) << text_out.out;
 }

@@ -59,8 +59,15 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
   const std::string path = db("runs.db");
   test::CommandResult r = run_deburr(small_job(path));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(r.out.rfind("run 1 (paper) in " + path, 0), 0u) << r.out;
+  EXPECT_EQ(r.out.rfind("run 1 (default) in " + path, 0), 0u) << r.out;
   EXPECT_NE(r.out.find("best initial chromosome"), std::string::npos);
+  EXPECT_NE(r.out.find("score (line)  burr removed  max burr left"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("trained rules (gen "), std::string::npos) << r.out;
+  EXPECT_EQ(test::sql_value(path, "SELECT objective FROM runs"), "line");
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM results WHERE removed_frac IS NULL OR "
+                            "(fail_reason <> 'none' AND q <> 0)"),
+            "0");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), "11");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"), "220");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM results"), "220");
@@ -75,11 +82,12 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
   ASSERT_EQ(list.size(), 1u);
   EXPECT_EQ(list[0]["status"], "finished");
   EXPECT_EQ(list[0]["generations"], 11);
+  EXPECT_EQ(list[0]["objective"], "line");
 
   test::CommandResult show = run_deburr({"show", "1", "--db", path, "--json"});
   ASSERT_EQ(show.status, 0) << show.err;
   EXPECT_EQ(nlohmann::json::parse(show.out)["generations"].size(), 11u);
-  test::CommandResult gen = run_deburr({"show", "paper", "--db", path, "--gen", "3"});
+  test::CommandResult gen = run_deburr({"show", "default", "--db", path, "--gen", "3"});
   ASSERT_EQ(gen.status, 0) << gen.err;
   EXPECT_NE(gen.out.find("individual 19"), std::string::npos);
 
@@ -90,13 +98,20 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
   nlohmann::json best_json =
       nlohmann::json::parse(run_deburr({"best", "1", "--db", path, "--json", "--rules"}).out);
   EXPECT_EQ(best_json["genes"].size(), 34u);
+  EXPECT_GT(best_json["results"][0]["q"].get<double>(), 0);
+  EXPECT_GT(best_json["results"][0]["removed_frac"].get<double>(), 0.5);
+  EXPECT_NE(best.out.find("burr removed "), std::string::npos) << best.out;
   EXPECT_EQ(best_json["rules"].size(), 8u);
-  EXPECT_EQ(best_json["fitness"].get<double>(),
-            std::stod(test::sql_value(path, "SELECT printf('%.17g', max(best)) FROM generations")));
+  // SQLite prints at most 16 significant digits: compare to that.
+  const double stored_best =
+      std::stod(test::sql_value(path, "SELECT printf('%.17g', max(best)) FROM generations"));
+  EXPECT_NEAR(best_json["fitness"].get<double>(), stored_best, 1e-15 * stored_best);
 
   test::CommandResult csv = run_deburr({"export", "1", "--db", path, "--format", "csv"});
   ASSERT_EQ(csv.status, 0) << csv.err;
   EXPECT_EQ(count_lines(csv.out), 221);
+  EXPECT_NE(csv.out.find(",time_term,q,count,"), std::string::npos);
+  EXPECT_NE(csv.out.find(",max_burr_left,removed_frac,g1,"), std::string::npos);
   test::CommandResult one_gen =
       run_deburr({"export", "1", "--db", path, "--gen", "10", "--format", "json"});
   EXPECT_EQ(nlohmann::json::parse(one_gen.out)["individuals"].size(), 20u);

@@ -1,82 +1,91 @@
-// The reference results of an independent implementation of SPEC.md.
+// Single evaluations of golden/reference-results.json, made by an independent
+// implementation of SPEC.md: Table-1 and random chromosomes on built-in cases
+// and measured profiles, under both objectives.
 #include <gtest/gtest.h>
 
-#include <cmath>
-
+#include "core/genes_file.hpp"
 #include "core/simulator.hpp"
-#include "support/shared_files.hpp"
+#include "support/golden.hpp"
+#include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
-
-// Half a unit in the last of `digits` significant digits of `printed`, plus
-// a hair for the reference's own rounding.
-double printed_tolerance(double printed, int digits) {
-  if (printed == 0) return 1e-15;
-  double unit = std::pow(10.0, std::floor(std::log10(std::abs(printed))) - digits + 1);
-  return 0.5 * unit + 1e-12 * std::abs(printed);
-}
 
 void expect_matches(const EvaluationResult& r, const nlohmann::json& expected,
                     const std::string& what) {
   EXPECT_EQ(r.count, expected["count"].get<int>()) << what;
   EXPECT_EQ(fail_reason_name(r.fail_reason), expected["fail_reason"].get<std::string>()) << what;
-  const std::pair<const char*, double> ten_digits[] = {
-      {"score", r.score}, {"score1", r.score1}, {"score2", r.score2}, {"time_term", r.time_term}};
+  const std::pair<const char*, double> ten_digits[] = {{"score", r.score},
+                                                       {"score1", r.score1},
+                                                       {"score2", r.score2},
+                                                       {"part1", r.position_part},
+                                                       {"part2", r.force_part},
+                                                       {"time_term", r.time_term},
+                                                       {"q", r.q}};
   for (auto [name, value] : ten_digits) {
-    double printed = expected[name].get<double>();
-    EXPECT_NEAR(value, printed, printed_tolerance(printed, 10)) << what << " " << name;
+    test::expect_printed(value, expected[name].get<double>(), 10, what + " " + name);
   }
   const std::pair<const char*, double> six_digits[] = {{"max_abs_f1", r.max_abs_f1},
                                                        {"max_abs_f2", r.max_abs_f2},
                                                        {"max_gouge", r.max_gouge},
-                                                       {"max_burr_left", r.max_burr_left}};
+                                                       {"max_burr_left", r.max_burr_left},
+                                                       {"removed_frac", r.removed_frac}};
   for (auto [name, value] : six_digits) {
-    double printed = expected[name].get<double>();
-    EXPECT_NEAR(value, printed, printed_tolerance(printed, 6)) << what << " " << name;
+    test::expect_printed(value, expected[name].get<double>(), 6, what + " " + name);
   }
 }
 
-class Golden : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::optional<nlohmann::json> found = test::golden_results();
-    if (!found) GTEST_SKIP() << "no ../shared/golden/reference-results.json";
-    golden = *found;
+// The case of an entry: a built-in `case` or a `profile` relative to the golden folder.
+Case entry_case(const nlohmann::json& entry, const Settings& settings) {
+  if (entry.contains("profile")) {
+    return load_profile_case(test::data_path("golden/" + entry["profile"].get<std::string>()),
+                             settings);
   }
-  nlohmann::json golden;
-};
-
-TEST_F(Golden, SimulateEntries) {
-  ASSERT_FALSE(golden["simulate"].empty());
-  for (const nlohmann::json& entry : golden["simulate"]) {
-    Settings settings;
-    for (const auto& assignment : entry["set"]) {
-      apply_assignment(settings, assignment.get<std::string>());
-    }
-    Model model(settings);
-    Case c = make_builtin_case(entry["case"].get<std::string>(), settings);
-    Workspace ws;
-    int n = entry["table1"].get<int>();
-    EvaluationResult r = evaluate(model, table1_chromosome(n - 1), c, ws);
-    expect_matches(r, entry["result"],
-                   c.name + " table1 " + std::to_string(n) + " " + entry["set"].dump());
-  }
+  return make_builtin_case(entry["case"].get<std::string>(), settings);
 }
 
-TEST_F(Golden, RandomChromosomes) {
-  ASSERT_FALSE(golden["simulate_random_genes"].empty());
+EvaluationResult evaluate_entry(const nlohmann::json& entry, const Genes& genes) {
   Settings settings;
-  Model model(settings);
+  for (const auto& assignment : entry["set"]) {
+    apply_assignment(settings, assignment.get<std::string>());
+  }
+  const Model model(settings);
+  const Case c = entry_case(entry, settings);
+  Workspace ws;
+  return evaluate(model, genes, c, ws);
+}
+
+std::string label(const nlohmann::json& entry) {
+  return (entry.contains("profile") ? entry["profile"] : entry["case"]).get<std::string>() + " " +
+         entry["set"].dump();
+}
+
+TEST(Golden, TableOneChromosomesOnCasesAndProfiles) {
+  const nlohmann::json golden = test::golden_results();
+  ASSERT_GE(golden["simulate"].size(), 15u);
+  int profiles = 0, paper = 0;
+  for (const nlohmann::json& entry : golden["simulate"]) {
+    const int n = entry["table1"].get<int>();
+    expect_matches(evaluate_entry(entry, table1_chromosome(n - 1)), entry["result"],
+                   label(entry) + " table1 " + std::to_string(n));
+    profiles += entry.contains("profile");
+    paper += entry["set"].dump().find("objective=paper") != std::string::npos;
+  }
+  EXPECT_GE(profiles, 3);  // measured profiles are covered
+  EXPECT_GE(paper, 1);     // and both objectives
+  EXPECT_LT(paper, static_cast<int>(golden["simulate"].size()));
+}
+
+TEST(Golden, RandomChromosomesUnderBothObjectives) {
+  const nlohmann::json golden = test::golden_results();
+  ASSERT_GE(golden["simulate_random_genes"].size(), 32u);
   int index = 0;
   for (const nlohmann::json& entry : golden["simulate_random_genes"]) {
-    Case c = make_builtin_case(entry["case"].get<std::string>(), settings);
     Genes genes{};
     ASSERT_EQ(entry["genes"].size(), static_cast<std::size_t>(kGeneCount));
     for (int i = 0; i < kGeneCount; ++i) genes[i] = entry["genes"][i].get<double>();
-    Workspace ws;
-    expect_matches(evaluate(model, genes, c, ws), entry["result"],
-                   "random chromosome " + std::to_string(index++));
+    expect_matches(evaluate_entry(entry, genes), entry["result"],
+                   "random chromosome " + std::to_string(index++) + " " + label(entry));
   }
 }
 

@@ -30,10 +30,45 @@ TEST(Settings, DefaultsAreValidAndMatchTheSpec) {
 TEST(Settings, EveryFieldIsSettableByName) {
   for (const SettingField& field : setting_fields()) {
     Settings s;
+    if (field.is_choice()) {
+      const std::string last(field.choices().back());
+      apply_setting(s, field.name, last);
+      EXPECT_EQ(setting_text(s, field), last) << field.name;
+      continue;
+    }
     double value = field.max;
     apply_setting(s, field.name, std::to_string(value));
     EXPECT_DOUBLE_EQ(setting_value(s, field), value) << field.name;
   }
+}
+
+TEST(Settings, TheObjectiveIsANamedChoiceDefaultingToLine) {
+  Settings s;
+  EXPECT_EQ(s.objective, Objective::line);
+  EXPECT_EQ(s.p3_line, 5000);
+  apply_assignment(s, "objective=paper");
+  EXPECT_EQ(s.objective, Objective::paper);
+  apply_assignment(s, "objective=line");
+  EXPECT_EQ(s.objective, Objective::line);
+  EXPECT_EQ(range_text(*find_setting("objective")), "line | paper");
+  for (const char* bad : {"objective=Paper", "objective=0", "objective="}) {
+    try {
+      apply_assignment(s, bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("line | paper"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Settings, ALineWithoutACellIsRefused) {
+  Settings s;
+  s.dx = 1e-3;
+  s.L = 4e-4;  // below dx/2: the first cell's centre lies past L
+  s.x2_init = 0;
+  EXPECT_THROW(s.validate(), InputError);
+  s.L = 5e-4;
+  EXPECT_NO_THROW(s.validate());
 }
 
 TEST(Settings, AssignmentsChangeTheNamedField) {

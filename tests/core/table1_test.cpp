@@ -1,4 +1,4 @@
-// The embedded Table 1 equals ../shared/paper/table1_initial_population.csv.
+// The embedded Table 1 equals the paper's (tests/data/paper/table1_initial_population.csv).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include "core/numbers.hpp"
 #include "core/rule_layout.hpp"
-#include "support/shared_files.hpp"
+#include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
@@ -26,9 +26,8 @@ double bound(const std::string& text) {
 }
 
 TEST(Table1, EmbeddedTableEqualsThePapersCsv) {
-  std::optional<std::string> path = test::shared_file("paper/table1_initial_population.csv");
-  if (!path) GTEST_SKIP() << "no ../shared/paper/table1_initial_population.csv";
-  std::ifstream file(*path);
+  std::ifstream file(test::data_path("paper/table1_initial_population.csv"));
+  ASSERT_TRUE(file);
   std::string line;
   int gene = 0;
   bool header = true;

@@ -1,12 +1,12 @@
-// The reference ES run of golden/reference-results.json, through the same
-// Trainer the CLI uses.
+// The reference ES runs of golden/reference-results.json (one case and
+// several, fitness mean and min, populations above 10 with several elites,
+// a measured profile, both objectives), through the same Trainer the CLI uses.
 #include <gtest/gtest.h>
-
-#include <cmath>
 
 #include "optimizer/job.hpp"
 #include "optimizer/training.hpp"
-#include "support/shared_files.hpp"
+#include "support/golden.hpp"
+#include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
@@ -16,24 +16,46 @@ struct Collector : GenerationObserver {
   void on_generation(const GenerationRecord& r) override { records.push_back(r); }
 };
 
-// Half a unit in the last of `digits` significant digits, plus a hair.
-double printed(double value, int digits) {
-  if (value == 0) return 1e-15;
-  return 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(value))) - digits + 1) +
-         1e-12 * std::abs(value);
+// The job of a reference run: its cases and seed, and its "name=value" list,
+// which holds job keys (population, elite, max_generations, aggregate) as
+// well as model settings.
+Job reference_job(const nlohmann::json& run) {
+  Job job;
+  job.cases.clear();
+  for (const auto& name : run["cases"]) {
+    job.cases.push_back(case_spec(name.get<std::string>(), test::data_path("golden")));
+  }
+  job.seed = run["seed"].get<std::uint64_t>();
+  for (const auto& item : run["set"]) {
+    const std::string assignment = item.get<std::string>();
+    const std::string key = assignment.substr(0, assignment.find('='));
+    const std::string value = assignment.substr(assignment.find('=') + 1);
+    if (key == "population") {
+      job.es.population = std::stoi(value);
+    } else if (key == "elite") {
+      job.es.elite = std::stoi(value);
+    } else if (key == "max_generations") {
+      job.stop.max_generations = std::stoi(value);
+    } else if (key == "aggregate") {
+      job.fitness = value == "min" ? Aggregation::min : Aggregation::mean;
+    } else {
+      apply_assignment(job.settings, assignment);
+    }
+  }
+  job.validate();
+  return job;
 }
 
-TEST(EsGolden, ReferenceRunEveryGenerationAndTheFinalBest) {
-  std::optional<nlohmann::json> golden = test::golden_results();
-  if (!golden) GTEST_SKIP() << "no ../shared/golden/reference-results.json";
-  const nlohmann::json& es = (*golden)["es"];
-  Job job;
-  job.cases = {{es["case"].get<std::string>(), ""}};
-  job.seed = es["seed"].get<std::uint64_t>();
-  job.es.population = es["population"].get<int>();
-  job.es.elite = es["elite"].get<int>();
-  job.stop.max_generations = es["max_generations"].get<int>();
-  Problem problem = make_problem(job);
+class EsGolden : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EsGolden, EveryGenerationAndTheFinalBest) {
+  const nlohmann::json golden = test::golden_results();
+  const auto found = std::find_if(golden["es_runs"].begin(), golden["es_runs"].end(),
+                                  [&](const auto& run) { return run["id"] == GetParam(); });
+  ASSERT_NE(found, golden["es_runs"].end());
+  const nlohmann::json& run = *found;
+  const Job job = reference_job(run);
+  const Problem problem = make_problem(job);
   std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
   ThreadPoolEvaluator evaluator(problem, 2);
   Trainer trainer(*optimizer, evaluator, problem, job.stop);
@@ -42,27 +64,37 @@ TEST(EsGolden, ReferenceRunEveryGenerationAndTheFinalBest) {
   std::atomic<bool> interrupt{false};
   EXPECT_EQ(trainer.run(observers, interrupt), StopReason::max_generations);
 
-  const nlohmann::json& generations = es["per_generation"];
+  const nlohmann::json& generations = run["per_generation"];
   ASSERT_EQ(collector.records.size(), generations.size());
   for (std::size_t g = 0; g < generations.size(); ++g) {
     const GenerationRecord& r = collector.records[g];
-    EXPECT_EQ(r.generation, generations[g]["gen"].get<int>());
-    EXPECT_EQ(r.evaluations, generations[g]["evaluations"].get<long>()) << "generation " << g;
-    double best = generations[g]["best"], mean = generations[g]["mean"];
-    EXPECT_NEAR(r.best, best, printed(best, 8)) << "generation " << g;
-    EXPECT_NEAR(r.mean, mean, printed(mean, 8)) << "generation " << g;
+    const std::string what = "generation " + std::to_string(g);
+    EXPECT_EQ(r.generation, generations[g][0].get<int>());
+    EXPECT_EQ(r.evaluations, generations[g][1].get<long>()) << what;
+    test::expect_printed(r.best, generations[g][2].get<double>(), 8, what + " best");
+    test::expect_printed(r.mean, generations[g][3].get<double>(), 8, what + " mean");
   }
-  const GenerationRecord& first = collector.records.front();
   const GenerationRecord& last = collector.records.back();
-  double initial_best = es["initial_best"], final_best = es["final_best"];
-  EXPECT_NEAR(first.best, initial_best, printed(initial_best, 10));
-  EXPECT_NEAR(*trainer.best_so_far(), final_best, printed(final_best, 10));
-  EXPECT_EQ(last.evaluations, es["evaluations"].get<long>());
+  test::expect_printed(collector.records.front().best, run["initial_best"].get<double>(), 10,
+                       "initial best");
+  test::expect_printed(*trainer.best_so_far(), run["final_best"].get<double>(), 10, "final best");
+  EXPECT_EQ(last.evaluations, run["evaluations"].get<long>());
+  // The best chromosome is the reference's to the last bit.
   const Genes& best_genes = last.population[last.best_index];
   for (int i = 0; i < kGeneCount; ++i) {
-    double expected = es["best_genes"][i];
-    EXPECT_NEAR(best_genes[i], expected, printed(expected, 6)) << "gene " << i;
+    EXPECT_EQ(best_genes[i], run["best_genes"][i].get<double>()) << "gene " << i;
   }
+}
+
+// a: paper objective; b: line; c: population 30, 2 elites; d, e: two cases,
+// mean and min; f: a measured profile.
+INSTANTIATE_TEST_SUITE_P(ReferenceRuns, EsGolden, ::testing::Values("a", "b", "c", "d", "e", "f"));
+
+TEST(EsGoldenData, EveryReferenceRunIsTested) {
+  const nlohmann::json golden = test::golden_results();
+  std::vector<std::string> ids;
+  for (const auto& run : golden["es_runs"]) ids.push_back(run["id"]);
+  EXPECT_EQ(ids, (std::vector<std::string>{"a", "b", "c", "d", "e", "f"}));
 }
 
 }  // namespace

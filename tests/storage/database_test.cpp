@@ -96,7 +96,7 @@ TEST_F(DatabaseFiles, NewerSchemaIsRefusedAndLeftAlone) {
   const std::string before = contents(path);
   for (Database::Access access : {Database::Access::write, Database::Access::read}) {
     std::string error = storage_error([&] { Database db(path, access); });
-    EXPECT_NE(error.find("schema version 99, newer than this deburr knows (2)"), std::string::npos)
+    EXPECT_NE(error.find("schema version 99, newer than this deburr knows (3)"), std::string::npos)
         << error;
   }
   EXPECT_EQ(contents(path), before);
@@ -162,13 +162,13 @@ TEST_F(DatabaseFiles, ALockHeldByAnotherProcessIsReportedNotHung) {
   Database db(path, Database::Access::write);
   RunStore store(db);
   std::string error = storage_error([&] {
-    store.create_run({"x", "es", 1, "", "{}", {}, "t", 1});
+    store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1});
   });
   EXPECT_NE(error.find("locked by another process"), std::string::npos) << error;
   sqlite3_exec(holder, "ROLLBACK", nullptr, nullptr, nullptr);
   sqlite3_close(holder);
   // Free again, it works.
-  EXPECT_GT(store.create_run({"x", "es", 1, "", "{}", {}, "t", 1}), 0);
+  EXPECT_GT(store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1}), 0);
 }
 
 }  // namespace

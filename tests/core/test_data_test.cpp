@@ -1,0 +1,35 @@
+// The copies in tests/data equal their originals in ../shared, where that
+// folder sits beside the checkout (a fresh clone has none: then the copies
+// are all there is, and this check has nothing to compare).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "support/test_data.hpp"
+
+namespace deburr {
+namespace {
+
+std::string contents(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+TEST(TestData, CopiesEqualTheSharedOriginals) {
+  const char* files[] = {"golden/reference-results.json", "golden/profiles/plateau.csv",
+                         "golden/profiles/terrace.csv",   "golden/profiles/triangle.csv",
+                         "golden/profiles/README.md",     "paper/table1_initial_population.csv"};
+  if (!test::shared_file(files[0])) GTEST_SKIP() << "no ../shared beside this checkout";
+  for (const char* file : files) {
+    const std::optional<std::string> original = test::shared_file(file);
+    ASSERT_TRUE(original) << file << " is no longer in ../shared";
+    EXPECT_EQ(contents(test::data_path(file)), contents(*original))
+        << file << " differs from ../shared: copy it again";
+  }
+}
+
+}  // namespace
+}  // namespace deburr
