@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "cli/output.hpp"
 #include "cli/run_lookup.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/genes_file.hpp"
@@ -27,6 +28,7 @@ struct RefineOptions {
   std::string from = "best";
   RefineConfig config;
   int threads = 0;
+  bool json = false;
 };
 
 // The chromosome a refinement starts from, and its fitness if stored.
@@ -51,9 +53,11 @@ int run_refine(const RefineOptions& o) {
   ThreadPoolEvaluator evaluator(problem, o.threads);
   const std::int64_t id = store.create_refinement(
       {run.id, config.algorithm, o.from, start, config.max_evals, config.step, config.seed});
-  std::cout << fmt::format("refinement {} of run {}: {} from {}, at most {} evaluations\n", id,
-                           run.id, config.algorithm, o.from, config.max_evals)
-            << std::flush;
+  if (!o.json) {
+    std::cout << fmt::format("refinement {} of run {}: {} from {}, at most {} evaluations\n", id,
+                             run.id, config.algorithm, o.from, config.max_evals)
+              << std::flush;
+  }
   RefinementRecorder recorder(store, id);
   RefineResult result;
   try {
@@ -71,10 +75,31 @@ int run_refine(const RefineOptions& o) {
       id, false, result.return_code, evaluated ? std::optional(result.start_fitness) : std::nullopt,
       evaluated ? std::optional(result.best_fitness) : std::nullopt, result.evaluations,
       evaluated ? std::optional(result.best) : std::nullopt);
-  std::cout << fmt::format(
-      "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations\n", id,
-      result.return_code, result.start_fitness, result.best_fitness,
-      result.best_fitness - result.start_fitness, result.evaluations);
+  // The best's passes once more, for what they did to the burr.
+  std::vector<EvaluationResult> best_results(problem.case_count());
+  evaluator.evaluate(std::span(evaluated ? &result.best : &start, 1), best_results);
+  if (o.json) {
+    nlohmann::json out = {{"refinement", id},
+                          {"run", run.id},
+                          {"algorithm", config.algorithm},
+                          {"return_code", result.return_code},
+                          {"evaluations", result.evaluations},
+                          {"start_fitness", result.start_fitness},
+                          {"best_fitness", result.best_fitness},
+                          {"genes", evaluated ? result.best : start}};
+    for (std::size_t c = 0; c < best_results.size(); ++c) {
+      nlohmann::json entry = result_json(best_results[c]);
+      entry["case"] = run.case_names[c];
+      out["results"].push_back(entry);
+    }
+    std::cout << out.dump() << '\n';
+  } else {
+    std::cout << fmt::format(
+        "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations; {}\n", id,
+        result.return_code, result.start_fitness, result.best_fitness,
+        result.best_fitness - result.start_fitness, result.evaluations,
+        removal_text(burr_removal(best_results)));
+  }
   return result.return_code == "FORCED_STOP" ? 130 : 0;
 }
 
@@ -197,6 +222,8 @@ void add_refine_commands(CLI::App& app, int& exit_code) {
   refine_cmd->add_option("--seed", o->config.seed, "Seed of the stochastic global algorithms")
       ->capture_default_str();
   add_threads_option(refine_cmd, o->threads);
+  refine_cmd->add_flag("--json", o->json,
+                       "Print the outcome as one JSON object: fitness, best genes, its results");
   refine_cmd->callback([o, &exit_code] { exit_code = run_refine(*o); });
 
   auto c = std::make_shared<CompareOptions>();

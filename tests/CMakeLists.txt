@@ -18,6 +18,7 @@ add_executable(deburr_tests
   core/table1_test.cpp
   core/test_data_test.cpp
   cli/cli_test.cpp
+  cli/old_database_test.cpp
   cli/refine_test.cpp
   cli/train_test.cpp
   optimizer/cma_es_test.cpp

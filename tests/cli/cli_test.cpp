@@ -41,12 +41,52 @@ TEST_F(Cli, SimulateJsonHasEveryField) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(count_lines(r.out), 1);
   nlohmann::json j = nlohmann::json::parse(r.out);
-  for (const char* key : {"score", "score1", "score2", "time_term", "count", "fail_reason",
-                          "max_abs_f1", "max_abs_f2", "max_gouge", "max_burr_left"}) {
+  for (const char* key :
+       {"score", "score1", "score2", "time_term", "count", "fail_reason", "max_abs_f1",
+        "max_abs_f2", "max_gouge", "max_burr_left", "q", "removed_frac", "objective"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["fail_reason"], "none");
   EXPECT_EQ(j["count"], 559);
+  EXPECT_EQ(j["objective"], "line");
+}
+
+TEST_F(Cli, BothObjectivesOnTheSamePass) {
+  test::CommandResult line = run_deburr({"simulate", "--case", "case2", "--table1", "1"});
+  test::CommandResult paper = run_deburr(
+      {"simulate", "--case", "case2", "--table1", "1", "--set", "objective=paper", "--json"});
+  ASSERT_EQ(line.status, 0) << line.err;
+  ASSERT_EQ(paper.status, 0) << paper.err;
+  // The readable summary puts the burr removed and the burr left beside the score.
+  EXPECT_NE(line.out.find("score          8.025920  (line objective"), std::string::npos)
+      << line.out;
+  EXPECT_NE(line.out.find("burr removed   76.1%"), std::string::npos) << line.out;
+  EXPECT_NE(line.out.find("max burr left  0.4620 mm"), std::string::npos) << line.out;
+  const nlohmann::json j = nlohmann::json::parse(paper.out);
+  EXPECT_EQ(j["objective"], "paper");
+  EXPECT_EQ(j["q"], 1.0);
+  EXPECT_NEAR(j["score"].get<double>(), 24.58351162, 1e-8);
+  EXPECT_NEAR(j["removed_frac"].get<double>(), 0.760623, 1e-6);  // the same pass
+  expect_one_line_error({"simulate", "--set", "objective=fast"}, "line | paper");
+}
+
+TEST_F(Cli, TrainTakesTheObjectiveFromSet) {
+  const std::string db = dir + "/t.db";
+  test::CommandResult r = run_deburr(
+      {"train", "--db", db, "--generations", "2", "--quiet", "--set", "objective=paper"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("score (paper)"), std::string::npos) << r.out;
+  test::CommandResult runs = run_deburr({"runs", "--db", db, "--json"});
+  EXPECT_EQ(nlohmann::json::parse(runs.out)[0]["objective"], "paper");
+  test::CommandResult settings = run_deburr({"settings", "--json"});
+  bool listed = false;
+  for (const auto& field : nlohmann::json::parse(settings.out)) {
+    if (field["name"] != "objective") continue;
+    listed = true;
+    EXPECT_EQ(field["default"], "line");
+    EXPECT_EQ(field["choices"], (nlohmann::json{"line", "paper"}));
+  }
+  EXPECT_TRUE(listed);
 }
 
 TEST_F(Cli, SetAndGenesFileChangeTheResult) {

@@ -44,8 +44,35 @@ TEST(JobFile, ValuesAreRead) {
   EXPECT_EQ(job.settings.kb, 2e-4);
   EXPECT_EQ(job.settings.softness, 0);
   EXPECT_EQ(job.settings.max_count, 800);
+  EXPECT_EQ(job.settings.objective, Objective::line);  // the default
   // Stored and read back, it is the same job.
   EXPECT_EQ(job_to_json(job_from_json(job_to_json(job))), job_to_json(job));
+}
+
+TEST(JobFile, TheObjectiveIsANameInTheFileAndInTheStoredJob) {
+  EXPECT_NE(default_job_toml().find("objective = \"line\""), std::string::npos);
+  Job job = parse_job_toml("[settings]\nobjective = \"paper\"\n", "job.toml", ".");
+  EXPECT_EQ(job.settings.objective, Objective::paper);
+  EXPECT_EQ(job_to_json(job)["settings"]["objective"], "paper");
+  EXPECT_EQ(job_from_json(job_to_json(job)).settings.objective, Objective::paper);
+  EXPECT_EQ(job_from_json(job_to_json(Job{})).settings.objective, Objective::line);
+  EXPECT_EQ(error_of("[settings]\nobjective = \"fast\"\n")
+                .rfind("job.toml:2: setting objective = 'fast' is not one of its choices: "
+                       "line | paper",
+                       0),
+            0u);
+  EXPECT_EQ(error_of("[settings]\nobjective = 1\n")
+                .rfind("job.toml:2: settings.objective must be a string", 0),
+            0u);
+}
+
+TEST(JobFile, AJobStoredBeforeTheObjectiveExistedIsAPaperJob) {
+  nlohmann::json old = job_to_json(Job{});
+  old["settings"].erase("objective");
+  old["settings"].erase("p3_line");
+  const Job job = job_from_json(old);
+  EXPECT_EQ(job.settings.objective, Objective::paper);
+  EXPECT_EQ(job.settings.p3_line, Settings{}.p3_line);
 }
 
 TEST(JobFile, AJobStoredByAnOlderVersionReadsWithDefaultsForNewKeys) {

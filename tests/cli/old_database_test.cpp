@@ -1,0 +1,106 @@
+// A results file written by deburr 0.1.0 (schema 2, before the objective
+// existed; tests/data/schema2.db: a 3-generation run of 12 on case1, seed 4,
+// and one refinement) still reads: its run is a paper run, its q is 1 for a
+// pass and 0 for a failure, its burr removed is unknown. Reading leaves the
+// file as it was; the next write migrates it and keeps the run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/run_command.hpp"
+#include "support/sql.hpp"
+#include "support/test_data.hpp"
+
+namespace deburr {
+namespace {
+
+using test::run_deburr;
+
+std::string contents(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+class OldDatabase : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = test::temp_dir();
+    path = dir + "/old.db";
+    std::filesystem::copy_file(test::data_path("schema2.db"), path);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+
+  nlohmann::json query(const std::vector<std::string>& args) {
+    std::vector<std::string> full = args;
+    full.insert(full.end(), {"--db", path, "--json"});
+    test::CommandResult r = run_deburr(full);
+    EXPECT_EQ(r.status, 0) << args[0] << ": " << r.err;
+    return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  }
+
+  std::string dir, path;
+};
+
+TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
+  const std::string before = contents(path);
+  ASSERT_EQ(test::sql_value(path, "PRAGMA user_version"), "2");
+
+  const nlohmann::json runs = query({"runs"});
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0]["objective"], "paper");
+  EXPECT_EQ(runs[0]["generations"], 4);
+
+  const nlohmann::json show = query({"show", "1"});
+  ASSERT_EQ(show["generations"].size(), 4u);
+  EXPECT_TRUE(show["generations"][0]["best_removed_frac"].is_null());
+  EXPECT_GT(show["generations"][0]["best_max_burr_left"].get<double>(), 0);
+
+  const nlohmann::json best = query({"best", "1"});
+  EXPECT_EQ(best["results"][0]["q"], 1.0);
+  EXPECT_TRUE(best["results"][0]["removed_frac"].is_null());
+  EXPECT_NEAR(best["fitness"].get<double>(), 24.181784, 1e-6);
+
+  const nlohmann::json exported = query({"export", "1"});
+  int failed = 0;
+  for (const auto& individual : exported["individuals"]) {
+    const nlohmann::json& r = individual["results"][0];
+    EXPECT_EQ(r["q"].get<double>(), r["fail_reason"] == "none" ? 1.0 : 0.0);
+    failed += r["fail_reason"] != "none";
+  }
+  EXPECT_EQ(failed, 3);
+
+  // The stored run's own settings: the paper's score, so its rules score as stored.
+  const nlohmann::json evaluated = query({"evaluate", "--run", "1", "--cases", "case1"});
+  EXPECT_DOUBLE_EQ(evaluated[0]["mean"].get<double>(), best["fitness"].get<double>());
+
+  test::CommandResult text = run_deburr({"show", "1", "--db", path});
+  EXPECT_NE(text.out.find("paper objective"), std::string::npos) << text.out;
+  EXPECT_EQ(contents(path), before);  // reading never migrates
+}
+
+TEST_F(OldDatabase, TheNextWriteMigratesItAndKeepsTheOldRun) {
+  test::CommandResult r =
+      run_deburr({"train", "--db", path, "--generations", "1", "--quiet", "--name", "new"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), "3");
+  EXPECT_EQ(test::sql_value(path, "SELECT group_concat(objective) FROM runs ORDER BY id"),
+            "paper,line");
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM results WHERE run_id = 1 AND "
+                            "q = (fail_reason = 'none') AND removed_frac IS NULL"),
+            "48");
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM results WHERE run_id = 2 AND "
+                            "removed_frac IS NULL"),
+            "0");
+  const nlohmann::json best = query({"best", "1"});
+  EXPECT_NEAR(best["fitness"].get<double>(), 24.181784, 1e-6);
+}
+
+}  // namespace
+}  // namespace deburr
