@@ -83,7 +83,7 @@ int run_evaluate(const EvaluateOptions& o) {
   const std::vector<RuleRow> rows = rule_rows(o);
 
   nlohmann::json out = nlohmann::json::array();
-  std::string header = fmt::format("{:<24}", "rules");
+  std::string header = fmt::format("{:<24} {:<9}", "rules", "objective");
   for (const std::string& name : case_names) header += fmt::format(" {:>22}", name);
   header += fmt::format(" {:>10} {:>10}", "mean", "min");
   if (!o.json) std::cout << header << '\n';
@@ -98,7 +98,10 @@ int run_evaluate(const EvaluateOptions& o) {
     const double mean = aggregate_fitness(results, Aggregation::mean);
     const double min = aggregate_fitness(results, Aggregation::min);
     if (o.json) {
-      nlohmann::json entry = {{"rules", row.label}, {"mean", mean}, {"min", min}};
+      nlohmann::json entry = {{"rules", row.label},
+                              {"objective", objective_name(row.settings.objective)},
+                              {"mean", mean},
+                              {"min", min}};
       for (std::size_t c = 0; c < results.size(); ++c) {
         nlohmann::json r = result_json(results[c]);
         r["case"] = case_names[c];
@@ -107,7 +110,8 @@ int run_evaluate(const EvaluateOptions& o) {
       out.push_back(entry);
       continue;
     }
-    std::string line = fmt::format("{:<24}", row.label);
+    std::string line =
+        fmt::format("{:<24} {:<9}", row.label, objective_name(row.settings.objective));
     for (const EvaluationResult& r : results) {
       line += fmt::format(" {:>22}",
                           r.failed()
@@ -129,7 +133,7 @@ void add_evaluate_command(CLI::App& app, int& exit_code) {
       "Score rule bases on several cases: one row per rule base, one column per case with the "
       "score and the burr removed (a failed pass shows its reason).");
   cmd->add_option("--run", o->runs,
-                  "The best rules of a run, with the run's settings (repeatable)");
+                  "The best rules of a run, with the run's settings and objective (repeatable)");
   cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)");
   cmd->add_option("--table1", o->table1, "Table-1 chromosome N (1-10) or 'all' (repeatable)");
   cmd->add_option("--cases", o->cases, "Comma-separated cases: built-in names or profile CSV paths")

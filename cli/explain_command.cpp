@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "cli/output.hpp"
 #include "cli/rules_view.hpp"
 #include "cli/run_lookup.hpp"
 #include "core/input_error.hpp"
@@ -130,6 +131,7 @@ int run_explain(const ExplainOptions& o) {
     nlohmann::json out = {{"run", run.id},
                           {"gen", chosen.gen},
                           {"idx", chosen.idx},
+                          {"objective", run.objective},
                           {"fitness", report.fitness},
                           {"shift", o.shift}};
     for (const RuleInfluence& r : report.rules) {
@@ -143,9 +145,10 @@ int run_explain(const ExplainOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  std::cout << fmt::format("run {} ({}), generation {} individual {}: fitness {:.6f} on {}\n\n",
-                           run.id, run.name, chosen.gen, chosen.idx, report.fitness,
-                           fmt::join(run.case_names, ", "));
+  std::cout << fmt::format(
+      "run {} ({}), generation {} individual {}: fitness {:.6f} ({} objective; {}) on {}\n\n",
+      run.id, run.name, chosen.gen, chosen.idx, report.fitness, run.objective,
+      removal_text(burr_removal(chosen.results)), fmt::join(run.case_names, ", "));
   std::cout << fmt::format(
       "Influence: fitness change when a rule's consequents move by ±{:g} table units\n", o.shift);
   std::cout << fmt::format("  {:>4}  {:<20} {:>11} {:>11}\n", "rank", "rule", "+", "-");

@@ -37,12 +37,10 @@ void ProgressLine::on_generation(const GenerationRecord& r) {
   const double rate = elapsed > 0 ? evaluated_ / elapsed : 0;
   const int remaining = last_generation_ - r.generation;
   const double eta = remaining * elapsed / generations_seen_;
-  const BurrRemoval removal = burr_removal(r.results_of(r.best_index));
   std::string line = fmt::format(
-      "generation {}/{}  best {:.6f} (removed {}, burr left {:.3f} mm)  mean {:.6f}  {:.0f} "
-      "evaluations/s  ETA {}",
-      r.generation, last_generation_, r.best, percent_text(removal.removed_frac),
-      removal.max_burr_left * 1e3, r.mean, rate, clock_text(eta));
+      "generation {}/{}  best {:.6f} ({})  mean {:.6f}  {:.0f} evaluations/s  ETA {}", r.generation,
+      last_generation_, r.best, removal_text(burr_removal(r.results_of(r.best_index))), r.mean,
+      rate, clock_text(eta));
   if (live_) {
     std::fprintf(stderr, "\r%s\033[K", line.c_str());
     std::fflush(stderr);

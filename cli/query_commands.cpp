@@ -117,7 +117,8 @@ int run_show(const QueryOptions& o) {
       std::cout << out.dump() << '\n';
       return 0;
     }
-    std::cout << fmt::format("run {} ({}), generation {}:\n", run.id, run.name, *o.gen);
+    std::cout << fmt::format("run {} ({}, {} objective), generation {}:\n", run.id, run.name,
+                             run.objective, *o.gen);
     for (const StoredIndividual& ind : individuals) {
       std::cout << fmt::format(
           "individual {} fitness {:.6f} {}\n", ind.idx, ind.fitness,
@@ -165,7 +166,11 @@ int run_best(const QueryOptions& o) {
   const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));
   if (o.json) {
     nlohmann::json out = individual_json(best, run);
+    const BurrRemoval removal = burr_removal(best.results);
     out["run"] = run.id;
+    out["objective"] = run.objective;
+    out["removed_frac"] = removal.removed_frac;
+    out["max_burr_left"] = removal.max_burr_left;
     if (o.rules) out["rules"] = rule_tables_json(best.genes, job.settings);
     std::cout << out.dump() << '\n';
     return 0;
@@ -250,8 +255,8 @@ void add_query_commands(CLI::App& app, int& exit_code) {
   auto show = std::make_shared<QueryOptions>();
   CLI::App* show_cmd =
       add_query(app, "show",
-                "A run and its generations (best, mean, spread, evaluations, timings), or with "
-                "--gen every individual of one generation.",
+                "A run and its generations (best with its burr removed and burr left, mean, "
+                "spread, evaluations, timings), or with --gen every individual of one generation.",
                 show, true);
   show_cmd->add_option("--gen", show->gen, "Show the individuals of this generation");
   show_cmd->add_flag("--json", show->json, "Print JSON");

@@ -81,6 +81,7 @@ int run_refine(const RefineOptions& o) {
   if (o.json) {
     nlohmann::json out = {{"refinement", id},
                           {"run", run.id},
+                          {"objective", run.objective},
                           {"algorithm", config.algorithm},
                           {"return_code", result.return_code},
                           {"evaluations", result.evaluations},
@@ -159,7 +160,8 @@ int run_compare(const CompareOptions& o) {
     return 0;
   }
   if (o.json) {
-    nlohmann::json out = {{"run", run.id}, {"series", nlohmann::json::array()}};
+    nlohmann::json out = {
+        {"run", run.id}, {"objective", run.objective}, {"series", nlohmann::json::array()}};
     for (const Series& s : series)
       out["series"].push_back({{"name", s.name}, {"points", s.points}});
     std::cout << out.dump() << '\n';
@@ -169,8 +171,9 @@ int run_compare(const CompareOptions& o) {
   for (const Series& s : series) {
     if (!s.points.empty()) longest = std::max(longest, s.points.back().first);
   }
-  std::cout << fmt::format("run {} ({}): best fitness so far against evaluations spent\n", run.id,
-                           run.name);
+  std::cout << fmt::format(
+      "run {} ({}): best fitness so far ({} objective) against evaluations spent\n", run.id,
+      run.name, run.objective);
   std::cout << fmt::format("{:>11}", "evaluations");
   for (std::size_t i = 0; i < series.size(); ++i)
     std::cout << fmt::format(" {:>12}", i == 0 ? series[0].name : "#" + std::to_string(i));

@@ -69,18 +69,16 @@ int run_simulate(const SimulateOptions& options) {
     nlohmann::json out;
     if (candidates.size() == 1) {
       out = result_json(results.front());
-      out["objective"] = objective_name(settings.objective);
-      out["case"] = c.name;
       out["rules"] = candidates.front().label;
     } else {
-      out["objective"] = objective_name(settings.objective);
-      out["case"] = c.name;
       for (std::size_t i = 0; i < results.size(); ++i) {
         nlohmann::json entry = result_json(results[i]);
         entry["rules"] = candidates[i].label;
         out["results"].push_back(entry);
       }
     }
+    out["objective"] = objective_name(settings.objective);
+    out["case"] = c.name;
     std::cout << out.dump() << '\n';
   } else if (candidates.size() == 1) {
     std::cout << fmt::format("{} on {} (softness {}):\n", candidates.front().label, c.name,

@@ -41,9 +41,10 @@ double position_term(double d, const Settings& settings) {
 }
 
 double force_term(double f1, double f2, const Settings& settings) {
-  double e1 = f1 - settings.Flmt;
-  double e2 = f2 - settings.Flmt;
-  return std::exp(-settings.p1 * (e1 * e1)) * std::exp(-settings.p1 * (e2 * e2));
+  // Each exponent left to right, -p1 * (F - Flmt) * (F - Flmt), as SPEC 6 fixes it.
+  const double e1 = f1 - settings.Flmt;
+  const double e2 = f2 - settings.Flmt;
+  return std::exp(-settings.p1 * e1 * e1) * std::exp(-settings.p1 * e2 * e2);
 }
 
 void score_pass(const PassSamples& samples, std::span<const double> initial,

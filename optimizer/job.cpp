@@ -292,7 +292,7 @@ std::string default_job_toml() {
   out += "# which together are the paper's job (case1, the ten Table-1 chromosomes, 100\n";
   out += "# generations of the evolution strategy) scored by the finished line. For the\n";
   out += "# paper's own score, set objective = \"paper\" under [settings].\n\n";
-  out += "name = \"" + job.name + "\"          # a label for the run\n";
+  out += fmt::format("{:<24}# a label for the run\n", "name = \"" + job.name + "\"");
   out += "seed = " + std::to_string(job.seed) +
          "                 # the same seed gives the same run\n";
   out += "optimizer = \"es\"        # \"es\": the paper's evolution strategy; \"cmaes\": CMA-ES\n";

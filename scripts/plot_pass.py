@@ -39,9 +39,14 @@ def plot_surface(surface, title, path, length):
     ax.set_xlim(0, length * mm)
     ax.set_xlabel("position along the line x2 [mm]")
     ax.set_ylabel("height above the desired line [mm]")
-    left = max([f for f in final if f > 0], default=0)
-    gouge = max([-f for f in final if f < 0], default=0)
-    ax.set_title(f"{title}\nmax burr left {left:.3f} mm, max gouge {gouge:.3f} mm")
+    # The measures of SPEC 6 over the cells of the line (centres in [0, L]).
+    on_line = [i for i, v in enumerate(surface["x2"]) if v <= length]
+    left = max([final[i] for i in on_line if final[i] > 0], default=0)
+    gouge = max([-final[i] for i in on_line if final[i] < 0], default=0)
+    burr = sum(initial[i] for i in on_line)
+    removed = 1 - sum(max(0, final[i]) for i in on_line) / burr if burr > 0 else 1
+    ax.set_title(f"{title}\nburr removed {100 * removed:.1f}%, max burr left {left:.3f} mm, "
+                 f"max gouge {gouge:.3f} mm")
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

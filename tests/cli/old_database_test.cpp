@@ -19,13 +19,6 @@ namespace {
 
 using test::run_deburr;
 
-std::string contents(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
 class OldDatabase : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -47,7 +40,7 @@ class OldDatabase : public ::testing::Test {
 };
 
 TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
-  const std::string before = contents(path);
+  const std::string before = test::read_file(path);
   ASSERT_EQ(test::sql_value(path, "PRAGMA user_version"), "2");
 
   const nlohmann::json runs = query({"runs"});
@@ -80,7 +73,7 @@ TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
 
   test::CommandResult text = run_deburr({"show", "1", "--db", path});
   EXPECT_NE(text.out.find("paper objective"), std::string::npos) << text.out;
-  EXPECT_EQ(contents(path), before);  // reading never migrates
+  EXPECT_EQ(test::read_file(path), before);  // reading never migrates
 }
 
 TEST_F(OldDatabase, TheNextWriteMigratesItAndKeepsTheOldRun) {

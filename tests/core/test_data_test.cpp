@@ -6,17 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/run_command.hpp"
 #include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
-
-std::string contents(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 TEST(TestData, CopiesEqualTheSharedOriginals) {
   const char* files[] = {"golden/reference-results.json", "golden/profiles/plateau.csv",
@@ -26,7 +20,7 @@ TEST(TestData, CopiesEqualTheSharedOriginals) {
   for (const char* file : files) {
     const std::optional<std::string> original = test::shared_file(file);
     ASSERT_TRUE(original) << file << " is no longer in ../shared";
-    EXPECT_EQ(contents(test::data_path(file)), contents(*original))
+    EXPECT_EQ(test::read_file(test::data_path(file)), test::read_file(*original))
         << file << " differs from ../shared: copy it again";
   }
 }

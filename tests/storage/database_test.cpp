@@ -18,13 +18,6 @@
 namespace deburr {
 namespace {
 
-std::string contents(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
 void run_sql(const std::string& path, const std::string& sql) {
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
@@ -86,20 +79,20 @@ TEST_F(DatabaseFiles, NotSqliteIsRefusedAndLeftAlone) {
     std::string error = storage_error([&] { Database db(path, access); });
     EXPECT_NE(error.find("not a deburr results database"), std::string::npos) << error;
   }
-  EXPECT_EQ(contents(path), text);
+  EXPECT_EQ(test::read_file(path), text);
 }
 
 TEST_F(DatabaseFiles, NewerSchemaIsRefusedAndLeftAlone) {
   const std::string path = dir + "/future.db";
   { Database db(path, Database::Access::write); }
   run_sql(path, "PRAGMA user_version = 99");
-  const std::string before = contents(path);
+  const std::string before = test::read_file(path);
   for (Database::Access access : {Database::Access::write, Database::Access::read}) {
     std::string error = storage_error([&] { Database db(path, access); });
     EXPECT_NE(error.find("schema version 99, newer than this deburr knows (3)"), std::string::npos)
         << error;
   }
-  EXPECT_EQ(contents(path), before);
+  EXPECT_EQ(test::read_file(path), before);
 }
 
 TEST_F(DatabaseFiles, AnOlderSchemaIsMigratedAndKeepsItsRuns) {
@@ -122,10 +115,10 @@ TEST_F(DatabaseFiles, AnOlderSchemaIsMigratedAndKeepsItsRuns) {
 TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
   const std::string path = dir + "/other.db";
   run_sql(path, "CREATE TABLE recipes (name TEXT); INSERT INTO recipes VALUES ('soup')");
-  const std::string before = contents(path);
+  const std::string before = test::read_file(path);
   std::string error = storage_error([&] { Database db(path, Database::Access::write); });
   EXPECT_NE(error.find("not a deburr one"), std::string::npos) << error;
-  EXPECT_EQ(contents(path), before);
+  EXPECT_EQ(test::read_file(path), before);
 }
 
 TEST_F(DatabaseFiles, MissingFileForReadingIsAnError) {
@@ -146,11 +139,11 @@ TEST_F(DatabaseFiles, ReadOnlyFileIsRefusedForWriting) {
   } else {
     std::filesystem::permissions(path, std::filesystem::perms::owner_read);
   }
-  const std::string before = contents(path);
+  const std::string before = test::read_file(path);
   std::string error = storage_error([&] { Database db(path, Database::Access::write); });
   if (root) std::system(("chattr -i " + path).c_str());
   EXPECT_NE(error.find("read-only"), std::string::npos) << error;
-  EXPECT_EQ(contents(path), before);
+  EXPECT_EQ(test::read_file(path), before);
 }
 
 TEST_F(DatabaseFiles, ALockHeldByAnotherProcessIsReportedNotHung) {

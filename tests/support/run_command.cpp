@@ -76,4 +76,11 @@ void write_file(const std::string& path, const std::string& text) {
   file << text;
 }
 
+std::string read_file(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
 }  // namespace deburr::test

@@ -32,4 +32,7 @@ std::string temp_dir();
 // Writes `text` to `path`.
 void write_file(const std::string& path, const std::string& text);
 
+// The bytes of the file at `path` (empty if it cannot be read).
+std::string read_file(const std::string& path);
+
 }  // namespace deburr::test
