@@ -1,7 +1,9 @@
-// Simulator speed: one evaluation of each built-in case, and the cost of one
-// physics step (the evaluation's time over its physics steps).
+// Simulator speed: one evaluation of each built-in case, the cost of one
+// physics step (the evaluation's time over its physics steps), and the cost
+// of scoring a pass under each objective.
 #include <benchmark/benchmark.h>
 
+#include "core/score.hpp"
 #include "core/simulator.hpp"
 
 namespace deburr {
@@ -30,6 +32,34 @@ void BM_Evaluate(benchmark::State& state, const char* case_name) {
 BENCHMARK_CAPTURE(BM_Evaluate, case1, "case1")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Evaluate, case2, "case2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Evaluate, case3, "case3")->Unit(benchmark::kMillisecond);
+
+// The score of a finished pass under each objective, on its own: Table-1
+// chromosome 1's pass on case1 (558 samples), scored again from its samples.
+// `line` sums the position term over the 500 cells of the line twice (final
+// and initial surface); `paper` once per sample.
+void BM_ScorePass(benchmark::State& state, Objective objective) {
+  Settings settings;
+  settings.objective = objective;
+  const Model model(settings);
+  const Case c = make_builtin_case("case1", settings);
+  Workspace ws;
+  Trace trace;
+  const EvaluationResult pass = evaluate(model, table1_chromosome(0), c, ws, &trace);
+  std::vector<double> x2, f1, f2;
+  for (const TraceRow& row : trace) {
+    x2.push_back(row.x2);
+    f1.push_back(row.F1);
+    f2.push_back(row.F2);
+  }
+  EvaluationResult result;
+  for (auto _ : state) {
+    score_pass({x2, f1, f2}, c.surface, ws.surface(), model.grid(), settings, result);
+    benchmark::DoNotOptimize(result);
+  }
+  if (result.score != pass.score) state.SkipWithError("the score differs from the pass's");
+}
+BENCHMARK_CAPTURE(BM_ScorePass, line, Objective::line)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ScorePass, paper, Objective::paper)->Unit(benchmark::kMicrosecond);
 
 // Cost against the amount of simulation: the line length L (in mm; the pass
 // takes proportionally more control periods) and the physics steps per

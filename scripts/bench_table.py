@@ -47,6 +47,9 @@ def main():
                      None))
     rows.append(("ns per control step (rule inference, 8 tables)",
                  f"{b['BM_ControlStep']['ms'] * 1e6:.1f}", "", None))
+    rows.append(("us to score a pass, objective line / paper (case1, 558 samples)",
+                 f"{b['BM_ScorePass/line']['ms'] * 1e3:.2f} / "
+                 f"{b['BM_ScorePass/paper']['ms'] * 1e3:.2f}", "", None))
     for population, target in ((10, 0.85), (100, 0.95), (1000, 0.95)):
         one = b[f"BM_Generation/population:{population}/threads:1/real_time"]
         two = b[f"BM_Generation/population:{population}/threads:2/real_time"]

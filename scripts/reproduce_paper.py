@@ -420,7 +420,12 @@ def generalisation():
               f"{top[3] * 1e3:.3f} mm), and {pct(top[1])} over all burrs they did not see (the "
               f"lowest {pct(top[2])}). Then: " +
               "; ".join(f"{s[4]} {pct(s[0])} (all unseen {pct(s[1])}, lowest {pct(s[2])}, "
-                        f"max gouge {s[3] * 1e3:.3f} mm)" for s in ranked[1:]) + ".\n")
+                        f"max gouge {s[3] * 1e3:.3f} mm)" for s in ranked[1:]) + ".")
+    clean = [s for s in ranked if s[3] == 0]
+    if clean and clean[0] is not top:
+        md.append(f"The best that gouges none of the profiles: **{clean[0][4]}**, "
+                  f"{pct(clean[0][0])} removed on them.")
+    md.append("")
     return md
 
 
