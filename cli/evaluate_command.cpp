@@ -2,6 +2,7 @@
 // on the others.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -84,7 +85,7 @@ int run_evaluate(const EvaluateOptions& o) {
 
   nlohmann::json out = nlohmann::json::array();
   std::string header = fmt::format("{:<24} {:<9}", "rules", "objective");
-  for (const std::string& name : case_names) header += fmt::format(" {:>22}", name);
+  for (const std::string& name : case_names) header += fmt::format(" {:>30}", name);
   header += fmt::format(" {:>10} {:>10}", "mean", "min");
   if (!o.json) std::cout << header << '\n';
   for (const RuleRow& row : rows) {
@@ -113,14 +114,21 @@ int run_evaluate(const EvaluateOptions& o) {
     std::string line =
         fmt::format("{:<24} {:<9}", row.label, objective_name(row.settings.objective));
     for (const EvaluationResult& r : results) {
-      line += fmt::format(" {:>22}",
-                          r.failed()
-                              ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
-                              : fmt::format("{:.4f} ({})", r.score, percent_text(r.removed_frac)));
+      line += fmt::format(
+          " {:>30}", r.failed() ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
+                                : fmt::format("{:.4f} ({}, {:.3f} mm)", r.score,
+                                              percent_text(r.removed_frac), r.max_burr_left * 1e3));
     }
     std::cout << line << fmt::format(" {:>10.4f} {:>10.4f}", mean, min) << '\n';
   }
-  if (o.json) std::cout << out.dump() << '\n';
+  if (o.json) {
+    std::cout << out.dump() << '\n';
+  } else if (std::any_of(rows.begin(), rows.end(), [&](const RuleRow& row) {
+               return row.settings.objective != rows.front().settings.objective;
+             })) {
+    std::cout << "note: the rows are scored under different objectives (a run keeps its own); "
+                 "--set objective=NAME scores them all under one\n";
+  }
   return 0;
 }
 
@@ -131,14 +139,16 @@ void add_evaluate_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "evaluate",
       "Score rule bases on several cases: one row per rule base, one column per case with the "
-      "score and the burr removed (a failed pass shows its reason).");
+      "score, the burr removed and the max burr left (a failed pass shows its reason).");
   cmd->add_option("--run", o->runs,
                   "The best rules of a run, with the run's settings and objective (repeatable)");
   cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)");
   cmd->add_option("--table1", o->table1, "Table-1 chromosome N (1-10) or 'all' (repeatable)");
   cmd->add_option("--cases", o->cases, "Comma-separated cases: built-in names or profile CSV paths")
       ->capture_default_str();
-  cmd->add_option("--set", o->assignments, "Override a setting, e.g. --set Ke1=1e5 (repeatable)");
+  cmd->add_option("--set", o->assignments,
+                  "Override a setting, also a run's, e.g. --set Ke1=1e5 or --set objective=paper "
+                  "(repeatable; the default objective is line)");
   add_db_option(cmd, o->db, "Results database, for --run");
   add_threads_option(cmd, o->threads);
   cmd->add_flag("--json", o->json, "Print JSON");

@@ -133,6 +133,8 @@ int run_explain(const ExplainOptions& o) {
                           {"idx", chosen.idx},
                           {"objective", run.objective},
                           {"fitness", report.fitness},
+                          {"removed_frac", burr_removal(chosen.results).removed_frac},
+                          {"max_burr_left", burr_removal(chosen.results).max_burr_left},
                           {"shift", o.shift}};
     for (const RuleInfluence& r : report.rules) {
       out["influence"].push_back(

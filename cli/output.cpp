@@ -75,7 +75,7 @@ std::string result_summary(const EvaluationResult& r, Objective objective, doubl
 std::string result_table_header(std::string_view first_column) {
   return fmt::format(
       "{:<12} {:>10} {:>8} {:>8} {:>9} {:>9} {:>11} {:>10} {:>8} {:>6} {:<12} {:>8} {:>8}",
-      first_column, "score", "q", "removed", "burr mm", "gouge mm", "score1", "score2", "time",
+      first_column, "score", "q", "removed", "left mm", "gouge mm", "score1", "score2", "time",
       "count", "fail_reason", "|F1| N", "|F2| N");
 }
 

@@ -44,7 +44,11 @@ nlohmann::json run_json(const RunInfo& r) {
           {"ended_at", r.ended_at},
           {"generations", r.generations},
           {"evaluations", r.evaluations},
-          {"best", r.best ? nlohmann::json(*r.best) : nlohmann::json(nullptr)}};
+          {"best", r.best ? nlohmann::json(*r.best) : nlohmann::json(nullptr)},
+          {"best_removed_frac",
+           r.best_removed_frac ? nlohmann::json(*r.best_removed_frac) : nlohmann::json(nullptr)},
+          {"best_max_burr_left",
+           r.best_max_burr_left ? nlohmann::json(*r.best_max_burr_left) : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json generation_json(const GenerationSummary& g) {
@@ -88,13 +92,16 @@ int run_runs(const QueryOptions& o) {
     return 0;
   }
   constexpr std::string_view kRow =
-      "{:>4}  {:<16} {:<11} {:<5} {:<9} {:>5} {:>11} {:>12}  {:<24} {}\n";
+      "{:>4}  {:<16} {:<11} {:<5} {:<9} {:>5} {:>11} {:>12} {:>8} {:>8}  {:<24} {}\n";
   std::cout << fmt::format(kRow, "id", "name", "status", "opt", "objective", "gens", "evaluations",
-                           "best", "started", "cases");
+                           "best", "removed", "left mm", "started", "cases");
   for (const RunInfo& r : runs) {
-    std::cout << fmt::format(kRow, r.id, r.name, r.status, r.optimizer, r.objective, r.generations,
-                             r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
-                             r.started_at, fmt::join(r.case_names, ","));
+    std::cout << fmt::format(
+        kRow, r.id, r.name, r.status, r.optimizer, r.objective, r.generations, r.evaluations,
+        r.best ? fmt::format("{:.6f}", *r.best) : "-",
+        r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
+        r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
+        r.started_at, fmt::join(r.case_names, ","));
   }
   return 0;
 }
@@ -146,7 +153,7 @@ int run_show(const QueryOptions& o) {
       run.ended_at.empty() ? run.updated_at : run.ended_at);
   constexpr std::string_view kHeader =
       "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n";
-  std::cout << fmt::format(kHeader, "gen", "best", "removed", "burr mm", "mean", "stddev", "new",
+  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev", "new",
                            "evaluations", "wall s", "store s");
   for (const GenerationSummary& g : generations) {
     std::cout << fmt::format(

@@ -116,7 +116,8 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
       ->excludes(table1_option);
   cmd->add_option(
       "--set", options->assignments,
-      "Override a setting, e.g. --set kb=2e-4 (repeatable; 'deburr settings' lists them)");
+      "Override a setting, e.g. --set kb=2e-4 or --set objective=paper (the default objective "
+      "is line; repeatable; 'deburr settings' lists them)");
   cmd->add_option("--trace", options->trace_file,
                   "Write one CSV row per control instant (t, x, v, xd, M, B, K, F, surface)");
   cmd->add_option("--surface", options->surface_file,

@@ -57,7 +57,10 @@ int resolved_threads(int threads) {
 
 int run_train(const TrainOptions& o) {
   if (o.print_default_job) {
-    std::cout << default_job_toml();
+    Job job;
+    for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
+    job.validate();
+    std::cout << job_toml(job);
     return 0;
   }
   configure_logging(o.log_level, o.quiet);
@@ -149,7 +152,8 @@ void add_train_command(CLI::App& app, int& exit_code) {
                   "'deburr settings' lists them)");
   add_logging_options(cmd, o->log_level, o->quiet);
   cmd->add_flag("--print-default-job", o->print_default_job,
-                "Print a complete, commented job file with every default, and exit");
+                "Print a complete, commented job file with every default (and any --set "
+                "applied), and exit");
   cmd->callback([o, &exit_code] { exit_code = run_train(*o); });
 }
 

@@ -175,10 +175,14 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
       set_number(
           job, *number,
           read_number(node, name, number->min, number->max, is_integer_key(*number), source));
+    } else if (find_setting(name) != nullptr) {
+      throw InputError(where(source, node) + ": '" + name +
+                       "' is a model setting: put it under [settings]");
     } else {
       throw InputError(where(source, node) + ": unknown key '" + name +
                        "'; the top-level keys are " +
-                       key_list("", {"name", "seed", "optimizer", "fitness", "cases"}));
+                       key_list("", {"name", "seed", "optimizer", "fitness", "cases"}) +
+                       ", and the tables [es], [cmaes], [stop], [settings]");
     }
   }
 }
@@ -285,12 +289,11 @@ Job load_job_file(const std::string& path) {
   return parse_job_toml(text, path, std::filesystem::path(path).parent_path());
 }
 
-std::string default_job_toml() {
-  const Job job;
+std::string job_toml(const Job& job) {
   std::string out;
-  out += "# deburr training job. Every key is optional; the values shown are the defaults,\n";
-  out += "# which together are the paper's job (case1, the ten Table-1 chromosomes, 100\n";
-  out += "# generations of the evolution strategy) scored by the finished line. For the\n";
+  out += "# deburr training job. Every key is optional: a key left out takes its default.\n";
+  out += "# The defaults together are the paper's job (case1, the ten Table-1 chromosomes,\n";
+  out += "# 100 generations of the evolution strategy) scored by the finished line. For the\n";
   out += "# paper's own score, set objective = \"paper\" under [settings].\n\n";
   out += fmt::format("{:<24}# a label for the run\n", "name = \"" + job.name + "\"");
   out += "seed = " + std::to_string(job.seed) +
@@ -315,7 +318,7 @@ std::string default_job_toml() {
   out += "\n[stop]\n";
   number_lines("stop");
   out += fmt::format("{:<32}# stop once the best score reaches this; omit for none\n",
-                     "# target_score = 30.0");
+                     "# target_score = 25.0");
   out += "\n[settings]\n# The model, the rule base and the score (SPEC defaults).\n";
   for (const SettingField& field : setting_fields()) {
     const std::string value = setting_text(job.settings, field);

@@ -57,8 +57,9 @@ Job parse_job_toml(std::string_view text, const std::string& source,
 // Reads and parses a job file.
 Job load_job_file(const std::string& path);
 
-// A complete job file for the default (the paper's) job, every key commented.
-std::string default_job_toml();
+// A complete job file for `job` (by default the default job: the paper's
+// job under the line objective), every key commented.
+std::string job_toml(const Job& job = Job{});
 
 // The job with every value, as stored with a run, and back.
 nlohmann::json job_to_json(const Job& job);

@@ -98,9 +98,17 @@ constexpr std::string_view kRunColumns =
     "(SELECT max(best) FROM generations g WHERE g.run_id = r.id), "
     "(SELECT coalesce(max(evaluations), 0) FROM generations g WHERE g.run_id = r.id)";
 
-// The kRunColumns and the objective (every run of a file of schema < 3 is a paper run).
+// The kRunColumns, the objective (every run of a file of schema < 3 is a
+// paper run), and the burr removed (mean over cases; unknown before schema 3)
+// and max burr left (max over cases) of the run's best individual: the first
+// best of the generation with the highest best.
 std::string run_select(int version) {
-  return std::string(kRunColumns) + (version >= 3 ? ", r.objective" : ", 'paper'");
+  const std::string of_best =
+      " FROM results x WHERE x.run_id = r.id AND (x.gen, x.idx) = (SELECT g.gen, g.best_index "
+      "FROM generations g WHERE g.run_id = r.id ORDER BY g.best DESC, g.gen LIMIT 1))";
+  return std::string(kRunColumns) + (version >= 3 ? ", r.objective" : ", 'paper'") +
+         (version >= 3 ? ", (SELECT avg(x.removed_frac)" + of_best : std::string(", NULL")) +
+         ", (SELECT max(x.max_burr_left)" + of_best;
 }
 
 }  // namespace
@@ -279,6 +287,10 @@ RunInfo RunStore::read_run(Statement& row) {
   if (!row.column_is_null(16)) info.best = row.column_double(16);
   info.evaluations = static_cast<long>(row.column_int(17));
   info.objective = row.column_text(18);
+  if (!row.column_is_null(20)) {
+    info.best_removed_frac = row.column_is_null(19) ? std::nan("") : row.column_double(19);
+    info.best_max_burr_left = row.column_double(20);
+  }
   return info;
 }
 

@@ -43,6 +43,9 @@ struct RunInfo {
   std::optional<std::int64_t> pid;  // the process writing the run, while running
   int generations = 0;              // stored generations
   std::optional<double> best;       // best fitness over them
+  // The best individual's burr removed (mean over cases; NaN where a file of
+  // schema < 3 does not know it) and max burr left [m], once there is one.
+  std::optional<double> best_removed_frac, best_max_burr_left;
   long evaluations = 0;
 };
 

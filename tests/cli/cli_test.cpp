@@ -87,6 +87,20 @@ TEST_F(Cli, TrainTakesTheObjectiveFromSet) {
     EXPECT_EQ(field["choices"], (nlohmann::json{"line", "paper"}));
   }
   EXPECT_TRUE(listed);
+
+  // The printed job file takes --set, so it can start a paper job.
+  test::CommandResult job =
+      run_deburr({"train", "--print-default-job", "--set", "objective=paper"});
+  EXPECT_NE(job.out.find("objective = \"paper\""), std::string::npos) << job.out;
+  expect_one_line_error({"train", "--print-default-job", "--set", "objective=x"}, "line | paper");
+
+  // Rows under different objectives are said to be.
+  test::CommandResult mixed =
+      run_deburr({"evaluate", "--db", db, "--run", "1", "--table1", "1", "--cases", "case1"});
+  ASSERT_EQ(mixed.status, 0) << mixed.err;
+  EXPECT_NE(mixed.out.find("note: the rows are scored under different objectives"),
+            std::string::npos)
+      << mixed.out;
 }
 
 TEST_F(Cli, SetAndGenesFileChangeTheResult) {

@@ -47,6 +47,8 @@ TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0]["objective"], "paper");
   EXPECT_EQ(runs[0]["generations"], 4);
+  EXPECT_TRUE(runs[0]["best_removed_frac"].is_null());  // not kept before schema 3
+  EXPECT_GT(runs[0]["best_max_burr_left"].get<double>(), 0);
 
   const nlohmann::json show = query({"show", "1"});
   ASSERT_EQ(show["generations"].size(), 4u);

@@ -83,6 +83,8 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
   EXPECT_EQ(list[0]["status"], "finished");
   EXPECT_EQ(list[0]["generations"], 11);
   EXPECT_EQ(list[0]["objective"], "line");
+  EXPECT_GT(list[0]["best_removed_frac"].get<double>(), 0.4);
+  EXPECT_GT(list[0]["best_max_burr_left"].get<double>(), 0);
 
   test::CommandResult show = run_deburr({"show", "1", "--db", path, "--json"});
   ASSERT_EQ(show.status, 0) << show.err;

@@ -18,7 +18,7 @@ std::string error_of(const std::string& toml) {
 }
 
 TEST(JobFile, DefaultJobFileParsesBackToTheDefaultJob) {
-  Job parsed = parse_job_toml(default_job_toml(), "default.toml", ".");
+  Job parsed = parse_job_toml(job_toml(), "default.toml", ".");
   EXPECT_EQ(job_to_json(parsed), job_to_json(Job{}));
 }
 
@@ -50,7 +50,7 @@ TEST(JobFile, ValuesAreRead) {
 }
 
 TEST(JobFile, TheObjectiveIsANameInTheFileAndInTheStoredJob) {
-  EXPECT_NE(default_job_toml().find("objective = \"line\""), std::string::npos);
+  EXPECT_NE(job_toml().find("objective = \"line\""), std::string::npos);
   Job job = parse_job_toml("[settings]\nobjective = \"paper\"\n", "job.toml", ".");
   EXPECT_EQ(job.settings.objective, Objective::paper);
   EXPECT_EQ(job_to_json(job)["settings"]["objective"], "paper");
@@ -60,6 +60,9 @@ TEST(JobFile, TheObjectiveIsANameInTheFileAndInTheStoredJob) {
                 .rfind("job.toml:2: setting objective = 'fast' is not one of its choices: "
                        "line | paper",
                        0),
+            0u);
+  EXPECT_EQ(error_of("objective = \"paper\"\n")
+                .rfind("job.toml:1: 'objective' is a model setting: put it under [settings]", 0),
             0u);
   EXPECT_EQ(error_of("[settings]\nobjective = 1\n")
                 .rfind("job.toml:2: settings.objective must be a string", 0),
