@@ -60,33 +60,47 @@ std::string label(const nlohmann::json& entry) {
          entry["set"].dump();
 }
 
-TEST(Golden, TableOneChromosomesOnCasesAndProfiles) {
+// One test per entry: simulate has 15 (Table-1 chromosomes on the built-in
+// cases under both objectives and with changed settings, and on the three
+// measured profiles), simulate_random_genes 32 (16 chromosomes under both).
+constexpr int kSimulateEntries = 15;
+constexpr int kRandomEntries = 32;
+
+class GoldenTableOne : public ::testing::TestWithParam<int> {};
+
+TEST_P(GoldenTableOne, MatchesTheReference) {
+  const nlohmann::json entry = test::golden_results()["simulate"][GetParam()];
+  const int n = entry["table1"].get<int>();
+  expect_matches(evaluate_entry(entry, table1_chromosome(n - 1)), entry["result"],
+                 label(entry) + " table1 " + std::to_string(n));
+}
+
+INSTANTIATE_TEST_SUITE_P(Golden, GoldenTableOne, ::testing::Range(0, kSimulateEntries));
+
+class GoldenRandomGenes : public ::testing::TestWithParam<int> {};
+
+TEST_P(GoldenRandomGenes, MatchesTheReference) {
+  const nlohmann::json entry = test::golden_results()["simulate_random_genes"][GetParam()];
+  Genes genes{};
+  ASSERT_EQ(entry["genes"].size(), static_cast<std::size_t>(kGeneCount));
+  for (int i = 0; i < kGeneCount; ++i) genes[i] = entry["genes"][i].get<double>();
+  expect_matches(evaluate_entry(entry, genes), entry["result"], label(entry));
+}
+
+INSTANTIATE_TEST_SUITE_P(Golden, GoldenRandomGenes, ::testing::Range(0, kRandomEntries));
+
+TEST(GoldenData, EveryEntryIsTestedAndBothObjectivesAndProfilesAreCovered) {
   const nlohmann::json golden = test::golden_results();
-  ASSERT_GE(golden["simulate"].size(), 15u);
+  EXPECT_EQ(golden["simulate"].size(), static_cast<std::size_t>(kSimulateEntries));
+  EXPECT_EQ(golden["simulate_random_genes"].size(), static_cast<std::size_t>(kRandomEntries));
   int profiles = 0, paper = 0;
   for (const nlohmann::json& entry : golden["simulate"]) {
-    const int n = entry["table1"].get<int>();
-    expect_matches(evaluate_entry(entry, table1_chromosome(n - 1)), entry["result"],
-                   label(entry) + " table1 " + std::to_string(n));
     profiles += entry.contains("profile");
     paper += entry["set"].dump().find("objective=paper") != std::string::npos;
   }
-  EXPECT_GE(profiles, 3);  // measured profiles are covered
-  EXPECT_GE(paper, 1);     // and both objectives
-  EXPECT_LT(paper, static_cast<int>(golden["simulate"].size()));
-}
-
-TEST(Golden, RandomChromosomesUnderBothObjectives) {
-  const nlohmann::json golden = test::golden_results();
-  ASSERT_GE(golden["simulate_random_genes"].size(), 32u);
-  int index = 0;
-  for (const nlohmann::json& entry : golden["simulate_random_genes"]) {
-    Genes genes{};
-    ASSERT_EQ(entry["genes"].size(), static_cast<std::size_t>(kGeneCount));
-    for (int i = 0; i < kGeneCount; ++i) genes[i] = entry["genes"][i].get<double>();
-    expect_matches(evaluate_entry(entry, genes), entry["result"],
-                   "random chromosome " + std::to_string(index++) + " " + label(entry));
-  }
+  EXPECT_EQ(profiles, 3);
+  EXPECT_GE(paper, 1);
+  EXPECT_LT(paper, kSimulateEntries);
 }
 
 }  // namespace
