@@ -69,7 +69,8 @@ int run_train(const TrainOptions& o) {
   if (o.name) job.name = *o.name;
   if (o.seed) job.seed = *o.seed;
   if (o.generations) job.stop.max_generations = *o.generations;
-  if (o.population) job.es.population = *o.population;
+  if (o.population)
+    (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
   job.validate();
   make_problem(job);  // reject a bad case before anything is stored
@@ -145,7 +146,8 @@ void add_train_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740991}));
   cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
       ->check(CLI::Range(0, 1000000));
-  cmd->add_option("--population", o->population, "Individuals per generation (es.population)")
+  cmd->add_option("--population", o->population,
+                  "Individuals per generation (es.population, or cmaes.population for CMA-ES)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--set", o->assignments,
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable; "

@@ -56,32 +56,33 @@ std::string dotted(std::string_view table, std::string_view key) {
   return table.empty() ? std::string(key) : std::string(table) + "." + std::string(key);
 }
 
-void set_number(Job& job, const NumberKey& key, double value) {
-  std::visit(
-      [&](auto member) {
-        using Member = decltype(member);
-        if constexpr (std::is_same_v<Member, int Job::*>) job.*member = static_cast<int>(value);
-        if constexpr (std::is_same_v<Member, double EsConfig::*>) job.es.*member = value;
-        if constexpr (std::is_same_v<Member, int EsConfig::*>)
-          job.es.*member = static_cast<int>(value);
-        if constexpr (std::is_same_v<Member, int StopCriteria::*>)
-          job.stop.*member = static_cast<int>(value);
+// The struct of `job` that a member pointer of class C points into.
+template <class C, class J>
+auto& owner_of(J& job) {
+  if constexpr (std::is_same_v<C, Job>) return job;
+  if constexpr (std::is_same_v<C, EsConfig>) return job.es;
+  if constexpr (std::is_same_v<C, StopCriteria>) return job.stop;
+  if constexpr (std::is_same_v<C, CmaesConfig>) return job.cmaes;
+}
+
+// Calls `use` with the field of `job` that `key` names.
+template <class J, class Use>
+decltype(auto) with_field(J& job, const NumberKey& key, Use use) {
+  return std::visit(
+      [&]<class T, class C>(T C::*member) -> decltype(auto) {
+        return use(owner_of<C>(job).*member);
       },
       key.target);
 }
 
+void set_number(Job& job, const NumberKey& key, double value) {
+  with_field(job, key, [&](auto& field) {
+    field = static_cast<std::remove_reference_t<decltype(field)>>(value);
+  });
+}
+
 double get_number(const Job& job, const NumberKey& key) {
-  return std::visit(
-      [&](auto member) -> double {
-        using Member = decltype(member);
-        if constexpr (std::is_same_v<Member, int Job::*>) return job.*member;
-        if constexpr (std::is_same_v<Member, double EsConfig::*>) return job.es.*member;
-        if constexpr (std::is_same_v<Member, int EsConfig::*>) return job.es.*member;
-        if constexpr (std::is_same_v<Member, int StopCriteria::*>) return job.stop.*member;
-        if constexpr (std::is_same_v<Member, int CmaesConfig::*>) return job.cmaes.*member;
-        if constexpr (std::is_same_v<Member, double CmaesConfig::*>) return job.cmaes.*member;
-      },
-      key.target);
+  return with_field(job, key, [](const auto& field) { return static_cast<double>(field); });
 }
 
 bool is_integer_key(const NumberKey& key) {

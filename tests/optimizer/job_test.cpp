@@ -2,7 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
 #include "core/input_error.hpp"
+#include "optimizer/training.hpp"
 #include "support/run_command.hpp"
 
 namespace deburr {
@@ -20,6 +27,98 @@ std::string error_of(const std::string& toml) {
 TEST(JobFile, DefaultJobFileParsesBackToTheDefaultJob) {
   Job parsed = parse_job_toml(job_toml(), "default.toml", ".");
   EXPECT_EQ(job_to_json(parsed), job_to_json(Job{}));
+}
+
+// The TOML line `key = value` with the value changed to another that the job
+// accepts, and the new value as JSON; nothing for keys that are not scalars.
+std::optional<std::pair<std::string, nlohmann::json>> changed_line(const std::string& table,
+                                                                   const std::string& line) {
+  const std::string key = line.substr(0, line.find(' '));
+  std::string value = line.substr(line.find('=') + 2);
+  value = value.substr(0, value.find(' '));
+  if (key == "cases") return std::nullopt;
+  if (value.front() == '"') {
+    const std::map<std::string, std::string> other = {
+        {"name", "other"}, {"optimizer", "cmaes"}, {"fitness", "min"}, {"objective", "paper"}};
+    return std::pair{key + " = \"" + other.at(key) + "\"", nlohmann::json(other.at(key))};
+  }
+  const bool integer = value.find_first_of(".e") == std::string::npos;
+  const double v = std::stod(value);
+  for (double candidate : {v + 1, v * 1.01, v * 0.99, v - 1, v + 1e-3, v - 1e-3}) {
+    const std::string text = integer ? std::to_string(static_cast<long long>(candidate))
+                                     : fmt::format("{:.17g}", candidate);
+    if (candidate == v || (integer && candidate != std::floor(candidate))) continue;
+    const std::string toml =
+        (table.empty() ? "" : "[" + table + "]\n") + key + " = " +
+        (integer || text.find_first_of(".e") != std::string::npos ? text : text + ".0");
+    try {
+      parse_job_toml(toml, "job.toml", ".");
+      return std::pair{toml, integer ? nlohmann::json(static_cast<long long>(candidate))
+                                     : nlohmann::json(candidate)};
+    } catch (const InputError&) {
+      // out of range or contradicting another value: try the next
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(JobFile, EveryPrintedKeyChangedShowsInTheStoredJob) {
+  std::istringstream lines(job_toml());
+  std::string line, table;
+  int changed = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      table = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const std::string key = line.substr(0, line.find(' '));
+    const auto change = changed_line(table, line);
+    if (!change) {
+      EXPECT_EQ(key, "cases") << "no other value found for " << table << "." << key;
+      continue;
+    }
+    const auto& [toml, value] = *change;
+    const std::string text =
+        toml.find('\n') == std::string::npos && !table.empty() ? "[" + table + "]\n" + toml : toml;
+    const nlohmann::json stored = job_to_json(parse_job_toml(text, "job.toml", "."));
+    const nlohmann::json& field = table.empty() ? stored[key] : stored[table][key];
+    EXPECT_EQ(field, value) << text;
+    EXPECT_NE(stored, job_to_json(Job{})) << text;
+    // Read back as resume reads it, the job is the same.
+    EXPECT_EQ(job_to_json(job_from_json(stored)), stored) << text;
+    ++changed;
+  }
+  EXPECT_GT(changed, 60);
+}
+
+TEST(JobFile, CmaesPopulationAndSigmaChangeTheRun) {
+  const Job job = parse_job_toml(
+      "optimizer = \"cmaes\"\n[cmaes]\npopulation = 6\nsigma = 0.5\n[stop]\nmax_generations = 1\n",
+      "job.toml", ".");
+  EXPECT_EQ(job_to_json(job)["cmaes"]["population"], 6);
+  EXPECT_EQ(job_to_json(job)["cmaes"]["sigma"], 0.5);
+  std::unique_ptr<Optimizer> cmaes = make_optimizer(job);
+  const Problem problem = make_problem(job);
+  ThreadPoolEvaluator evaluator(problem, 1);
+  Trainer trainer(*cmaes, evaluator, problem, job.stop);
+  struct Last : GenerationObserver {
+    GenerationRecord record;
+    void on_generation(const GenerationRecord& r) override { record = r; }
+  } last;
+  GenerationObserver* observers[] = {&last};
+  std::atomic<bool> interrupt{false};
+  trainer.run(observers, interrupt);
+  EXPECT_EQ(last.record.generation, 1);
+  EXPECT_EQ(last.record.population.size(), 6u);  // lambda = 6, not the default 14
+  // sigma 0.5: the samples lie near the mean (the best Table-1 chromosome).
+  double largest = 0;
+  for (const Genes& g : last.record.population) {
+    for (int i = 0; i < kGeneCount; ++i) {
+      largest = std::max(largest, std::abs(g[i] - table1_chromosome(3)[i]));
+    }
+  }
+  EXPECT_LT(largest, 0.5 * 6);
 }
 
 TEST(JobFile, ValuesAreRead) {
