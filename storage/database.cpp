@@ -17,6 +17,13 @@ constexpr int kBeginAttempts = 5;
 
 Database::Database(const std::string& path, Access access) : path_(path) {
   namespace fs = std::filesystem;
+  // SQLite takes "" and ":memory:" as temporary databases, and "file:..." as
+  // a URI: a run stored there would be lost when the program ends.
+  if (path.empty() || path.front() == ':' || path.rfind("file:", 0) == 0) {
+    throw StorageError("'" + path +
+                       "' is not a results file: name a file, e.g. --db runs.db (SQLite's "
+                       "temporary and URI names are refused, since nothing would be kept)");
+  }
   if (fs::is_directory(path))
     throw StorageError("'" + path + "' is a folder, not a results database");
   if (access == Access::read && !fs::exists(path)) {

@@ -123,7 +123,9 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
                                        {"show", "1", "--gen", "50", "--db", path},
                                        {"export", "1", "--format", "xml", "--db", path},
                                        {"runs", "--db", db("missing.db")},
-                                       {"resume", "1", "--db", path}}) {
+                                       {"resume", "1", "--db", path},
+                                       {"train", "--db", "", "--generations", "1"},
+                                       {"train", "--db", ":memory:", "--generations", "1"}}) {
     test::CommandResult e = run_deburr(bad);
     EXPECT_EQ(e.status, 2) << bad[0] << " " << e.err;
     EXPECT_EQ(count_lines(e.err), 1) << e.err;

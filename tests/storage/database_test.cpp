@@ -121,6 +121,15 @@ TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
   EXPECT_EQ(test::read_file(path), before);
 }
 
+TEST_F(DatabaseFiles, TemporaryAndUriNamesAreRefused) {
+  for (const std::string name : {"", ":memory:", ":temp:", "file:x.db", "file::memory:"}) {
+    for (Database::Access access : {Database::Access::write, Database::Access::read}) {
+      std::string error = storage_error([&] { Database db(name, access); });
+      EXPECT_NE(error.find("is not a results file"), std::string::npos) << name << ": " << error;
+    }
+  }
+}
+
 TEST_F(DatabaseFiles, MissingFileForReadingIsAnError) {
   std::string error = storage_error([&] { Database db(dir + "/none.db", Database::Access::read); });
   EXPECT_NE(error.find("run 'deburr train' first"), std::string::npos) << error;
