@@ -30,6 +30,28 @@ void configure_logging(const std::string& level, bool quiet) {
   spdlog::set_level(quiet ? spdlog::level::warn : parsed);
 }
 
+namespace {
+
+// Marks the run failed with the error that ended it, as far as the database
+// lets it: after a storage error (a full disk) the status may not be writable
+// either, and then the original error, rethrown by the caller, is the one to
+// report. The run stays resumable from its last stored generation.
+void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run,
+                 const std::string& what) {
+  try {
+    recorder.finish();  // the generation in flight, if the database takes it
+  } catch (const std::exception&) {
+    // already reported by the error being handled
+  }
+  try {
+    store.set_status(run, RunStatus::failed, "error: " + what);
+  } catch (const std::exception&) {
+    // the database refuses writes: the run keeps its last status
+  }
+}
+
+}  // namespace
+
 int run_session(RunStore& store, std::int64_t run, const Job& job, const SessionOptions& options) {
   const Problem problem = make_problem(job);
   std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
@@ -62,11 +84,8 @@ int run_session(RunStore& store, std::int64_t run, const Job& job, const Session
     try {
       reason = trainer.run(observers, StopSignals::stop_requested());
       recorder.finish();
-    } catch (const StorageError&) {
-      throw;  // the database said no: it cannot take a status either
-    } catch (...) {
-      recorder.finish();
-      store.set_status(run, RunStatus::failed, "error");
+    } catch (const std::exception& e) {
+      mark_failed(store, recorder, run, e.what());
       throw;
     }
   }

@@ -77,7 +77,9 @@ const SettingField kFields[] = {
      "position score multiplier where burr is left, objective paper [1/m]"},
     {"p3_line", &Settings::p3_line, 0, kBig, false,
      "position score multiplier where burr is left, objective line [1/m]"},
-    {"p3_gouge", &Settings::p3_gouge, 0, kBig, false,
+    // At most 1e4: the deepest gouge a pass can leave is 0.05 m (the
+    // instability window), and exp(1e4 * 0.05) summed over 1e7 cells stays finite.
+    {"p3_gouge", &Settings::p3_gouge, 0, 1e4, false,
      "position score multiplier where gouged [1/m]"},
     {"Flmt", &Settings::Flmt, -kBig, kBig, false, "desired force [N]"},
     {"tol", &Settings::tol, 0, 1, false, "distance from the line that counts as on it [m]"},
@@ -102,8 +104,12 @@ std::string range_text(const SettingField& field) {
     }
     return names;
   }
-  return (field.min_exclusive ? "(" : "[") + format_number(field.min) + ", " +
-         format_number(field.max) + "]";
+  std::string range(field.min_exclusive ? "(" : "[");
+  range += format_number(field.min);
+  range += ", ";
+  range += format_number(field.max);
+  range += "]";
+  return range;
 }
 
 namespace {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/input_error.hpp"
+
 namespace deburr {
 namespace {
 
@@ -93,6 +95,26 @@ TEST(Score, LineObjectiveSamplesTheLineAndWeighsByQ) {
   measure_surface(initial, final_surface, grid, r);
   EXPECT_NEAR(r.removed_frac, 0.5, 1e-12);
   EXPECT_NEAR(r.max_burr_left, 2e-4, 1e-15);
+}
+
+// The worst pass the settings allow: every cell gouged by the full 0.05 m of
+// the instability window at the largest p3_gouge, on the finest grid's worth
+// of samples. Its score is very negative but finite.
+TEST(Score, SettingRangesKeepTheScoreFinite) {
+  Settings s;
+  EXPECT_THROW(apply_setting(s, "p3_gouge", "1e6"), InputError);
+  apply_setting(s, "p3_gouge", "1e4");
+  const Grid grid(s);
+  std::vector<double> initial(grid.cells, kDesiredLine);
+  std::vector<double> gouged(grid.cells, kDesiredLine + 0.05);
+  std::vector<double> x2(1000, 0.01), f1(1000, 0), f2(1000, 0);
+  for (Objective objective : {Objective::line, Objective::paper}) {
+    s.objective = objective;
+    EvaluationResult r;
+    score_pass({x2, f1, f2}, initial, gouged, grid, s, r);
+    EXPECT_TRUE(std::isfinite(r.score)) << objective_name(objective);
+    EXPECT_LT(r.score, -1e200) << objective_name(objective);
+  }
 }
 
 TEST(Score, QIsClampedAndOneWithoutBurr) {
