@@ -133,9 +133,12 @@ void CmaEs::update(std::span<const Genes> population, std::span<const double> fi
   const Eigen::VectorXd c_inv_sqrt_y = B_ * (B_.transpose() * y_w).cwiseQuotient(D_);
   p_sigma_ =
       (1 - c_sigma_) * p_sigma_ + std::sqrt(c_sigma_ * (2 - c_sigma_) * mu_eff_) * c_inv_sqrt_y;
-  const double generations = next_generation_;  // updates so far, this one included
+  // Hansen's tutorial: ||p_sigma|| / sqrt(1 - (1 - c_sigma)^(2 g)) with g the
+  // updates so far, this one included. Generation 0 (Table 1) makes none, so
+  // the update of generation g is the g-th.
+  const double updates = pending_.generation;
   const double norm_ratio =
-      p_sigma_.norm() / std::sqrt(1 - std::pow(1 - c_sigma_, 2 * generations)) / chi_n_;
+      p_sigma_.norm() / std::sqrt(1 - std::pow(1 - c_sigma_, 2 * updates)) / chi_n_;
   const bool h_sigma = norm_ratio < 1.4 + 2.0 / (n + 1);
   p_c_ = (1 - c_c_) * p_c_ + (h_sigma ? std::sqrt(c_c_ * (2 - c_c_) * mu_eff_) : 0.0) * y_w;
 
