@@ -101,6 +101,11 @@ Case parse_profile_case(std::string_view text, const std::string& source,
       throw InputError(file_line(source, number) + ": burr height h = " + format_number(*h) +
                        " is negative; heights are measured outwards from the line x1 = 0.4");
     }
+    if (*h > kInstabilityWindow) {
+      throw InputError(file_line(source, number) + ": burr height h = " + format_number(*h) +
+                       " m is more than the 0.05 m the tool may move off the line before a "
+                       "pass fails as unstable; give heights in metres");
+    }
     if (!points.empty() && *x2 < points.back().x2) {
       throw InputError(file_line(source, number) + ": x2 = " + format_number(*x2) +
                        " is smaller than the previous x2; sort the points by x2");

@@ -14,6 +14,10 @@ namespace deburr {
 // The desired, finished line x1 = 0.4 [m].
 inline constexpr double kDesiredLine = 0.4;
 
+// How far the tool may move off the line before a pass fails as unstable:
+// |x1 - 0.4| > 0.05 (SPEC 4) [m].
+inline constexpr double kInstabilityWindow = 0.05;
+
 // The surface grid along x2: cells [i dx, (i+1) dx), i = 0 .. cells-1.
 struct Grid {
   double dx;

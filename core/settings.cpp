@@ -165,6 +165,19 @@ void Settings::validate() const {
     throw InputError("setting x2_init = " + format_number(x2_init) +
                      " must be below L = " + format_number(L) + " (the pass would be over)");
   }
+  // Bounded so that a step count fits an int and one pass ends in seconds.
+  const double steps_per_period = std::floor(Tc / dt + 0.5);
+  if (steps_per_period > 1e6) {
+    throw InputError("settings Tc = " + format_number(Tc) + " and dt = " + format_number(dt) +
+                     " make " + format_number(steps_per_period) +
+                     " physics steps per control period; at most 1e6 are allowed: raise dt");
+  }
+  if (steps_per_period * max_count > 1e8) {
+    throw InputError("settings Tc, dt and max_count allow " +
+                     format_number(steps_per_period * max_count) +
+                     " physics steps in one pass; at most 1e8 are allowed: raise dt or lower "
+                     "max_count");
+  }
   double cells = (L + w) / dx;
   if (cells > 1e7) {
     throw InputError("settings L, w and dx make " + format_number(std::ceil(cells)) +

@@ -15,7 +15,7 @@ using Eigen::Array2d;
 
 bool unstable(const Array2d& x, const Array2d& v, const ContactForces& c) {
   return !x.allFinite() || !v.allFinite() || !std::isfinite(c.f1) || !std::isfinite(c.f2) ||
-         std::abs(x[0] - kDesiredLine) > 0.05 || x[1] < -0.01;
+         std::abs(x[0] - kDesiredLine) > kInstabilityWindow || x[1] < -0.01;
 }
 
 void raise_max(double& max, double value) {

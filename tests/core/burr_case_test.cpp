@@ -91,6 +91,12 @@ TEST(ProfileCase, MalformedFilesNameTheLine) {
   EXPECT_NE(message("0,0\n0.01,0.001,7\n").find("p.csv:2"), std::string::npos);
   EXPECT_NE(message("0,0\n0.02,0\n0.01,0\n").find("p.csv:3: x2"), std::string::npos);
   EXPECT_NE(message("0,0\n0.01,-0.001\n").find("negative"), std::string::npos);
+  EXPECT_NE(message("0,0\n0.01,nan\n").find("p.csv:2"), std::string::npos);
+  EXPECT_NE(message("0,0\n0.01,inf\n").find("p.csv:2"), std::string::npos);
+  // Millimetres given as metres: past the instability window, no pass could cut it.
+  EXPECT_NE(message("0,0\n0.01,1.5\n").find("p.csv:2: burr height h = 1.5 m is more than"),
+            std::string::npos);
+  EXPECT_EQ(message("0,0\n0.01,0.05\n"), "");  // at the window's edge: accepted
   EXPECT_NE(message("x2,h\n0.01,0.001\n").find("at least two"), std::string::npos);
   EXPECT_NE(message("").find("at least two"), std::string::npos);
   EXPECT_THROW(load_profile_case("/nonexistent/profile.csv", s), InputError);

@@ -61,6 +61,26 @@ TEST(Settings, TheObjectiveIsANamedChoiceDefaultingToLine) {
   }
 }
 
+TEST(Settings, StepCountsAreBounded) {
+  Settings s;
+  s.dt = 1e-12;
+  s.Tc = 10;  // 1e13 steps per period: more than an int holds
+  EXPECT_THROW(s.validate(), InputError);
+  s = Settings{};
+  s.dt = 1e-9;  // 1e7 steps per period
+  EXPECT_THROW(s.validate(), InputError);
+  s = Settings{};
+  s.dt = 1e-6;  // 1e4 steps per period, 1e7 per pass: allowed
+  EXPECT_NO_THROW(s.validate());
+  s.max_count = 100000;  // 1e9 per pass
+  try {
+    s.validate();
+    ADD_FAILURE() << "1e9 steps per pass were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 1e8"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Settings, ALineWithoutACellIsRefused) {
   Settings s;
   s.dx = 1e-3;
