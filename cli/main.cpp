@@ -6,6 +6,27 @@
 #include "cli/commands.hpp"
 #include "core/input_error.hpp"
 
+namespace {
+
+// `text` with control characters (a CR, an escape sequence from a file
+// name or a profile line) written as \xNN, so an error stays one clean line.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c < 0x20 || c == 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xf];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "deburr: searches fuzzy rules that tune a robot's impedance controller while it deburrs a "
@@ -36,14 +57,20 @@ int main(int argc, char** argv) {
     std::string where = app.get_subcommands().empty()
                             ? std::string("deburr")
                             : "deburr " + app.get_subcommands().front()->get_name();
-    std::cerr << where << ": error: " << e.what() << " (see '" << where << " --help')\n";
+    std::cerr << where << ": error: " << printable(e.what()) << " (see '" << where << " --help')\n";
     return 2;
   } catch (const deburr::InputError& e) {
-    std::cerr << "deburr: error: " << e.what() << '\n';
+    std::cerr << "deburr: error: " << printable(e.what()) << '\n';
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "deburr: internal error: " << e.what() << '\n';
+    std::cerr << "deburr: internal error: " << printable(e.what()) << '\n';
     return 1;
+  }
+  // A full disk or a closed file behind standard output must not pass for success.
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "deburr: error: writing the output failed (is the disk full?)\n";
+    return 2;
   }
   return exit_code;
 }

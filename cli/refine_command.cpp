@@ -39,7 +39,7 @@ Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) 
 }
 
 int run_refine(const RefineOptions& o) {
-  Database db(o.db, Database::Access::write);
+  Database db(o.db, Database::Access::update);
   RunStore store(db);
   const RunInfo run = store.find_run(o.run);
   const Job job = job_from_json(nlohmann::json::parse(run.job_resolved));

@@ -101,7 +101,7 @@ struct ResumeOptions {
 
 int run_resume(const ResumeOptions& o) {
   configure_logging(o.log_level, o.quiet);
-  Database db(o.db, Database::Access::write);
+  Database db(o.db, Database::Access::update);
   RunStore store(db);
   const RunInfo info = store.find_run(o.run);
   if (info.status == "finished") {

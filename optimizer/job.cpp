@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <toml++/toml.h>
 
 #include "core/input_error.hpp"
@@ -68,11 +70,9 @@ auto& owner_of(J& job) {
 // Calls `use` with the field of `job` that `key` names.
 template <class J, class Use>
 decltype(auto) with_field(J& job, const NumberKey& key, Use use) {
-  return std::visit(
-      [&]<class T, class C>(T C::*member) -> decltype(auto) {
-        return use(owner_of<C>(job).*member);
-      },
-      key.target);
+  return std::visit([&]<class T, class C>(
+                        T C::*member) -> decltype(auto) { return use(owner_of<C>(job).*member); },
+                    key.target);
 }
 
 void set_number(Job& job, const NumberKey& key, double value) {
@@ -247,6 +247,10 @@ CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_di
 void Job::validate() const {
   settings.validate();
   if (cases.empty()) throw InputError("a job needs at least one case");
+  if (name.empty() || std::all_of(name.begin(), name.end(), ::isdigit)) {
+    throw InputError("the run name '" + name +
+                     "' cannot be told from a run id: give a name that is not all digits");
+  }
   if (es.elite > es.population) {
     throw InputError("es.elite = " + std::to_string(es.elite) +
                      " must not exceed es.population = " + std::to_string(es.population));

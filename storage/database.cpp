@@ -26,12 +26,13 @@ Database::Database(const std::string& path, Access access) : path_(path) {
   }
   if (fs::is_directory(path))
     throw StorageError("'" + path + "' is a folder, not a results database");
-  if (access == Access::read && !fs::exists(path)) {
+  if (access != Access::write && !fs::exists(path)) {
     throw StorageError("no results database '" + path +
                        "': run 'deburr train' first, or name the file with --db");
   }
-  int flags =
-      access == Access::read ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  int flags = access == Access::read    ? SQLITE_OPEN_READONLY
+              : access == Access::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+                                        : SQLITE_OPEN_READWRITE;
   int code = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (code != SQLITE_OK) {
     std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
@@ -41,7 +42,7 @@ Database::Database(const std::string& path, Access access) : path_(path) {
   }
   sqlite3_busy_timeout(db_, kBusyTimeoutMs);
   try {
-    if (access == Access::write && sqlite3_db_readonly(db_, "main") == 1) {
+    if (access != Access::read && sqlite3_db_readonly(db_, "main") == 1) {
       throw StorageError("results database '" + path +
                          "' is read-only: make it writable or choose another file with --db");
     }
@@ -58,11 +59,10 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     // the process without an fsync per generation; a power cut can lose the
     // last commits, never the file's consistency.
     exec("PRAGMA synchronous = NORMAL");
-    if (access == Access::write) {
-      create_or_migrate();
-    } else if (version == 0) {
+    if (access != Access::write && version == 0) {
       throw StorageError("'" + path + "' holds no deburr results");
     }
+    if (access != Access::read) create_or_migrate();
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;

@@ -27,8 +27,9 @@ class Statement;
 class Database {
  public:
   enum class Access {
-    write,  // create the file and its schema if needed, migrate an older schema
-    read,   // the file must exist and hold a deburr schema; never written
+    write,   // create the file and its schema if needed, migrate an older schema
+    update,  // the file must exist and hold a deburr schema; an older one is migrated
+    read,    // the file must exist and hold a deburr schema; never written
   };
 
   Database(const std::string& path, Access access);

@@ -1,7 +1,9 @@
 // deburr as a user runs it: exit status, output and one-line errors.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -68,6 +70,39 @@ TEST_F(Cli, BothObjectivesOnTheSamePass) {
   EXPECT_NEAR(j["score"].get<double>(), 24.58351162, 1e-8);
   EXPECT_NEAR(j["removed_frac"].get<double>(), 0.760623, 1e-6);  // the same pass
   expect_one_line_error({"simulate", "--set", "objective=fast"}, "line | paper");
+}
+
+TEST_F(Cli, OutputThatCannotBeWrittenIsAnError) {
+  const std::string command =
+      std::string(DEBURR_BINARY) + " settings > /dev/full 2> " + dir + "/err.txt";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(test::read_file(dir + "/err.txt").find("writing the output failed"), std::string::npos);
+}
+
+TEST_F(Cli, ControlCharactersInErrorsAreEscaped) {
+  test::CommandResult r = run_deburr({"simulate", "--case", "case\r\x1b[2Jx"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("case\\x0d\\x1b[2Jx"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
+}
+
+TEST_F(Cli, CommandsThatNeedAResultsFileNeitherCreateNorChangeOne) {
+  const std::string typo = dir + "/typo.db", empty = dir + "/empty.db";
+  expect_one_line_error({"resume", "1", "--db", typo}, "no results database");
+  expect_one_line_error({"refine", "1", "--db", typo}, "no results database");
+  EXPECT_FALSE(std::filesystem::exists(typo));
+  test::write_file(empty, "");
+  expect_one_line_error({"resume", "1", "--db", empty}, "holds no deburr results");
+  EXPECT_EQ(std::filesystem::file_size(empty), 0u);
+}
+
+TEST_F(Cli, AllDigitRunNamesAreRefused) {
+  expect_one_line_error({"train", "--db", dir + "/t.db", "--name", "42"}, "not all digits");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/t.db"));
 }
 
 TEST_F(Cli, TrainTakesTheObjectiveFromSet) {
