@@ -16,7 +16,7 @@ option(DEBURR_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # Results must be bit-identical on every machine: no FMA contraction, no
 # fast-math, no CPU-specific code generation in the default build.
 add_compile_options(-ffp-contract=off)
-set(DEBURR_WARNINGS -Wall -Wextra -Wpedantic)
+set(DEBURR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 

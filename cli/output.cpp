@@ -46,6 +46,13 @@ nlohmann::json result_json(const EvaluationResult& r) {
   };
 }
 
+std::string csv_field(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 std::string percent_text(double fraction) {
   return std::isnan(fraction) ? "-" : fmt::format("{:.1f}%", 100 * fraction);
 }

@@ -15,6 +15,10 @@ namespace deburr::cli {
 // Every field of an evaluation result; fail_reason as its name.
 nlohmann::json result_json(const EvaluationResult& result);
 
+// `text` as one CSV field (RFC 4180): quoted, with quotes doubled, when it
+// holds a comma, a quote or a line break.
+std::string csv_field(std::string_view text);
+
 // A share as a percentage with one decimal, e.g. "95.3%"; "-" for NaN (unknown).
 std::string percent_text(double fraction);
 

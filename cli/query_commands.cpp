@@ -231,8 +231,8 @@ int run_export(QueryOptions o) {
       const EvaluationResult& r = ind.results[c];
       std::cout << fmt::format(
           "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", ind.gen, ind.idx, ind.fitness,
-          ind.carried_from ? std::to_string(*ind.carried_from) : "", run.case_names[c], r.score,
-          r.score1, r.score2, r.position_part, r.force_part, r.time_term, r.q, r.count,
+          ind.carried_from ? std::to_string(*ind.carried_from) : "", csv_field(run.case_names[c]),
+          r.score, r.score1, r.score2, r.position_part, r.force_part, r.time_term, r.q, r.count,
           fail_reason_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
           std::isnan(r.removed_frac) ? "" : fmt::format("{}", r.removed_frac));
       for (double gene : ind.genes) std::cout << ',' << fmt::format("{}", gene);

@@ -155,7 +155,7 @@ int run_compare(const CompareOptions& o) {
     std::cout << "series,evaluations,best_so_far\n";
     for (const Series& s : series) {
       for (const auto& [spent, best] : s.points)
-        std::cout << fmt::format("{},{},{}\n", s.name, spent, best);
+        std::cout << fmt::format("{},{},{}\n", csv_field(s.name), spent, best);
     }
     return 0;
   }

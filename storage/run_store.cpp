@@ -341,11 +341,11 @@ std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optio
   }
   std::vector<StoredIndividual> all;
   while (select.step()) {
-    int g = static_cast<int>(select.column_int(0));
-    int idx = static_cast<int>(select.column_int(1));
-    if (all.empty() || all.back().gen != g || all.back().idx != idx) {
+    const int generation = static_cast<int>(select.column_int(0));
+    const int idx = static_cast<int>(select.column_int(1));
+    if (all.empty() || all.back().gen != generation || all.back().idx != idx) {
       StoredIndividual ind;
-      ind.gen = g;
+      ind.gen = generation;
       ind.idx = idx;
       ind.fitness = select.column_double(2);
       if (!select.column_is_null(3)) ind.carried_from = static_cast<int>(select.column_int(3));

@@ -178,6 +178,20 @@ TEST_F(Cli, ProfileCase) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["fail_reason"], "none");
 }
 
+TEST_F(Cli, CsvExportQuotesACaseNameWithACommaOrQuote) {
+  const std::string profile = dir + "/burr, \"measured\".csv";
+  test::write_file(profile, "x2,h\n0.005,0\n0.01,0.001\n0.04,0.001\n0.045,0\n");
+  test::write_file(dir + "/job.toml", "cases = ['burr, \"measured\".csv']\n");
+  const std::string db = dir + "/t.db";
+  ASSERT_EQ(run_deburr({"train", "--config", dir + "/job.toml", "--db", db, "--generations", "0",
+                        "--quiet"})
+                .status,
+            0);
+  test::CommandResult csv = run_deburr({"export", "1", "--db", db, "--format", "csv"});
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  EXPECT_NE(csv.out.find(",,\"burr, \"\"measured\"\".csv\","), std::string::npos) << csv.out;
+}
+
 TEST_F(Cli, AllTableOneChromosomesPrintATable) {
   test::CommandResult r = run_deburr({"simulate", "--table1", "all"});
   ASSERT_EQ(r.status, 0) << r.err;
