@@ -104,17 +104,19 @@ int run_resume(const ResumeOptions& o) {
   Database db(o.db, Database::Access::update);
   RunStore store(db);
   const RunInfo info = store.find_run(o.run);
-  if (info.status == "finished") {
-    throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", info.id,
-                                 info.stop_reason));
-  }
-  if (info.status == "running" && info.pid && *info.pid != getpid() && process_alive(*info.pid)) {
-    throw InputError(
-        fmt::format("run {} is still being trained by process {}", info.id, *info.pid));
-  }
   Job job = job_from_json(nlohmann::json::parse(info.job_resolved));
   const int threads = resolved_threads(o.threads.value_or(info.threads));
-  store.claim(info.id, threads);
+  // Checked and claimed in one transaction: of two resumes at once, one wins.
+  store.claim(info.id, threads, [](const RunInfo& run) {
+    if (run.status == "finished") {
+      throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", run.id,
+                                   run.stop_reason));
+    }
+    if (run.status == "running" && run.pid && *run.pid != getpid() && process_alive(*run.pid)) {
+      throw InputError(
+          fmt::format("run {} is still being trained by process {}", run.id, *run.pid));
+    }
+  });
   std::cout << fmt::format("run {} ({}) in {}\n", info.id, info.name, o.db) << std::flush;
   return run_session(store, info.id, job, {threads, o.quiet, o.db});
 }

@@ -138,18 +138,24 @@ void Database::commit() {
 void Database::rollback() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr); }
 
 void Database::create_or_migrate() {
-  int version = schema_version();
-  if (version == deburr::kSchemaVersion) return;
-  if (version == 0) {
-    if (table_count() > 0) {
+  const auto refuse_foreign = [&](int version) {
+    if (version == 0 && table_count() > 0) {
       throw StorageError(
           "'" + path_ +
           "' is an SQLite database but not a deburr one: choose another file with --db");
     }
-    // Set once, on an empty file: WAL lets readers query while a run writes.
-    exec("PRAGMA journal_mode = WAL");
-  }
+  };
+  const int seen = schema_version();
+  if (seen == deburr::kSchemaVersion) return;
+  refuse_foreign(seen);
+  // Set on an empty file (outside a transaction, as SQLite requires): WAL lets
+  // readers query while a run writes. Setting it twice is harmless.
+  if (seen == 0) exec("PRAGMA journal_mode = WAL");
   transaction([&] {
+    // Read again under the write lock: another process may have created or
+    // migrated the file since, and then there is nothing (or less) to do.
+    const int version = schema_version();
+    refuse_foreign(version);
     for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
       exec(kMigrations[next - 1]);
     }

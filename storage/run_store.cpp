@@ -151,8 +151,10 @@ std::int64_t RunStore::create_run(const NewRun& run) {
   return id;
 }
 
-void RunStore::claim(std::int64_t run, int threads) {
+void RunStore::claim(std::int64_t run, int threads,
+                     const std::function<void(const RunInfo&)>& check) {
   db_.transaction([&] {
+    check(find_run(std::to_string(run)));
     db_.prepare(with_now("UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
                          "threads = ?, pid = ?, updated_at = NOW WHERE id = ?"))
         .bind(1, threads)

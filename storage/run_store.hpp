@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -108,8 +109,10 @@ class RunStore {
   // Adds a run with status running, owned by this process; returns its id.
   std::int64_t create_run(const NewRun& run);
 
-  // Marks a run running again, owned by this process, with `threads`.
-  void claim(std::int64_t run, int threads);
+  // Marks a run running again, owned by this process, with `threads`, in one
+  // write transaction that first reads the run and passes it to `check`,
+  // which throws to refuse; so two processes cannot both claim a run.
+  void claim(std::int64_t run, int threads, const std::function<void(const RunInfo&)>& check);
 
   // Sets the status (and, unless running, the end time and stop reason).
   void set_status(std::int64_t run, RunStatus status, std::string_view stop_reason = {});

@@ -144,6 +144,43 @@ TEST_F(Train, OneAndTwoThreadsStoreIdenticalResults) {
   EXPECT_EQ(a, b);
 }
 
+// Two processes that create one new results file at the same moment both
+// get a working file: the schema is read and created under one write lock.
+TEST_F(Train, TwoTrainingsCreatingOneFileAtOnceBothSucceed) {
+  for (int trial = 0; trial < 10; ++trial) {
+    const std::string path = db("race-" + std::to_string(trial) + ".db");
+    const std::vector<std::string> job = {"train", "--db", path, "--generations", "1", "--quiet"};
+    test::Background a = test::start_deburr(job), b = test::start_deburr(job);
+    const test::CommandResult ra = test::wait_deburr(a), rb = test::wait_deburr(b);
+    EXPECT_EQ(ra.status, 0) << "trial " << trial << ": " << ra.err;
+    EXPECT_EQ(rb.status, 0) << "trial " << trial << ": " << rb.err;
+    EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM runs WHERE status = 'finished'"), "2");
+  }
+}
+
+// Two resumes of one killed run at the same moment: one trains it, the
+// other is refused with one line, and the run ends as if never stopped.
+TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
+  const std::vector<std::string> job = {"train", "--db",         db("r.db"), "--generations",
+                                        "60",    "--population", "30",       "--quiet"};
+  std::vector<std::string> reference_job = job;
+  reference_job[2] = db("reference.db");
+  ASSERT_EQ(run_deburr(reference_job).status, 0);
+  test::Background first = test::start_deburr(job);
+  wait_for(db("r.db"), "SELECT count(*) FROM generations", 2);
+  kill(first.pid, SIGKILL);
+  test::wait_deburr(first);
+
+  const std::vector<std::string> resume = {"resume", "1", "--db", db("r.db"), "--quiet"};
+  test::Background a = test::start_deburr(resume), b = test::start_deburr(resume);
+  const test::CommandResult ra = test::wait_deburr(a), rb = test::wait_deburr(b);
+  EXPECT_EQ((ra.status == 0) + (rb.status == 0), 1) << ra.err << rb.err;
+  const test::CommandResult& refused = ra.status == 0 ? rb : ra;
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
+  EXPECT_EQ(test::run_content(db("r.db"), 1), test::run_content(db("reference.db"), 1));
+}
+
 TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
   const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(run_deburr(small_job(db("reference.db"))).status, 0);
