@@ -1,5 +1,6 @@
 #include "database.hpp"
 
+#include <cctype>
 #include <filesystem>
 
 #include "storage/schema.hpp"
@@ -94,7 +95,15 @@ void Database::check(int code, std::string_view doing) const {
 }
 
 void Database::exec(std::string_view sql) {
-  check(sqlite3_exec(db_, std::string(sql).c_str(), nullptr, nullptr, nullptr), sql.substr(0, 40));
+  // Errors name the statement by its first words, on one line.
+  std::string words;
+  for (char c : sql.substr(0, 200)) {
+    const bool blank = std::isspace(static_cast<unsigned char>(c)) != 0;
+    if (blank && (words.empty() || words.back() == ' ')) continue;
+    words += blank ? ' ' : c;
+    if (words.size() >= 40) break;
+  }
+  check(sqlite3_exec(db_, std::string(sql).c_str(), nullptr, nullptr, nullptr), words);
 }
 
 Statement Database::prepare(std::string_view sql) {
