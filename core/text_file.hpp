@@ -1,14 +1,19 @@
 // Reading a whole text file given by a user.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
 
 namespace deburr {
 
+// The most a user's text file (a profile, a genes file, a job file) may hold.
+inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
+
 // The file's text. Throws InputError "cannot read <what> '<path>': check the
-// path" for a missing, unreadable or folder path.
+// path" for a missing, unreadable or folder path, and one naming the limit
+// for a file larger than kMaxTextFileBytes.
 std::string read_text_file(const std::filesystem::path& path, std::string_view what);
 
 }  // namespace deburr

@@ -139,8 +139,13 @@ void Database::commit() {
     code = sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
   }
   if (code != SQLITE_OK) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    check(code, "committing");
+    // The error is taken before the rollback, which would replace SQLite's message.
+    try {
+      check(code, "committing");
+    } catch (...) {
+      rollback();
+      throw;
+    }
   }
 }
 

@@ -217,6 +217,8 @@ TEST_F(Cli, BadInputGivesOneLineErrorsAndStatusTwo) {
   expect_one_line_error({"simulate", "--profile", dir + "/missing.csv"}, "cannot read");
   expect_one_line_error({"simulate", "--profile", bad_csv}, "bad.csv:3");
   expect_one_line_error({"simulate", "--profile", dir}, "cannot read");
+  expect_one_line_error({"simulate", "--profile", "/dev/zero"}, "larger than 16 MiB");
+  expect_one_line_error({"simulate", "--genes", "/dev/zero"}, "larger than 16 MiB");
   expect_one_line_error({"simulate", "--table1", "11"}, "--table1");
   expect_one_line_error({"simulate", "--table1", "x"}, "--table1");
   expect_one_line_error({"simulate", "--table1", "1", "--genes", short_genes}, "excludes");
