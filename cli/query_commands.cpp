@@ -34,6 +34,8 @@ nlohmann::json run_json(const RunInfo& r) {
           {"optimizer", r.optimizer},
           {"objective", r.objective},
           {"status", r.status},
+          {"owner_alive",
+           r.status == "running" ? nlohmann::json(owner_alive(r)) : nlohmann::json(nullptr)},
           {"stop_reason", r.stop_reason},
           {"seed", r.seed},
           {"cases", r.case_names},
@@ -97,7 +99,8 @@ int run_runs(const QueryOptions& o) {
                            "best", "removed", "left mm", "started", "cases");
   for (const RunInfo& r : runs) {
     std::cout << fmt::format(
-        kRow, r.id, r.name, r.status, r.optimizer, r.objective, r.generations, r.evaluations,
+        kRow, r.id, r.name, r.status == "running" && !owner_alive(r) ? "killed" : r.status,
+        r.optimizer, r.objective, r.generations, r.evaluations,
         r.best ? fmt::format("{:.6f}", *r.best) : "-",
         r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
         r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",

@@ -1,10 +1,18 @@
 #include "run_lookup.hpp"
 
 #include <fmt/format.h>
+#include <signal.h>
+
+#include <cerrno>
 
 #include "core/input_error.hpp"
 
 namespace deburr::cli {
+
+bool owner_alive(const RunInfo& run) {
+  if (!run.pid || *run.pid <= 0) return false;
+  return kill(static_cast<pid_t>(*run.pid), 0) == 0 || errno == EPERM;
+}
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run) {
   std::optional<StoredIndividual> best =

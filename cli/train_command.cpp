@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "cli/run_lookup.hpp"
 #include "cli/training_session.hpp"
 #include "core/input_error.hpp"
 #include "core/text_file.hpp"
@@ -87,10 +88,6 @@ int run_train(const TrainOptions& o) {
   return run_session(store, id, job, {threads, o.quiet, o.db});
 }
 
-bool process_alive(std::int64_t pid) {
-  return pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
-}
-
 struct ResumeOptions {
   std::string run;
   std::string db = kDefaultDatabase;
@@ -112,7 +109,7 @@ int run_resume(const ResumeOptions& o) {
       throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", run.id,
                                    run.stop_reason));
     }
-    if (run.status == "running" && run.pid && *run.pid != getpid() && process_alive(*run.pid)) {
+    if (run.status == "running" && run.pid && *run.pid != getpid() && owner_alive(run)) {
       throw InputError(
           fmt::format("run {} is still being trained by process {}", run.id, *run.pid));
     }

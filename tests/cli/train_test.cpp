@@ -170,6 +170,12 @@ TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
   wait_for(db("r.db"), "SELECT count(*) FROM generations", 2);
   kill(first.pid, SIGKILL);
   test::wait_deburr(first);
+  // Stored as running, but its process is gone: runs says so.
+  const nlohmann::json listed =
+      nlohmann::json::parse(run_deburr({"runs", "--db", db("r.db"), "--json"}).out);
+  EXPECT_EQ(listed[0]["status"], "running");
+  EXPECT_EQ(listed[0]["owner_alive"], false);
+  EXPECT_NE(run_deburr({"runs", "--db", db("r.db")}).out.find(" killed "), std::string::npos);
 
   const std::vector<std::string> resume = {"resume", "1", "--db", db("r.db"), "--quiet"};
   test::Background a = test::start_deburr(resume), b = test::start_deburr(resume);
