@@ -247,7 +247,8 @@ CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_di
 void Job::validate() const {
   settings.validate();
   if (cases.empty()) throw InputError("a job needs at least one case");
-  if (name.empty() || std::all_of(name.begin(), name.end(), ::isdigit)) {
+  if (name.empty()) throw InputError("the run name is empty: give the run a name");
+  if (std::all_of(name.begin(), name.end(), ::isdigit)) {
     throw InputError("the run name '" + name +
                      "' cannot be told from a run id: give a name that is not all digits");
   }
