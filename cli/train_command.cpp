@@ -74,6 +74,7 @@ int run_train(const TrainOptions& o) {
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
   job.validate();
+  validate_new_run_name(job.name);
   make_problem(job);  // reject a bad case before anything is stored
 
   Database db(o.db, Database::Access::write);

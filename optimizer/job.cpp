@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include <toml++/toml.h>
 
@@ -244,14 +245,17 @@ CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_di
   return {name, read_text_file(path, "profile")};
 }
 
-void Job::validate() const {
-  settings.validate();
-  if (cases.empty()) throw InputError("a job needs at least one case");
+void validate_new_run_name(const std::string& name) {
   if (name.empty()) throw InputError("the run name is empty: give the run a name");
-  if (std::all_of(name.begin(), name.end(), ::isdigit)) {
+  if (std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
     throw InputError("the run name '" + name +
                      "' cannot be told from a run id: give a name that is not all digits");
   }
+}
+
+void Job::validate() const {
+  settings.validate();
+  if (cases.empty()) throw InputError("a job needs at least one case");
   if (es.elite > es.population) {
     throw InputError("es.elite = " + std::to_string(es.elite) +
                      " must not exceed es.population = " + std::to_string(es.population));

@@ -49,6 +49,11 @@ struct Job {
   void validate() const;
 };
 
+// Throws InputError for a name a new run cannot have: empty, or all digits
+// (query commands take a run's id or its name). Runs stored before this rule
+// keep their names.
+void validate_new_run_name(const std::string& name);
+
 // Parses a TOML job file's text. Profile paths are read relative to
 // `base_dir`. Throws InputError naming the key and its line.
 Job parse_job_toml(std::string_view text, const std::string& source,

@@ -1,7 +1,9 @@
 #include "database.hpp"
 
 #include <cctype>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "storage/schema.hpp"
 
@@ -20,7 +22,7 @@ Database::Database(const std::string& path, Access access) : path_(path) {
   namespace fs = std::filesystem;
   // SQLite takes "" and ":memory:" as temporary databases, and "file:..." as
   // a URI: a run stored there would be lost when the program ends.
-  if (path.empty() || path.front() == ':' || path.rfind("file:", 0) == 0) {
+  if (path.empty() || path == ":memory:" || path.rfind("file:", 0) == 0) {
     throw StorageError("'" + path +
                        "' is not a results file: name a file, e.g. --db runs.db (SQLite's "
                        "temporary and URI names are refused, since nothing would be kept)");
@@ -50,11 +52,7 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     // Reading the schema version is the first access: it tells a file that is
     // not SQLite, and nothing has been written yet.
     const int version = schema_version();
-    if (version > deburr::kSchemaVersion) {
-      throw StorageError("results database '" + path + "' has schema version " +
-                         std::to_string(version) + ", newer than this deburr knows (" +
-                         std::to_string(deburr::kSchemaVersion) + "): use a newer deburr");
-    }
+    if (version > deburr::kSchemaVersion) refuse_unusable(version);
     exec("PRAGMA foreign_keys = ON");
     // In WAL mode, NORMAL makes a commit durable against a crash or kill of
     // the process without an fsync per generation; a power cut can lose the
@@ -151,30 +149,48 @@ void Database::commit() {
 
 void Database::rollback() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr); }
 
+void Database::refuse_unusable(int version) {
+  if (version > deburr::kSchemaVersion) {
+    throw StorageError("results database '" + path_ + "' has schema version " +
+                       std::to_string(version) + ", newer than this deburr knows (" +
+                       std::to_string(deburr::kSchemaVersion) + "): use a newer deburr");
+  }
+  if (version == 0 && table_count() > 0) {
+    throw StorageError(
+        "'" + path_ +
+        "' is an SQLite database but not a deburr one: choose another file with --db");
+  }
+}
+
 void Database::create_or_migrate() {
-  const auto refuse_foreign = [&](int version) {
-    if (version == 0 && table_count() > 0) {
-      throw StorageError(
-          "'" + path_ +
-          "' is an SQLite database but not a deburr one: choose another file with --db");
-    }
-  };
-  const int seen = schema_version();
-  if (seen == deburr::kSchemaVersion) return;
-  refuse_foreign(seen);
-  // Set on an empty file (outside a transaction, as SQLite requires): WAL lets
-  // readers query while a run writes. Setting it twice is harmless.
-  if (seen == 0) exec("PRAGMA journal_mode = WAL");
+  if (schema_version() == deburr::kSchemaVersion) return;
+  bool created = false;
   transaction([&] {
-    // Read again under the write lock: another process may have created or
-    // migrated the file since, and then there is nothing (or less) to do.
+    // Read under the write lock: another process may have created or
+    // migrated the file since, and then there is less, or nothing, to do.
     const int version = schema_version();
-    refuse_foreign(version);
+    refuse_unusable(version);
     for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
       exec(kMigrations[next - 1]);
     }
     exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
+    created = version == 0;
   });
+  if (created) use_wal();
+}
+
+void Database::use_wal() {
+  // WAL lets readers query while a run writes. SQLite switches only outside a
+  // transaction and refuses at once, without a busy wait, while another
+  // connection (a second process that just opened the new file) is writing.
+  constexpr int kAttempts = 100;
+  int code = SQLITE_BUSY;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    code = sqlite3_exec(db_, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+    if ((code & 0xff) != SQLITE_BUSY && (code & 0xff) != SQLITE_LOCKED) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  check(code, "switching to WAL");
 }
 
 Statement& Statement::bind(int index, double value) {

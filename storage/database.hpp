@@ -68,6 +68,10 @@ class Database {
   void commit();
   void rollback();
   void create_or_migrate();
+  // Throws for a schema newer than this program's, or another application's file.
+  void refuse_unusable(int version);
+  // Puts a newly created file in WAL mode.
+  void use_wal();
   int table_count();
 
   std::string path_;

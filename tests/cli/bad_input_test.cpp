@@ -19,6 +19,9 @@ struct BadInput {
   std::string mention;            // text the error must contain
 };
 
+// How gtest names a case: its line, not the bytes of the struct.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << "cases.txt:" << c.line; }
+
 std::vector<BadInput> catalogue() {
   std::ifstream file(test::data_path("bad_inputs/cases.txt"));
   std::vector<BadInput> cases;

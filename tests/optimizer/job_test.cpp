@@ -168,6 +168,15 @@ TEST(JobFile, TheObjectiveIsANameInTheFileAndInTheStoredJob) {
             0u);
 }
 
+TEST(JobFile, NewRunsNeedANameThatIsNotARunIdButStoredOnesKeepTheirs) {
+  EXPECT_THROW(validate_new_run_name("2024"), InputError);
+  EXPECT_THROW(validate_new_run_name(""), InputError);
+  EXPECT_NO_THROW(validate_new_run_name("run 2024"));
+  nlohmann::json stored = job_to_json(Job{});
+  stored["name"] = "2024";  // accepted by an older version
+  EXPECT_EQ(job_from_json(stored).name, "2024");
+}
+
 TEST(JobFile, AJobStoredBeforeTheObjectiveExistedIsAPaperJob) {
   nlohmann::json old = job_to_json(Job{});
   old["settings"].erase("objective");

@@ -122,7 +122,7 @@ TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
 }
 
 TEST_F(DatabaseFiles, TemporaryAndUriNamesAreRefused) {
-  for (const std::string name : {"", ":memory:", ":temp:", "file:x.db", "file::memory:"}) {
+  for (const std::string name : {"", ":memory:", "file:x.db", "file::memory:"}) {
     for (Database::Access access : {Database::Access::write, Database::Access::read}) {
       std::string error = storage_error([&] { Database db(name, access); });
       EXPECT_NE(error.find("is not a results file"), std::string::npos) << name << ": " << error;
