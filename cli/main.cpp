@@ -25,6 +25,17 @@ std::string printable(std::string_view text) {
   return out;
 }
 
+// Exit status `code`, unless standard output could not be written: a full
+// disk or a closed file behind it must not pass for success.
+int exit_status(int code) {
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "deburr: error: writing the output failed (is the disk full?)\n";
+    return 2;
+  }
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,7 +64,7 @@ int main(int argc, char** argv) {
     }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    if (e.get_exit_code() == 0) return exit_status(app.exit(e));  // --help, --version
     std::string where = app.get_subcommands().empty()
                             ? std::string("deburr")
                             : "deburr " + app.get_subcommands().front()->get_name();
@@ -66,11 +77,5 @@ int main(int argc, char** argv) {
     std::cerr << "deburr: internal error: " << printable(e.what()) << '\n';
     return 1;
   }
-  // A full disk or a closed file behind standard output must not pass for success.
-  std::cout.flush();
-  if (!std::cout) {
-    std::cerr << "deburr: error: writing the output failed (is the disk full?)\n";
-    return 2;
-  }
-  return exit_code;
+  return exit_status(exit_code);
 }

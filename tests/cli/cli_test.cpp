@@ -73,12 +73,16 @@ TEST_F(Cli, BothObjectivesOnTheSamePass) {
 }
 
 TEST_F(Cli, OutputThatCannotBeWrittenIsAnError) {
-  const std::string command =
-      std::string(DEBURR_BINARY) + " settings > /dev/full 2> " + dir + "/err.txt";
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
-  EXPECT_NE(test::read_file(dir + "/err.txt").find("writing the output failed"), std::string::npos);
+  for (const char* args : {" settings", " --help", " simulate --help"}) {
+    const std::string command =
+        std::string(DEBURR_BINARY) + args + " > /dev/full 2> " + dir + "/err.txt";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args;
+    EXPECT_NE(test::read_file(dir + "/err.txt").find("writing the output failed"),
+              std::string::npos)
+        << args;
+  }
 }
 
 TEST_F(Cli, ControlCharactersInErrorsAreEscaped) {
