@@ -127,14 +127,15 @@ int run_explain(const ExplainOptions& o) {
       statements.push_back(rule_statement(rules, chosen.genes, job.settings, t, r));
     }
   }
+  const BurrRemoval removal = burr_removal(chosen.results);
   if (o.json) {
     nlohmann::json out = {{"run", run.id},
                           {"gen", chosen.gen},
                           {"idx", chosen.idx},
                           {"objective", run.objective},
                           {"fitness", report.fitness},
-                          {"removed_frac", burr_removal(chosen.results).removed_frac},
-                          {"max_burr_left", burr_removal(chosen.results).max_burr_left},
+                          {"removed_frac", removal.removed_frac},
+                          {"max_burr_left", removal.max_burr_left},
                           {"shift", o.shift}};
     for (const RuleInfluence& r : report.rules) {
       out["influence"].push_back(
@@ -150,7 +151,7 @@ int run_explain(const ExplainOptions& o) {
   std::cout << fmt::format(
       "run {} ({}), generation {} individual {}: fitness {:.6f} ({} objective; {}) on {}\n\n",
       run.id, run.name, chosen.gen, chosen.idx, report.fitness, run.objective,
-      removal_text(burr_removal(chosen.results)), fmt::join(run.case_names, ", "));
+      removal_text(removal), fmt::join(run.case_names, ", "));
   std::cout << fmt::format(
       "Influence: fitness change when a rule's consequents move by ±{:g} table units\n", o.shift);
   std::cout << fmt::format("  {:>4}  {:<20} {:>11} {:>11}\n", "rank", "rule", "+", "-");

@@ -45,7 +45,10 @@ Grid::Grid(const Settings& settings)
     : dx(settings.dx),
       w(settings.w),
       L(settings.L),
-      cells(static_cast<int>(std::ceil((settings.L + settings.w) / settings.dx - 1e-9))) {}
+      cells(static_cast<int>(std::ceil((settings.L + settings.w) / settings.dx - 1e-9))),
+      line_cells(0) {
+  while (line_cells < cells && centre(line_cells) <= L) ++line_cells;
+}
 
 int Grid::cell_under(double x2) const {
   double i = std::floor(x2 / dx);

@@ -21,9 +21,10 @@ inline constexpr double kInstabilityWindow = 0.05;
 // The surface grid along x2: cells [i dx, (i+1) dx), i = 0 .. cells-1.
 struct Grid {
   double dx;
-  double w;   // tool width
-  double L;   // line length
-  int cells;  // ceil((L + w)/dx - 1e-9)
+  double w;        // tool width
+  double L;        // line length
+  int cells;       // ceil((L + w)/dx - 1e-9)
+  int line_cells;  // the cells of the line: the first ones whose centre (i + 1/2) dx <= L
 
   explicit Grid(const Settings& settings);
   double centre(int i) const { return (i + 0.5) * dx; }

@@ -7,13 +7,6 @@ namespace deburr {
 
 namespace {
 
-// The number of cells of the line: those whose centre (i + 1/2) dx <= L.
-int line_cells(const Grid& grid) {
-  int n = 0;
-  while (n < grid.cells && grid.centre(n) <= grid.L) ++n;
-  return n;
-}
-
 // Σ of the position terms over the first n cells of `surface`, in ascending order.
 double line_sum(std::span<const double> surface, int n, const Settings& settings) {
   double sum = 0;
@@ -63,7 +56,7 @@ void score_pass(const PassSamples& samples, std::span<const double> initial,
     result.position_part = s.W1 * score1 / (2 * count);
     result.q = 1;
   } else {
-    const int n = line_cells(grid);
+    const int n = grid.line_cells;
     const double s1 = line_sum(final_surface, n, s);
     const double s10 = line_sum(initial, n, s);
     result.score1 = s1;
@@ -83,7 +76,7 @@ void measure_surface(std::span<const double> initial, std::span<const double> su
   double burr = 0;
   double left = 0;
   double initial_burr = 0;
-  const int n = line_cells(grid);
+  const int n = grid.line_cells;
   for (int i = 0; i < n; ++i) {
     const double d = kDesiredLine - surface[i];
     burr = std::max(burr, d);
