@@ -48,9 +48,22 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# The layers point one way: cli -> service -> storage -> optimizer -> core.
+# A library's headers are reachable only through its own include root (a
+# folder in the build tree holding one link, to the library's folder), and a
+# target sees the roots of itself and of what it links: core cannot include
+# optimizer/..., storage cannot include service/..., and so on.
+function(deburr_include_root target folder)
+  set(root "${PROJECT_BINARY_DIR}/include-roots/${folder}")
+  file(MAKE_DIRECTORY "${root}")
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${folder}" "${root}/${folder}" SYMBOLIC)
+  target_include_directories(${target} PUBLIC "${root}")
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(optimizer)
 add_subdirectory(storage)
+add_subdirectory(service)
 add_subdirectory(cli)
 
 if(DEBURR_BUILD_TESTS)

@@ -2,9 +2,9 @@
 // case), as a training run does after every generation.
 #include <benchmark/benchmark.h>
 
-#include "benchmarks/temporary_database.hpp"
 #include "optimizer/generation_record.hpp"
 #include "storage/run_store.hpp"
+#include "temporary_database.hpp"
 
 namespace deburr {
 namespace {

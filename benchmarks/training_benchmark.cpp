@@ -4,9 +4,9 @@
 // observer at all. The difference of the two wall times is storage's cost.
 #include <benchmark/benchmark.h>
 
-#include "benchmarks/temporary_database.hpp"
 #include "optimizer/training.hpp"
 #include "storage/run_recorder.hpp"
+#include "temporary_database.hpp"
 
 namespace deburr {
 namespace {

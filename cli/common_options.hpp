@@ -7,7 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cstdint>
+#include <optional>
 #include <string>
+
+#include "optimizer/job.hpp"
 
 namespace deburr::cli {
 
@@ -47,6 +50,22 @@ inline void add_db_option(CLI::App* cmd, std::string& db,
 inline void add_threads_option(CLI::App* cmd, int& threads) {
   cmd->add_option("--threads", threads, "Worker threads (0: one per core)")
       ->transform(whole_number(0, 1024));
+}
+
+// --backend NAME: auto, threads or mpi, kept as text and checked here;
+// `default_text` says what applies without it.
+inline void add_backend_option(CLI::App* cmd, std::optional<std::string>& backend,
+                               const std::string& default_text = "auto") {
+  cmd->add_option("--backend", backend,
+                  "Where evaluations run: auto (MPI under mpirun/srun with more than one rank, "
+                  "else threads), threads or mpi; results do not depend on it (default: " +
+                      default_text + ")")
+      ->check(CLI::IsMember({"auto", "threads", "mpi"}));
+}
+
+// The backend --backend names (automatic without it).
+inline Backend backend_option(const std::optional<std::string>& backend) {
+  return backend ? *parse_backend(*backend) : Backend::automatic;
 }
 
 }  // namespace deburr::cli

@@ -9,12 +9,11 @@
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
-#include "cli/run_lookup.hpp"
 #include "cli/table1_option.hpp"
 #include "core/genes_file.hpp"
 #include "core/input_error.hpp"
 #include "optimizer/job.hpp"
-#include "storage/run_store.hpp"
+#include "service/rule_analysis.hpp"
 
 namespace deburr::cli {
 
@@ -28,13 +27,8 @@ struct EvaluateOptions {
   std::vector<std::string> assignments;
   std::string db = kDefaultDatabase;
   int threads = 0;
+  std::optional<std::string> backend;
   bool json = false;
-};
-
-struct RuleRow {
-  std::string label;
-  Genes genes;
-  Settings settings;  // a run's own settings, or the defaults
 };
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -51,21 +45,10 @@ std::vector<std::string> split_list(const std::string& text) {
   return items;
 }
 
-std::vector<RuleRow> rule_rows(const EvaluateOptions& o) {
+std::vector<RuleSet> rule_rows(const EvaluateOptions& o) {
   Settings defaults;
   for (const std::string& a : o.assignments) apply_assignment(defaults, a);
-  std::vector<RuleRow> rows;
-  if (!o.runs.empty()) {
-    Database db(o.db, Database::Access::read);
-    RunStore store(db);
-    for (const std::string& name : o.runs) {
-      const RunInfo run = store.find_run(name);
-      Settings settings = stored_job(run).settings;
-      for (const std::string& a : o.assignments) apply_assignment(settings, a);
-      rows.push_back(
-          {fmt::format("run {} ({})", run.id, run.name), best_of_run(store, run).genes, settings});
-    }
-  }
+  std::vector<RuleSet> rows = best_rules_of_runs(o.db, o.runs, o.assignments);
   for (const std::string& file : o.genes_files)
     rows.push_back({file, load_genes_file(file), defaults});
   for (const std::string& entry : o.table1) {
@@ -75,29 +58,24 @@ std::vector<RuleRow> rule_rows(const EvaluateOptions& o) {
   return rows;
 }
 
-int run_evaluate(const EvaluateOptions& o) {
+int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
   const std::vector<std::string> case_names = split_list(o.cases);
   if (case_names.empty())
     throw InputError("--cases needs at least one case, e.g. --cases case1,case2");
   std::vector<CaseSpec> cases;
   for (const std::string& name : case_names) cases.push_back(case_spec(name, "."));
-  const std::vector<RuleRow> rows = rule_rows(o);
+  const std::vector<RuleSet> rows = rule_rows(o);
 
   nlohmann::json out = nlohmann::json::array();
   std::string header = fmt::format("{:<24} {:<9}", "rules", "objective");
   for (const std::string& name : case_names) header += fmt::format(" {:>30}", name);
   header += fmt::format(" {:>10} {:>10}", "mean", "min");
   if (!o.json) std::cout << header << '\n';
-  for (const RuleRow& row : rows) {
-    Job job;
-    job.settings = row.settings;
-    job.cases = cases;
-    const Problem problem = make_problem(job);
-    ThreadPoolEvaluator evaluator(problem, o.threads);
-    std::vector<EvaluationResult> results(case_names.size());
-    evaluator.evaluate(std::span(&row.genes, 1), results);
-    const double mean = aggregate_fitness(results, Aggregation::mean);
-    const double min = aggregate_fitness(results, Aggregation::min);
+  for (const RuleSet& row : rows) {
+    const RuleScores scores =
+        score_rules(row, cases, factory, backend_option(o.backend), o.threads);
+    const std::vector<EvaluationResult>& results = scores.results;
+    const double mean = scores.mean, min = scores.min;
     if (o.json) {
       nlohmann::json entry = {{"rules", row.label},
                               {"objective", objective_name(row.settings.objective)},
@@ -123,7 +101,7 @@ int run_evaluate(const EvaluateOptions& o) {
   }
   if (o.json) {
     std::cout << out.dump() << '\n';
-  } else if (std::any_of(rows.begin(), rows.end(), [&](const RuleRow& row) {
+  } else if (std::any_of(rows.begin(), rows.end(), [&](const RuleSet& row) {
                return row.settings.objective != rows.front().settings.objective;
              })) {
     std::cout << "note: the rows are scored under different objectives (a run keeps its own); "
@@ -134,7 +112,7 @@ int run_evaluate(const EvaluateOptions& o) {
 
 }  // namespace
 
-void add_evaluate_command(CLI::App& app, int& exit_code) {
+void add_evaluate_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<EvaluateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "evaluate",
@@ -151,8 +129,9 @@ void add_evaluate_command(CLI::App& app, int& exit_code) {
                   "(repeatable; the default objective is line)");
   add_db_option(cmd, o->db, "Results database, for --run");
   add_threads_option(cmd, o->threads);
+  add_backend_option(cmd, o->backend);
   cmd->add_flag("--json", o->json, "Print JSON");
-  cmd->callback([o, &exit_code] { exit_code = run_evaluate(*o); });
+  cmd->callback([o, &factory, &exit_code] { exit_code = run_evaluate(*o, factory); });
 }
 
 }  // namespace deburr::cli

@@ -10,12 +10,8 @@
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "cli/rules_view.hpp"
-#include "cli/run_lookup.hpp"
-#include "core/input_error.hpp"
 #include "core/rule_base.hpp"
-#include "optimizer/job.hpp"
-#include "optimizer/rule_influence.hpp"
-#include "storage/run_store.hpp"
+#include "service/rule_analysis.hpp"
 
 namespace deburr::cli {
 
@@ -27,6 +23,7 @@ struct ExplainOptions {
   std::optional<int> gen;
   double shift = 3;
   int threads = 0;
+  std::optional<std::string> backend;
   bool json = false;
 };
 
@@ -107,20 +104,13 @@ Statement rule_statement(const RuleBase& rules, const Genes& genes, const Settin
            {"statement", text}}};
 }
 
-int run_explain(const ExplainOptions& o) {
-  if (!(o.shift > 0) || !std::isfinite(o.shift)) {
-    throw InputError("--shift must be a finite number above 0");
-  }
-  Database db(o.db, Database::Access::read);
-  RunStore store(db);
-  const RunInfo run = store.find_run(o.run);
-  const StoredIndividual chosen =
-      o.gen ? best_of_generation(store, run, *o.gen) : best_of_run(store, run);
-  const Job job = stored_job(run);
-  const Problem problem = make_problem(job);
-  ThreadPoolEvaluator evaluator(problem, o.threads);
-  const InfluenceReport report = rule_influence(problem, evaluator, chosen.genes, o.shift,
-                                                job.settings.gene_min, job.settings.gene_max);
+int run_explain(const ExplainOptions& o, const EvaluatorFactory& factory) {
+  const Explanation explanation =
+      explain_run(o.db, o.run, o.gen, o.shift, factory, backend_option(o.backend), o.threads);
+  const RunInfo& run = explanation.run;
+  const StoredIndividual& chosen = explanation.chosen;
+  const Job& job = explanation.job;
+  const InfluenceReport& report = explanation.report;
   const RuleBase rules(job.settings);
 
   std::vector<Statement> statements;
@@ -170,7 +160,7 @@ int run_explain(const ExplainOptions& o) {
 
 }  // namespace
 
-void add_explain_command(CLI::App& app, int& exit_code) {
+void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<ExplainOptions>();
   CLI::App* cmd =
       app.add_subcommand("explain",
@@ -182,8 +172,9 @@ void add_explain_command(CLI::App& app, int& exit_code) {
       ->transform(whole_number(0, 1000000));
   cmd->add_option("--shift", o->shift, "Perturbation [table units]")->capture_default_str();
   add_threads_option(cmd, o->threads);
+  add_backend_option(cmd, o->backend);
   cmd->add_flag("--json", o->json, "Print JSON");
-  cmd->callback([o, &exit_code] { exit_code = run_explain(*o); });
+  cmd->callback([o, &factory, &exit_code] { exit_code = run_explain(*o, factory); });
 }
 
 }  // namespace deburr::cli

@@ -2,9 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "core/input_error.hpp"
+#include "service/cluster.hpp"
+#include "service/evaluator_factory.hpp"
 
 namespace {
 
@@ -36,24 +39,24 @@ int exit_status(int code) {
   return code;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_command(int argc, char** argv, deburr::Cluster& cluster) {
   CLI::App app{
       "deburr: searches fuzzy rules that tune a robot's impedance controller while it deburrs a "
       "workpiece, scoring each rule set in a deterministic deburring simulator."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("deburr ") + DEBURR_VERSION);
   int exit_code = 0;
+  const deburr::EvaluatorFactory factory(&cluster);
   deburr::cli::add_simulate_command(app, exit_code);
-  deburr::cli::add_train_command(app, exit_code);
-  deburr::cli::add_resume_command(app, exit_code);
+  deburr::cli::add_train_command(app, factory, exit_code);
+  deburr::cli::add_resume_command(app, factory, exit_code);
   deburr::cli::add_query_commands(app, exit_code);
-  deburr::cli::add_refine_commands(app, exit_code);
-  deburr::cli::add_evaluate_command(app, exit_code);
-  deburr::cli::add_explain_command(app, exit_code);
+  deburr::cli::add_refine_commands(app, factory, exit_code);
+  deburr::cli::add_evaluate_command(app, factory, exit_code);
+  deburr::cli::add_explain_command(app, factory, exit_code);
   deburr::cli::add_settings_command(app, exit_code);
   try {
+    cluster.check_ranks();
     std::vector<CLI::App*> commands = app.get_subcommands({});
     auto named = [&](CLI::App* sub) { return sub->get_name() == argv[1]; };
     if (argc > 1 && argv[1][0] != '-' && std::none_of(commands.begin(), commands.end(), named)) {
@@ -78,4 +81,20 @@ int main(int argc, char** argv) {
     return 1;
   }
   return exit_status(exit_code);
+}
+
+}  // namespace
+
+// Under mpirun or srun, every rank starts here: rank 0 runs the command, the
+// other ranks serve its evaluations and print nothing.
+int main(int argc, char** argv) {
+  std::optional<deburr::Cluster> cluster;
+  try {
+    cluster.emplace(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "deburr: error: joining the MPI world failed: " << printable(e.what()) << '\n';
+    return 1;
+  }
+  if (cluster->is_worker()) return cluster->serve();
+  return cluster->finish(run_command(argc, argv, *cluster));
 }

@@ -19,9 +19,6 @@ std::string clock_text(double seconds) {
 
 }  // namespace
 
-ProgressLine::ProgressLine(int last_generation, bool live)
-    : last_generation_(last_generation), live_(live) {}
-
 ProgressLine::~ProgressLine() { end_line(); }
 
 void ProgressLine::end_line() {

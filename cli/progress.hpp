@@ -10,9 +10,12 @@ namespace deburr::cli {
 
 class ProgressLine : public GenerationObserver {
  public:
-  // `last_generation`: the generation the run stops after at the latest.
-  ProgressLine(int last_generation, bool live);
+  // live: redraw one line (on a terminal) rather than log a line each.
+  explicit ProgressLine(bool live) : live_(live) {}
   ~ProgressLine() override;
+
+  // The generation the run stops after at the latest, for the ETA.
+  void set_last_generation(int generation) { last_generation_ = generation; }
 
   void on_generation(const GenerationRecord& record) override;
 
@@ -20,7 +23,7 @@ class ProgressLine : public GenerationObserver {
   void end_line();
 
  private:
-  int last_generation_;
+  int last_generation_ = 0;
   bool live_;
   bool drawn_ = false;
   int generations_seen_ = 0;

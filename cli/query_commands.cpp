@@ -10,9 +10,9 @@
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "cli/rules_view.hpp"
-#include "cli/run_lookup.hpp"
 #include "core/input_error.hpp"
 #include "optimizer/job.hpp"
+#include "service/run_lookup.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr::cli {

@@ -9,13 +9,9 @@
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
-#include "cli/run_lookup.hpp"
-#include "cli/stop_signals.hpp"
-#include "core/genes_file.hpp"
 #include "core/input_error.hpp"
-#include "optimizer/job.hpp"
-#include "optimizer/nlopt_refiner.hpp"
-#include "storage/refinement_recorder.hpp"
+#include "service/refinement_service.hpp"
+#include "service/stop_signals.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr::cli {
@@ -28,78 +24,47 @@ struct RefineOptions {
   std::string from = "best";
   RefineConfig config;
   int threads = 0;
+  std::optional<std::string> backend;
   bool json = false;
 };
 
-// The chromosome a refinement starts from, and its fitness if stored.
-Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) {
-  if (from == "best") return best_of_run(store, run).genes;
-  if (from == "initial") return best_of_generation(store, run, 0).genes;
-  return load_genes_file(from);
-}
-
-int run_refine(const RefineOptions& o) {
-  Database db(o.db, Database::Access::update);
-  RunStore store(db);
-  const RunInfo run = store.find_run(o.run);
-  const Job job = stored_job(run);
-  RefineConfig config = o.config;
-  config.gene_min = job.settings.gene_min;
-  config.gene_max = job.settings.gene_max;
-  config.validate();
-  const Genes start = start_point(store, run, o.from);
-
-  const Problem problem = make_problem(job);
-  ThreadPoolEvaluator evaluator(problem, o.threads);
-  const std::int64_t id = store.create_refinement(
-      {run.id, config.algorithm, o.from, start, config.max_evals, config.step, config.seed});
-  if (!o.json) {
-    std::cout << fmt::format("refinement {} of run {}: {} from {}, at most {} evaluations\n", id,
-                             run.id, config.algorithm, o.from, config.max_evals)
+int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
+  RefineRequest request{o.run, o.from, o.config, o.threads, backend_option(o.backend)};
+  const auto announce = [&](const RefinementSummary& started) {
+    if (o.json) return;
+    std::cout << fmt::format("refinement {} of run {}: {} from {}, at most {} evaluations\n",
+                             started.id, started.run.id, started.config.algorithm, o.from,
+                             started.config.max_evals)
               << std::flush;
-  }
-  RefinementRecorder recorder(store, id);
-  RefineResult result;
-  try {
+  };
+  RefinementSummary summary;
+  {
     StopSignals signals;
-    result = refine(problem, evaluator, start, config, recorder, StopSignals::stop_requested());
-    recorder.flush();
-  } catch (const StorageError&) {
-    throw;
-  } catch (...) {
-    store.finish_refinement(id, true, "error", std::nullopt, std::nullopt, 0, std::nullopt);
-    throw;
+    summary = refine_run(o.db, request, factory, StopSignals::stop_requested(), announce);
   }
-  const bool evaluated = result.evaluations > 0;
-  store.finish_refinement(
-      id, false, result.return_code, evaluated ? std::optional(result.start_fitness) : std::nullopt,
-      evaluated ? std::optional(result.best_fitness) : std::nullopt, result.evaluations,
-      evaluated ? std::optional(result.best) : std::nullopt);
-  // The best's passes once more, for what they did to the burr.
-  std::vector<EvaluationResult> best_results(problem.case_count());
-  evaluator.evaluate(std::span(evaluated ? &result.best : &start, 1), best_results);
+  const RefineResult& result = summary.result;
   if (o.json) {
-    nlohmann::json out = {{"refinement", id},
-                          {"run", run.id},
-                          {"objective", run.objective},
-                          {"algorithm", config.algorithm},
+    nlohmann::json out = {{"refinement", summary.id},
+                          {"run", summary.run.id},
+                          {"objective", summary.run.objective},
+                          {"algorithm", summary.config.algorithm},
                           {"return_code", result.return_code},
                           {"evaluations", result.evaluations},
                           {"start_fitness", result.start_fitness},
                           {"best_fitness", result.best_fitness},
-                          {"genes", evaluated ? result.best : start}};
-    for (std::size_t c = 0; c < best_results.size(); ++c) {
-      nlohmann::json entry = result_json(best_results[c]);
-      entry["case"] = run.case_names[c];
+                          {"genes", summary.best}};
+    for (std::size_t c = 0; c < summary.best_results.size(); ++c) {
+      nlohmann::json entry = result_json(summary.best_results[c]);
+      entry["case"] = summary.run.case_names[c];
       out["results"].push_back(entry);
     }
     std::cout << out.dump() << '\n';
   } else {
     std::cout << fmt::format(
-        "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations; {}\n", id,
+        "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations; {}\n", summary.id,
         result.return_code, result.start_fitness, result.best_fitness,
         result.best_fitness - result.start_fitness, result.evaluations,
-        removal_text(burr_removal(best_results)));
+        removal_text(burr_removal(summary.best_results)));
   }
   return result.return_code == "FORCED_STOP" ? 130 : 0;
 }
@@ -200,7 +165,7 @@ int run_compare(const CompareOptions& o) {
 
 }  // namespace
 
-void add_refine_commands(CLI::App& app, int& exit_code) {
+void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<RefineOptions>();
   std::string algorithms;
   for (std::string_view name : refine_algorithms())
@@ -227,9 +192,10 @@ void add_refine_commands(CLI::App& app, int& exit_code) {
       ->transform(whole_number(0, 9007199254740991))
       ->capture_default_str();
   add_threads_option(refine_cmd, o->threads);
+  add_backend_option(refine_cmd, o->backend);
   refine_cmd->add_flag("--json", o->json,
                        "Print the outcome as one JSON object: fitness, best genes, its results");
-  refine_cmd->callback([o, &exit_code] { exit_code = run_refine(*o); });
+  refine_cmd->callback([o, &factory, &exit_code] { exit_code = run_refine(*o, factory); });
 
   auto c = std::make_shared<CompareOptions>();
   CLI::App* compare_cmd = app.add_subcommand(

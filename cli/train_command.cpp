@@ -1,20 +1,21 @@
 // deburr train and deburr resume: long-running, resumable training runs.
 #include <fmt/format.h>
-#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
 
-#include <cerrno>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
-#include "cli/run_lookup.hpp"
-#include "cli/training_session.hpp"
+#include "cli/output.hpp"
+#include "cli/progress.hpp"
 #include "core/input_error.hpp"
 #include "core/text_file.hpp"
 #include "optimizer/job.hpp"
-#include "storage/run_store.hpp"
+#include "service/stop_signals.hpp"
+#include "service/training_service.hpp"
 
 namespace deburr::cli {
 
@@ -24,6 +25,7 @@ struct TrainOptions {
   std::string config;
   std::string db = kDefaultDatabase;
   std::optional<int> threads;
+  std::optional<std::string> backend;
   std::optional<std::string> name;
   std::optional<std::uint64_t> seed;
   std::optional<int> generations;
@@ -40,6 +42,7 @@ std::string job_as_given(const TrainOptions& o) {
   std::string given = o.config.empty() ? "" : read_text_file(o.config, "job file");
   std::string flags;
   if (o.threads) flags += fmt::format(" --threads {}", *o.threads);
+  if (o.backend) flags += fmt::format(" --backend {}", *o.backend);
   if (o.name) flags += fmt::format(" --name '{}'", *o.name);
   if (o.seed) flags += fmt::format(" --seed {}", *o.seed);
   if (o.generations) flags += fmt::format(" --generations {}", *o.generations);
@@ -49,13 +52,87 @@ std::string job_as_given(const TrainOptions& o) {
   return given;
 }
 
-// A thread count as given, with 0 meaning one per core.
-int resolved_threads(int threads) {
-  return threads > 0 ? threads
-                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+// Sets the log level from --log-level and --quiet; throws InputError for an
+// unknown level.
+void configure_logging(const std::string& level, bool quiet) {
+  auto logger = spdlog::stderr_color_mt("deburr");
+  logger->set_pattern("%Y-%m-%d %H:%M:%S %^%l%$ %v");
+  spdlog::set_default_logger(logger);
+  spdlog::level::level_enum parsed = spdlog::level::from_str(level);
+  if (parsed == spdlog::level::off && level != "off") {
+    throw InputError("--log-level '" + level +
+                     "' is not a level: use trace, debug, info, warn, error or off");
+  }
+  spdlog::set_level(quiet ? spdlog::level::warn : parsed);
 }
 
-int run_train(const TrainOptions& o) {
+void print_summary(const TrainingSummary& s, const std::string& db) {
+  if (s.discarded_generation) {
+    std::cerr << fmt::format(
+        "deburr: generation {} was cut short by the interrupt and discarded; resume evaluates it "
+        "again\n",
+        *s.discarded_generation);
+  }
+  if (!s.last_generation) {  // interrupted before the first generation
+    std::cerr << fmt::format(
+        "deburr: interrupted before generation 0; start it again with: "
+        "deburr resume {} --db {}\n",
+        s.run, db);
+    return;
+  }
+  std::cout << fmt::format(
+      "run {} {} after generation {} ({}): {} evaluations in {:.2f} s on {}; storing held "
+      "training up {:.4f} s ({:.2f}%), the writer thread took {:.3f} s\n",
+      s.run, s.interrupted() ? "interrupted" : "finished", *s.last_generation,
+      stop_reason_name(s.stop_reason), s.evaluations, s.wall_seconds, s.evaluator.text(),
+      s.store_blocked_seconds, 100 * s.storage_share(), s.writer_seconds);
+  std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "", "score (" + s.objective + ")",
+                           "burr removed", "max burr left");
+  auto row = [&](const std::string& label, const StoredIndividual& individual) {
+    const BurrRemoval removal = burr_removal(individual.results);
+    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm\n", label, individual.fitness,
+                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
+  };
+  row("best initial chromosome", *s.best_initial);
+  row(fmt::format("trained rules (gen {})", s.best->gen), *s.best);
+  if (s.interrupted()) {
+    std::cerr << fmt::format("deburr: interrupted; continue with: deburr resume {} --db {}\n",
+                             s.run, db);
+  }
+}
+
+// Trains as `request` says, printing the run's id when it starts, a progress
+// line (unless quiet) and the summary; returns the exit status (0 done, 130
+// interrupted).
+int train_and_report(const TrainingRequest& request, const std::string& db_path, bool quiet,
+                     const EvaluatorFactory& factory) {
+  ProgressLine progress(isatty(STDERR_FILENO) == 1);
+  TrainingHooks hooks;
+  std::optional<std::int64_t> run;
+  hooks.on_start = [&](const StartedRun& started) {
+    run = started.id;
+    progress.set_last_generation(started.job->stop.max_generations);
+    std::cout << fmt::format("run {} ({}) in {}\n", started.id, started.name, db_path)
+              << std::flush;
+  };
+  if (!quiet) hooks.observers.push_back(&progress);
+  hooks.interrupt = &StopSignals::stop_requested();
+  TrainingSummary summary;
+  try {
+    StopSignals signals;
+    summary = train(db_path, request, factory, hooks);
+  } catch (const RankLost& e) {
+    if (!run) throw;
+    progress.end_line();
+    throw RankLost(fmt::format("{}; run {} keeps its stored generations: deburr resume {} --db {}",
+                               e.what(), *run, *run, db_path));
+  }
+  progress.end_line();
+  print_summary(summary, db_path);
+  return summary.interrupted() ? 130 : 0;
+}
+
+int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
   if (o.print_default_job) {
     Job job;
     for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
@@ -66,59 +143,30 @@ int run_train(const TrainOptions& o) {
   configure_logging(o.log_level, o.quiet);
   Job job = o.config.empty() ? Job{} : load_job_file(o.config);
   if (o.threads) job.threads = *o.threads;
+  if (o.backend) job.backend = *parse_backend(*o.backend);
   if (o.name) job.name = *o.name;
   if (o.seed) job.seed = *o.seed;
   if (o.generations) job.stop.max_generations = *o.generations;
   if (o.population)
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
-  job.validate();
-  validate_new_run_name(job.name);
-  make_problem(job);  // reject a bad case before anything is stored
-
-  Database db(o.db, Database::Access::write);
-  RunStore store(db);
-  const int threads = resolved_threads(job.threads);
-  NewRun run{job.name, job.optimizer,   std::string(objective_name(job.settings.objective)),
-             job.seed, job_as_given(o), job_to_json(job).dump(),
-             {},       DEBURR_VERSION,  threads};
-  for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
-  const std::int64_t id = store.create_run(run);
-  std::cout << fmt::format("run {} ({}) in {}\n", id, job.name, o.db) << std::flush;
-  return run_session(store, id, job, {threads, o.quiet, o.db});
+  return train_and_report(NewTraining{job, job_as_given(o)}, o.db, o.quiet, factory);
 }
 
 struct ResumeOptions {
   std::string run;
   std::string db = kDefaultDatabase;
   std::optional<int> threads;
+  std::optional<std::string> backend;
   std::string log_level = "info";
   bool quiet = false;
 };
 
-int run_resume(const ResumeOptions& o) {
+int run_resume(const ResumeOptions& o, const EvaluatorFactory& factory) {
   configure_logging(o.log_level, o.quiet);
-  Database db(o.db, Database::Access::update);
-  RunStore store(db);
-  const RunInfo info = store.find_run(o.run);
-  Job job = stored_job(info);
-  const int threads = resolved_threads(o.threads.value_or(info.threads));
-  // Checked and claimed in one transaction: of two resumes at once, one wins.
-  const auto claim = [&] {
-    store.claim(info.id, threads, [](const RunInfo& run) {
-      if (run.status == "finished") {
-        throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", run.id,
-                                     run.stop_reason));
-      }
-      if (run.status == "running" && owner_alive(run)) {
-        const std::string host = run.owner ? run.owner->host : this_process().host;
-        throw InputError(fmt::format("run {} is still being trained by process {} on {}", run.id,
-                                     run.pid.value_or(0), host));
-      }
-    });
-    std::cout << fmt::format("run {} ({}) in {}\n", info.id, info.name, o.db) << std::flush;
-  };
-  return run_session(store, info.id, job, {threads, o.quiet, o.db}, claim);
+  ResumeTraining request{o.run, o.threads, std::nullopt};
+  if (o.backend) request.backend = *parse_backend(*o.backend);
+  return train_and_report(request, o.db, o.quiet, factory);
 }
 
 void add_logging_options(CLI::App* cmd, std::string& level, bool& quiet) {
@@ -129,7 +177,7 @@ void add_logging_options(CLI::App* cmd, std::string& level, bool& quiet) {
 
 }  // namespace
 
-void add_train_command(CLI::App& app, int& exit_code) {
+void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand(
       "train",
@@ -141,9 +189,11 @@ void add_train_command(CLI::App& app, int& exit_code) {
       "130 (a second signal exits at once); 'deburr resume' continues.");
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
   add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
-  cmd->add_option("--threads", o->threads,
-                  "Worker threads (0: one per core); results do not depend on it")
+  cmd->add_option(
+         "--threads", o->threads,
+         "Worker threads (0: one per core), per rank under MPI; results do not depend on it")
       ->transform(whole_number(0, 1024));
+  add_backend_option(cmd, o->backend, "the job's, auto");
   cmd->add_option("--name", o->name, "Name of the run");
   cmd->add_option("--seed", o->seed, "Random seed (default: the job's, 1)")
       ->transform(whole_number(0, 9007199254740991));
@@ -159,10 +209,10 @@ void add_train_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--print-default-job", o->print_default_job,
                 "Print a complete, commented job file with every default (and any --set "
                 "applied), and exit");
-  cmd->callback([o, &exit_code] { exit_code = run_train(*o); });
+  cmd->callback([o, &factory, &exit_code] { exit_code = run_train(*o, factory); });
 }
 
-void add_resume_command(CLI::App& app, int& exit_code) {
+void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<ResumeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "resume",
@@ -170,10 +220,12 @@ void add_resume_command(CLI::App& app, int& exit_code) {
       "had never stopped.");
   cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
   add_db_option(cmd, o->db);
-  cmd->add_option("--threads", o->threads, "Worker threads (default: as the run had)")
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads, per rank under MPI (default: as the run had)")
       ->transform(whole_number(0, 1024));
+  add_backend_option(cmd, o->backend, "the run's job's");
   add_logging_options(cmd, o->log_level, o->quiet);
-  cmd->callback([o, &exit_code] { exit_code = run_resume(*o); });
+  cmd->callback([o, &factory, &exit_code] { exit_code = run_resume(*o, factory); });
 }
 
 }  // namespace deburr::cli

@@ -13,6 +13,6 @@ add_library(deburr_core
   simulator.cpp
   text_file.cpp
 )
-target_include_directories(deburr_core PUBLIC ${PROJECT_SOURCE_DIR})
+deburr_include_root(deburr_core core)
 target_link_libraries(deburr_core PUBLIC Eigen3::Eigen)
 target_compile_options(deburr_core PRIVATE ${DEBURR_WARNINGS})

@@ -11,7 +11,7 @@
 
 #include "core/genes_file.hpp"
 #include "core/numbers.hpp"
-#include "fuzz/fuzz_support.hpp"
+#include "fuzz_support.hpp"
 
 using deburr::fuzz::check;
 

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fuzz/fuzz_support.hpp"
+#include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const nlohmann::json json = nlohmann::json::parse(data, data + size, nullptr, false);

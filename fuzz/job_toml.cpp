@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fuzz/fuzz_support.hpp"
+#include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // Relative case paths name files in profiles/ (step.csv, rough.csv, ...).

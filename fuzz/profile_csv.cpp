@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "core/burr_case.hpp"
-#include "fuzz/fuzz_support.hpp"
+#include "fuzz_support.hpp"
 
 using deburr::fuzz::check;
 

@@ -13,7 +13,7 @@
 
 #include "core/model.hpp"
 #include "core/settings.hpp"
-#include "fuzz/fuzz_support.hpp"
+#include "fuzz_support.hpp"
 
 using deburr::fuzz::check;
 

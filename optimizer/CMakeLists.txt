@@ -21,6 +21,7 @@ add_library(deburr_optimizer
 target_link_libraries(deburr_optimizer
   PUBLIC deburr_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::NLOPT_CXX)
+deburr_include_root(deburr_optimizer optimizer)
 target_compile_options(deburr_optimizer PRIVATE ${DEBURR_WARNINGS})
 # Eigen's products stay on the calling thread: the OpenMP pool is the
 # evaluator's, and results must not depend on threads.

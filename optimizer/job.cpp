@@ -165,6 +165,13 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
         throw InputError(where(source, node) + ": optimizer '" + job.optimizer +
                          "' is not known; use \"es\" or \"cmaes\"");
       }
+    } else if (name == "backend") {
+      const std::string backend = read_string(node, name, source);
+      if (!parse_backend(backend)) {
+        throw InputError(where(source, node) + ": backend '" + backend +
+                         "' is not known; use \"auto\", \"threads\" or \"mpi\"");
+      }
+      job.backend = *parse_backend(backend);
     } else if (name == "fitness") {
       std::string fitness = read_string(node, name, source);
       if (fitness != "mean" && fitness != "min") {
@@ -192,7 +199,7 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
     } else {
       throw InputError(where(source, node) + ": unknown key '" + name +
                        "'; the top-level keys are " +
-                       key_list("", {"name", "seed", "optimizer", "fitness", "cases"}) +
+                       key_list("", {"name", "seed", "optimizer", "backend", "fitness", "cases"}) +
                        ", and the tables [es], [cmaes], [stop], [settings]");
     }
   }
@@ -341,6 +348,10 @@ std::string job_toml(const Job& job) {
   out += "seed = " + std::to_string(job.seed) +
          "                 # the same seed gives the same run\n";
   out += "optimizer = \"es\"        # \"es\": the paper's evolution strategy; \"cmaes\": CMA-ES\n";
+  out += fmt::format(
+      "{:<24}# \"auto\": MPI under mpirun/srun with more than one rank, else \"threads\"; or "
+      "\"mpi\"\n",
+      "backend = \"" + std::string(backend_name(job.backend)) + "\"");
   out +=
       "cases = [\"case1\"]       # built-in case1/case2/case3 or profile CSV paths (relative to "
       "this file)\n";
@@ -382,6 +393,7 @@ nlohmann::json job_to_json(const Job& job) {
   json["name"] = job.name;
   json["seed"] = job.seed;
   json["threads"] = job.threads;
+  json["backend"] = std::string(backend_name(job.backend));
   json["optimizer"] = job.optimizer;
   json["fitness"] = std::string(aggregation_name(job.fitness));
   for (const CaseSpec& c : job.cases) {
@@ -444,6 +456,11 @@ Job read_stored_job(const nlohmann::json& json) {
     job.seed = static_cast<std::uint64_t>(stored_number(json["seed"], "seed", 0, kMaxSeed, true));
   }
   if (json.contains("optimizer")) job.optimizer = stored_string(json["optimizer"], "optimizer");
+  if (json.contains("backend")) {
+    const std::string backend = stored_string(json["backend"], "backend");
+    if (!parse_backend(backend)) throw InputError("backend '" + backend + "' is not known");
+    job.backend = *parse_backend(backend);
+  }
   if (json.contains("fitness")) {
     const std::string fitness = stored_string(json["fitness"], "fitness");
     if (fitness != "mean" && fitness != "min") {
@@ -509,6 +526,25 @@ Job job_from_json(const nlohmann::json& json) {
   } catch (const InputError& e) {
     throw InputError(std::string("the stored job is not valid: ") + e.what());
   }
+}
+
+std::string_view backend_name(Backend backend) {
+  switch (backend) {
+    case Backend::automatic:
+      return "auto";
+    case Backend::threads:
+      return "threads";
+    case Backend::mpi:
+      return "mpi";
+  }
+  return "?";
+}
+
+std::optional<Backend> parse_backend(std::string_view name) {
+  for (Backend b : {Backend::automatic, Backend::threads, Backend::mpi}) {
+    if (backend_name(b) == name) return b;
+  }
+  return std::nullopt;
 }
 
 Problem make_problem(const Job& job) {

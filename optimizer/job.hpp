@@ -33,10 +33,23 @@ struct StopCriteria {
   int stall_generations = 0;           // rounds without a strictly better best; 0: off
 };
 
+// Where a job's evaluations run. Results do not depend on it.
+enum class Backend {
+  automatic,  // MPI when started by mpirun or srun on more than one rank, else threads
+  threads,    // this process's OpenMP threads
+  mpi,        // every rank of the MPI world, each with its threads
+};
+
+std::string_view backend_name(Backend backend);  // "auto", "threads", "mpi"
+
+// The backend called `name`, or nothing.
+std::optional<Backend> parse_backend(std::string_view name);
+
 struct Job {
   std::string name = "default";
   std::uint64_t seed = 1;
-  int threads = 0;  // 0: one per core; results do not depend on it
+  int threads = 0;  // 0: one per core (per rank under MPI); results do not depend on it
+  Backend backend = Backend::automatic;
   std::vector<CaseSpec> cases = {{"case1", ""}};
   Aggregation fitness = Aggregation::mean;
   std::string optimizer = "es";  // "es" or "cmaes"

@@ -26,24 +26,31 @@ ThreadPoolEvaluator::ThreadPoolEvaluator(const Problem& problem, int threads,
                                          const std::atomic<bool>* cancel)
     : problem_(problem), threads_(threads > 0 ? threads : omp_get_num_procs()), cancel_(cancel) {}
 
-void ThreadPoolEvaluator::evaluate(std::span<const Genes> batch,
-                                   std::span<EvaluationResult> results) {
-  const int cases = problem_.case_count();
-  const long tasks = static_cast<long>(batch.size()) * cases;
-  if (static_cast<long>(results.size()) != tasks) {
-    throw std::invalid_argument("results must hold one entry per chromosome and case");
-  }
-#pragma omp parallel num_threads(threads_)
+void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
+                    long first_individual, long first_task, std::span<EvaluationResult> results,
+                    int threads, const std::atomic<bool>* cancel) {
+  const int cases = problem.case_count();
+  const long tasks = static_cast<long>(results.size());
+#pragma omp parallel num_threads(threads)
   {
     Workspace workspace;
 #pragma omp for schedule(dynamic, 1)
-    for (long task = 0; task < tasks; ++task) {
+    for (long i = 0; i < tasks; ++i) {
       // OpenMP cannot leave a worksharing loop early: the remaining tasks are skipped.
-      if (cancel_ && cancel_->load(std::memory_order_relaxed)) continue;
-      results[task] = deburr::evaluate(problem_.model, batch[task / cases],
-                                       problem_.cases[task % cases], workspace);
+      if (cancel && cancel->load(std::memory_order_relaxed)) continue;
+      const long task = first_task + i;
+      results[i] = deburr::evaluate(problem.model, chromosomes[task / cases - first_individual],
+                                    problem.cases[task % cases], workspace);
     }
   }
+}
+
+void ThreadPoolEvaluator::evaluate(std::span<const Genes> batch,
+                                   std::span<EvaluationResult> results) {
+  if (results.size() != batch.size() * problem_.cases.size()) {
+    throw std::invalid_argument("results must hold one entry per chromosome and case");
+  }
+  evaluate_tasks(problem_, batch, 0, 0, results, threads_, cancel_);
 }
 
 }  // namespace deburr

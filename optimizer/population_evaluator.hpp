@@ -42,6 +42,15 @@ class PopulationEvaluator {
   virtual void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) = 0;
 };
 
+// Evaluates tasks first_task, first_task + 1, ... (task t is chromosome
+// t / case_count on case t % case_count; chromosomes[0] is chromosome
+// `first_individual`) into results[0], results[1], ... on `threads` OpenMP
+// threads, dynamically scheduled (passes differ in length), one workspace per
+// thread. Once `cancel` (if given) is set, no further task starts.
+void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
+                    long first_individual, long first_task, std::span<EvaluationResult> results,
+                    int threads, const std::atomic<bool>* cancel);
+
 // Evaluates on this machine's cores with OpenMP, dynamically scheduled (passes
 // differ in length), one workspace per thread.
 class ThreadPoolEvaluator : public PopulationEvaluator {

@@ -11,4 +11,5 @@ add_library(deburr_storage
   run_store.cpp
 )
 target_link_libraries(deburr_storage PUBLIC deburr_optimizer PkgConfig::SQLITE3)
+deburr_include_root(deburr_storage storage)
 target_compile_options(deburr_storage PRIVATE ${DEBURR_WARNINGS})

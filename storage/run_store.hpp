@@ -114,6 +114,8 @@ class RunStore {
  public:
   explicit RunStore(Database& db) : db_(db), version_(db.schema_version()) {}
 
+  const std::string& path() const { return db_.path(); }
+
   // Adds a run with status running, owned by this process; returns its id.
   std::int64_t create_run(const NewRun& run);
 

@@ -38,8 +38,11 @@ std::optional<std::pair<std::string, nlohmann::json>> changed_line(const std::st
   value = value.substr(0, value.find(' '));
   if (key == "cases") return std::nullopt;
   if (value.front() == '"') {
-    const std::map<std::string, std::string> other = {
-        {"name", "other"}, {"optimizer", "cmaes"}, {"fitness", "min"}, {"objective", "paper"}};
+    const std::map<std::string, std::string> other = {{"name", "other"},
+                                                      {"optimizer", "cmaes"},
+                                                      {"backend", "mpi"},
+                                                      {"fitness", "min"},
+                                                      {"objective", "paper"}};
     return std::pair{key + " = \"" + other.at(key) + "\"", nlohmann::json(other.at(key))};
   }
   const bool integer = value.find_first_of(".e") == std::string::npos;

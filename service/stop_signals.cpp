@@ -2,7 +2,7 @@
 
 #include <csignal>
 
-namespace deburr::cli {
+namespace deburr {
 
 namespace {
 
@@ -30,4 +30,4 @@ StopSignals::~StopSignals() {
 
 const std::atomic<bool>& StopSignals::stop_requested() { return requested; }
 
-}  // namespace deburr::cli
+}  // namespace deburr

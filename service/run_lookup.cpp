@@ -8,7 +8,7 @@
 
 #include "core/input_error.hpp"
 
-namespace deburr::cli {
+namespace deburr {
 
 bool owner_alive(const RunInfo& run) {
   if (run.owner) return run_owner_alive(*run.owner);
@@ -35,4 +35,4 @@ StoredIndividual best_of_generation(RunStore& store, const RunInfo& run, int gen
   return *best;
 }
 
-}  // namespace deburr::cli
+}  // namespace deburr

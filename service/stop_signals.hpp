@@ -6,7 +6,7 @@
 
 #include <atomic>
 
-namespace deburr::cli {
+namespace deburr {
 
 class StopSignals {
  public:
@@ -23,4 +23,4 @@ class StopSignals {
   void (*previous_hup_)(int);
 };
 
-}  // namespace deburr::cli
+}  // namespace deburr

@@ -4,7 +4,7 @@
 
 #include "storage/run_store.hpp"
 
-namespace deburr::cli {
+namespace deburr {
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run);
 
@@ -14,4 +14,4 @@ bool owner_alive(const RunInfo& run);
 
 StoredIndividual best_of_generation(RunStore& store, const RunInfo& run, int gen);
 
-}  // namespace deburr::cli
+}  // namespace deburr

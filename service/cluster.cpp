@@ -1,0 +1,129 @@
+#include "cluster.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+
+#include "core/input_error.hpp"
+#include "optimizer/job.hpp"
+#include "service/chunk_messages.hpp"
+#include "service/mpi_link.hpp"
+#include "service/stop_signals.hpp"
+
+namespace deburr {
+
+namespace {
+
+// What a worker evaluates for: the problem of the job rank 0 sent last.
+struct WorkerJob {
+  Job job;
+  Problem problem;
+  int threads;
+};
+
+std::unique_ptr<WorkerJob> build_job(const JobMessage& message) {
+  Job job = job_from_json(nlohmann::json::parse(message.job_json));
+  Problem problem = make_problem(job);
+  const int threads = message.threads > 0 ? message.threads : omp_get_num_procs();
+  return std::make_unique<WorkerJob>(WorkerJob{std::move(job), std::move(problem), threads});
+}
+
+ResultChunk evaluate_chunk(const WorkerJob& job, const WorkChunk& chunk,
+                           const std::atomic<bool>& stop) {
+  ResultChunk result{chunk.batch, chunk.first_task, false,
+                     std::vector<EvaluationResult>(static_cast<std::size_t>(chunk.count))};
+  evaluate_tasks(job.problem, chunk.chromosomes, chunk.first_individual, chunk.first_task,
+                 result.results, job.threads, &stop);
+  result.cancelled = stop.load();
+  return result;
+}
+
+}  // namespace
+
+Cluster::Cluster(int& argc, char**& argv) {
+  const RankIdentity self = this_rank(argc, argv);
+  if (!mpi::launched()) {
+    ranks_ = {self};
+    return;
+  }
+  mpi::init(argc, argv);
+  mpi_ = true;
+  rank_ = mpi::world_rank();
+  const std::vector<char> all =
+      mpi::gather(std::span(reinterpret_cast<const char*>(&self), sizeof self));
+  if (rank_ == 0) {
+    ranks_.resize(all.size() / sizeof(RankIdentity));
+    std::memcpy(static_cast<void*>(ranks_.data()), all.data(), all.size());
+    for (int r = 1; r < size() && !refusal_; ++r) refusal_ = rank_mismatch(ranks_[0], ranks_[r], r);
+  } else {
+    ranks_.resize(static_cast<std::size_t>(mpi::world_size()));
+  }
+}
+
+Cluster::~Cluster() {
+  if (mpi_ && !finished_ && !lost_) mpi::finalize();
+}
+
+void Cluster::check_ranks() const {
+  if (refusal_) throw InputError(*refusal_);
+}
+
+int Cluster::serve() {
+  StopSignals signals;  // mpirun passes SIGINT on as SIGTERM: cut the chunk at hand short
+  std::unique_ptr<WorkerJob> job;
+  mpi::Backoff backoff;
+  for (;;) {
+    std::optional<mpi::Message> message = mpi::poll(0);
+    if (!message) {
+      backoff.wait();
+      continue;
+    }
+    backoff.reset();
+    if (message->tag == mpi::Tag::stop) {
+      int status = 0;
+      std::memcpy(&status, message->bytes.data(), std::min(sizeof status, message->bytes.size()));
+      finished_ = true;
+      mpi::finalize();
+      return status;
+    }
+    if (message->tag == mpi::Tag::job) {
+      std::string error;
+      try {
+        job = build_job(unpack_job(message->bytes));
+      } catch (const std::exception& e) {
+        job.reset();
+        error = e.what();
+      }
+      mpi::send(0, mpi::Tag::job_ready, error);
+    } else if (message->tag == mpi::Tag::work && job) {
+      const WorkChunk chunk = unpack_work(message->bytes);
+      mpi::send(0, mpi::Tag::result,
+                pack(evaluate_chunk(*job, chunk, StopSignals::stop_requested())));
+    } else {
+      std::fprintf(stderr, "deburr: rank %d: an unexpected message from rank 0\n", rank_);
+      return 1;
+    }
+  }
+}
+
+int Cluster::finish(int status) {
+  if (!mpi_ || finished_) return status;
+  finished_ = true;
+  if (lost_) {
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    std::_Exit(status);
+  }
+  for (int r = 1; r < size(); ++r) {
+    mpi::send(r, mpi::Tag::stop, std::span(reinterpret_cast<const char*>(&status), sizeof status));
+  }
+  mpi::finalize();
+  return status;
+}
+
+}  // namespace deburr

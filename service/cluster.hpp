@@ -1,0 +1,65 @@
+// The MPI world this process belongs to. Under mpirun or srun every rank runs
+// the same command: rank 0 runs it (parsing, the database, the optimizer,
+// all output) and the other ranks serve its evaluations until it ends the
+// job. Without an MPI launcher the world is this process alone, and MPI is
+// never initialised.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/input_error.hpp"
+#include "service/rank_identity.hpp"
+
+namespace deburr {
+
+// A worker rank died, was stopped by a signal, or stopped answering: the
+// evaluation in flight cannot complete. One line, naming the rank.
+class RankLost : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+class Cluster {
+ public:
+  // Joins the world and exchanges the ranks' identities (a collective call:
+  // every rank constructs its Cluster first thing).
+  Cluster(int& argc, char**& argv);
+  ~Cluster();
+  Cluster(const Cluster&) = delete;
+  Cluster& operator=(const Cluster&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return static_cast<int>(ranks_.size()); }
+  bool is_worker() const { return rank_ > 0; }
+
+  // Rank 0: throws InputError, one line, when a rank cannot join because it
+  // runs another binary, another libm or another command.
+  void check_ranks() const;
+
+  // Ranks > 0: evaluates rank 0's chunks until it ends the job; returns the
+  // exit status rank 0 ended it with.
+  int serve();
+
+  // Rank 0: ends the job with exit status `status` and leaves MPI; returns
+  // `status`. After a rank was lost the process exits at once instead, since
+  // leaving MPI would wait for the lost rank.
+  int finish(int status);
+
+  // Rank 0: the identities of every rank, in rank order.
+  const std::vector<RankIdentity>& ranks() const { return ranks_; }
+
+  // Rank 0: a rank is gone (or out of step): finish() must not wait for it.
+  void mark_lost() { lost_ = true; }
+
+ private:
+  bool mpi_ = false;
+  int rank_ = 0;
+  std::vector<RankIdentity> ranks_;
+  std::optional<std::string> refusal_;
+  bool lost_ = false;
+  bool finished_ = false;
+};
+
+}  // namespace deburr

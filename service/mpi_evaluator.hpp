@@ -1,0 +1,48 @@
+// Evaluation on every rank of the MPI world, behind the population-evaluator
+// interface: rank 0 hands out chunks of tasks on demand (passes differ up to
+// 50x in length, so a static split would idle the ranks that finish first),
+// keeping two chunks in flight per worker, and evaluates tasks itself on its
+// own threads meanwhile. Each result is computed by the same deterministic
+// pass wherever it runs, so results do not depend on ranks or threads.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "optimizer/job.hpp"
+#include "optimizer/population_evaluator.hpp"
+#include "service/cluster.hpp"
+
+namespace deburr {
+
+class MpiEvaluator : public PopulationEvaluator {
+ public:
+  // Sends `job` to every worker, which builds its problem, and waits until
+  // all have. threads: rank 0's (and, as asked for, every rank's; 0: one per
+  // core of that rank). Once `cancel` is set no further task starts, here or
+  // on a worker; the batch's results are then incomplete (see
+  // ThreadPoolEvaluator).
+  MpiEvaluator(Cluster& cluster, const Job& job, const Problem& problem, int threads,
+               const std::atomic<bool>* cancel);
+
+  // Throws RankLost when a worker is lost during the batch.
+  void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) override;
+
+  int threads() const { return threads_[0]; }
+
+ private:
+  // Rank 0's other thread: hands out chunks from `next` and collects them.
+  void dispatch(std::span<const Genes> batch, std::span<EvaluationResult> results,
+                std::atomic<long>& next, const std::atomic<bool>& failed);
+  // Throws RankLost for a rank of this host that has exited.
+  void check_alive(int rank) const;
+
+  Cluster& cluster_;
+  const Problem& problem_;
+  std::vector<int> threads_;  // per rank, resolved
+  const std::atomic<bool>* cancel_;
+  std::uint64_t batch_ = 0;
+};
+
+}  // namespace deburr

@@ -1,0 +1,81 @@
+// The MPI calls deburr makes, in one place: joining and leaving the world,
+// the start-up exchange, and tagged messages of bytes between rank 0 and the
+// workers. Rank 0 calls them from one thread at a time (MPI_THREAD_SERIALIZED).
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace deburr::mpi {
+
+enum class Tag : int {
+  job = 1,        // rank 0 -> worker: the job to evaluate for, and threads
+  job_ready = 2,  // worker -> rank 0: empty, or why the job cannot be built
+  work = 3,       // rank 0 -> worker: a chunk of tasks and their chromosomes
+  result = 4,     // worker -> rank 0: the chunk's results
+  stop = 5,       // rank 0 -> worker: the exit status; the worker leaves
+};
+
+struct Message {
+  int source = 0;
+  Tag tag = Tag::stop;
+  std::vector<char> bytes;
+};
+
+// Whether an MPI launcher (mpirun, srun) started this process.
+bool launched();
+
+// MPI_Init_thread with MPI_THREAD_SERIALIZED, and MPI_Finalize.
+void init(int& argc, char**& argv);
+void finalize();
+
+int world_rank();
+int world_size();
+
+// Every rank's `mine`, in rank order, at rank 0 (empty elsewhere).
+std::vector<char> gather(std::span<const char> mine);
+
+// Rank 0's `text`, on every rank.
+std::string broadcast(const std::string& text);
+
+// Sends a small message and returns once its buffer may be reused.
+void send(int destination, Tag tag, std::span<const char> bytes);
+
+// Sends that may take a while to be received: each buffer lives until its
+// send completes, which progress() checks without waiting.
+class PendingSends {
+ public:
+  PendingSends();
+  PendingSends(const PendingSends&) = delete;
+  PendingSends& operator=(const PendingSends&) = delete;
+  ~PendingSends();  // cancels what is still pending
+
+  void send(int destination, Tag tag, std::vector<char> bytes);
+  void progress();
+
+ private:
+  struct Pending;
+  std::vector<std::unique_ptr<Pending>> pending_;
+};
+
+// A message from `source` (any rank if nothing), if one has arrived.
+std::optional<Message> poll(std::optional<int> source = std::nullopt);
+
+// Sleeps between polls: 20 µs at first, doubling to 1 ms while nothing
+// arrives, so that a waiting rank takes little of the cores the evaluations
+// need and still answers within a fraction of one evaluation.
+class Backoff {
+ public:
+  void wait();
+  void reset() { pause_ = kFirst; }
+
+ private:
+  static constexpr std::chrono::microseconds kFirst{20}, kLongest{1000};
+  std::chrono::microseconds pause_ = kFirst;
+};
+
+}  // namespace deburr::mpi

@@ -1,0 +1,63 @@
+#include "rule_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/input_error.hpp"
+#include "service/run_lookup.hpp"
+
+namespace deburr {
+
+std::vector<RuleSet> best_rules_of_runs(const std::string& db_path,
+                                        const std::vector<std::string>& runs,
+                                        const std::vector<std::string>& assignments) {
+  std::vector<RuleSet> sets;
+  if (runs.empty()) return sets;
+  Database db(db_path, Database::Access::read);
+  RunStore store(db);
+  for (const std::string& name : runs) {
+    const RunInfo run = store.find_run(name);
+    Settings settings = stored_job(run).settings;
+    for (const std::string& a : assignments) apply_assignment(settings, a);
+    sets.push_back(
+        {fmt::format("run {} ({})", run.id, run.name), best_of_run(store, run).genes, settings});
+  }
+  return sets;
+}
+
+RuleScores score_rules(const RuleSet& rules, const std::vector<CaseSpec>& cases,
+                       const EvaluatorFactory& factory, Backend backend, int threads) {
+  Job job;
+  job.settings = rules.settings;
+  job.cases = cases;
+  const Problem problem = make_problem(job);
+  Evaluator evaluator = factory.make(job, problem, backend, threads);
+  RuleScores scores;
+  scores.results.resize(cases.size());
+  evaluator.evaluator->evaluate(std::span(&rules.genes, 1), scores.results);
+  scores.mean = aggregate_fitness(scores.results, Aggregation::mean);
+  scores.min = aggregate_fitness(scores.results, Aggregation::min);
+  return scores;
+}
+
+Explanation explain_run(const std::string& db_path, const std::string& run, std::optional<int> gen,
+                        double shift, const EvaluatorFactory& factory, Backend backend,
+                        int threads) {
+  if (!(shift > 0) || !std::isfinite(shift)) {
+    throw InputError("--shift must be a finite number above 0");
+  }
+  Database db(db_path, Database::Access::read);
+  RunStore store(db);
+  Explanation e;
+  e.run = store.find_run(run);
+  e.chosen = gen ? best_of_generation(store, e.run, *gen) : best_of_run(store, e.run);
+  e.job = stored_job(e.run);
+  const Problem problem = make_problem(e.job);
+  Evaluator evaluator = factory.make(e.job, problem, backend, threads);
+  e.report = rule_influence(problem, *evaluator.evaluator, e.chosen.genes, shift,
+                            e.job.settings.gene_min, e.job.settings.gene_max);
+  return e;
+}
+
+}  // namespace deburr

@@ -1,0 +1,184 @@
+#include "training_service.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
+
+#include "core/input_error.hpp"
+#include "service/run_lookup.hpp"
+#include "storage/run_recorder.hpp"
+
+namespace deburr {
+
+namespace {
+
+const std::atomic<bool> kNeverInterrupted{false};
+
+// Marks the run failed with the error that ended it, as far as the database
+// lets it: after a storage error (a full disk) the status may not be writable
+// either, and then the original error, rethrown by the caller, is the one to
+// report. The run stays resumable from its last stored generation.
+void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run,
+                 const std::string& what) {
+  try {
+    recorder.finish();  // the generation in flight, if the database takes it
+  } catch (const std::exception&) {
+    // already reported by the error being handled
+  }
+  try {
+    store.set_status(run, RunStatus::failed, "error: " + what);
+  } catch (const std::exception&) {
+    // the database refuses writes: the run keeps its last status
+  }
+}
+
+// Refuses to resume a run that is finished or that a live process trains.
+void check_resumable(const RunInfo& run) {
+  if (run.status == "finished") {
+    throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", run.id,
+                                 run.stop_reason));
+  }
+  if (run.status == "running" && owner_alive(run)) {
+    const std::string host = run.owner ? run.owner->host : this_process().host;
+    throw InputError(fmt::format("run {} is still being trained by process {} on {}", run.id,
+                                 run.pid.value_or(0), host));
+  }
+}
+
+// What train() works on once the request is understood.
+struct Session {
+  std::int64_t run;
+  std::string name;
+  Job job;
+  int threads;
+  Backend backend;
+  std::function<void()> claim;  // for a resumed run: claims it, or throws to refuse
+};
+
+TrainingSummary train_session(RunStore& store, const Session& session,
+                              const EvaluatorFactory& factory, const TrainingHooks& hooks) {
+  const Job& job = session.job;
+  const std::atomic<bool>& interrupt = hooks.interrupt ? *hooks.interrupt : kNeverInterrupted;
+  const Problem problem = make_problem(job);
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+
+  // Restored before the claim, so that stored rows that do not fit refuse
+  // the run with the file unchanged.
+  const std::vector<GenerationSummary> stored = store.generations(session.run);
+  std::optional<GenerationRecord> last;
+  std::vector<double> history;
+  if (!stored.empty()) {
+    for (const GenerationSummary& g : stored) history.push_back(g.best);
+    last = store.load_generation(session.run, stored.back().gen, problem.case_count());
+  }
+  Evaluator evaluator = factory.make(job, problem, session.backend, session.threads, &interrupt);
+  Trainer trainer(*optimizer, *evaluator.evaluator, problem, job.stop);
+  if (last) {
+    try {
+      trainer.resume_after(history, std::move(*last));
+    } catch (const std::invalid_argument& e) {  // stored rows that do not fit the job
+      throw StorageError(fmt::format(
+          "results database '{}' is damaged: run {} cannot continue from generation {} ({})",
+          store.path(), session.run, stored.back().gen, e.what()));
+    }
+  }
+  if (session.claim) session.claim();
+  StartedRun started{session.run, session.name, &job, std::nullopt, evaluator.info};
+  if (!stored.empty()) {
+    started.continues_after = stored.back().gen;
+    spdlog::info("run {}: continuing after generation {} ({} stored)", session.run,
+                 stored.back().gen, stored.size());
+  }
+  std::vector<std::string> case_names;
+  for (const CaseSpec& c : job.cases) case_names.push_back(c.name);
+  spdlog::info("run {}: {} on {} with {}", session.run, job.optimizer, fmt::join(case_names, ", "),
+               evaluator.info.text());
+  if (hooks.on_start) hooks.on_start(started);
+
+  RunRecorder recorder(store, session.run);
+  std::vector<GenerationObserver*> observers = {&recorder};
+  observers.insert(observers.end(), hooks.observers.begin(), hooks.observers.end());
+  const auto start = std::chrono::steady_clock::now();
+  TrainingSummary summary;
+  try {
+    summary.stop_reason = trainer.run(observers, interrupt);
+    recorder.finish();
+  } catch (const std::exception& e) {
+    mark_failed(store, recorder, session.run, e.what());
+    throw;
+  }
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  store.set_status(session.run,
+                   summary.interrupted() ? RunStatus::interrupted : RunStatus::finished,
+                   stop_reason_name(summary.stop_reason));
+
+  summary.run = session.run;
+  summary.name = session.name;
+  summary.objective = objective_name(job.settings.objective);
+  summary.discarded_generation = trainer.discarded_generation();
+  summary.store_blocked_seconds = recorder.blocked_seconds();
+  summary.writer_seconds = recorder.store_seconds();
+  summary.evaluator = evaluator.info;
+  const std::vector<GenerationSummary> generations = store.generations(session.run);
+  if (!generations.empty()) {
+    summary.last_generation = generations.back().gen;
+    summary.evaluations = generations.back().evaluations;
+    summary.best_initial = store.best_of_generation(session.run, 0, problem.case_count());
+    summary.best = store.best_individual(session.run, problem.case_count());
+  }
+  return summary;
+}
+
+// Refuses a job that cannot start a run, before the database is touched.
+void check_new_job(const Job& job) {
+  job.validate();
+  validate_new_run_name(job.name);
+  make_problem(job);  // a bad case
+}
+
+Session new_session(RunStore& store, const NewTraining& request) {
+  const Job& job = request.job;
+  const int threads = resolved_threads(job.threads);
+  NewRun run{job.name, job.optimizer,        std::string(objective_name(job.settings.objective)),
+             job.seed, request.job_as_given, job_to_json(job).dump(),
+             {},       DEBURR_VERSION,       threads};
+  for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
+  const std::int64_t id = store.create_run(run);
+  return {id, job.name, job, threads, job.backend, {}};
+}
+
+Session resume_session(RunStore& store, const ResumeTraining& request) {
+  const RunInfo info = store.find_run(request.run);
+  Job job = stored_job(info);
+  const int threads = resolved_threads(request.threads.value_or(info.threads));
+  const Backend backend = request.backend.value_or(job.backend);
+  // Checked and claimed in one transaction: of two resumes at once, one wins.
+  auto claim = [&store, id = info.id, threads] { store.claim(id, threads, check_resumable); };
+  return {info.id, info.name, std::move(job), threads, backend, claim};
+}
+
+}  // namespace
+
+int resolved_threads(int threads) {
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
+                      const EvaluatorFactory& factory, const TrainingHooks& hooks) {
+  if (const auto* fresh = std::get_if<NewTraining>(&request)) {
+    check_new_job(fresh->job);
+    Database db(db_path, Database::Access::write);
+    RunStore store(db);
+    return train_session(store, new_session(store, *fresh), factory, hooks);
+  }
+  Database db(db_path, Database::Access::update);
+  RunStore store(db);
+  return train_session(store, resume_session(store, std::get<ResumeTraining>(request)), factory,
+                       hooks);
+}
+
+}  // namespace deburr
