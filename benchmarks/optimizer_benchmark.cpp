@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/rule_base.hpp"
+#include "generation_one.hpp"
 #include "optimizer/job.hpp"
 
 namespace deburr {
@@ -21,27 +22,6 @@ void BM_ControlStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ControlStep);
-
-// The chromosomes a real generation evaluates: generation 1 of the paper's ES
-// at this population (its children; the elite is carried).
-std::vector<Genes> generation_one(const Problem& problem, int population) {
-  Job job;
-  job.es.population = population;
-  std::unique_ptr<Optimizer> es = make_optimizer(job);
-  const Proposal initial = es->ask();
-  ThreadPoolEvaluator evaluator(problem, 2);
-  std::vector<EvaluationResult> results(initial.population.size());
-  evaluator.evaluate(initial.population, results);
-  std::vector<double> fitness;
-  for (const EvaluationResult& r : results) fitness.push_back(r.score);
-  es->tell(fitness);
-  const Proposal next = es->ask();
-  std::vector<Genes> children;
-  for (std::size_t i = 0; i < next.population.size(); ++i) {
-    if (next.carried_from[i] < 0) children.push_back(next.population[i]);
-  }
-  return children;
-}
 
 void BM_Generation(benchmark::State& state) {
   const int population = static_cast<int>(state.range(0));

@@ -4,7 +4,7 @@
 #            Sanitizer (float-to-integer overflow included), g++; the longest
 #            end-to-end tests are left out (they run in the plain build).
 #   thread   a two-thread training, with its writer thread, then an interrupt
-#            and a resume, under ThreadSanitizer: clang-14 with LLVM's OpenMP
+#            and a resume, and a training on two MPI ranks, under ThreadSanitizer: clang-14 with LLVM's OpenMP
 #            and its Archer tool, which tells ThreadSanitizer about OpenMP's
 #            own synchronisation.
 # Any report fails the run. Usage: scripts/sanitize.sh [address|thread|all]
@@ -17,7 +17,10 @@ jobs="$(nproc)"
 # moment, signals, concurrent starts and resumes, readers beside a writer, a
 # full disk), 10 to 50 s each when sanitized; the plain build's suite runs
 # them, and the thread mode below trains, interrupts and resumes sanitized.
-long_tests='^Train\.'
+# The tests under mpirun (tests/cli/mpi_test.cpp) are left out too: Open MPI
+# keeps allocations to its exit, which LeakSanitizer reports; the thread mode
+# trains under mpirun instead.
+long_tests='^Train\.|^Mpi'
 
 # -O1 with line tables: reports name the file and line, and the build stays
 # within a few minutes on 2 cores. "Sanitized" is no CMake build type, so
@@ -64,6 +67,10 @@ thread() {
   if [ "$status" -eq 130 ]; then
     "$deburr" resume 2 --db "$dir/t.db" --threads 2 --quiet >/dev/null
   fi
+  # Rank 0's dispatcher thread beside its OpenMP threads, under mpirun.
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+    mpirun -np 2 -x TSAN_OPTIONS -x OMP_TOOL_LIBRARIES "$deburr" train --db "$dir/m.db" \
+    --threads 2 --population 40 --generations 8 --quiet >/dev/null
   printf 'optimizer = "cmaes"\n' >"$dir/cmaes.toml"
   "$deburr" train --db "$dir/t.db" --threads 2 --generations 5 --quiet --set objective=paper \
     --config "$dir/cmaes.toml" >/dev/null

@@ -76,7 +76,9 @@ int Cluster::serve() {
   StopSignals signals;  // mpirun passes SIGINT on as SIGTERM: cut the chunk at hand short
   std::unique_ptr<WorkerJob> job;
   mpi::Backoff backoff;
+  mpi::PendingSends results;
   for (;;) {
+    results.progress();
     std::optional<mpi::Message> message = mpi::poll(0);
     if (!message) {
       backoff.wait();
@@ -86,6 +88,7 @@ int Cluster::serve() {
     if (message->tag == mpi::Tag::stop) {
       int status = 0;
       std::memcpy(&status, message->bytes.data(), std::min(sizeof status, message->bytes.size()));
+      while (!results.empty()) results.progress();  // rank 0 has them all: it stops after
       finished_ = true;
       mpi::finalize();
       return status;
@@ -100,9 +103,11 @@ int Cluster::serve() {
       }
       mpi::send(0, mpi::Tag::job_ready, error);
     } else if (message->tag == mpi::Tag::work && job) {
+      // Not waiting for rank 0 to take the results in: the next chunk is
+      // already here, and rank 0 looks only between two of its own passes.
       const WorkChunk chunk = unpack_work(message->bytes);
-      mpi::send(0, mpi::Tag::result,
-                pack(evaluate_chunk(*job, chunk, StopSignals::stop_requested())));
+      results.send(0, mpi::Tag::result,
+                   pack(evaluate_chunk(*job, chunk, StopSignals::stop_requested())));
     } else {
       std::fprintf(stderr, "deburr: rank %d: an unexpected message from rank 0\n", rank_);
       return 1;

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
 #include <algorithm>
 #include <chrono>
 #include <deque>
 #include <exception>
 #include <stdexcept>
-#include <thread>
+
+#include <string_view>
 
 #include "core/simulator.hpp"
 #include "service/chunk_messages.hpp"
@@ -76,6 +78,117 @@ void MpiEvaluator::check_alive(int rank) const {
   throw RankLost(fmt::format("{} died while the ranks were evaluating", rank_name(cluster_, rank)));
 }
 
+// One batch's traffic with the workers, driven by rank 0's first thread:
+// step() hands out chunks from the shared queue and takes in what came back,
+// without waiting.
+class MpiEvaluator::Exchange {
+ public:
+  Exchange(MpiEvaluator& evaluator, std::span<const Genes> batch,
+           std::span<EvaluationResult> results, std::atomic<long>& next)
+      : e_(evaluator),
+        batch_(batch),
+        results_(results),
+        next_(next),
+        tasks_(static_cast<long>(results.size())),
+        in_flight_(evaluator.cluster_.size()) {
+    for (int t : e_.threads_) all_threads_ += t;
+  }
+
+  // Returns whether anything was sent or received.
+  bool step() {
+    bool active = false;
+    const bool stopping = e_.cancel_ && e_.cancel_->load();
+    if (stopping && !stop_seen_) stop_seen_ = Clock::now();
+    for (int r = 1; r < e_.cluster_.size() && !stopping; ++r) {
+      while (in_flight_[r].size() < 2 && hand_out(r)) active = true;
+    }
+    while (std::optional<mpi::Message> message = mpi::poll()) {
+      take_in(*message, stopping);
+      active = true;
+    }
+    sends_.progress();
+    if (Clock::now() - checked_ > kLivenessPeriod) {
+      check_workers();
+      checked_ = Clock::now();
+    }
+    return active;
+  }
+
+  // Whether every chunk handed out has come back.
+  bool drained() const {
+    return std::all_of(in_flight_.begin(), in_flight_.end(),
+                       [](const std::deque<Chunk>& d) { return d.empty(); });
+  }
+
+ private:
+  bool hand_out(int r) {
+    const int cases = e_.problem_.case_count();
+    // Guided: a quarter of what is left shared out over every thread, at most
+    // 8 passes per thread, so that chunks shrink to single passes towards
+    // the end and the last ones to come back are short.
+    const long left = tasks_ - next_.load();
+    const long size = e_.threads_[r] * std::clamp(left / (4 * all_threads_), 1L, 8L);
+    const long first = next_.fetch_add(size);
+    if (first >= tasks_) return false;
+    const long count = std::min(size, tasks_ - first);
+    const long first_individual = first / cases, last_individual = (first + count - 1) / cases;
+    sends_.send(r, mpi::Tag::work,
+                pack(WorkChunk{e_.batch_, first, count, first_individual,
+                               std::vector<Genes>(batch_.begin() + first_individual,
+                                                  batch_.begin() + last_individual + 1)}));
+    in_flight_[r].push_back({first, count});
+    return true;
+  }
+
+  void take_in(const mpi::Message& message, bool stopping) {
+    const int r = message.source;
+    if (message.tag != mpi::Tag::result || in_flight_[r].empty()) out_of_step(r);
+    const ResultChunk chunk = unpack_result(message.bytes);
+    const Chunk expected = in_flight_[r].front();
+    if (chunk.batch != e_.batch_ || chunk.first_task != expected.first ||
+        static_cast<long>(chunk.results.size()) != expected.count) {
+      out_of_step(r);
+    }
+    if (chunk.cancelled && !stopping) {
+      throw RankLost(fmt::format("{} was stopped by a signal", rank_name(e_.cluster_, r)));
+    }
+    std::copy(chunk.results.begin(), chunk.results.end(), results_.begin() + expected.first);
+    in_flight_[r].pop_front();
+  }
+
+  // A worker with chunks in flight must exist; one on another host, which
+  // cannot be looked at, must answer soon after a stop.
+  void check_workers() {
+    const std::string_view host = e_.cluster_.ranks()[0].host;
+    for (int r = 1; r < e_.cluster_.size(); ++r) {
+      if (in_flight_[r].empty()) continue;
+      e_.check_alive(r);
+      if (stop_seen_ && Clock::now() - *stop_seen_ > kStopGrace &&
+          std::string_view(e_.cluster_.ranks()[r].host) != host) {
+        e_.cluster_.mark_lost();
+        throw RankLost(fmt::format("{} did not answer within {} ms of the stop",
+                                   rank_name(e_.cluster_, r), kStopGrace.count()));
+      }
+    }
+  }
+
+  [[noreturn]] void out_of_step(int r) {
+    e_.cluster_.mark_lost();
+    throw RankLost(fmt::format("{} answered out of step", rank_name(e_.cluster_, r)));
+  }
+
+  MpiEvaluator& e_;
+  std::span<const Genes> batch_;
+  std::span<EvaluationResult> results_;
+  std::atomic<long>& next_;
+  long tasks_;
+  long all_threads_ = 0;
+  std::vector<std::deque<Chunk>> in_flight_;
+  mpi::PendingSends sends_;
+  Clock::time_point checked_ = Clock::now();
+  std::optional<Clock::time_point> stop_seen_;
+};
+
 void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) {
   const int cases = problem_.case_count();
   const long tasks = static_cast<long>(batch.size()) * cases;
@@ -86,108 +199,36 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
   std::atomic<long> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
-  std::thread dispatcher([&] {
-    try {
-      dispatch(batch, results, next, failed);
-    } catch (...) {
-      error = std::current_exception();
-      failed.store(true);
-    }
-  });
-  // Rank 0's share: single tasks from the front of the same queue.
+  Exchange exchange(*this, batch, results, next);
+  // Rank 0's share: single tasks from the front of the same queue. The first
+  // thread (the one MPI was initialised on) trades messages between its tasks,
+  // and once the queue is empty until every chunk is back.
 #pragma omp parallel num_threads(threads_[0])
   {
     Workspace workspace;
-    for (;;) {
-      if (failed.load(std::memory_order_relaxed) ||
-          (cancel_ && cancel_->load(std::memory_order_relaxed))) {
-        break;
-      }
-      const long task = next.fetch_add(1);
-      if (task >= tasks) break;
-      results[task] = deburr::evaluate(problem_.model, batch[task / cases],
-                                       problem_.cases[task % cases], workspace);
-    }
-  }
-  dispatcher.join();
-  if (error) std::rethrow_exception(error);
-}
-
-void MpiEvaluator::dispatch(std::span<const Genes> batch, std::span<EvaluationResult> results,
-                            std::atomic<long>& next, const std::atomic<bool>& failed) {
-  const int cases = problem_.case_count();
-  const long tasks = static_cast<long>(results.size());
-  long all_threads = 0;
-  for (int t : threads_) all_threads += t;
-  // About eight chunks per thread, each of 1 to 8 passes per thread.
-  const long per_thread = std::clamp(tasks / (8 * all_threads), 1L, 8L);
-
-  std::vector<std::deque<Chunk>> in_flight(cluster_.size());
-  mpi::PendingSends sends;
-  mpi::Backoff backoff;
-  auto checked = Clock::now();
-  std::optional<Clock::time_point> stop_seen;
-  for (;;) {
-    bool active = false;
-    const bool stopping = cancel_ && cancel_->load();
-    if (stopping && !stop_seen) stop_seen = Clock::now();
-    for (int r = 1; r < cluster_.size() && !stopping; ++r) {
-      while (in_flight[r].size() < 2) {
-        const long size = threads_[r] * per_thread;
-        const long first = next.fetch_add(size);
-        if (first >= tasks) break;
-        const long count = std::min(size, tasks - first);
-        const long first_individual = first / cases, last_individual = (first + count - 1) / cases;
-        sends.send(r, mpi::Tag::work,
-                   pack(WorkChunk{batch_, first, count, first_individual,
-                                  std::vector<Genes>(batch.begin() + first_individual,
-                                                     batch.begin() + last_individual + 1)}));
-        in_flight[r].push_back({first, count});
-        active = true;
-      }
-    }
-    while (std::optional<mpi::Message> message = mpi::poll()) {
-      const int r = message->source;
-      if (message->tag != mpi::Tag::result || in_flight[r].empty()) {
-        cluster_.mark_lost();
-        throw RankLost(fmt::format("{} answered out of step", rank_name(cluster_, r)));
-      }
-      const ResultChunk chunk = unpack_result(message->bytes);
-      const Chunk expected = in_flight[r].front();
-      if (chunk.batch != batch_ || chunk.first_task != expected.first ||
-          static_cast<long>(chunk.results.size()) != expected.count) {
-        cluster_.mark_lost();
-        throw RankLost(fmt::format("{} answered out of step", rank_name(cluster_, r)));
-      }
-      if (chunk.cancelled && !stopping) {
-        throw RankLost(fmt::format("{} was stopped by a signal", rank_name(cluster_, r)));
-      }
-      std::copy(chunk.results.begin(), chunk.results.end(), results.begin() + expected.first);
-      in_flight[r].pop_front();
-      active = true;
-    }
-    sends.progress();
-    const bool handed_out = stopping || failed.load() || next.load() >= tasks;
-    if (handed_out && std::all_of(in_flight.begin(), in_flight.end(),
-                                  [](const std::deque<Chunk>& d) { return d.empty(); })) {
-      return;
-    }
-    if (Clock::now() - checked > kLivenessPeriod) {
-      for (int r = 1; r < cluster_.size(); ++r) {
-        if (in_flight[r].empty()) continue;
-        check_alive(r);
-        const bool looked_at =
-            rank_owner(cluster_.ranks()[r]).host == rank_owner(cluster_.ranks()[0]).host;
-        if (!looked_at && stop_seen && Clock::now() - *stop_seen > kStopGrace) {
-          cluster_.mark_lost();
-          throw RankLost(fmt::format("{} did not answer within {} ms of the stop",
-                                     rank_name(cluster_, r), kStopGrace.count()));
+    const bool trades = omp_get_thread_num() == 0;
+    try {
+      for (;;) {
+        if (trades) exchange.step();
+        if (failed.load(std::memory_order_relaxed) ||
+            (cancel_ && cancel_->load(std::memory_order_relaxed))) {
+          break;
         }
+        const long task = next.fetch_add(1);
+        if (task >= tasks) break;
+        results[task] = deburr::evaluate(problem_.model, batch[task / cases],
+                                         problem_.cases[task % cases], workspace);
       }
-      checked = Clock::now();
+      mpi::Backoff backoff;
+      while (trades && !failed.load() && !exchange.drained()) {
+        exchange.step() ? backoff.reset() : backoff.wait();
+      }
+    } catch (...) {
+      error = std::current_exception();  // only the trading thread throws
+      failed.store(true);
     }
-    active ? backoff.reset() : backoff.wait();
   }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace deburr

@@ -1,9 +1,11 @@
 // Evaluation on every rank of the MPI world, behind the population-evaluator
 // interface: rank 0 hands out chunks of tasks on demand (passes differ up to
 // 50x in length, so a static split would idle the ranks that finish first),
-// keeping two chunks in flight per worker, and evaluates tasks itself on its
-// own threads meanwhile. Each result is computed by the same deterministic
-// pass wherever it runs, so results do not depend on ranks or threads.
+// keeping two chunks in flight per worker, and evaluates single tasks itself
+// on its own threads meanwhile. Its first thread trades messages between two
+// of its own passes: no thread of rank 0 waits for a wake-up while a worker
+// waits for work. Each result is computed by the same deterministic pass
+// wherever it runs, so results do not depend on ranks or threads.
 #pragma once
 
 #include <atomic>
@@ -32,9 +34,7 @@ class MpiEvaluator : public PopulationEvaluator {
   int threads() const { return threads_[0]; }
 
  private:
-  // Rank 0's other thread: hands out chunks from `next` and collects them.
-  void dispatch(std::span<const Genes> batch, std::span<EvaluationResult> results,
-                std::atomic<long>& next, const std::atomic<bool>& failed);
+  class Exchange;
   // Throws RankLost for a rank of this host that has exited.
   void check_alive(int rank) const;
 

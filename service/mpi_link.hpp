@@ -56,6 +56,7 @@ class PendingSends {
 
   void send(int destination, Tag tag, std::vector<char> bytes);
   void progress();
+  bool empty() const { return pending_.empty(); }
 
  private:
   struct Pending;
@@ -65,7 +66,7 @@ class PendingSends {
 // A message from `source` (any rank if nothing), if one has arrived.
 std::optional<Message> poll(std::optional<int> source = std::nullopt);
 
-// Sleeps between polls: 20 µs at first, doubling to 1 ms while nothing
+// Sleeps between polls: 20 µs at first, doubling to 250 µs while nothing
 // arrives, so that a waiting rank takes little of the cores the evaluations
 // need and still answers within a fraction of one evaluation.
 class Backoff {
@@ -74,7 +75,7 @@ class Backoff {
   void reset() { pause_ = kFirst; }
 
  private:
-  static constexpr std::chrono::microseconds kFirst{20}, kLongest{1000};
+  static constexpr std::chrono::microseconds kFirst{20}, kLongest{250};
   std::chrono::microseconds pause_ = kFirst;
 };
 

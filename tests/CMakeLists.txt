@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
 include(GoogleTest)
 
 # tests/data holds copies of the reference results and the paper's Table 1.
@@ -19,6 +20,7 @@ add_executable(deburr_tests
   core/text_file_test.cpp
   cli/bad_input_test.cpp
   cli/cli_test.cpp
+  cli/mpi_test.cpp
   cli/old_database_test.cpp
   cli/refine_test.cpp
   cli/train_test.cpp
@@ -29,6 +31,8 @@ add_executable(deburr_tests
   optimizer/job_test.cpp
   optimizer/nlopt_refiner_test.cpp
   optimizer/training_test.cpp
+  service/mpi_parts_test.cpp
+  service/training_service_test.cpp
   storage/database_test.cpp
   storage/run_store_test.cpp
   support/test_data.cpp
@@ -42,12 +46,13 @@ if(EXISTS "${DEBURR_SHARED_DIR}/golden/reference-results.json")
   target_sources(deburr_tests PRIVATE core/test_data_test.cpp)
 endif()
 target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(deburr_tests PRIVATE deburr_core deburr_optimizer deburr_storage GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(deburr_tests PRIVATE deburr_service GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
 target_compile_definitions(deburr_tests PRIVATE
   DEBURR_SHARED_DIR="${DEBURR_SHARED_DIR}"
   DEBURR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  DEBURR_BINARY="$<TARGET_FILE:deburr>")
+  DEBURR_BINARY="$<TARGET_FILE:deburr>"
+  DEBURR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(deburr_tests deburr)
 # The catalogue's cases are test names, found when the tests are listed after
 # linking: a changed catalogue relinks, so that its cases are listed again.
@@ -57,3 +62,5 @@ gtest_discover_tests(deburr_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME Scripts.PlotsDrawFromRealOutput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_test.sh $<TARGET_FILE:deburr> ${PROJECT_SOURCE_DIR})
+add_test(NAME Layers.PointOneWayAndCliHoldsNoRunLifecycle
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

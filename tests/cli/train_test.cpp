@@ -37,18 +37,7 @@ class Train : public test::TempDirTest {
 
   // Waits until `query` on `path` returns a number >= `at_least`.
   void wait_for(const std::string& path, const std::string& query, int at_least) {
-    for (int i = 0; i < 20000; ++i) {
-      try {
-        if (std::filesystem::exists(path)) {
-          const std::string value = test::sql_value(path, query);
-          if (!value.empty() && std::stoi(value) >= at_least) return;
-        }
-      } catch (const std::exception&) {
-        // not created yet
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-    FAIL() << "timed out waiting for " << query;
+    if (!test::wait_for_count(path, query, at_least)) FAIL() << "timed out waiting for " << query;
   }
 };
 

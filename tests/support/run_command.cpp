@@ -24,6 +24,26 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 Background start_deburr(const std::vector<std::string>& args) {
+  return start_program(DEBURR_BINARY, args);
+}
+
+std::vector<std::string> mpirun_args(int ranks, const std::vector<std::string>& args) {
+  std::vector<std::string> all = {"--allow-run-as-root", "--oversubscribe", "-np",
+                                  std::to_string(ranks), DEBURR_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  return all;
+}
+
+Background start_mpirun(const std::vector<std::string>& args) {
+  return start_program(DEBURR_MPIEXEC, args);
+}
+
+CommandResult run_mpirun(int ranks, const std::vector<std::string>& args) {
+  Background process = start_mpirun(mpirun_args(ranks, args));
+  return wait_deburr(process);
+}
+
+Background start_program(const std::string& program, const std::vector<std::string>& args) {
   Background process{-1, temp_dir()};
   std::string out_path = process.dir + "/out", err_path = process.dir + "/err";
   pid_t pid = fork();
@@ -36,7 +56,7 @@ Background start_deburr(const std::vector<std::string>& args) {
     dup2(out, 1);
     dup2(err, 2);
     std::vector<char*> argv;
-    std::string binary = DEBURR_BINARY;
+    std::string binary = program;
     argv.push_back(binary.data());
     std::vector<std::string> copies = args;
     for (std::string& a : copies) argv.push_back(a.data());

@@ -23,6 +23,19 @@ struct Background {
 };
 Background start_deburr(const std::vector<std::string>& args);
 
+// Starts `program` with `args` like start_deburr().
+Background start_program(const std::string& program, const std::vector<std::string>& args);
+
+// mpirun's arguments for `ranks` ranks of deburr on this host (as root, and
+// with more ranks than cores), then `args`: deburr's arguments.
+std::vector<std::string> mpirun_args(int ranks, const std::vector<std::string>& args);
+
+// mpirun with `args` (see mpirun_args), in the background.
+Background start_mpirun(const std::vector<std::string>& args);
+
+// Runs deburr on `ranks` MPI ranks with `args` and waits for it.
+CommandResult run_mpirun(int ranks, const std::vector<std::string>& args);
+
 // Waits for a background deburr and returns its status and output.
 CommandResult wait_deburr(Background& process);
 

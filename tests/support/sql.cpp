@@ -1,5 +1,9 @@
 #include "support/sql.hpp"
 
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -71,6 +75,21 @@ std::vector<std::string> run_content(const std::string& path, int run) {
     for (std::string& row : sql_rows(path, query)) content.push_back(std::move(row));
   }
   return content;
+}
+
+bool wait_for_count(const std::string& path, const std::string& query, int at_least) {
+  for (int i = 0; i < 20000; ++i) {
+    try {
+      if (std::filesystem::exists(path)) {
+        const std::string value = sql_value(path, query);
+        if (!value.empty() && std::stoi(value) >= at_least) return true;
+      }
+    } catch (const std::exception&) {
+      // not created yet
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return false;
 }
 
 }  // namespace deburr::test

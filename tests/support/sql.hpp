@@ -22,4 +22,8 @@ void sql_exec(const std::string& path, const std::string& sql);
 // interruptions: its generations, individuals and results, without timings.
 std::vector<std::string> run_content(const std::string& path, int run);
 
+// Waits (up to 4 s) until `query` on the database at `path`, which may not
+// exist yet, returns a number >= `at_least`; false if it never does.
+bool wait_for_count(const std::string& path, const std::string& query, int at_least);
+
 }  // namespace deburr::test

@@ -1,0 +1,247 @@
+// deburr under mpirun on this host, as a cluster user runs it: results
+// bit-identical to the thread backend for any ranks and threads, a killed
+// rank, SIGINT to mpirun, resuming across backends, and ranks refused at
+// start-up.
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/run_command.hpp"
+#include "support/sql.hpp"
+#include "support/temp_dir_test.hpp"
+
+namespace deburr {
+namespace {
+
+int count_of(const std::string& text, const std::string& part) {
+  int n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+// The children of process `parent` whose MPI rank is `rank`.
+int rank_pid(int parent, int rank) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const std::size_t close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(text.substr(close + 2));
+    std::string state;
+    int ppid = 0;
+    fields >> state >> ppid;
+    if (ppid != parent) continue;
+    std::ifstream environ(entry.path() / "environ");
+    std::string env((std::istreambuf_iterator<char>(environ)), std::istreambuf_iterator<char>());
+    if (env.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') !=
+        std::string::npos) {
+      return std::stoi(name);
+    }
+  }
+  return -1;
+}
+
+class MpiTest : public test::TempDirTest {
+ protected:
+  std::string path(const std::string& name) { return dir + "/" + name; }
+
+  // A job file: two cases, so that chunks split individuals across ranks.
+  std::string job_file(const std::string& optimizer, int population, int generations) {
+    const std::string file = path(optimizer + ".toml");
+    test::write_file(file, "optimizer = \"" + optimizer +
+                               "\"\nseed = 11\ncases = [\"case1\", \"case2\"]\n[" + optimizer +
+                               "]\npopulation = " + std::to_string(population) +
+                               "\n[stop]\nmax_generations = " + std::to_string(generations) + "\n");
+    return file;
+  }
+
+  // The run as the thread backend stores it, uninterrupted.
+  std::vector<std::string> reference(const std::string& job) {
+    const std::string db = path("reference.db");
+    const test::CommandResult r = test::run_deburr(
+        {"train", "--config", job, "--db", db, "--threads", "2", "--backend", "threads", "-q"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return test::run_content(db, 1);
+  }
+
+  // A long run (for interrupting it) and its uninterrupted content.
+  std::string long_job() { return job_file("es", 40, 60); }
+};
+
+struct Layout {
+  std::string optimizer;
+  int ranks;
+  int threads;
+};
+
+void PrintTo(const Layout& layout, std::ostream* out) {
+  *out << layout.optimizer << " on " << layout.ranks << " rank(s) x " << layout.threads
+       << " thread(s)";
+}
+
+class MpiLayouts : public MpiTest, public ::testing::WithParamInterface<Layout> {};
+
+TEST_P(MpiLayouts, StoreWhatTheThreadBackendStores) {
+  const Layout layout = GetParam();
+  const std::string job = job_file(layout.optimizer, layout.optimizer == "es" ? 10 : 14, 3);
+  const std::string db = path("mpi.db");
+  const test::CommandResult r = test::run_mpirun(
+      layout.ranks,
+      {"train", "--config", job, "--db", db, "--threads", std::to_string(layout.threads), "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count_of(r.out, "run 1 "), 2) << "only rank 0 prints: " << r.out;  // start, summary
+  const std::string where = layout.ranks > 1 ? std::to_string(layout.ranks) + " ranks x " +
+                                                   std::to_string(layout.threads) + " thread(s)"
+                                             : std::to_string(layout.threads) + " thread(s)";
+  EXPECT_NE(r.out.find("on " + where + ";"), std::string::npos) << r.out;
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
+INSTANTIATE_TEST_SUITE_P(Mpi, MpiLayouts,
+                         ::testing::Values(Layout{"es", 1, 1}, Layout{"es", 1, 2},
+                                           Layout{"es", 2, 1}, Layout{"es", 2, 2},
+                                           Layout{"es", 3, 1}, Layout{"es", 3, 2},
+                                           Layout{"cmaes", 1, 1}, Layout{"cmaes", 1, 2},
+                                           Layout{"cmaes", 2, 1}, Layout{"cmaes", 2, 2},
+                                           Layout{"cmaes", 3, 1}, Layout{"cmaes", 3, 2}),
+                         [](const ::testing::TestParamInfo<Layout>& param) {
+                           return param.param.optimizer + "_" + std::to_string(param.param.ranks) +
+                                  "ranks_" + std::to_string(param.param.threads) + "threads";
+                         });
+
+using MpiFaults = MpiTest;
+
+TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {
+  const std::string job = long_job(), db = path("killed.db");
+  test::Background mpirun = test::start_mpirun(
+      test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
+  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  const int worker = rank_pid(mpirun.pid, 1);
+  ASSERT_GT(worker, 0);
+  kill(worker, SIGKILL);
+  const test::CommandResult r = test::wait_deburr(mpirun);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(count_of(r.err, "deburr: "), 1) << r.err;
+  EXPECT_NE(r.err.find("deburr: error: rank 1 (process " + std::to_string(worker)),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("died while the ranks were evaluating; run 1 keeps its stored "
+                       "generations: deburr resume 1 --db " +
+                       db + "\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(test::sql_value(db, "SELECT status FROM runs"), "failed");
+  EXPECT_EQ(test::sql_value(db, "PRAGMA integrity_check"), "ok");
+
+  // Resumed without MPI, it ends as if nothing had happened.
+  const test::CommandResult resumed = test::run_deburr({"resume", "1", "--db", db, "-q"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
+TEST_F(MpiFaults, SigintToMpirunStopsEveryRankAndTheRunResumesIdenticalOnOtherRanks) {
+  const std::string job = long_job(), db = path("interrupted.db");
+  test::Background mpirun = test::start_mpirun(
+      test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
+  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  kill(mpirun.pid, SIGINT);
+  const test::CommandResult r = test::wait_deburr(mpirun);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("deburr: interrupted; continue with: deburr resume 1 --db " + db),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(test::sql_value(db, "SELECT status FROM runs"), "interrupted");
+
+  const test::CommandResult resumed =
+      test::run_mpirun(3, {"resume", "1", "--db", db, "--threads", "1", "-q"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("on 3 ranks x 1 thread(s)"), std::string::npos) << resumed.out;
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
+TEST_F(MpiFaults, ARunStartedWithoutMpiResumesUnderMpiIdentical) {
+  const std::string job = long_job(), db = path("threads.db");
+  test::Background process =
+      test::start_deburr({"train", "--config", job, "--db", db, "--threads", "1", "-q"});
+  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  kill(process.pid, SIGINT);
+  ASSERT_EQ(test::wait_deburr(process).status, 130);
+
+  const test::CommandResult resumed =
+      test::run_mpirun(2, {"resume", "1", "--db", db, "--threads", "2", "-q"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("on 2 ranks x 2 thread(s)"), std::string::npos) << resumed.out;
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
+// mpirun with rank 0 as given and rank 1 started by `second` (its program and
+// arguments, after mpirun's own for it).
+test::CommandResult two_programs(const std::vector<std::string>& first,
+                                 const std::vector<std::string>& second) {
+  std::vector<std::string> args = test::mpirun_args(1, first);
+  args.insert(args.end(), {":", "-np", "1"});
+  args.insert(args.end(), second.begin(), second.end());
+  test::Background mpirun = test::start_mpirun(args);
+  return test::wait_deburr(mpirun);
+}
+
+// The one line rank 0 refuses with, and nothing stored.
+void expect_refused(const test::CommandResult& r, const std::string& db, const std::string& why) {
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(count_of(r.err, "deburr: "), 1) << r.err;
+  EXPECT_NE(r.err.find("deburr: error: rank 1 (on "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(db));
+}
+
+TEST_F(MpiFaults, ARankRunningAnotherBinaryIsRefusedAtStartUp) {
+  const std::string other = path("deburr-other"), db = path("refused.db");
+  std::filesystem::copy_file(DEBURR_BINARY, other);
+  std::ofstream(other, std::ios::app) << "x";  // another build, as far as its bytes go
+  const std::vector<std::string> train = {"train", "--db", db, "-q"};
+  std::vector<std::string> second = {other};
+  second.insert(second.end(), train.begin(), train.end());
+  expect_refused(two_programs(train, second), db,
+                 "runs another deburr binary than rank 0 (deburr ");
+}
+
+TEST_F(MpiFaults, ARankLoadingAnotherLibmIsRefusedAtStartUp) {
+  Dl_info info{};
+  ASSERT_NE(dladdr(dlsym(RTLD_DEFAULT, "exp"), &info), 0);
+  const std::string libm_dir = path("libm"), db = path("refused.db");
+  std::filesystem::create_directory(libm_dir);
+  const std::filesystem::path libm =
+      std::filesystem::path(libm_dir) / std::filesystem::path(info.dli_fname).filename();
+  std::filesystem::copy_file(info.dli_fname, libm);
+  std::ofstream(libm, std::ios::app) << "x";
+  const std::vector<std::string> train = {"train", "--db", db, "-q"};
+  std::vector<std::string> second = {"-x", "LD_LIBRARY_PATH=" + libm_dir, DEBURR_BINARY};
+  second.insert(second.end(), train.begin(), train.end());
+  expect_refused(two_programs(train, second), db, "loads another libm than rank 0");
+}
+
+TEST_F(MpiFaults, ARankGivenAnotherJobIsRefusedAtStartUp) {
+  const std::string db = path("refused.db");
+  expect_refused(two_programs({"train", "--db", db, "--seed", "2", "-q"},
+                              {DEBURR_BINARY, "train", "--db", db, "--seed", "3", "-q"}),
+                 db, "was started with other arguments than rank 0");
+}
+
+TEST_F(MpiFaults, BadInputIsReportedOnceByRankZero) {
+  const test::CommandResult r = test::run_mpirun(3, {"train", "--threads", "x"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(count_of(r.err, "deburr train: error: "), 1) << r.err;
+  EXPECT_NE(r.err.find("'x' is not a whole number"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace deburr

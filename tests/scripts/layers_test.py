@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""The layers point one way, and the build enforces it.
+
+From the build's compile_commands.json: every source of a library is
+compiled with the include roots of that library and the ones below it, and no
+other; each root holds one link, to its library's folder. From the sources of
+cli/: no run lifecycle (no evaluator, trainer, recorder, run creation or
+claim), only calls into service/.
+
+Usage: layers_test.py BUILD_DIR SOURCE_DIR
+"""
+import json
+import os
+import re
+import sys
+
+LAYERS = ["core", "optimizer", "storage", "service", "cli"]
+
+# What a front end must leave to service/: the headers and names of the run
+# lifecycle.
+LIFECYCLE_HEADERS = [
+    "optimizer/training.hpp",
+    "optimizer/population_evaluator.hpp",
+    "optimizer/nlopt_refiner.hpp",
+    "optimizer/rule_influence.hpp",
+    "storage/run_recorder.hpp",
+    "storage/refinement_recorder.hpp",
+    "storage/run_owner.hpp",
+    "service/mpi_evaluator.hpp",
+    "service/mpi_link.hpp",
+    "service/chunk_messages.hpp",
+]
+LIFECYCLE_NAMES = [
+    "ThreadPoolEvaluator", "MpiEvaluator", "Trainer", "RunRecorder", "RefinementRecorder",
+    "make_optimizer", "create_run", "create_refinement", "claim(", "set_status(",
+    "write_generation(", "resume_after(",
+]
+
+
+def main():
+    build, source = sys.argv[1], sys.argv[2]
+    problems = []
+    roots = os.path.join(build, "include-roots")
+    for layer in LAYERS:
+        entries = os.listdir(os.path.join(roots, layer))
+        if entries != [layer]:
+            problems.append(f"include root {layer} holds {entries}, not just {layer}")
+
+    commands = json.load(open(os.path.join(build, "compile_commands.json")))
+    checked = {layer: 0 for layer in LAYERS}
+    for entry in commands:
+        path = os.path.relpath(entry["file"], source)
+        layer = path.split(os.sep)[0]
+        if layer not in LAYERS:
+            continue
+        seen = set(re.findall(r"-I\S*include-roots/(\w+)", entry["command"]))
+        allowed = set(LAYERS[: LAYERS.index(layer) + 1])
+        if seen != allowed:
+            problems.append(f"{path} sees the roots {sorted(seen)}, not {sorted(allowed)}")
+        checked[layer] += 1
+    for layer, count in checked.items():
+        if count == 0:
+            problems.append(f"no source of {layer} in compile_commands.json")
+
+    cli = os.path.join(source, "cli")
+    for name in sorted(os.listdir(cli)):
+        if not name.endswith((".cpp", ".hpp")):
+            continue
+        text = open(os.path.join(cli, name)).read()
+        for header in LIFECYCLE_HEADERS:
+            if f'#include "{header}"' in text:
+                problems.append(f"cli/{name} includes {header}")
+        code = re.sub(r"//.*", "", text)
+        for symbol in LIFECYCLE_NAMES:
+            if symbol in code:
+                problems.append(f"cli/{name} uses {symbol}")
+
+    for p in problems:
+        print(p)
+    print(f"layers: {sum(checked.values())} sources checked, {len(problems)} problem(s)")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

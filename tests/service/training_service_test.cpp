@@ -1,0 +1,161 @@
+// The service layer on its own, without a command-line process: training,
+// interrupting and resuming through train(), the summary it returns, its
+// refusals, and refinement, scoring and explaining through their entry points.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+
+#include "core/input_error.hpp"
+#include "service/refinement_service.hpp"
+#include "service/rule_analysis.hpp"
+#include "service/training_service.hpp"
+#include "support/sql.hpp"
+#include "support/temp_dir_test.hpp"
+
+namespace deburr {
+namespace {
+
+Job small_job() {
+  Job job;
+  job.name = "service";
+  job.seed = 3;
+  job.es.population = 12;
+  job.stop.max_generations = 4;
+  job.threads = 2;
+  return job;
+}
+
+// Sets a flag once generation `at` is seen: an interrupt at a known point.
+struct InterruptAt : GenerationObserver {
+  int at;
+  std::atomic<bool> flag{false};
+  explicit InterruptAt(int generation) : at(generation) {}
+  void on_generation(const GenerationRecord& record) override {
+    if (record.generation == at) flag.store(true);
+  }
+};
+
+class Service : public test::TempDirTest {
+ protected:
+  std::string path(const std::string& name) { return dir + "/" + name; }
+  const EvaluatorFactory factory;
+};
+
+TEST_F(Service, TrainsANewRunAndSummarisesIt) {
+  const std::string db = path("runs.db");
+  std::optional<std::int64_t> started;
+  TrainingHooks hooks;
+  hooks.on_start = [&](const StartedRun& run) {
+    started = run.id;
+    EXPECT_EQ(run.name, "service");
+    EXPECT_FALSE(run.continues_after);
+    EXPECT_EQ(run.evaluator.backend, Backend::threads);
+    EXPECT_EQ(run.evaluator.threads, 2);
+  };
+  const TrainingSummary s = train(db, NewTraining{small_job(), "seed = 3\n"}, factory, hooks);
+  EXPECT_EQ(started, 1);
+  EXPECT_EQ(s.run, 1);
+  EXPECT_EQ(s.stop_reason, StopReason::max_generations);
+  EXPECT_FALSE(s.interrupted());
+  EXPECT_FALSE(s.discarded_generation);
+  EXPECT_EQ(s.last_generation, 4);
+  EXPECT_EQ(s.evaluations, 12 + 4 * 11);  // the elite is carried
+  EXPECT_EQ(s.objective, "line");
+  EXPECT_EQ(s.evaluator.text(), "2 thread(s)");
+  ASSERT_TRUE(s.best && s.best_initial);
+  EXPECT_EQ(s.best_initial->gen, 0);
+  EXPECT_GE(s.best->fitness, s.best_initial->fitness);
+  EXPECT_EQ(test::sql_value(db, "SELECT gen FROM generations ORDER BY best DESC, gen LIMIT 1"),
+            std::to_string(s.best->gen));
+  EXPECT_GT(s.wall_seconds, 0);
+  EXPECT_GE(s.storage_share(), 0);
+  EXPECT_LT(s.storage_share(), 1);
+  EXPECT_EQ(test::sql_value(db, "SELECT status || ' ' || threads || ' ' || job_given FROM runs"),
+            "finished 2 seed = 3\n");
+}
+
+TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
+  const std::string whole = path("whole.db"), cut = path("cut.db");
+  train(whole, NewTraining{small_job(), ""}, factory);
+
+  InterruptAt interrupt(1);
+  TrainingHooks hooks;
+  hooks.observers = {&interrupt};
+  hooks.interrupt = &interrupt.flag;
+  const TrainingSummary first = train(cut, NewTraining{small_job(), ""}, factory, hooks);
+  EXPECT_TRUE(first.interrupted());
+  EXPECT_EQ(first.last_generation, 1);
+  EXPECT_FALSE(first.discarded_generation);  // set between generations: none was cut short
+  EXPECT_EQ(test::sql_value(cut, "SELECT status FROM runs"), "interrupted");
+
+  std::optional<int> continued;
+  TrainingHooks resume_hooks;
+  resume_hooks.on_start = [&](const StartedRun& run) { continued = run.continues_after; };
+  const TrainingSummary second =
+      train(cut, ResumeTraining{"service", 1, Backend::threads}, factory, resume_hooks);
+  EXPECT_EQ(continued, 1);
+  EXPECT_EQ(second.last_generation, 4);
+  EXPECT_EQ(second.evaluator.threads, 1);
+  EXPECT_EQ(test::run_content(cut, 1), test::run_content(whole, 1));
+}
+
+TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
+  const std::string db = path("runs.db");
+  train(db, NewTraining{small_job(), ""}, factory);
+  const std::vector<std::string> before = test::run_content(db, 1);
+  try {
+    train(db, ResumeTraining{"1", std::nullopt, std::nullopt}, factory);
+    FAIL() << "a finished run was resumed";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "run 1 is finished (max_generations): there is nothing to resume");
+  }
+  EXPECT_EQ(test::run_content(db, 1), before);
+
+  Job bad = small_job();
+  bad.name = "123";
+  EXPECT_THROW(train(path("new.db"), NewTraining{bad, ""}, factory), InputError);
+  EXPECT_FALSE(std::filesystem::exists(path("new.db")));
+}
+
+TEST_F(Service, WithoutAnMpiWorldEveryBackendIsThreads) {
+  EXPECT_EQ(factory.resolve(Backend::automatic), Backend::threads);
+  EXPECT_EQ(factory.resolve(Backend::mpi), Backend::threads);
+  EXPECT_EQ(factory.resolve(Backend::threads), Backend::threads);
+  const Job job = small_job();
+  const Problem problem = make_problem(job);
+  const Evaluator made = factory.make(job, problem, Backend::mpi, 3);
+  EXPECT_EQ(made.info.backend, Backend::threads);
+  EXPECT_EQ(made.info.threads, 3);
+}
+
+TEST_F(Service, RefinesScoresAndExplainsAStoredRun) {
+  const std::string db = path("runs.db");
+  const TrainingSummary trained = train(db, NewTraining{small_job(), ""}, factory);
+
+  const std::atomic<bool> never{false};
+  RefineRequest request{"1", "best", {}, 1, Backend::automatic};
+  request.config.max_evals = 6;
+  const RefinementSummary refined = refine_run(db, request, factory, never);
+  EXPECT_EQ(refined.id, 1);
+  EXPECT_EQ(refined.result.evaluations, 6);
+  EXPECT_EQ(refined.result.start_fitness, trained.best->fitness);
+  EXPECT_GE(refined.result.best_fitness, refined.result.start_fitness);
+  EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM refinement_evaluations"), "6");
+
+  const std::vector<RuleSet> rules = best_rules_of_runs(db, {"service"}, {});
+  ASSERT_EQ(rules.size(), 1u);
+  EXPECT_EQ(rules[0].genes, trained.best->genes);
+  const RuleScores scores =
+      score_rules(rules[0], small_job().cases, factory, Backend::automatic, 1);
+  EXPECT_EQ(scores.mean, trained.best->fitness);
+  EXPECT_EQ(scores.min, trained.best->fitness);
+
+  const Explanation explained = explain_run(db, "1", 0, 3, factory, Backend::automatic, 2);
+  EXPECT_EQ(explained.chosen.genes, trained.best_initial->genes);
+  EXPECT_EQ(explained.report.fitness, trained.best_initial->fitness);
+  EXPECT_FALSE(explained.report.rules.empty());
+}
+
+}  // namespace
+}  // namespace deburr
