@@ -26,9 +26,9 @@ bool launched() {
 
 void init(int& argc, char**& argv) {
   int provided = 0;
-  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
-  if (provided < MPI_THREAD_SERIALIZED) {
-    throw std::runtime_error("the MPI library does not support MPI_THREAD_SERIALIZED");
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+  if (provided < MPI_THREAD_FUNNELED) {
+    throw std::runtime_error("the MPI library does not support MPI_THREAD_FUNNELED");
   }
   // Errors come back as codes (and exceptions here), not as an abort inside MPI.
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);

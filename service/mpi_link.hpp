@@ -1,6 +1,7 @@
 // The MPI calls deburr makes, in one place: joining and leaving the world,
 // the start-up exchange, and tagged messages of bytes between rank 0 and the
-// workers. Rank 0 calls them from one thread at a time (MPI_THREAD_SERIALIZED).
+// workers. Each process calls them from its main thread only (on rank 0 the
+// first thread of its OpenMP teams): MPI_THREAD_FUNNELED.
 #pragma once
 
 #include <chrono>
@@ -29,7 +30,7 @@ struct Message {
 // Whether an MPI launcher (mpirun, srun) started this process.
 bool launched();
 
-// MPI_Init_thread with MPI_THREAD_SERIALIZED, and MPI_Finalize.
+// MPI_Init_thread with MPI_THREAD_FUNNELED, and MPI_Finalize.
 void init(int& argc, char**& argv);
 void finalize();
 
