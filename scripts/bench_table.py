@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Turns Google Benchmark JSON from deburr_benchmarks into bench.sh's table."""
+"""Turns Google Benchmark JSON from deburr_benchmarks, and the lines of
+deburr_mpi_benchmark (one JSON object per layout and population), into
+bench.sh's table."""
 import argparse
 import json
 
@@ -27,9 +29,42 @@ def fastest(path):
     return data["context"], result
 
 
+def mpi_rows(path):
+    """2 ranks x 1 thread against 1 rank x 2 threads on one generation.
+
+    Both use the same two cores; the difference in wall time per generation
+    is what MPI coordination costs (messages, waiting for rank 0's next look
+    between its passes, the last chunks' tail). Efficiency is against one
+    rank on one thread, as for the threads.
+    """
+    runs = {}
+    for line in open(path):
+        r = json.loads(line)
+        runs[(r["population"], r["ranks"], r["threads"])] = r
+    rows = []
+    for population in sorted({p for p, _, _ in runs}):
+        one, threads, ranks = (runs[(population, 1, 1)], runs[(population, 1, 2)],
+                               runs[(population, 2, 1)])
+        evaluations = ranks["evaluations"]
+        e_threads = one["seconds"] / (2 * threads["seconds"])
+        e_ranks = one["seconds"] / (2 * ranks["seconds"])
+        extra = ranks["seconds"] - threads["seconds"]
+        rows.append((f"population {population}: ms per generation, 2 ranks x 1 thread / "
+                     f"1 rank x 2 threads", f"{ranks['seconds'] * 1e3:.2f} / "
+                     f"{threads['seconds'] * 1e3:.2f}", "", None))
+        rows.append((f"population {population}: efficiency, 2 ranks x 1 thread / 2 threads",
+                     f"{e_ranks:.1%} / {e_threads:.1%}",
+                     "within 2 points" if population >= 1000 else "",
+                     e_threads - e_ranks <= 0.02 if population >= 1000 else None))
+        rows.append((f"population {population}: MPI coordination per generation / evaluation",
+                     f"{extra * 1e6:.0f} us / {extra * 1e6 / evaluations:.1f} us", "", None))
+    return rows
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("raw")
+    parser.add_argument("--mpi", help="deburr_mpi_benchmark's output, one JSON object a line")
     parser.add_argument("--json")
     args = parser.parse_args()
     context, b = fastest(args.raw)
@@ -85,6 +120,9 @@ def main():
         rows.append((name.replace("BM_EvaluateSweep/", "sweep "),
                      f"{e['physics_steps']:.0f} steps, {e['ms']:.2f} ms, "
                      f"{1e9 / e['steps_per_s']:.1f} ns/step", "linear: ns/step flat", None))
+
+    if args.mpi:
+        rows += mpi_rows(args.mpi)
 
     width = max(len(r[0]) for r in rows)
     print(f"deburr benchmarks on {context.get('host_name', '?')}: {context.get('num_cpus')} CPUs, "

@@ -53,6 +53,20 @@ std::string text_of(const char* field, std::size_t size) {
   return std::string(field, strnlen(field, size));
 }
 
+// glibc's libm chooses among variants of exp, log, pow, sin, ... by the
+// processor (its FMA and AVX2 versions among them), and they may differ in
+// the last bit: the same libm file computes the same only on processors
+// that lead it down the same path.
+std::uint32_t libm_code_path() {
+  __builtin_cpu_init();
+  return (__builtin_cpu_supports("fma") ? 1u : 0u) | (__builtin_cpu_supports("avx2") ? 2u : 0u);
+}
+
+std::string feature_text(std::uint32_t path) {
+  std::string text = (path & 1u) ? "FMA" : "no FMA";
+  return text + ((path & 2u) ? ", AVX2" : ", no AVX2");
+}
+
 }  // namespace
 
 RankIdentity this_rank(int argc, char** argv) {
@@ -60,6 +74,7 @@ RankIdentity this_rank(int argc, char** argv) {
   copy_text(identity.version, DEBURR_VERSION);
   identity.binary = file_hash("/proc/self/exe");
   identity.libm = file_hash(libm_path());
+  identity.libm_path = libm_code_path();
   identity.command = kFnvOffset;
   for (int i = 1; i < argc; ++i) {
     identity.command = fnv1a(identity.command, argv[i], std::strlen(argv[i]) + 1);
@@ -95,6 +110,12 @@ std::optional<std::string> rank_mismatch(const RankIdentity& root, const RankIde
         "{} loads another libm than rank 0 ({:016x} against {:016x}): results are bit-identical "
         "only with the same libm on every node",
         where, other.libm, root.libm);
+  }
+  if (root.libm_path != other.libm_path) {
+    return fmt::format(
+        "{} runs on a processor that leads libm down other code paths than rank 0's ({} against "
+        "{}): results are bit-identical only on nodes of the same kind",
+        where, feature_text(other.libm_path), feature_text(root.libm_path));
   }
   if (root.command != other.command) {
     return fmt::format(

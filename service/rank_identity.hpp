@@ -1,6 +1,7 @@
 // What makes the ranks of an MPI job interchangeable: results are
 // bit-identical across ranks only if every rank runs the same binary with the
-// same libm and the same command. Each rank describes itself; rank 0 compares.
+// same libm, on processors that lead that libm down the same code paths, and
+// the same command. Each rank describes itself; rank 0 compares.
 #pragma once
 
 #include <cstdint>
@@ -13,9 +14,11 @@ namespace deburr {
 
 // Fixed-size and trivially copyable: it travels between ranks as bytes.
 struct RankIdentity {
-  char version[32] = {};      // the program's version
-  std::uint64_t binary = 0;   // FNV-1a hash of the running executable's bytes
-  std::uint64_t libm = 0;     // ... of the libm it loaded
+  char version[32] = {};     // the program's version
+  std::uint64_t binary = 0;  // FNV-1a hash of the running executable's bytes
+  std::uint64_t libm = 0;    // ... of the libm it loaded
+  // The processor features glibc's libm picks its code paths by: bit 0 FMA, bit 1 AVX2.
+  std::uint32_t libm_path = 0;
   std::uint64_t command = 0;  // ... of its arguments after the program name
   char host[64] = {};         // where it runs, for liveness checks and messages
   char boot[40] = {};

@@ -75,6 +75,10 @@ TEST(RankIdentity, SameProgramAndCommandJoinsAnyDifferenceIsNamed) {
   other.libm ^= 1;
   EXPECT_NE(rank_mismatch(root, other, 1)->find("loads another libm than rank 0"),
             std::string::npos);
+  other = root;
+  other.libm_path ^= 1;
+  EXPECT_NE(rank_mismatch(root, other, 1)->find("leads libm down other code paths"),
+            std::string::npos);
   EXPECT_NE(rank_mismatch(root, this_rank(3, argv), 1)->find("other arguments"), std::string::npos);
 }
 
