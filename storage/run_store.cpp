@@ -249,6 +249,11 @@ void RunStore::write_generation(std::int64_t run, const GenerationRecord& record
       }
       for (double gene : record.population[i]) individuals.add(gene);
       individuals.end_row();
+    }
+    // Every individual before its results, which refer to it: a batch of
+    // results may fill up (and be inserted) before the individuals' batch.
+    individuals.flush();
+    for (int i = 0; i < n; ++i) {
       for (int c = 0; c < cases; ++c) {
         const EvaluationResult& r = record.results[static_cast<std::size_t>(i) * cases + c];
         results.add(run).add(record.generation).add(i).add(c);
@@ -260,7 +265,6 @@ void RunStore::write_generation(std::int64_t run, const GenerationRecord& record
         results.end_row();
       }
     }
-    individuals.flush();
     results.flush();
   });
 }

@@ -75,6 +75,20 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
             "finished 2 seed = 3\n");
 }
 
+TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {
+  // 60 individuals on 2 cases: 120 results, more than one batch of 100 rows,
+  // filled before the individuals' batch.
+  Job job = small_job();
+  job.cases = {{"case1", ""}, {"case2", ""}};
+  job.es.population = 60;
+  job.stop.max_generations = 1;
+  const std::string db = path("runs.db");
+  const TrainingSummary s = train(db, NewTraining{job, ""}, factory);
+  EXPECT_EQ(s.last_generation, 1);
+  EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM results"), "240");
+  EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM individuals"), "120");
+}
+
 TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   const std::string whole = path("whole.db"), cut = path("cut.db");
   train(whole, NewTraining{small_job(), ""}, factory);
