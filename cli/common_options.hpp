@@ -58,7 +58,8 @@ inline void add_backend_option(CLI::App* cmd, std::optional<std::string>& backen
                                const std::string& default_text = "auto") {
   cmd->add_option("--backend", backend,
                   "Where evaluations run: auto (MPI under mpirun/srun with more than one rank, "
-                  "else threads), threads or mpi; results do not depend on it (default: " +
+                  "else threads), threads, or mpi (on a world of one rank: threads, with a "
+                  "warning); results do not depend on it (default: " +
                       default_text + ")")
       ->check(CLI::IsMember({"auto", "threads", "mpi"}));
 }

@@ -55,7 +55,8 @@ void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
 // differ in length), one workspace per thread.
 class ThreadPoolEvaluator : public PopulationEvaluator {
  public:
-  // threads = 0: one per core. Once `cancel` (if given) is set, no further
+  // threads = 0: OpenMP's default, OMP_NUM_THREADS if set, else one per
+  // processor this process may run on. Once `cancel` (if given) is set, no further
   // evaluation starts, so a batch ends within one evaluation per thread and
   // its results are incomplete: the caller, who set it, discards them.
   ThreadPoolEvaluator(const Problem& problem, int threads,

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "core/input_error.hpp"
 #include "optimizer/job.hpp"
@@ -28,7 +29,7 @@ struct WorkerJob {
 std::unique_ptr<WorkerJob> build_job(const JobMessage& message) {
   Job job = job_from_json(nlohmann::json::parse(message.job_json));
   Problem problem = make_problem(job);
-  const int threads = message.threads > 0 ? message.threads : omp_get_num_procs();
+  const int threads = message.threads > 0 ? message.threads : omp_get_max_threads();
   return std::make_unique<WorkerJob>(WorkerJob{std::move(job), std::move(problem), threads});
 }
 
@@ -52,6 +53,7 @@ Cluster::Cluster(int& argc, char**& argv) {
   }
   mpi::init(argc, argv);
   mpi_ = true;
+  inbox_ = std::make_unique<mpi::Inbox>();
   rank_ = mpi::world_rank();
   const std::vector<char> all =
       mpi::gather(std::span(reinterpret_cast<const char*>(&self), sizeof self));
@@ -65,7 +67,10 @@ Cluster::Cluster(int& argc, char**& argv) {
 }
 
 Cluster::~Cluster() {
-  if (mpi_ && !finished_ && !lost_) mpi::finalize();
+  if (!mpi_ || finished_) return;
+  inbox_.reset();
+  if (lost_) mpi::abort(1);
+  mpi::finalize();
 }
 
 void Cluster::check_ranks() const {
@@ -74,59 +79,68 @@ void Cluster::check_ranks() const {
 
 int Cluster::serve() {
   StopSignals signals;  // mpirun passes SIGINT on as SIGTERM: cut the chunk at hand short
-  std::unique_ptr<WorkerJob> job;
-  mpi::Backoff backoff;
-  mpi::PendingSends results;
-  for (;;) {
-    results.progress();
-    std::optional<mpi::Message> message = mpi::poll(0);
-    if (!message) {
-      backoff.wait();
-      continue;
-    }
-    backoff.reset();
-    if (message->tag == mpi::Tag::stop) {
-      int status = 0;
-      std::memcpy(&status, message->bytes.data(), std::min(sizeof status, message->bytes.size()));
-      while (!results.empty()) results.progress();  // rank 0 has them all: it stops after
-      finished_ = true;
-      mpi::finalize();
-      return status;
-    }
-    if (message->tag == mpi::Tag::job) {
-      std::string error;
-      try {
-        job = build_job(unpack_job(message->bytes));
-      } catch (const std::exception& e) {
-        job.reset();
-        error = e.what();
+  try {
+    std::unique_ptr<WorkerJob> job;
+    mpi::Inbox inbox(0);
+    mpi::PendingSends results;
+    mpi::Backoff backoff;
+    for (;;) {
+      results.progress();
+      std::optional<mpi::Message> message = inbox.poll();
+      if (!message) {
+        backoff.wait();
+        continue;
       }
-      mpi::send(0, mpi::Tag::job_ready, error);
-    } else if (message->tag == mpi::Tag::work && job) {
-      // Not waiting for rank 0 to take the results in: the next chunk is
-      // already here, and rank 0 looks only between two of its own passes.
-      const WorkChunk chunk = unpack_work(message->bytes);
-      results.send(0, mpi::Tag::result,
-                   pack(evaluate_chunk(*job, chunk, StopSignals::stop_requested())));
-    } else {
-      std::fprintf(stderr, "deburr: rank %d: an unexpected message from rank 0\n", rank_);
-      return 1;
+      backoff.reset();
+      if (message->tag == mpi::Tag::stop) {
+        int status = 0;
+        std::memcpy(&status, message->bytes.data(), std::min(sizeof status, message->bytes.size()));
+        // Rank 0 stops in order only with every result taken in.
+        while (!results.empty()) results.progress();
+        finished_ = true;
+        mpi::finalize();
+        return status;
+      }
+      if (message->tag == mpi::Tag::job) {
+        std::string error;
+        try {
+          job = build_job(unpack_job(message->bytes));
+        } catch (const std::exception& e) {
+          job.reset();
+          error = e.what();
+        }
+        mpi::send(0, mpi::Tag::job_ready, error);
+      } else if (message->tag == mpi::Tag::work && job) {
+        // Not waiting for rank 0 to take the results in: the next chunk is
+        // already here, and rank 0 looks only between two of its own passes.
+        const WorkChunk chunk = unpack_work(message->bytes);
+        results.send(0, mpi::Tag::result,
+                     pack(evaluate_chunk(*job, chunk, StopSignals::stop_requested())));
+      } else {
+        throw std::runtime_error("a message out of step from rank 0");
+      }
     }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "deburr: rank %d: error: %s\n", rank_, e.what());
+    mpi::abort(1);
   }
 }
 
 int Cluster::finish(int status) {
   if (!mpi_ || finished_) return status;
   finished_ = true;
-  if (lost_) {
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(nullptr);
-    std::_Exit(status);
+  std::cout.flush();
+  std::fflush(nullptr);
+  if (lost_) mpi::abort(status);
+  try {
+    for (int r = 1; r < size(); ++r) {
+      mpi::send(r, mpi::Tag::stop,
+                std::span(reinterpret_cast<const char*>(&status), sizeof status));
+    }
+  } catch (const std::exception&) {
+    mpi::abort(status);
   }
-  for (int r = 1; r < size(); ++r) {
-    mpi::send(r, mpi::Tag::stop, std::span(reinterpret_cast<const char*>(&status), sizeof status));
-  }
+  inbox_.reset();
   mpi::finalize();
   return status;
 }

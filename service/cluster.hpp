@@ -5,6 +5,8 @@
 // never initialised.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +15,10 @@
 #include "service/rank_identity.hpp"
 
 namespace deburr {
+
+namespace mpi {
+class Inbox;
+}
 
 // A worker rank died, was stopped by a signal, or stopped answering: the
 // evaluation in flight cannot complete. One line, naming the rank.
@@ -39,22 +45,32 @@ class Cluster {
   void check_ranks() const;
 
   // Ranks > 0: evaluates rank 0's chunks until it ends the job; returns the
-  // exit status rank 0 ended it with.
+  // exit status rank 0 ended it with. An error here (a message out of
+  // step) is one line on this rank's standard error, and aborts the job.
   int serve();
 
   // Rank 0: ends the job with exit status `status` and leaves MPI; returns
-  // `status`. After a rank was lost the process exits at once instead, since
-  // leaving MPI would wait for the lost rank.
+  // `status`. After a rank was lost the job is aborted instead (every rank
+  // ends at once), since leaving MPI would wait for the lost rank.
   int finish(int status);
 
   // Rank 0: the identities of every rank, in rank order.
   const std::vector<RankIdentity>& ranks() const { return ranks_; }
 
-  // Rank 0: a rank is gone (or out of step): finish() must not wait for it.
+  // Rank 0: a rank is gone, out of step, or still holding work: finish()
+  // must not wait for it.
   void mark_lost() { lost_ = true; }
+
+  // Rank 0: the messages from the workers, kept across evaluators (a large
+  // one may still be arriving), and a number for each batch of work, unique
+  // in the job.
+  mpi::Inbox& inbox() { return *inbox_; }
+  std::uint64_t next_batch() { return ++batches_; }
 
  private:
   bool mpi_ = false;
+  std::unique_ptr<mpi::Inbox> inbox_;
+  std::uint64_t batches_ = 0;
   int rank_ = 0;
   std::vector<RankIdentity> ranks_;
   std::optional<std::string> refusal_;

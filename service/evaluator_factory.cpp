@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <string>
+
 #include "service/mpi_evaluator.hpp"
 
 namespace deburr {
@@ -30,7 +32,9 @@ Evaluator EvaluatorFactory::make(const Job& job, const Problem& problem, Backend
     return {std::move(mpi), info};
   }
   if (cluster_ && cluster_->size() > 1) {
-    spdlog::warn("backend threads: ranks 1 to {} stay idle", cluster_->size() - 1);
+    const int idle = cluster_->size() - 1;
+    spdlog::warn("backend threads: {} idle",
+                 idle == 1 ? std::string("rank 1 stays") : fmt::format("ranks 1 to {} stay", idle));
   }
   auto pool = std::make_unique<ThreadPoolEvaluator>(problem, threads, cancel);
   const EvaluatorInfo info{Backend::threads, 1, pool->threads()};

@@ -25,6 +25,8 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kLivenessPeriod = std::chrono::milliseconds(20);
 // How long a worker on another host, which cannot be looked at, may take to
 // answer once a stop is requested: a stopped worker answers within one pass.
+// And how long rank 0 waits for its own stop signal after a worker reports
+// one (mpirun signals every rank at once).
 constexpr auto kStopGrace = std::chrono::milliseconds(500);
 
 std::string rank_name(const Cluster& cluster, int rank) {
@@ -45,12 +47,14 @@ MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& prob
   for (const RankIdentity& rank : cluster.ranks())
     threads_.push_back(threads > 0 ? threads : rank.cores);
   const std::vector<char> message = pack(JobMessage{threads, job_to_json(job).dump()});
-  for (int r = 1; r < cluster.size(); ++r) mpi::send(r, mpi::Tag::job, message);
+  mpi::PendingSends sends;  // a large job needs the worker's progress: never wait on one
+  for (int r = 1; r < cluster.size(); ++r) sends.send(r, mpi::Tag::job, message);
   int ready = 1;
   mpi::Backoff backoff;
   auto checked = Clock::now();
   while (ready < cluster.size()) {
-    std::optional<mpi::Message> reply = mpi::poll();
+    sends.progress();
+    std::optional<mpi::Message> reply = cluster.inbox().poll();
     if (!reply) {
       if (Clock::now() - checked > kLivenessPeriod) {
         for (int r = 1; r < cluster.size(); ++r) check_alive(r);
@@ -102,9 +106,14 @@ class MpiEvaluator::Exchange {
     for (int r = 1; r < e_.cluster_.size() && !stopping; ++r) {
       while (in_flight_[r].size() < 2 && hand_out(r)) active = true;
     }
-    while (std::optional<mpi::Message> message = mpi::poll()) {
-      take_in(*message, stopping);
+    while (std::optional<mpi::Message> message = e_.cluster_.inbox().poll()) {
+      take_in(*message);
       active = true;
+    }
+    // A worker stopped by a signal: a stop for all if rank 0 gets one too.
+    if (worker_stopped_ && !stopping && Clock::now() - worker_stopped_->second > kStopGrace) {
+      throw RankLost(fmt::format("{} was stopped by a signal",
+                                 rank_name(e_.cluster_, worker_stopped_->first)));
     }
     sends_.progress();
     if (Clock::now() - checked_ > kLivenessPeriod) {
@@ -112,6 +121,12 @@ class MpiEvaluator::Exchange {
       checked_ = Clock::now();
     }
     return active;
+  }
+
+  // Whether the batch is over: every chunk handed out is back, and a worker
+  // that reported a stop signal has been matched by rank 0's own stop.
+  bool finished() const {
+    return drained() && (!worker_stopped_ || (e_.cancel_ && e_.cancel_->load()));
   }
 
   // Whether every chunk handed out has come back.
@@ -140,7 +155,7 @@ class MpiEvaluator::Exchange {
     return true;
   }
 
-  void take_in(const mpi::Message& message, bool stopping) {
+  void take_in(const mpi::Message& message) {
     const int r = message.source;
     if (message.tag != mpi::Tag::result || in_flight_[r].empty()) out_of_step(r);
     const ResultChunk chunk = unpack_result(message.bytes);
@@ -149,11 +164,12 @@ class MpiEvaluator::Exchange {
         static_cast<long>(chunk.results.size()) != expected.count) {
       out_of_step(r);
     }
-    if (chunk.cancelled && !stopping) {
-      throw RankLost(fmt::format("{} was stopped by a signal", rank_name(e_.cluster_, r)));
+    in_flight_[r].pop_front();
+    if (chunk.cancelled) {  // incomplete: the batch cannot complete any more
+      if (!worker_stopped_) worker_stopped_ = {r, Clock::now()};
+      return;
     }
     std::copy(chunk.results.begin(), chunk.results.end(), results_.begin() + expected.first);
-    in_flight_[r].pop_front();
   }
 
   // A worker with chunks in flight must exist; one on another host, which
@@ -187,6 +203,7 @@ class MpiEvaluator::Exchange {
   mpi::PendingSends sends_;
   Clock::time_point checked_ = Clock::now();
   std::optional<Clock::time_point> stop_seen_;
+  std::optional<std::pair<int, Clock::time_point>> worker_stopped_;  // which, and when
 };
 
 void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) {
@@ -195,7 +212,7 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
   if (static_cast<long>(results.size()) != tasks) {
     throw std::invalid_argument("results must hold one entry per chromosome and case");
   }
-  ++batch_;
+  batch_ = cluster_.next_batch();
   std::atomic<long> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
@@ -220,15 +237,21 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
                                          problem_.cases[task % cases], workspace);
       }
       mpi::Backoff backoff;
-      while (trades && !failed.load() && !exchange.drained()) {
+      while (trades && !failed.load() && !exchange.finished()) {
         exchange.step() ? backoff.reset() : backoff.wait();
       }
     } catch (...) {
-      error = std::current_exception();  // only the trading thread throws
+#pragma omp critical(deburr_mpi_error)
+      if (!error) error = std::current_exception();
       failed.store(true);
     }
   }
-  if (error) std::rethrow_exception(error);
+  if (error) {
+    // Chunks still in flight hold workers (and MPI buffers): the job cannot
+    // end in order.
+    if (!exchange.drained()) cluster_.mark_lost();
+    std::rethrow_exception(error);
+  }
 }
 
 }  // namespace deburr

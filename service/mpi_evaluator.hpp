@@ -21,14 +21,16 @@ namespace deburr {
 class MpiEvaluator : public PopulationEvaluator {
  public:
   // Sends `job` to every worker, which builds its problem, and waits until
-  // all have. threads: rank 0's (and, as asked for, every rank's; 0: one per
-  // core of that rank). Once `cancel` is set no further task starts, here or
-  // on a worker; the batch's results are then incomplete (see
-  // ThreadPoolEvaluator).
+  // all have. threads: every rank's (0: each rank's OpenMP default). Once
+  // `cancel` is set rank 0 starts and hands out nothing more and waits only
+  // for the chunks in flight (which a worker cuts short when its own stop
+  // signal arrives: mpirun signals every rank); the batch's results are then
+  // incomplete (see ThreadPoolEvaluator).
   MpiEvaluator(Cluster& cluster, const Job& job, const Problem& problem, int threads,
                const std::atomic<bool>* cancel);
 
-  // Throws RankLost when a worker is lost during the batch.
+  // Throws RankLost when a worker is lost during the batch, or is stopped by
+  // a signal that rank 0 does not get within half a second.
   void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) override;
 
   int threads() const { return threads_[0]; }

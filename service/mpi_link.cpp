@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
@@ -35,6 +36,11 @@ void init(int& argc, char**& argv) {
 }
 
 void finalize() { MPI_Finalize(); }
+
+void abort(int status) {
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::_Exit(status);  // MPI_Abort does not return; should it, the process still ends
+}
 
 int world_rank() {
   int rank = 0;
@@ -80,10 +86,10 @@ struct PendingSends::Pending {
 PendingSends::PendingSends() = default;
 
 PendingSends::~PendingSends() {
-  for (const std::unique_ptr<Pending>& p : pending_) {
-    // A send to a rank that is gone never completes: it is dropped, not waited for.
-    MPI_Cancel(&p->request);
+  progress();
+  for (std::unique_ptr<Pending>& p : pending_) {
     MPI_Request_free(&p->request);
+    static_cast<void>(p.release());  // MPI may still read the buffer
   }
 }
 
@@ -103,20 +109,58 @@ void PendingSends::progress() {
   });
 }
 
-std::optional<Message> poll(std::optional<int> source) {
-  int arrived = 0;
-  MPI_Status status;
-  check(MPI_Iprobe(source.value_or(MPI_ANY_SOURCE), MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status),
-        "MPI_Iprobe");
-  if (!arrived) return std::nullopt;
-  int size = 0;
-  MPI_Get_count(&status, MPI_BYTE, &size);
-  Message message{status.MPI_SOURCE, static_cast<Tag>(status.MPI_TAG),
+struct Inbox::Receiving {
+  Message message;
+  MPI_Request request = MPI_REQUEST_NULL;
+  bool done = false;
+};
+
+Inbox::Inbox(std::optional<int> source) : source_(source) {}
+
+Inbox::~Inbox() {
+  for (std::unique_ptr<Receiving>& r : receiving_) {
+    if (r->done) continue;
+    MPI_Request_free(&r->request);
+    static_cast<void>(r.release());  // MPI may still write into the buffer
+  }
+}
+
+std::optional<Message> Inbox::poll() {
+  for (;;) {  // match every message that has arrived, receiving into its own buffer
+    int arrived = 0;
+    MPI_Message matched;
+    MPI_Status status;
+    check(MPI_Improbe(source_.value_or(MPI_ANY_SOURCE), MPI_ANY_TAG, MPI_COMM_WORLD, &arrived,
+                      &matched, &status),
+          "MPI_Improbe");
+    if (!arrived) break;
+    int size = 0;
+    MPI_Get_count(&status, MPI_BYTE, &size);
+    auto r = std::make_unique<Receiving>();
+    r->message = {status.MPI_SOURCE, static_cast<Tag>(status.MPI_TAG),
                   std::vector<char>(static_cast<std::size_t>(size))};
-  check(MPI_Recv(message.bytes.data(), size, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG,
-                 MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-        "MPI_Recv");
-  return message;
+    check(MPI_Imrecv(r->message.bytes.data(), size, MPI_BYTE, &matched, &r->request), "MPI_Imrecv");
+    receiving_.push_back(std::move(r));
+  }
+  for (std::size_t i = 0; i < receiving_.size(); ++i) {
+    Receiving& r = *receiving_[i];
+    if (!r.done) {
+      int done = 0;
+      check(MPI_Test(&r.request, &done, MPI_STATUS_IGNORE), "MPI_Test");
+      r.done = done != 0;
+    }
+    const bool first_of_its_rank =
+        std::none_of(receiving_.begin(), receiving_.begin() + static_cast<long>(i),
+                     [&](const std::unique_ptr<Receiving>& earlier) {
+                       return earlier->message.source == r.message.source;
+                     });
+    if (r.done && first_of_its_rank) {
+      Message message = std::move(r.message);
+      receiving_.erase(receiving_.begin() + static_cast<long>(i));
+      return message;
+    }
+  }
+  return std::nullopt;
 }
 
 void Backoff::wait() {

@@ -37,6 +37,10 @@ void finalize();
 int world_rank();
 int world_size();
 
+// Ends every rank of the job at once with `status` (MPI_Abort): for a job
+// that cannot end in order, e.g. with a rank gone or out of step.
+[[noreturn]] void abort(int status);
+
 // Every rank's `mine`, in rank order, at rank 0 (empty elsewhere).
 std::vector<char> gather(std::span<const char> mine);
 
@@ -47,7 +51,9 @@ std::string broadcast(const std::string& text);
 void send(int destination, Tag tag, std::span<const char> bytes);
 
 // Sends that may take a while to be received: each buffer lives until its
-// send completes, which progress() checks without waiting.
+// send completes, which progress() checks without waiting. Sends still
+// pending at destruction belong to a job being abandoned: their buffers are
+// left allocated, since MPI may still read them.
 class PendingSends {
  public:
   PendingSends();
@@ -64,8 +70,27 @@ class PendingSends {
   std::vector<std::unique_ptr<Pending>> pending_;
 };
 
-// A message from `source` (any rank if nothing), if one has arrived.
-std::optional<Message> poll(std::optional<int> source = std::nullopt);
+// Messages as they arrive, received without ever waiting: a large message
+// (over the transport's eager limit) needs its sender's progress, and a
+// worker makes none while it evaluates, so its receive stays pending across
+// calls instead of holding up the caller. Messages from one rank come out in
+// the order they were sent.
+class Inbox {
+ public:
+  // `source`: receive from this rank only (any rank if nothing).
+  explicit Inbox(std::optional<int> source = std::nullopt);
+  Inbox(const Inbox&) = delete;
+  Inbox& operator=(const Inbox&) = delete;
+  ~Inbox();
+
+  // The next complete message, if one has arrived.
+  std::optional<Message> poll();
+
+ private:
+  struct Receiving;
+  std::optional<int> source_;
+  std::vector<std::unique_ptr<Receiving>> receiving_;  // in the order matched
+};
 
 // Sleeps between polls: 20 µs at first, doubling to 250 µs while nothing
 // arrives, so that a waiting rank takes little of the cores the evaluations

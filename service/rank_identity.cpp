@@ -59,12 +59,16 @@ std::string text_of(const char* field, std::size_t size) {
 // that lead it down the same path.
 std::uint32_t libm_code_path() {
   __builtin_cpu_init();
-  return (__builtin_cpu_supports("fma") ? 1u : 0u) | (__builtin_cpu_supports("avx2") ? 2u : 0u);
+  return (__builtin_cpu_supports("fma") ? 1u : 0u) | (__builtin_cpu_supports("avx2") ? 2u : 0u) |
+         (__builtin_cpu_supports("avx") ? 4u : 0u) | (__builtin_cpu_supports("fma4") ? 8u : 0u);
 }
 
 std::string feature_text(std::uint32_t path) {
-  std::string text = (path & 1u) ? "FMA" : "no FMA";
-  return text + ((path & 2u) ? ", AVX2" : ", no AVX2");
+  std::string text;
+  for (auto [bit, name] : {std::pair{1u, "FMA"}, {2u, "AVX2"}, {4u, "AVX"}, {8u, "FMA4"}}) {
+    text += std::string(text.empty() ? "" : ", ") + ((path & bit) ? "" : "no ") + name;
+  }
+  return text;
 }
 
 }  // namespace
@@ -84,7 +88,9 @@ RankIdentity this_rank(int argc, char** argv) {
   copy_text(identity.boot, self.boot);
   identity.pid = self.pid;
   identity.start = self.start;
-  identity.cores = omp_get_num_procs();
+  // OMP_NUM_THREADS if set, else the processors this process may run on
+  // (its affinity: mpirun binds ranks to cores).
+  identity.cores = omp_get_max_threads();
   return identity;
 }
 

@@ -17,14 +17,15 @@ struct RankIdentity {
   char version[32] = {};     // the program's version
   std::uint64_t binary = 0;  // FNV-1a hash of the running executable's bytes
   std::uint64_t libm = 0;    // ... of the libm it loaded
-  // The processor features glibc's libm picks its code paths by: bit 0 FMA, bit 1 AVX2.
+  // The processor features glibc's libm picks its code paths by: bits FMA,
+  // AVX2, AVX, FMA4.
   std::uint32_t libm_path = 0;
   std::uint64_t command = 0;  // ... of its arguments after the program name
   char host[64] = {};         // where it runs, for liveness checks and messages
   char boot[40] = {};
   std::int64_t pid = 0;
   std::uint64_t start = 0;  // the process's start time (see RunOwner)
-  std::int32_t cores = 0;   // processors it may use (for threads = 0)
+  std::int32_t cores = 0;   // threads it runs for threads = 0: its OpenMP default
 };
 
 // This process, started with `argc`/`argv`.

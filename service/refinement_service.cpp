@@ -32,7 +32,7 @@ RefinementSummary refine_run(const std::string& db_path, const RefineRequest& re
   const Genes start = start_point(store, summary.run, request.from);
 
   const Problem problem = make_problem(job);
-  Evaluator evaluator = factory.make(job, problem, request.backend, request.threads);
+  Evaluator evaluator = factory.make(job, problem, request.backend, request.threads, &interrupt);
   summary.id = store.create_refinement({summary.run.id, config.algorithm, request.from, start,
                                         config.max_evals, config.step, config.seed});
   if (on_start) on_start(summary);

@@ -3,8 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <omp.h>
+
 #include <chrono>
-#include <thread>
 
 #include "core/input_error.hpp"
 #include "service/run_lookup.hpp"
@@ -52,7 +53,7 @@ struct Session {
   std::int64_t run;
   std::string name;
   Job job;
-  int threads;
+  int threads;  // as asked for: 0 lets every rank take its own default
   Backend backend;
   std::function<void()> claim;  // for a resumed run: claims it, or throws to refuse
 };
@@ -141,31 +142,29 @@ void check_new_job(const Job& job) {
 
 Session new_session(RunStore& store, const NewTraining& request) {
   const Job& job = request.job;
-  const int threads = resolved_threads(job.threads);
   NewRun run{job.name, job.optimizer,        std::string(objective_name(job.settings.objective)),
              job.seed, request.job_as_given, job_to_json(job).dump(),
-             {},       DEBURR_VERSION,       threads};
+             {},       DEBURR_VERSION,       resolved_threads(job.threads)};
   for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
   const std::int64_t id = store.create_run(run);
-  return {id, job.name, job, threads, job.backend, {}};
+  return {id, job.name, job, job.threads, job.backend, {}};
 }
 
 Session resume_session(RunStore& store, const ResumeTraining& request) {
   const RunInfo info = store.find_run(request.run);
   Job job = stored_job(info);
-  const int threads = resolved_threads(request.threads.value_or(info.threads));
+  const int threads = request.threads.value_or(info.threads);
   const Backend backend = request.backend.value_or(job.backend);
   // Checked and claimed in one transaction: of two resumes at once, one wins.
-  auto claim = [&store, id = info.id, threads] { store.claim(id, threads, check_resumable); };
+  auto claim = [&store, id = info.id, threads] {
+    store.claim(id, resolved_threads(threads), check_resumable);
+  };
   return {info.id, info.name, std::move(job), threads, backend, claim};
 }
 
 }  // namespace
 
-int resolved_threads(int threads) {
-  return threads > 0 ? threads
-                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
+int resolved_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
                       const EvaluatorFactory& factory, const TrainingHooks& hooks) {

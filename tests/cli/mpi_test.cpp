@@ -148,6 +148,38 @@ TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {
   EXPECT_EQ(test::run_content(db, 1), reference(job));
 }
 
+TEST_F(MpiFaults, AWorkerStoppedAloneEndsTheJobInOneLineAndTheRunResumesIdentical) {
+  const std::string job = long_job(), db = path("stopped.db");
+  test::Background mpirun = test::start_mpirun(
+      test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
+  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  const int worker = rank_pid(mpirun.pid, 1);
+  ASSERT_GT(worker, 0);
+  kill(worker, SIGTERM);  // rank 0 gets no signal: the generation cannot complete
+  const test::CommandResult r = test::wait_deburr(mpirun);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(count_of(r.err, "deburr: "), 1) << r.err;
+  EXPECT_NE(r.err.find("rank 1 (process " + std::to_string(worker) + " on "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(") was stopped by a signal; run 1 keeps its stored generations"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(test::sql_value(db, "SELECT status FROM runs"), "failed");
+  const test::CommandResult resumed = test::run_deburr({"resume", "1", "--db", db, "-q"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
+TEST_F(MpiFaults, ThreadsZeroIsEachRanksOwnShareOfTheCores) {
+  // mpirun binds each of 2 ranks to one core: each takes one thread.
+  test::Background mpirun = test::start_mpirun(
+      {"--allow-run-as-root", "--bind-to", "core", "-np", "2", DEBURR_BINARY, "train", "--db",
+       path("bound.db"), "--generations", "1", "--threads", "0", "-q"});
+  const test::CommandResult r = test::wait_deburr(mpirun);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("on 2 ranks x 1 thread(s);"), std::string::npos) << r.out;
+}
+
 TEST_F(MpiFaults, SigintToMpirunStopsEveryRankAndTheRunResumesIdenticalOnOtherRanks) {
   const std::string job = long_job(), db = path("interrupted.db");
   test::Background mpirun = test::start_mpirun(
