@@ -2,7 +2,9 @@
 // the paper's ES) evaluated again and again on the evaluator the service's
 // factory makes for this world: this process's threads alone, or under
 // mpirun every rank with its threads. Rank 0 prints the fastest repetition
-// as one JSON object; scripts/bench.sh compares the layouts.
+// as one JSON object, with (under MPI) its time spent trading messages and
+// the chunks handed out per generation; scripts/bench.sh compares the
+// layouts.
 //
 //   deburr_mpi_benchmark --population P --threads T [--repetitions R]
 #include <fmt/format.h>
@@ -16,6 +18,7 @@
 #include "optimizer/job.hpp"
 #include "service/cluster.hpp"
 #include "service/evaluator_factory.hpp"
+#include "service/mpi_evaluator.hpp"
 
 namespace {
 
@@ -51,9 +54,17 @@ int main(int argc, char** argv) {
     fastest = std::min(
         fastest, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
+  // Rank 0's trading per generation, and the chunks, for the scaling model.
+  double trading = 0, chunks = 0;
+  if (const auto* mpi = dynamic_cast<const deburr::MpiEvaluator*>(made.evaluator.get())) {
+    trading = mpi->trading_seconds() / (repetitions + 1);
+    chunks = static_cast<double>(mpi->chunks()) / (repetitions + 1);
+  }
   std::cout << fmt::format(
       "{{\"ranks\": {}, \"threads\": {}, \"population\": {}, \"evaluations\": {}, "
-      "\"repetitions\": {}, \"seconds\": {:.9f}}}\n",
-      made.info.ranks, made.info.threads, population, batch.size(), repetitions, fastest);
+      "\"repetitions\": {}, \"seconds\": {:.9f}, \"trading_seconds\": {:.9f}, "
+      "\"chunks\": {:.1f}}}\n",
+      made.info.ranks, made.info.threads, population, batch.size(), repetitions, fastest, trading,
+      chunks);
   return cluster.finish(0);
 }

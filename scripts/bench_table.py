@@ -29,6 +29,17 @@ def fastest(path):
     return data["context"], result
 
 
+def fastest_layouts(path):
+    """The fastest line of each (population, ranks, threads): noise only adds time."""
+    runs = {}
+    for line in open(path):
+        r = json.loads(line)
+        key = (r["population"], r["ranks"], r["threads"])
+        if key not in runs or r["seconds"] < runs[key]["seconds"]:
+            runs[key] = r
+    return runs
+
+
 def mpi_rows(path):
     """2 ranks x 1 thread against 1 rank x 2 threads on one generation.
 
@@ -37,10 +48,7 @@ def mpi_rows(path):
     between its passes, the last chunks' tail). Efficiency is against one
     rank on one thread, as for the threads.
     """
-    runs = {}
-    for line in open(path):
-        r = json.loads(line)
-        runs[(r["population"], r["ranks"], r["threads"])] = r
+    runs = fastest_layouts(path)
     rows = []
     for population in sorted({p for p, _, _ in runs}):
         one, threads, ranks = (runs[(population, 1, 1)], runs[(population, 1, 2)],

@@ -2,68 +2,79 @@
 """Predicted MPI efficiency at many ranks, from the costs measured on two.
 
 Reads deburr_mpi_benchmark's lines (as scripts/bench.sh collects them: one
-JSON object per layout and population) and fits
+JSON object per layout and population) and predicts the wall time of one
+generation of P evaluations on R ranks of one thread each:
 
-  T(R, P) = max(t_e * ceil(P / R) + c_gen + c_eval * P,  t_store * P)
+  T(R, P) = max(t_e * ceil(P / R) + c_tail + c_chunk * chunks(R, P),  t_store * P)
 
-the wall time of one generation of P evaluations on R ranks of one thread:
-t_e is one evaluation (1 rank x 1 thread, population 1000), c_gen and
-c_eval the coordination per generation and per evaluation (least squares on
-the measured excess of 2 ranks x 1 thread over 1 rank x 2 threads: the
-last chunks' tail, waiting for rank 0's next look, and rank 0's share of
-every message), and t_store the commit of one individual, which rank 0's
-writer thread does while the next generation is evaluated (it bounds the
-generation from below). Efficiency is P * t_e / (R * T).
+  t_e      one evaluation on one thread (1 rank x 1 thread, the largest population)
+  c_chunk  rank 0's trading per chunk handed out: its first thread's time in
+           messages between its own passes (measured on 2 ranks, the largest
+           population), which does not shrink with more ranks
+  chunks   how many chunks the guided hand-out makes: a quarter of what is
+           left over all threads, 1 to 8 passes per thread
+  c_tail   the rest of what 2 ranks x 1 thread take over 1 rank x 2 threads
+           (the last chunks, a result waiting for rank 0's next look), per
+           generation: the least over the populations from 100 up, since it
+           does not grow with the population and noise only adds to it
+  t_store  committing one individual; rank 0's writer thread does it while
+           the next generation is evaluated, so it bounds a generation from below
+
+Efficiency is P * t_e / (R * T).
 
 Usage: scaling_model.py MPI_LINES [--store-us US] [--ranks R ...] [--populations P ...]
 """
 import argparse
-import json
 import math
+
+from bench_table import fastest_layouts
+
+
+def chunks(ranks, population):
+    """Chunks the guided hand-out makes for ranks - 1 workers of one thread."""
+    left, count = population, 0
+    while left > 0:
+        left -= min(left, max(1, min(8, left // (4 * ranks))))
+        count += 1
+    return count * (ranks - 1) / ranks  # rank 0's own share is single passes
 
 
 def fit(lines):
-    runs = {}
-    for line in open(lines):
-        r = json.loads(line)
-        runs[(r["population"], r["ranks"], r["threads"])] = r
+    runs = fastest_layouts(lines)
     populations = sorted({p for p, _, _ in runs})
-    xs, ys = [], []
-    for p in populations:
-        xs.append(runs[(p, 2, 1)]["evaluations"])
-        ys.append(runs[(p, 2, 1)]["seconds"] - runs[(p, 1, 2)]["seconds"])
-    n = len(xs)
-    mx, my = sum(xs) / n, sum(ys) / n
-    c_eval = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-    c_eval = max(c_eval, 0.0)
-    c_gen = max(my - c_eval * mx, 0.0)
-    big = runs[(max(populations), 1, 1)]
-    t_e = big["seconds"] / big["evaluations"]
-    return t_e, c_gen, c_eval
+    largest = max(populations)
+    t_e = runs[(largest, 1, 1)]["seconds"] / runs[(largest, 1, 1)]["evaluations"]
+    two = runs[(largest, 2, 1)]
+    c_chunk = two["trading_seconds"] / two["chunks"]
+    tails = [runs[(p, 2, 1)]["seconds"] - runs[(p, 1, 2)]["seconds"] -
+             runs[(p, 2, 1)]["trading_seconds"] for p in populations if p >= 100]
+    c_tail = max(min(tails), 0.0)
+    return t_e, c_chunk, c_tail
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("lines")
     parser.add_argument("--store-us", type=float, default=6.5,
                         help="committing one individual, us (docs/BENCHMARKS.md: 6.5 ms per 1000)")
     parser.add_argument("--ranks", type=int, nargs="+", default=[2, 16, 64, 256])
     parser.add_argument("--populations", type=int, nargs="+", default=[100, 1000, 10000])
     args = parser.parse_args()
-    t_e, c_gen, c_eval = fit(args.lines)
+    t_e, c_chunk, c_tail = fit(args.lines)
     t_store = args.store_us * 1e-6
-    print(f"fitted: t_e = {t_e * 1e3:.3f} ms per evaluation, c_gen = {c_gen * 1e6:.0f} us per "
-          f"generation, c_eval = {c_eval * 1e6:.2f} us per evaluation; t_store = "
+    print(f"fitted: t_e = {t_e * 1e3:.3f} ms per evaluation, c_chunk = {c_chunk * 1e6:.1f} us of "
+          f"rank 0 per chunk, c_tail = {c_tail * 1e6:.0f} us per generation; t_store = "
           f"{args.store_us:.1f} us per individual")
     print(f"{'population':>10} " + " ".join(f"{f'{r} ranks':>18}" for r in args.ranks))
     for p in args.populations:
         cells = []
         for r in args.ranks:
-            compute = t_e * math.ceil(p / r) + c_gen + c_eval * p
+            compute = t_e * math.ceil(p / r) + c_tail + c_chunk * chunks(r, p)
             wall = max(compute, t_store * p)
             efficiency = p * t_e / (r * wall)
-            bound = "storage" if t_store * p > compute else ""
-            cells.append(f"{efficiency:6.1%} {wall * 1e3:7.1f} ms{'*' if bound else ' '}")
+            mark = "*" if t_store * p > compute else " "
+            cells.append(f"{efficiency:6.1%} {wall * 1e3:7.1f} ms{mark}")
         print(f"{p:>10} " + " ".join(f"{c:>18}" for c in cells))
     print("(efficiency, and wall time per generation; * bound by storing the generation)")
 

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <poll.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -66,7 +69,33 @@ Cluster::Cluster(int& argc, char**& argv) {
   }
 }
 
+bool Cluster::rank_alive(int rank) {
+  if (process_fds_.empty()) process_fds_.assign(ranks_.size(), -1);
+  int& fd = process_fds_[rank];
+  if (fd == -1) {
+    const RunOwner owner = rank_owner(ranks_[rank]);
+    if (!run_owner_alive(owner)) return false;  // gone already, or its PID reused
+    if (owner.host != rank_owner(ranks_[0]).host) {
+      fd = -2;
+    } else {
+      // A pidfd names this very process, never a later one with its PID.
+      fd = static_cast<int>(syscall(SYS_pidfd_open, static_cast<pid_t>(owner.pid), 0));
+      if (fd < 0 || process_start_time(owner.pid) != owner.start) {
+        if (fd >= 0) close(fd);
+        fd = -1;
+        return run_owner_alive(owner);
+      }
+    }
+  }
+  if (fd == -2) return true;
+  pollfd exited{fd, POLLIN, 0};
+  return poll(&exited, 1, 0) == 0;  // readable once the process has exited
+}
+
 Cluster::~Cluster() {
+  for (int fd : process_fds_) {
+    if (fd >= 0) close(fd);
+  }
   if (!mpi_ || finished_) return;
   inbox_.reset();
   if (lost_) mpi::abort(1);

@@ -57,6 +57,12 @@ class Cluster {
   // Rank 0: the identities of every rank, in rank order.
   const std::vector<RankIdentity>& ranks() const { return ranks_; }
 
+  // Rank 0: whether rank `rank` may still be running: false once a rank of
+  // this host has exited; true for a rank on another host, which cannot be
+  // looked at from here. Cheap (a process file descriptor polled), so it
+  // can be asked often.
+  bool rank_alive(int rank);
+
   // Rank 0: a rank is gone, out of step, or still holding work: finish()
   // must not wait for it.
   void mark_lost() { lost_ = true; }
@@ -71,6 +77,7 @@ class Cluster {
   bool mpi_ = false;
   std::unique_ptr<mpi::Inbox> inbox_;
   std::uint64_t batches_ = 0;
+  std::vector<int> process_fds_;  // per rank: a pidfd, -1 for none yet, -2 for another host
   int rank_ = 0;
   std::vector<RankIdentity> ranks_;
   std::optional<std::string> refusal_;

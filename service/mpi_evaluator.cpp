@@ -77,7 +77,7 @@ MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& prob
 }
 
 void MpiEvaluator::check_alive(int rank) const {
-  if (run_owner_alive(rank_owner(cluster_.ranks()[rank]))) return;
+  if (cluster_.rank_alive(rank)) return;
   cluster_.mark_lost();
   throw RankLost(fmt::format("{} died while the ranks were evaluating", rank_name(cluster_, rank)));
 }
@@ -152,6 +152,7 @@ class MpiEvaluator::Exchange {
                                std::vector<Genes>(batch_.begin() + first_individual,
                                                   batch_.begin() + last_individual + 1)}));
     in_flight_[r].push_back({first, count});
+    ++e_.chunks_;
     return true;
   }
 
@@ -226,7 +227,11 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
     const bool trades = omp_get_thread_num() == 0;
     try {
       for (;;) {
-        if (trades) exchange.step();
+        if (trades) {
+          const auto start = Clock::now();
+          exchange.step();
+          trading_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
+        }
         if (failed.load(std::memory_order_relaxed) ||
             (cancel_ && cancel_->load(std::memory_order_relaxed))) {
           break;

@@ -35,6 +35,12 @@ class MpiEvaluator : public PopulationEvaluator {
 
   int threads() const { return threads_[0]; }
 
+  // Over every batch so far: the time rank 0's first thread spent trading
+  // messages between its own passes (the part of coordination that does not
+  // shrink with more ranks), and the chunks handed out.
+  double trading_seconds() const { return trading_seconds_; }
+  long chunks() const { return chunks_; }
+
  private:
   class Exchange;
   // Throws RankLost for a rank of this host that has exited.
@@ -45,6 +51,8 @@ class MpiEvaluator : public PopulationEvaluator {
   std::vector<int> threads_;  // per rank, resolved
   const std::atomic<bool>* cancel_;
   std::uint64_t batch_ = 0;
+  double trading_seconds_ = 0;
+  long chunks_ = 0;
 };
 
 }  // namespace deburr
