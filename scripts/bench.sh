@@ -24,10 +24,10 @@ trap 'rm -f "$raw" "$mpi"' EXIT
 build/benchmarks/deburr_benchmarks --benchmark_repetitions=5 --benchmark_min_time=0.2 \
   --benchmark_format=json --benchmark_out="$raw" --benchmark_out_format=json >/dev/null
 # One generation on 1 rank x 1 thread, 1 rank x 2 threads and 2 ranks x 1
-# thread (each the fastest of about 2 s of repetitions), in three rounds
+# thread (each the fastest of about 2 s of repetitions), in five rounds
 # taking turns, so that a slow spell of the machine hits every layout alike.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-for round in 1 2 3; do
+for round in 1 2 3 4 5; do
   for population in 10 100 1000; do
     for threads in 1 2; do
       build/benchmarks/deburr_mpi_benchmark --population "$population" --threads "$threads" \
@@ -40,4 +40,4 @@ done
 /usr/bin/python3 scripts/bench_table.py "$raw" --mpi "$mpi" ${json_out:+--json "$json_out"}
 echo
 echo "MPI scaling model (scripts/scaling_model.py, docs/SCALING.md):"
-/usr/bin/python3 scripts/scaling_model.py "$mpi"
+/usr/bin/python3 scripts/scaling_model.py "$mpi" --benchmarks "$raw"

@@ -22,12 +22,13 @@ generation of P evaluations on R ranks of one thread each:
 
 Efficiency is P * t_e / (R * T).
 
-Usage: scaling_model.py MPI_LINES [--store-us US] [--ranks R ...] [--populations P ...]
+Usage: scaling_model.py MPI_LINES [--benchmarks JSON | --store-us US] [--ranks R ...]
+                        [--populations P ...]
 """
 import argparse
 import math
 
-from bench_table import fastest_layouts
+from bench_table import fastest, fastest_layouts
 
 
 def chunks(ranks, population):
@@ -56,12 +57,16 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("lines")
-    parser.add_argument("--store-us", type=float, default=6.5,
-                        help="committing one individual, us (docs/BENCHMARKS.md: 6.5 ms per 1000)")
+    parser.add_argument("--benchmarks",
+                        help="deburr_benchmarks' JSON: t_store from BM_StoreGeneration/1000")
+    parser.add_argument("--store-us", type=float, default=10.0,
+                        help="committing one individual, us, without --benchmarks")
     parser.add_argument("--ranks", type=int, nargs="+", default=[2, 16, 64, 256])
     parser.add_argument("--populations", type=int, nargs="+", default=[100, 1000, 10000])
     args = parser.parse_args()
     t_e, c_chunk, c_tail = fit(args.lines)
+    if args.benchmarks:
+        args.store_us = fastest(args.benchmarks)[1]["BM_StoreGeneration/1000"]["ms"]
     t_store = args.store_us * 1e-6
     print(f"fitted: t_e = {t_e * 1e3:.3f} ms per evaluation, c_chunk = {c_chunk * 1e6:.1f} us of "
           f"rank 0 per chunk, c_tail = {c_tail * 1e6:.0f} us per generation; t_store = "
