@@ -73,8 +73,16 @@ class MpiTest : public test::TempDirTest {
     return test::run_content(db, 1);
   }
 
-  // A long run (for interrupting it) and its uninterrupted content.
+  // A long job, for interrupting it.
   std::string long_job() { return job_file("es", 40, 60); }
+
+  // `job` training on 2 ranks into `db`, once it has stored 2 generations.
+  test::Background start_long_run(const std::string& job, const std::string& db) {
+    test::Background mpirun = test::start_mpirun(
+        test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
+    EXPECT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+    return mpirun;
+  }
 };
 
 struct Layout {
@@ -122,9 +130,7 @@ using MpiFaults = MpiTest;
 
 TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {
   const std::string job = long_job(), db = path("killed.db");
-  test::Background mpirun = test::start_mpirun(
-      test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
-  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  test::Background mpirun = start_long_run(job, db);
   const int worker = rank_pid(mpirun.pid, 1);
   ASSERT_GT(worker, 0);
   kill(worker, SIGKILL);
@@ -150,9 +156,7 @@ TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {
 
 TEST_F(MpiFaults, AWorkerStoppedAloneEndsTheJobInOneLineAndTheRunResumesIdentical) {
   const std::string job = long_job(), db = path("stopped.db");
-  test::Background mpirun = test::start_mpirun(
-      test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
-  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  test::Background mpirun = start_long_run(job, db);
   const int worker = rank_pid(mpirun.pid, 1);
   ASSERT_GT(worker, 0);
   kill(worker, SIGTERM);  // rank 0 gets no signal: the generation cannot complete
@@ -182,9 +186,7 @@ TEST_F(MpiFaults, ThreadsZeroIsEachRanksOwnShareOfTheCores) {
 
 TEST_F(MpiFaults, SigintToMpirunStopsEveryRankAndTheRunResumesIdenticalOnOtherRanks) {
   const std::string job = long_job(), db = path("interrupted.db");
-  test::Background mpirun = test::start_mpirun(
-      test::mpirun_args(2, {"train", "--config", job, "--db", db, "--threads", "1", "-q"}));
-  ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
+  test::Background mpirun = start_long_run(job, db);
   kill(mpirun.pid, SIGINT);
   const test::CommandResult r = test::wait_deburr(mpirun);
   EXPECT_NE(r.status, 0);
