@@ -49,11 +49,11 @@ ResultChunk evaluate_chunk(const WorkerJob& job, const WorkChunk& chunk,
 }  // namespace
 
 Cluster::Cluster(int& argc, char**& argv) {
-  const RankIdentity self = this_rank(argc, argv);
   if (!mpi::launched()) {
-    ranks_ = {self};
+    ranks_.resize(1);  // this process alone: nobody to compare with
     return;
   }
+  const RankIdentity self = this_rank(argc, argv);
   mpi::init(argc, argv);
   mpi_ = true;
   inbox_ = std::make_unique<mpi::Inbox>();

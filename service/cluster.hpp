@@ -54,7 +54,8 @@ class Cluster {
   // ends at once), since leaving MPI would wait for the lost rank.
   int finish(int status);
 
-  // Rank 0: the identities of every rank, in rank order.
+  // Rank 0 under MPI: the identities of every rank, in rank order (without
+  // MPI, one empty identity).
   const std::vector<RankIdentity>& ranks() const { return ranks_; }
 
   // Rank 0: whether rank `rank` may still be running: false once a rank of
