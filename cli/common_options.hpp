@@ -46,9 +46,11 @@ inline void add_db_option(CLI::App* cmd, std::string& db,
   cmd->add_option("--db", db, help)->capture_default_str();
 }
 
-// --threads N: 0 for one per core.
+// --threads N: 0 for OpenMP's default.
 inline void add_threads_option(CLI::App* cmd, int& threads) {
-  cmd->add_option("--threads", threads, "Worker threads (0: one per core)")
+  cmd->add_option("--threads", threads,
+                  "Worker threads, per rank under MPI (0: OMP_NUM_THREADS, else one per core the "
+                  "process may use)")
       ->transform(whole_number(0, 1024));
 }
 

@@ -186,12 +186,14 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
       "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
       "the paper's score). SIGINT/SIGTERM stop "
       "within one evaluation per thread, discarding the generation in flight, and exit with status "
-      "130 (a second signal exits at once); 'deburr resume' continues.");
+      "130 (a second signal exits at once); 'deburr resume' continues. Under mpirun or srun every "
+      "rank evaluates and rank 0 stores and prints (docs/SCALING.md).");
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
   add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
-  cmd->add_option(
-         "--threads", o->threads,
-         "Worker threads (0: one per core), per rank under MPI; results do not depend on it")
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads, per rank under MPI (0: OMP_NUM_THREADS, else one per core the "
+                  "process may "
+                  "use); results do not depend on it")
       ->transform(whole_number(0, 1024));
   add_backend_option(cmd, o->backend, "the job's, auto");
   cmd->add_option("--name", o->name, "Name of the run");

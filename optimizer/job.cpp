@@ -36,7 +36,8 @@ struct NumberKey {
 
 const NumberKey kNumberKeys[] = {
     {"", "threads", &Job::threads, 0, 1024,
-     "worker threads; 0: one per core (results do not depend on it)"},
+     "worker threads, per MPI rank; 0: OMP_NUM_THREADS, else one per core (results do not "
+     "depend on it)"},
     {"es", "population", &EsConfig::population, 1, 100000,
      "individuals per generation (the first 10 from Table 1)"},
     {"es", "elite", &EsConfig::elite, 0, 100000,
