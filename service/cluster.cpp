@@ -1,6 +1,5 @@
 #include "cluster.hpp"
 
-#include <fmt/format.h>
 #include <omp.h>
 #include <poll.h>
 #include <sys/syscall.h>
@@ -24,16 +23,14 @@ namespace {
 
 // What a worker evaluates for: the problem of the job rank 0 sent last.
 struct WorkerJob {
-  Job job;
   Problem problem;
   int threads;
 };
 
 std::unique_ptr<WorkerJob> build_job(const JobMessage& message) {
-  Job job = job_from_json(nlohmann::json::parse(message.job_json));
-  Problem problem = make_problem(job);
   const int threads = message.threads > 0 ? message.threads : omp_get_max_threads();
-  return std::make_unique<WorkerJob>(WorkerJob{std::move(job), std::move(problem), threads});
+  return std::make_unique<WorkerJob>(
+      WorkerJob{make_problem(job_from_json(nlohmann::json::parse(message.job_json))), threads});
 }
 
 ResultChunk evaluate_chunk(const WorkerJob& job, const WorkChunk& chunk,
