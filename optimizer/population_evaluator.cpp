@@ -24,7 +24,9 @@ double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation
 
 ThreadPoolEvaluator::ThreadPoolEvaluator(const Problem& problem, int threads,
                                          const std::atomic<bool>* cancel)
-    : problem_(problem), threads_(threads > 0 ? threads : omp_get_max_threads()), cancel_(cancel) {}
+    : problem_(problem), threads_(resolved_threads(threads)), cancel_(cancel) {}
+
+int resolved_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
                     long first_individual, long first_task, std::span<EvaluationResult> results,

@@ -42,6 +42,10 @@ class PopulationEvaluator {
   virtual void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) = 0;
 };
 
+// A thread count as given, with 0 meaning OpenMP's default: OMP_NUM_THREADS
+// if set, else one per processor this process may run on (its affinity).
+int resolved_threads(int threads);
+
 // Evaluates tasks first_task, first_task + 1, ... (task t is chromosome
 // t / case_count on case t % case_count; chromosomes[0] is chromosome
 // `first_individual`) into results[0], results[1], ... on `threads` OpenMP
@@ -55,8 +59,7 @@ void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
 // differ in length), one workspace per thread.
 class ThreadPoolEvaluator : public PopulationEvaluator {
  public:
-  // threads = 0: OpenMP's default, OMP_NUM_THREADS if set, else one per
-  // processor this process may run on. Once `cancel` (if given) is set, no further
+  // threads = 0: resolved_threads(0). Once `cancel` (if given) is set, no further
   // evaluation starts, so a batch ends within one evaluation per thread and
   // its results are incomplete: the caller, who set it, discards them.
   ThreadPoolEvaluator(const Problem& problem, int threads,

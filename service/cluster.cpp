@@ -1,6 +1,5 @@
 #include "cluster.hpp"
 
-#include <omp.h>
 #include <poll.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -28,7 +27,7 @@ struct WorkerJob {
 };
 
 std::unique_ptr<WorkerJob> build_job(const JobMessage& message) {
-  const int threads = message.threads > 0 ? message.threads : omp_get_max_threads();
+  const int threads = resolved_threads(message.threads);
   return std::make_unique<WorkerJob>(
       WorkerJob{make_problem(job_from_json(nlohmann::json::parse(message.job_json))), threads});
 }

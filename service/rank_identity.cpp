@@ -2,11 +2,12 @@
 
 #include <dlfcn.h>
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <cstring>
 #include <fstream>
 #include <vector>
+
+#include "optimizer/population_evaluator.hpp"
 
 namespace deburr {
 
@@ -90,7 +91,7 @@ RankIdentity this_rank(int argc, char** argv) {
   identity.start = self.start;
   // OMP_NUM_THREADS if set, else the processors this process may run on
   // (its affinity: mpirun binds ranks to cores).
-  identity.cores = omp_get_max_threads();
+  identity.cores = resolved_threads(0);
   return identity;
 }
 

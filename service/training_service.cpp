@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <omp.h>
-
 #include <chrono>
 
 #include "core/input_error.hpp"
@@ -163,8 +161,6 @@ Session resume_session(RunStore& store, const ResumeTraining& request) {
 }
 
 }  // namespace
-
-int resolved_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
                       const EvaluatorFactory& factory, const TrainingHooks& hooks) {

@@ -88,8 +88,4 @@ struct TrainingSummary {
 TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
                       const EvaluatorFactory& factory, const TrainingHooks& hooks = {});
 
-// A thread count as given, with 0 meaning OpenMP's default here: OMP_NUM_THREADS
-// if set, else one per processor this process may run on.
-int resolved_threads(int threads);
-
 }  // namespace deburr
