@@ -62,16 +62,6 @@ std::vector<char> gather(std::span<const char> mine) {
   return all;
 }
 
-std::string broadcast(const std::string& text) {
-  long size = static_cast<long>(text.size());
-  check(MPI_Bcast(&size, 1, MPI_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
-  std::string received =
-      world_rank() == 0 ? text : std::string(static_cast<std::size_t>(size), ' ');
-  check(MPI_Bcast(received.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD),
-        "MPI_Bcast");
-  return received;
-}
-
 void send(int destination, Tag tag, std::span<const char> bytes) {
   check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, destination,
                  static_cast<int>(tag), MPI_COMM_WORLD),

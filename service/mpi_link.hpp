@@ -8,7 +8,6 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <string>
 #include <vector>
 
 namespace deburr::mpi {
@@ -43,9 +42,6 @@ int world_size();
 
 // Every rank's `mine`, in rank order, at rank 0 (empty elsewhere).
 std::vector<char> gather(std::span<const char> mine);
-
-// Rank 0's `text`, on every rank.
-std::string broadcast(const std::string& text);
 
 // Sends a small message and returns once its buffer may be reused.
 void send(int destination, Tag tag, std::span<const char> bytes);
