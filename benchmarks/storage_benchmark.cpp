@@ -33,11 +33,12 @@ void BM_StoreGeneration(benchmark::State& state) {
   const std::string& path = file.path();
   Database db(path, Database::Access::write);
   RunStore store(db);
+  const Lease lease = new_lease({});
   const std::int64_t run =
-      store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1});
+      store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
   GenerationRecord record = synthetic_generation(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    store.write_generation(run, record, 0.0);
+    store.write_generation(run, record, 0.0, lease);
     ++record.generation;
   }
   state.counters["individuals_per_s"] = benchmark::Counter(
@@ -53,10 +54,13 @@ void BM_OpenRunForResume(benchmark::State& state) {
   {
     Database db(path, Database::Access::write);
     RunStore store(db);
+    const Lease lease = new_lease({});
     const std::int64_t run =
-        store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1});
+        store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
     GenerationRecord record = synthetic_generation(10);
-    for (int g = 0; g <= 100; ++g, ++record.generation) store.write_generation(run, record, 0.0);
+    for (int g = 0; g <= 100; ++g, ++record.generation) {
+      store.write_generation(run, record, 0.0, lease);
+    }
   }
   for (auto _ : state) {
     Database db(path, Database::Access::write);

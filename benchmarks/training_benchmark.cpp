@@ -29,9 +29,12 @@ void BM_Training(benchmark::State& state) {
     if (store) {
       Database db(path, Database::Access::write);
       RunStore runs(db);
+      const Lease lease = new_lease({});
       RunRecorder recorder(
           runs,
-          runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2}));
+          runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2},
+                          lease),
+          lease);
       GenerationObserver* observers[] = {&recorder};
       trainer.run(observers, interrupt);
       recorder.finish();

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "optimizer/job.hpp"
+#include "storage/lease.hpp"
 
 namespace deburr::cli {
 
@@ -69,6 +70,20 @@ inline void add_backend_option(CLI::App* cmd, std::optional<std::string>& backen
 // The backend --backend names (automatic without it).
 inline Backend backend_option(const std::optional<std::string>& backend) {
   return backend ? *parse_backend(*backend) : Backend::automatic;
+}
+
+// --heartbeat S and --lease-timeout S: how a process holds the lease on the
+// run it trains (storage/lease.hpp; LeaseTerms::validate checks the pair).
+inline void add_lease_options(CLI::App* cmd, LeaseTerms& terms) {
+  cmd->add_option("--heartbeat", terms.heartbeat_seconds,
+                  "Seconds between renewals of the lease on the run being trained")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--lease-timeout", terms.timeout_seconds,
+                  "Seconds a renewal holds: a process silent this long (killed, paused, cut off) "
+                  "loses the run, which another process may then take over")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 }
 
 }  // namespace deburr::cli

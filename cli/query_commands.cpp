@@ -28,14 +28,25 @@ struct QueryOptions {
   std::string format;
 };
 
+// A running run's lease: its holder, whether it holds, and the seconds until
+// it expires (negative: expired) and since the holder's last heartbeat.
+nlohmann::json lease_json(const RunInfo& r) {
+  auto seconds = [](const std::optional<double>& s) {
+    return s ? nlohmann::json(*s) : nlohmann::json(nullptr);
+  };
+  return {{"owner", r.lease_owner},
+          {"held", r.lease_held()},
+          {"expires_in", seconds(r.lease_left)},
+          {"heartbeat_age", seconds(r.heartbeat_age)}};
+}
+
 nlohmann::json run_json(const RunInfo& r) {
   return {{"id", r.id},
           {"name", r.name},
           {"optimizer", r.optimizer},
           {"objective", r.objective},
           {"status", r.status},
-          {"owner_alive",
-           r.status == "running" ? nlohmann::json(owner_alive(r)) : nlohmann::json(nullptr)},
+          {"lease", r.status == "running" ? lease_json(r) : nlohmann::json(nullptr)},
           {"stop_reason", r.stop_reason},
           {"seed", r.seed},
           {"cases", r.case_names},
@@ -99,7 +110,7 @@ int run_runs(const QueryOptions& o) {
                            "best", "removed", "left mm", "started", "cases");
   for (const RunInfo& r : runs) {
     std::cout << fmt::format(
-        kRow, r.id, r.name, r.status == "running" && !owner_alive(r) ? "killed" : r.status,
+        kRow, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
         r.optimizer, r.objective, r.generations, r.evaluations,
         r.best ? fmt::format("{:.6f}", *r.best) : "-",
         r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",

@@ -31,6 +31,7 @@ struct TrainOptions {
   std::optional<int> generations;
   std::optional<int> population;
   std::vector<std::string> assignments;  // --set name=value
+  LeaseTerms lease;
   std::string log_level = "info";
   bool quiet = false;
   bool print_default_job = false;
@@ -150,7 +151,7 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
   if (o.population)
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
-  return train_and_report(NewTraining{job, job_as_given(o)}, o.db, o.quiet, factory);
+  return train_and_report(NewTraining{job, job_as_given(o), o.lease}, o.db, o.quiet, factory);
 }
 
 struct ResumeOptions {
@@ -158,13 +159,14 @@ struct ResumeOptions {
   std::string db = kDefaultDatabase;
   std::optional<int> threads;
   std::optional<std::string> backend;
+  LeaseTerms lease;
   std::string log_level = "info";
   bool quiet = false;
 };
 
 int run_resume(const ResumeOptions& o, const EvaluatorFactory& factory) {
   configure_logging(o.log_level, o.quiet);
-  ResumeTraining request{o.run, o.threads, std::nullopt};
+  ResumeTraining request{o.run, o.threads, std::nullopt, o.lease, std::nullopt};
   if (o.backend) request.backend = *parse_backend(*o.backend);
   return train_and_report(request, o.db, o.quiet, factory);
 }
@@ -207,6 +209,7 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   cmd->add_option("--set", o->assignments,
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable; "
                   "'deburr settings' lists them)");
+  add_lease_options(cmd, o->lease);
   add_logging_options(cmd, o->log_level, o->quiet);
   cmd->add_flag("--print-default-job", o->print_default_job,
                 "Print a complete, commented job file with every default (and any --set "
@@ -219,13 +222,15 @@ void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exi
   CLI::App* cmd = app.add_subcommand(
       "resume",
       "Continue an interrupted run from its last stored generation, exactly as if it "
-      "had never stopped.");
+      "had never stopped. A run still held by a live lease (its process trains it, or was "
+      "killed less than its lease timeout ago) is refused.");
   cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
   add_db_option(cmd, o->db);
   cmd->add_option("--threads", o->threads,
                   "Worker threads, per rank under MPI (default: as the run had)")
       ->transform(whole_number(0, 1024));
   add_backend_option(cmd, o->backend, "the run's job's");
+  add_lease_options(cmd, o->lease);
   add_logging_options(cmd, o->log_level, o->quiet);
   cmd->callback([o, &factory, &exit_code] { exit_code = run_resume(*o, factory); });
 }

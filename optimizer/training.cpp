@@ -127,11 +127,14 @@ void Trainer::account(const GenerationRecord& record) {
 }
 
 StopReason Trainer::run(std::span<GenerationObserver* const> observers,
-                        const std::atomic<bool>& interrupt) {
+                        const std::atomic<bool>& interrupt,
+                        const std::function<bool()>& stop_before_next) {
   for (;;) {
     const int next = last_ ? last_->generation + 1 : 0;
     if (std::optional<StopReason> reason = criterion_met(next)) return *reason;
-    if (interrupt.load()) return StopReason::interrupted;
+    if (interrupt.load() || (stop_before_next && stop_before_next())) {
+      return StopReason::interrupted;
+    }
     std::optional<GenerationRecord> evaluated = next_generation(interrupt);
     if (!evaluated) return StopReason::interrupted;
     GenerationRecord& record = *evaluated;

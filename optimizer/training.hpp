@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -29,12 +30,14 @@ class Trainer {
   // order) and `last`, the last stored generation in full.
   void resume_after(std::span<const double> history, GenerationRecord last);
 
-  // Runs generations until a stop criterion holds or `interrupt` is set. A
-  // generation whose evaluation `interrupt` cut short is discarded, never
-  // reported: resuming after the last reported one evaluates it again, the
-  // same. (Give the evaluator the same flag to cut it short.)
-  StopReason run(std::span<GenerationObserver* const> observers,
-                 const std::atomic<bool>& interrupt);
+  // Runs generations until a stop criterion holds, `interrupt` is set, or
+  // `stop_before_next` (if given; asked before each generation) says to stop
+  // at this generation boundary. A generation whose evaluation `interrupt`
+  // cut short is discarded, never reported: resuming after the last reported
+  // one evaluates it again, the same. (Give the evaluator the same flag to
+  // cut it short.) Both stops return StopReason::interrupted.
+  StopReason run(std::span<GenerationObserver* const> observers, const std::atomic<bool>& interrupt,
+                 const std::function<bool()>& stop_before_next = {});
 
   // The generation an interrupt discarded, if one did.
   std::optional<int> discarded_generation() const { return discarded_; }

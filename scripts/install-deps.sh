@@ -13,6 +13,8 @@ packages=(
   clang-14 libfuzzer-14-dev
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib
+  libcpp-httplib-dev libjs-dygraphs
+  chromium chromium-driver python3-selenium
 )
 
 missing=()

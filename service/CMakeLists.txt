@@ -9,8 +9,10 @@ add_library(deburr_service
   chunk_messages.cpp
   cluster.cpp
   evaluator_factory.cpp
+  lease_keeper.cpp
   mpi_evaluator.cpp
   mpi_link.cpp
+  process_identity.cpp
   rank_identity.cpp
   refinement_service.cpp
   rule_analysis.cpp

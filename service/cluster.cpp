@@ -69,8 +69,8 @@ bool Cluster::rank_alive(int rank) {
   if (process_fds_.empty()) process_fds_.assign(ranks_.size(), -1);
   int& fd = process_fds_[rank];
   if (fd == -1) {
-    const RunOwner owner = rank_owner(ranks_[rank]);
-    if (!run_owner_alive(owner)) return false;  // gone already, or its PID reused
+    const ProcessIdentity owner = rank_owner(ranks_[rank]);
+    if (!process_alive(owner)) return false;  // gone already, or its PID reused
     if (owner.host != rank_owner(ranks_[0]).host) {
       fd = -2;
     } else {
@@ -79,7 +79,7 @@ bool Cluster::rank_alive(int rank) {
       if (fd < 0 || process_start_time(owner.pid) != owner.start) {
         if (fd >= 0) close(fd);
         fd = -1;
-        return run_owner_alive(owner);
+        return process_alive(owner);
       }
     }
   }

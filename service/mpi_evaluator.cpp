@@ -30,7 +30,7 @@ constexpr auto kLivenessPeriod = std::chrono::milliseconds(20);
 constexpr auto kStopGrace = std::chrono::milliseconds(500);
 
 std::string rank_name(const Cluster& cluster, int rank) {
-  const RunOwner owner = rank_owner(cluster.ranks()[rank]);
+  const ProcessIdentity owner = rank_owner(cluster.ranks()[rank]);
   return fmt::format("rank {} (process {} on {})", rank, owner.pid, owner.host);
 }
 

@@ -84,7 +84,7 @@ RankIdentity this_rank(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     identity.command = fnv1a(identity.command, argv[i], std::strlen(argv[i]) + 1);
   }
-  const RunOwner self = this_process();
+  const ProcessIdentity self = this_process();
   copy_text(identity.host, self.host);
   copy_text(identity.boot, self.boot);
   identity.pid = self.pid;
@@ -95,7 +95,7 @@ RankIdentity this_rank(int argc, char** argv) {
   return identity;
 }
 
-RunOwner rank_owner(const RankIdentity& identity) {
+ProcessIdentity rank_owner(const RankIdentity& identity) {
   return {text_of(identity.host, sizeof identity.host),
           text_of(identity.boot, sizeof identity.boot), identity.pid, identity.start};
 }

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "storage/run_owner.hpp"
+#include "service/process_identity.hpp"
 
 namespace deburr {
 
@@ -24,7 +24,7 @@ struct RankIdentity {
   char host[64] = {};         // where it runs, for liveness checks and messages
   char boot[40] = {};
   std::int64_t pid = 0;
-  std::uint64_t start = 0;  // the process's start time (see RunOwner)
+  std::uint64_t start = 0;  // the process's start time (see ProcessIdentity)
   std::int32_t cores = 0;   // threads it runs for threads = 0: its OpenMP default
 };
 
@@ -32,7 +32,7 @@ struct RankIdentity {
 RankIdentity this_rank(int argc, char** argv);
 
 // The process `identity` names, for a liveness check.
-RunOwner rank_owner(const RankIdentity& identity);
+ProcessIdentity rank_owner(const RankIdentity& identity);
 
 // Why rank `rank` cannot join rank 0 (`root`), in one line; nothing if it can.
 std::optional<std::string> rank_mismatch(const RankIdentity& root, const RankIdentity& other,

@@ -8,10 +8,6 @@ namespace deburr {
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run);
 
-// Whether the process that last claimed a `running` run still exists (on
-// this machine). A run whose owner is gone was killed: resume continues it.
-bool owner_alive(const RunInfo& run);
-
 StoredIndividual best_of_generation(RunStore& store, const RunInfo& run, int gen);
 
 }  // namespace deburr

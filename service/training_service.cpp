@@ -6,7 +6,7 @@
 #include <chrono>
 
 #include "core/input_error.hpp"
-#include "service/run_lookup.hpp"
+#include "service/lease_keeper.hpp"
 #include "storage/run_recorder.hpp"
 
 namespace deburr {
@@ -19,7 +19,7 @@ const std::atomic<bool> kNeverInterrupted{false};
 // lets it: after a storage error (a full disk) the status may not be writable
 // either, and then the original error, rethrown by the caller, is the one to
 // report. The run stays resumable from its last stored generation.
-void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run,
+void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run, const Lease& lease,
                  const std::string& what) {
   try {
     recorder.finish();  // the generation in flight, if the database takes it
@@ -27,22 +27,23 @@ void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run,
     // already reported by the error being handled
   }
   try {
-    store.set_status(run, RunStatus::failed, "error: " + what);
+    store.set_status(run, RunStatus::failed, "error: " + what, lease);
   } catch (const std::exception&) {
-    // the database refuses writes: the run keeps its last status
+    // the database refuses writes, or the lease is lost: the run keeps its last status
   }
 }
 
-// Refuses to resume a run that is finished or that a live process trains.
-void check_resumable(const RunInfo& run) {
+// Refuses to resume a run that is finished, or whose stored generations
+// changed since they were restored (a holder committed one meanwhile).
+void check_resumable(const RunInfo& run, std::size_t restored) {
   if (run.status == "finished") {
     throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", run.id,
                                  run.stop_reason));
   }
-  if (run.status == "running" && owner_alive(run)) {
-    const std::string host = run.owner ? run.owner->host : this_process().host;
-    throw InputError(fmt::format("run {} is still being trained by process {} on {}", run.id,
-                                 run.pid.value_or(0), host));
+  if (static_cast<std::size_t>(run.generations) != restored) {
+    throw InputError(fmt::format(
+        "run {} stored a generation while it was being restored: another process trains it",
+        run.id));
   }
 }
 
@@ -53,7 +54,10 @@ struct Session {
   Job job;
   int threads;  // as asked for: 0 lets every rank take its own default
   Backend backend;
-  std::function<void()> claim;  // for a resumed run: claims it, or throws to refuse
+  Lease lease;
+  // For a resumed run: claims it (given how many generations were restored),
+  // or throws to refuse.
+  std::function<void(std::size_t restored)> claim;
 };
 
 TrainingSummary train_session(RunStore& store, const Session& session,
@@ -83,7 +87,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
           store.path(), session.run, stored.back().gen, e.what()));
     }
   }
-  if (session.claim) session.claim();
+  if (session.claim) session.claim(stored.size());
+  LeaseKeeper keeper(store.path(), session.run, session.lease);
   StartedRun started{session.run, session.name, &job, std::nullopt, evaluator.info};
   if (!stored.empty()) {
     started.continues_after = stored.back().gen;
@@ -96,23 +101,29 @@ TrainingSummary train_session(RunStore& store, const Session& session,
                evaluator.info.text());
   if (hooks.on_start) hooks.on_start(started);
 
-  RunRecorder recorder(store, session.run);
+  RunRecorder recorder(store, session.run, session.lease);
   std::vector<GenerationObserver*> observers = {&recorder};
   observers.insert(observers.end(), hooks.observers.begin(), hooks.observers.end());
+  auto stop_before_next = [&keeper, drain = hooks.drain] {
+    return keeper.lost() || keeper.cancel_requested() || (drain && drain->load());
+  };
   const auto start = std::chrono::steady_clock::now();
   TrainingSummary summary;
   try {
-    summary.stop_reason = trainer.run(observers, interrupt);
+    summary.stop_reason = trainer.run(observers, interrupt, stop_before_next);
     recorder.finish();
+  } catch (const LeaseLost&) {
+    throw;  // the run is another's now: nothing more is written
   } catch (const std::exception& e) {
-    mark_failed(store, recorder, session.run, e.what());
+    mark_failed(store, recorder, session.run, session.lease, e.what());
     throw;
   }
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  store.set_status(session.run,
-                   summary.interrupted() ? RunStatus::interrupted : RunStatus::finished,
-                   stop_reason_name(summary.stop_reason));
+  summary.cancelled = summary.interrupted() && keeper.cancel_requested();
+  store.set_status(
+      session.run, summary.interrupted() ? RunStatus::interrupted : RunStatus::finished,
+      summary.cancelled ? "cancelled" : stop_reason_name(summary.stop_reason), session.lease);
 
   summary.run = session.run;
   summary.name = session.name;
@@ -144,8 +155,9 @@ Session new_session(RunStore& store, const NewTraining& request) {
              job.seed, request.job_as_given, job_to_json(job).dump(),
              {},       DEBURR_VERSION,       resolved_threads(job.threads)};
   for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
-  const std::int64_t id = store.create_run(run);
-  return {id, job.name, job, job.threads, job.backend, {}};
+  Lease lease = new_lease(request.lease);
+  const std::int64_t id = store.create_run(run, lease);
+  return {id, job.name, job, job.threads, job.backend, std::move(lease), {}};
 }
 
 Session resume_session(RunStore& store, const ResumeTraining& request) {
@@ -153,11 +165,13 @@ Session resume_session(RunStore& store, const ResumeTraining& request) {
   Job job = stored_job(info);
   const int threads = request.threads.value_or(info.threads);
   const Backend backend = request.backend.value_or(job.backend);
+  Lease lease = request.held.value_or(new_lease(request.lease));
   // Checked and claimed in one transaction: of two resumes at once, one wins.
-  auto claim = [&store, id = info.id, threads] {
-    store.claim(id, resolved_threads(threads), check_resumable);
+  auto claim = [&store, id = info.id, threads, lease](std::size_t restored) {
+    store.claim(id, resolved_threads(threads), lease,
+                [restored](const RunInfo& run) { check_resumable(run, restored); });
   };
-  return {info.id, info.name, std::move(job), threads, backend, claim};
+  return {info.id, info.name, std::move(job), threads, backend, std::move(lease), claim};
 }
 
 }  // namespace
@@ -166,10 +180,12 @@ TrainingSummary train(const std::string& db_path, const TrainingRequest& request
                       const EvaluatorFactory& factory, const TrainingHooks& hooks) {
   if (const auto* fresh = std::get_if<NewTraining>(&request)) {
     check_new_job(fresh->job);
+    fresh->lease.validate();
     Database db(db_path, Database::Access::write);
     RunStore store(db);
     return train_session(store, new_session(store, *fresh), factory, hooks);
   }
+  std::get<ResumeTraining>(request).lease.validate();
   Database db(db_path, Database::Access::update);
   RunStore store(db);
   return train_session(store, resume_session(store, std::get<ResumeTraining>(request)), factory,

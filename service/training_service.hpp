@@ -17,23 +17,31 @@
 #include "optimizer/job.hpp"
 #include "optimizer/training.hpp"
 #include "service/evaluator_factory.hpp"
+#include "storage/lease.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr {
 
 // A new run of `job`. `job_as_given` is stored beside the resolved job: the
 // job file's text and the overrides, as the user wrote them.
+// The run is held by a lease with `lease` terms while it trains.
 struct NewTraining {
   Job job;
   std::string job_as_given;
+  LeaseTerms lease;
 };
 
 // Continues the run `run` (an id or a name) from its last stored generation,
 // with other threads or another backend if given (results do not change).
+// `held` is a lease the caller already holds on the run (a batch worker's
+// claim); without one, the run is claimed with a new lease of `lease` terms,
+// which a live lease of another holder refuses.
 struct ResumeTraining {
   std::string run;
   std::optional<int> threads;
   std::optional<Backend> backend;
+  LeaseTerms lease;
+  std::optional<Lease> held;
 };
 
 using TrainingRequest = std::variant<NewTraining, ResumeTraining>;
@@ -56,6 +64,9 @@ struct TrainingHooks {
   // Set (by a signal handler, say) to stop within one pass per thread; the
   // generation in flight is discarded, and the run is resumable.
   const std::atomic<bool>* interrupt = nullptr;
+  // Set to stop at the next generation boundary: the generation in flight is
+  // finished and stored first. The run is resumable.
+  const std::atomic<bool>* drain = nullptr;
 };
 
 struct TrainingSummary {
@@ -63,6 +74,7 @@ struct TrainingSummary {
   std::string name;
   std::string objective;
   StopReason stop_reason = StopReason::max_generations;
+  bool cancelled = false;                   // stopped (interrupted) because its job was cancelled
   std::optional<int> discarded_generation;  // cut short by the interrupt
   std::optional<int> last_generation;       // none: stopped before generation 0
   long evaluations = 0;
@@ -81,10 +93,12 @@ struct TrainingSummary {
 };
 
 // Trains the run `request` names in the results database at `db_path`
-// (created for a new run if missing) until a stop criterion holds or the
-// interrupt is set. Refusals (a bad job, a finished run, a run another
-// process trains) are InputError with the file unchanged, or not created; an
-// error during training marks the run failed (resumable) and is rethrown.
+// (created for a new run if missing) until a stop criterion holds, the
+// interrupt or the drain is set, or the run's job is cancelled. Refusals (a
+// bad job, a finished run, a run another process holds) are InputError with
+// the file unchanged, or not created. A lost lease is LeaseLost, with nothing
+// written after the loss. Any other error during training marks the run
+// failed (resumable) and is rethrown.
 TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
                       const EvaluatorFactory& factory, const TrainingHooks& hooks = {});
 

@@ -6,7 +6,8 @@ add_library(deburr_storage
   batch_insert.cpp
   refinement_recorder.cpp
   database.cpp
-  run_owner.cpp
+  lease.cpp
+  job_queue.cpp
   run_recorder.cpp
   run_store.cpp
 )

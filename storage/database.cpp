@@ -25,6 +25,13 @@ std::string fmt_percent(unsigned char c) {
 
 }  // namespace
 
+std::string with_now(std::string sql) {
+  for (std::size_t at = sql.find("NOW"); at != std::string::npos; at = sql.find("NOW", at)) {
+    sql.replace(at, 3, kSqlNow);
+  }
+  return sql;
+}
+
 Database::Database(const std::string& path, Access access) : path_(path) {
   namespace fs = std::filesystem;
   // SQLite takes "" and ":memory:" as temporary databases, and "file:..." as

@@ -24,6 +24,12 @@ class StorageError : public InputError {
 
 class Statement;
 
+// SQL for the current time as stored in the text columns: ISO 8601, UTC, ms.
+inline constexpr std::string_view kSqlNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+// `sql` with every NOW written as kSqlNow.
+std::string with_now(std::string sql);
+
 class Database {
  public:
   enum class Access {
@@ -46,8 +52,22 @@ class Database {
 
   // Runs `body` in one IMMEDIATE transaction: committed if it returns,
   // rolled back if it throws.
+  // Within an enclosing transaction, `body` is a part of it (a savepoint):
+  // undone if it throws, and committed or rolled back with the enclosing one.
   template <typename Body>
   void transaction(Body&& body) {
+    if (sqlite3_get_autocommit(db_) == 0) {
+      exec("SAVEPOINT part");
+      try {
+        body();
+      } catch (...) {
+        exec("ROLLBACK TO part");
+        exec("RELEASE part");
+        throw;
+      }
+      exec("RELEASE part");
+      return;
+    }
     begin();
     try {
       body();

@@ -10,8 +10,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 }  // namespace
 
-RunRecorder::RunRecorder(RunStore& store, std::int64_t run)
-    : store_(store), run_(run), writer_(&RunRecorder::write_loop, this) {}
+RunRecorder::RunRecorder(RunStore& store, std::int64_t run, Lease lease)
+    : store_(store), run_(run), lease_(std::move(lease)), writer_(&RunRecorder::write_loop, this) {}
 
 RunRecorder::~RunRecorder() { stop_writer(); }
 
@@ -40,7 +40,7 @@ void RunRecorder::write_loop() {
     const auto start = std::chrono::steady_clock::now();
     std::exception_ptr error;
     try {
-      store_.write_generation(run_, record, previous);
+      store_.write_generation(run_, record, previous, lease_);
     } catch (...) {
       error = std::current_exception();
     }
@@ -74,7 +74,8 @@ void RunRecorder::finish() {
   stop_writer();
   blocked_seconds_ += seconds_since(start);
   if (error_) std::rethrow_exception(error_);
-  if (last_gen_ && last_seconds_) store_.set_store_seconds(run_, *last_gen_, *last_seconds_);
+  if (last_gen_ && last_seconds_)
+    store_.set_store_seconds(run_, *last_gen_, *last_seconds_, lease_);
 }
 
 }  // namespace deburr

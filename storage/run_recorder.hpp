@@ -18,7 +18,8 @@ namespace deburr {
 
 class RunRecorder : public GenerationObserver {
  public:
-  RunRecorder(RunStore& store, std::int64_t run);
+  // Stores generations of `run`, which `lease` holds.
+  RunRecorder(RunStore& store, std::int64_t run, Lease lease);
   ~RunRecorder() override;  // waits for the last commit
 
   // Hands the generation to the writer (after the previous one is stored);
@@ -39,6 +40,7 @@ class RunRecorder : public GenerationObserver {
 
   RunStore& store_;
   std::int64_t run_;
+  Lease lease_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<GenerationRecord> pending_;

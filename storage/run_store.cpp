@@ -1,5 +1,7 @@
 #include "run_store.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -7,15 +9,6 @@
 namespace deburr {
 
 namespace {
-
-constexpr std::string_view kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
-
-std::string with_now(std::string sql) {
-  for (std::size_t at = sql.find("NOW"); at != std::string::npos; at = sql.find("NOW", at)) {
-    sql.replace(at, 3, kNow);
-  }
-  return sql;
-}
 
 // The gene columns g1 .. g34 of the individuals table, comma separated.
 std::string gene_columns() {
@@ -107,7 +100,10 @@ std::string run_select(int version) {
       "FROM generations g WHERE g.run_id = r.id ORDER BY g.best DESC, g.gen LIMIT 1))";
   return std::string(kRunColumns) + (version >= 3 ? ", r.objective" : ", 'paper'") +
          (version >= 3 ? ", (SELECT avg(x.removed_frac)" + of_best : std::string(", NULL")) +
-         ", (SELECT max(x.max_burr_left)" + of_best + (version >= 4 ? ", r.owner" : ", NULL");
+         ", (SELECT max(x.max_burr_left)" + of_best +
+         (version >= 5
+              ? fmt::format(", r.owner, r.lease_expires - {0}, {0} - r.heartbeat_at", kEpochNow)
+              : std::string(", NULL, NULL, NULL"));
 }
 
 }  // namespace
@@ -136,14 +132,15 @@ std::string_view run_status_name(RunStatus status) {
   return "?";
 }
 
-std::int64_t RunStore::create_run(const NewRun& run) {
+std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
   std::int64_t id = 0;
   db_.transaction([&] {
-    Statement insert = db_.prepare(with_now(
+    Statement insert = db_.prepare(with_now(fmt::format(
         "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, status, "
-        "program_version, threads, pid, owner, objective, started_at, updated_at) "
-        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, ?, NOW, NOW) RETURNING id"));
-    const RunOwner owner = this_process();
+        "program_version, threads, pid, owner, objective, started_at, updated_at, "
+        "lease_expires, heartbeat_at) "
+        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, ?, NOW, NOW, {0} + ?, {0}) RETURNING id",
+        kEpochNow)));
     insert.bind(1, run.name)
         .bind(2, run.optimizer)
         .bind(3, static_cast<std::int64_t>(run.seed))
@@ -152,9 +149,10 @@ std::int64_t RunStore::create_run(const NewRun& run) {
         .bind(6, nlohmann::json(run.case_names).dump())
         .bind(7, run.program_version)
         .bind(8, run.threads)
-        .bind(9, owner.pid)
-        .bind(10, run_owner_text(owner))
-        .bind(11, run.objective);
+        .bind(9, static_cast<std::int64_t>(getpid()))
+        .bind(10, lease.owner)
+        .bind(11, run.objective)
+        .bind(12, lease.terms.timeout_seconds);
     insert.step();
     id = insert.column_int(0);
     insert.step();
@@ -177,28 +175,74 @@ std::int64_t RunStore::create_run(const NewRun& run) {
   return id;
 }
 
-void RunStore::claim(std::int64_t run, int threads,
+void RunStore::claim(std::int64_t run, int threads, const Lease& lease,
                      const std::function<void(const RunInfo&)>& check) {
   db_.transaction([&] {
-    check(find_run(std::to_string(run)));
-    const RunOwner owner = this_process();
-    db_.prepare(with_now("UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
-                         "threads = ?, pid = ?, owner = ?, updated_at = NOW WHERE id = ?"))
+    const RunInfo info = find_run(std::to_string(run));
+    if (info.lease_held() && info.lease_owner != lease.owner) {
+      throw InputError(fmt::format(
+          "run {} is being trained by {} (its last heartbeat {:.0f} s ago; the lease expires in "
+          "{:.0f} s unless renewed)",
+          run, info.lease_owner, info.heartbeat_age.value_or(0), *info.lease_left));
+    }
+    check(info);
+    db_.prepare(with_now(fmt::format(
+                    "UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
+                    "threads = ?, pid = ?, owner = ?, lease_expires = {0} + ?, "
+                    "heartbeat_at = {0}, updated_at = NOW WHERE id = ?",
+                    kEpochNow)))
         .bind(1, threads)
-        .bind(2, owner.pid)
-        .bind(3, run_owner_text(owner))
-        .bind(4, run)
+        .bind(2, static_cast<std::int64_t>(getpid()))
+        .bind(3, lease.owner)
+        .bind(4, lease.terms.timeout_seconds)
+        .bind(5, run)
         .run();
   });
 }
 
-void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view stop_reason) {
+RunStore::Renewal RunStore::renew(std::int64_t run, const Lease& lease) {
+  Renewal renewal;
   db_.transaction([&] {
+    Statement update = db_.prepare(fmt::format(
+        "UPDATE runs SET lease_expires = {0} + ?, heartbeat_at = {0} "
+        "WHERE id = ? AND owner = ? AND status = 'running' AND lease_expires > {0} "
+        "RETURNING (SELECT coalesce(max(cancel_requested), 0) FROM jobs WHERE run_id = runs.id)",
+        kEpochNow));
+    update.bind(1, lease.terms.timeout_seconds).bind(2, run).bind(3, lease.owner);
+    if (update.step()) renewal = {true, update.column_int(0) != 0};
+    while (update.step()) {
+    }
+  });
+  return renewal;
+}
+
+void RunStore::check_held(std::int64_t run, const Lease& lease) {
+  Statement& held =
+      cached(check_held_, fmt::format("SELECT count(*) FROM runs WHERE id = ? AND owner = ? AND "
+                                      "status = 'running' AND lease_expires > {}",
+                                      kEpochNow));
+  held.bind(1, run).bind(2, lease.owner);
+  held.step();
+  const bool holds = held.column_int(0) > 0;
+  held.reset();
+  if (!holds) {
+    throw LeaseLost(fmt::format(
+        "run {} in '{}': this process lost its lease on the run (it was not renewed within {} s: "
+        "the process was paused or cut off), and another process may be training it now, so "
+        "this one stops and writes nothing more",
+        run, db_.path(), lease.terms.timeout_seconds));
+  }
+}
+
+void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view stop_reason,
+                          const Lease& lease) {
+  db_.transaction([&] {
+    check_held(run, lease);
     Statement update = db_.prepare(
         with_now(status == RunStatus::running
                      ? "UPDATE runs SET status = ?, stop_reason = ?, updated_at = NOW WHERE id = ?"
                      : "UPDATE runs SET status = ?, stop_reason = ?, pid = NULL, owner = NULL, "
-                       "updated_at = NOW, "
+                       "lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
                        "ended_at = NOW WHERE id = ?"));
     update.bind(1, run_status_name(status));
     if (stop_reason.empty()) {
@@ -216,10 +260,11 @@ Statement& RunStore::cached(std::optional<Statement>& slot, std::string_view sql
 }
 
 void RunStore::write_generation(std::int64_t run, const GenerationRecord& record,
-                                std::optional<double> previous_store_seconds) {
+                                std::optional<double> previous_store_seconds, const Lease& lease) {
   const int n = static_cast<int>(record.population.size());
   const int cases = n > 0 ? static_cast<int>(record.results.size()) / n : 0;
   db_.transaction([&] {
+    check_held(run, lease);
     if (previous_store_seconds && record.generation > 0) {
       update_store_seconds(run, record.generation - 1, *previous_store_seconds);
     }
@@ -297,8 +342,11 @@ void RunStore::update_store_seconds(std::int64_t run, int gen, double seconds) {
       .run();
 }
 
-void RunStore::set_store_seconds(std::int64_t run, int gen, double seconds) {
-  db_.transaction([&] { update_store_seconds(run, gen, seconds); });
+void RunStore::set_store_seconds(std::int64_t run, int gen, double seconds, const Lease& lease) {
+  db_.transaction([&] {
+    check_held(run, lease);
+    update_store_seconds(run, gen, seconds);
+  });
 }
 
 RunInfo RunStore::read_run(Statement& row) {
@@ -334,7 +382,9 @@ RunInfo RunStore::read_run(Statement& row) {
     info.best_removed_frac = row.column_is_null(19) ? std::nan("") : row.column_double(19);
     info.best_max_burr_left = row.column_double(20);
   }
-  if (!row.column_is_null(21)) info.owner = parse_run_owner(row.column_text(21));
+  if (!row.column_is_null(21)) info.lease_owner = row.column_text(21);
+  if (!row.column_is_null(22)) info.lease_left = row.column_double(22);
+  if (!row.column_is_null(23)) info.heartbeat_age = row.column_double(23);
   return info;
 }
 

@@ -15,7 +15,7 @@
 #include "optimizer/job.hpp"
 #include "storage/batch_insert.hpp"
 #include "storage/database.hpp"
-#include "storage/run_owner.hpp"
+#include "storage/lease.hpp"
 
 namespace deburr {
 
@@ -44,14 +44,20 @@ struct RunInfo {
   std::uint64_t seed = 0;
   int threads = 0;
   std::optional<std::int64_t> pid;  // the process writing the run, while running
-  // That process named beyond its PID (files of schema < 4 know only the PID).
-  std::optional<RunOwner> owner;
+  // The lease on a running run: its holder's token, the seconds until it
+  // expires (negative once expired; none when no lease was ever given, as in
+  // files of schema < 5) and since the holder's last heartbeat.
+  std::string lease_owner;
+  std::optional<double> lease_left, heartbeat_age;
   int generations = 0;         // stored generations
   std::optional<double> best;  // best fitness over them
   // The best individual's burr removed (mean over cases; NaN where a file of
   // schema < 3 does not know it) and max burr left [m], once there is one.
   std::optional<double> best_removed_frac, best_max_burr_left;
   long evaluations = 0;
+
+  // Whether a live lease holds the run: only its holder may write to it.
+  bool lease_held() const { return status == "running" && lease_left && *lease_left > 0; }
 };
 
 struct GenerationSummary {
@@ -116,24 +122,41 @@ class RunStore {
 
   const std::string& path() const { return db_.path(); }
 
-  // Adds a run with status running, owned by this process; returns its id.
-  std::int64_t create_run(const NewRun& run);
+  // Adds a run with status running, held by `lease`; returns its id.
+  std::int64_t create_run(const NewRun& run, const Lease& lease);
 
-  // Marks a run running again, owned by this process, with `threads`, in one
-  // write transaction that first reads the run and passes it to `check`,
-  // which throws to refuse; so two processes cannot both claim a run.
-  void claim(std::int64_t run, int threads, const std::function<void(const RunInfo&)>& check);
+  // Marks a run running again, held by `lease`, with `threads`, in one write
+  // transaction that first reads the run and passes it to `check`, which
+  // throws to refuse; so two processes cannot both claim a run. A run whose
+  // lease another holder still holds is refused (InputError) before `check`.
+  void claim(std::int64_t run, int threads, const Lease& lease,
+             const std::function<void(const RunInfo&)>& check);
 
-  // Sets the status (and, unless running, the end time and stop reason).
-  void set_status(std::int64_t run, RunStatus status, std::string_view stop_reason = {});
+  // Renews the lease its holder has on a run for another timeout. Not held
+  // (expired, or taken over): the holder must stop. The answer also tells
+  // whether the run's queued job was asked to be cancelled.
+  struct Renewal {
+    bool held = false;
+    bool cancel_requested = false;
+  };
+  Renewal renew(std::int64_t run, const Lease& lease);
 
-  // Stores one generation in one transaction, together with how long the
-  // previous generation took to store (`previous_store_seconds`).
+  // Sets the status of a run `lease` holds (and, unless running, the end
+  // time and stop reason, and releases the lease). Throws LeaseLost when
+  // the lease is not held any more, changing nothing.
+  void set_status(std::int64_t run, RunStatus status, std::string_view stop_reason,
+                  const Lease& lease);
+
+  // Stores one generation of a run `lease` holds in one transaction, together
+  // with how long the previous generation took to store
+  // (`previous_store_seconds`). Throws LeaseLost, storing nothing, when the
+  // lease is not held any more.
   void write_generation(std::int64_t run, const GenerationRecord& record,
-                        std::optional<double> previous_store_seconds);
+                        std::optional<double> previous_store_seconds, const Lease& lease);
 
-  // Records how long generation `gen` took to store.
-  void set_store_seconds(std::int64_t run, int gen, double seconds);
+  // Records how long generation `gen` of a run `lease` holds took to store
+  // (nothing once the lease is lost).
+  void set_store_seconds(std::int64_t run, int gen, double seconds, const Lease& lease);
 
   std::vector<RunInfo> runs();
 
@@ -173,6 +196,8 @@ class RunStore {
 
  private:
   RunInfo read_run(Statement& row);
+  // Throws LeaseLost unless `lease` holds `run`; called first in a transaction.
+  void check_held(std::int64_t run, const Lease& lease);
   void update_store_seconds(std::int64_t run, int gen, double seconds);
   // A statement prepared once and reused: storing a generation runs the same
   // few statements every time.
@@ -183,7 +208,7 @@ class RunStore {
   BatchInsert& individuals_batch();
   BatchInsert& results_batch();
 
-  std::optional<Statement> insert_generation_, update_store_seconds_;
+  std::optional<Statement> insert_generation_, update_store_seconds_, check_held_;
   std::optional<BatchInsert> individuals_batch_, results_batch_;
 };
 

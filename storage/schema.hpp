@@ -7,7 +7,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 4> kMigrations = {
+inline constexpr std::array<std::string_view, 5> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -216,6 +216,32 @@ CREATE TABLE results_v4 (
 INSERT INTO results_v4 SELECT * FROM results;
 DROP TABLE results;
 ALTER TABLE results_v4 RENAME TO results;
+)sql",
+    // Version 5: leases instead of process checks (a running run's owner is
+    // now its lease holder's token, held until lease_expires), and the job
+    // queue that batch workers take jobs from. An owner of an earlier schema
+    // holds no lease: its run can be taken over at once.
+    R"sql(
+ALTER TABLE runs ADD COLUMN lease_expires REAL;
+ALTER TABLE runs ADD COLUMN heartbeat_at REAL;
+CREATE TABLE jobs (
+  id               INTEGER PRIMARY KEY,
+  name             TEXT    NOT NULL,
+  priority         INTEGER NOT NULL DEFAULT 0,
+  job_given        TEXT    NOT NULL,
+  job_resolved     TEXT    NOT NULL,
+  state            TEXT    NOT NULL
+                   CHECK (state IN ('queued', 'running', 'finished', 'failed', 'cancelled')),
+  reason           TEXT,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  run_id           INTEGER REFERENCES runs (id) ON DELETE SET NULL,
+  attempts         INTEGER NOT NULL DEFAULT 0,
+  submitted_at     TEXT    NOT NULL,
+  started_at       TEXT,
+  ended_at         TEXT
+);
+CREATE INDEX jobs_by_turn ON jobs (state, priority DESC, id);
+CREATE INDEX jobs_by_run ON jobs (run_id);
 )sql",
 };
 

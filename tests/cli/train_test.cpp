@@ -11,7 +11,6 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "storage/run_owner.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
@@ -30,9 +29,16 @@ class Train : public test::TempDirTest {
   std::string db(const std::string& name) { return dir + "/" + name; }
 
   // A small job: 10 generations of 20.
+  // Held with a short lease, so that a killed run can be resumed soon.
   std::vector<std::string> small_job(const std::string& path) {
-    return {"train",         "--db", path,           "--seed", "5",
-            "--generations", "10",   "--population", "20",     "--quiet"};
+    return {"train", "--db",         path, "--seed",      "5",   "--generations",
+            "10",    "--population", "20", "--heartbeat", "0.1", "--lease-timeout",
+            "0.5",   "--quiet"};
+  }
+
+  // Waits for the short lease of a killed process to expire.
+  static void wait_out_short_lease() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
   }
 
   // Waits until `query` on `path` returns a number >= `at_least`.
@@ -147,8 +153,9 @@ TEST_F(Train, TwoTrainingsCreatingOneFileAtOnceBothSucceed) {
 // Two resumes of one killed run at the same moment: one trains it, the
 // other is refused with one line, and the run ends as if never stopped.
 TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
-  const std::vector<std::string> job = {"train", "--db",         db("r.db"), "--generations",
-                                        "60",    "--population", "30",       "--quiet"};
+  const std::vector<std::string> job = {
+      "train", "--db",        db("r.db"), "--generations",   "60",  "--population",
+      "30",    "--heartbeat", "0.1",      "--lease-timeout", "0.5", "--quiet"};
   std::vector<std::string> reference_job = job;
   reference_job[2] = db("reference.db");
   ASSERT_EQ(run_deburr(reference_job).status, 0);
@@ -156,12 +163,14 @@ TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
   wait_for(db("r.db"), "SELECT count(*) FROM generations", 2);
   kill(first.pid, SIGKILL);
   test::wait_deburr(first);
-  // Stored as running, but its process is gone: runs says so.
+  wait_out_short_lease();
+  // Stored as running, but its lease expired: runs says so.
   const nlohmann::json listed =
       nlohmann::json::parse(run_deburr({"runs", "--db", db("r.db"), "--json"}).out);
   EXPECT_EQ(listed[0]["status"], "running");
-  EXPECT_EQ(listed[0]["owner_alive"], false);
-  EXPECT_NE(run_deburr({"runs", "--db", db("r.db")}).out.find(" killed "), std::string::npos);
+  EXPECT_EQ(listed[0]["lease"]["held"], false);
+  EXPECT_LT(listed[0]["lease"]["expires_in"].get<double>(), 0);
+  EXPECT_NE(run_deburr({"runs", "--db", db("r.db")}).out.find(" stale "), std::string::npos);
 
   const std::vector<std::string> resume = {"resume", "1", "--db", db("r.db"), "--quiet"};
   test::Background a = test::start_deburr(resume), b = test::start_deburr(resume);
@@ -170,26 +179,26 @@ TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
   const test::CommandResult& refused = ra.status == 0 ? rb : ra;
   EXPECT_EQ(refused.status, 2) << refused.err;
   EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
-  EXPECT_NE(refused.err.find("is still being trained by process"), std::string::npos)
-      << refused.err;
+  EXPECT_NE(refused.err.find("is being trained by"), std::string::npos) << refused.err;
   EXPECT_EQ(test::run_content(db("r.db"), 1), test::run_content(db("reference.db"), 1));
 }
 
-TEST_F(Train, ARunWhosePidWasReusedShowsAsKilledAndResumes) {
+// Leases, not process checks: a killed run is held until its lease expires,
+// however soon after the kill the resume comes.
+TEST_F(Train, AKilledRunIsRefusedUntilItsLeaseExpires) {
   const std::vector<std::string> job = {"train", "--db",         db("r.db"), "--generations",
                                         "60",    "--population", "30",       "--quiet"};
   test::Background first = test::start_deburr(job);
   wait_for(db("r.db"), "SELECT count(*) FROM generations", 2);
   kill(first.pid, SIGKILL);
   test::wait_deburr(first);
-  // The killed owner's PID now names a live process (init, PID 1) started at
-  // another time: a PID alone would say the run is still being trained.
-  RunOwner reused = this_process();
-  reused.pid = 1;
-  reused.start = 12345;
-  test::sql_exec(db("r.db"), "UPDATE runs SET pid = 1, owner = '" + run_owner_text(reused) + "'");
-  ASSERT_EQ(test::sql_value(db("r.db"), "SELECT pid FROM runs"), "1");
-  EXPECT_NE(run_deburr({"runs", "--db", db("r.db")}).out.find(" killed "), std::string::npos);
+  const test::CommandResult early = run_deburr({"resume", "1", "--db", db("r.db"), "--quiet"});
+  EXPECT_EQ(early.status, 2);
+  EXPECT_EQ(count_lines(early.err), 1) << early.err;
+  EXPECT_NE(early.err.find("run 1 is being trained by"), std::string::npos) << early.err;
+  EXPECT_NE(early.err.find(":" + std::to_string(first.pid) + ":"), std::string::npos) << early.err;
+  // As if the 30 s had passed.
+  test::sql_exec(db("r.db"), "UPDATE runs SET lease_expires = lease_expires - 60");
   const test::CommandResult resumed = run_deburr({"resume", "1", "--db", db("r.db"), "--quiet"});
   EXPECT_EQ(resumed.status, 0) << resumed.err;
 }
@@ -222,6 +231,7 @@ TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
     }
     kill(process.pid, SIGKILL);
     test::wait_deburr(process);
+    wait_out_short_lease();
     if (!std::filesystem::exists(path)) continue;  // killed before it made the file
     EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok") << point.what;
     // Killed while the schema or the run was being created: there is nothing
@@ -262,7 +272,8 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
     const std::string path = db("commit-" + std::to_string(attempt) + ".db");
     const std::string wal = path + "-wal";
     test::Background process =
-        test::start_deburr({"train", "--config", job, "--db", path, "--quiet"});
+        test::start_deburr({"train", "--config", job, "--db", path, "--heartbeat", "0.1",
+                            "--lease-timeout", "0.5", "--quiet"});
     // The run stored first, so that the commit killed is a generation's,
     // later ones on later attempts.
     wait_for(path, "SELECT count(*) FROM runs", 1);
@@ -276,6 +287,7 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
     }
     kill(process.pid, SIGKILL);
     test::wait_deburr(process);
+    wait_out_short_lease();
     EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
     test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
     ASSERT_EQ(resumed.status, 0) << resumed.err;
@@ -469,10 +481,12 @@ TEST_F(Train, CmaesKilledAndResumedEqualsAnUninterruptedRun) {
   ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("ref.db"), "--quiet"}).status, 0);
   const std::string path = db("killed.db");
   test::Background process =
-      test::start_deburr({"train", "--config", job, "--db", path, "--quiet"});
+      test::start_deburr({"train", "--config", job, "--db", path, "--heartbeat", "0.1",
+                          "--lease-timeout", "0.5", "--quiet"});
   wait_for(path, "SELECT count(*) FROM generations", 10);
   kill(process.pid, SIGKILL);
   test::wait_deburr(process);
+  wait_out_short_lease();
   ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
   EXPECT_EQ(test::run_content(path, 1), test::run_content(db("ref.db"), 1));
   EXPECT_EQ(test::sql_value(path, "SELECT optimizer FROM runs"), "cmaes");

@@ -44,7 +44,7 @@ TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
   { Database db(path, Database::Access::write); }
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
   EXPECT_EQ(test::sql_value(path, "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "6");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "7");
   // Opening again keeps it as it is.
   { Database db(path, Database::Access::write); }
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
@@ -162,13 +162,13 @@ TEST_F(DatabaseFiles, ALockHeldByAnotherProcessIsReportedNotHung) {
   Database db(path, Database::Access::write);
   RunStore store(db);
   std::string error = storage_error([&] {
-    store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1});
+    store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1}, new_lease({}));
   });
   EXPECT_NE(error.find("locked by another process"), std::string::npos) << error;
   sqlite3_exec(holder, "ROLLBACK", nullptr, nullptr, nullptr);
   sqlite3_close(holder);
   // Free again, it works.
-  EXPECT_GT(store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1}), 0);
+  EXPECT_GT(store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1}, new_lease({})), 0);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
-// RunStore and RunOwner: what a run's owner is, and results that round-trip.
+// RunStore: the lease on a run, and results that round-trip.
 #include "storage/run_store.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
@@ -15,53 +17,95 @@ namespace {
 
 class Store : public test::TempDirTest {};
 
-TEST(RunOwner, ThisProcessIsAliveAndAReusedPidIsNot) {
-  const RunOwner me = this_process();
-  EXPECT_EQ(me.pid, getpid());
-  EXPECT_GT(me.start, 0u);
-  EXPECT_FALSE(me.boot.empty());
-  EXPECT_TRUE(run_owner_alive(me));
-  EXPECT_EQ(parse_run_owner(run_owner_text(me)), me);
+// Lease terms other processes can outlive in a test: 0.2 s without a renewal.
+const LeaseTerms kShortLease{0.05, 0.2};
 
-  RunOwner reused = me;  // the same PID, given to a process started later
-  reused.start = me.start - 1;
-  EXPECT_FALSE(run_owner_alive(reused));
-  RunOwner rebooted = me;
-  rebooted.boot = "another boot";
-  EXPECT_FALSE(run_owner_alive(rebooted));
-  RunOwner none = me;
-  none.pid = 0;
-  EXPECT_FALSE(run_owner_alive(none));
-  RunOwner elsewhere = reused;  // cannot be checked from here
-  elsewhere.host = me.host + "-other";
-  EXPECT_TRUE(run_owner_alive(elsewhere));
-}
-
-TEST(RunOwner, TextThatIsNotAnOwnerReadsAsNone) {
-  for (const char* text : {"", "12", "{}", "{\"host\": 1}", "[1, 2]", "not json"}) {
-    EXPECT_FALSE(parse_run_owner(text)) << text;
-  }
-}
-
-TEST_F(Store, ARunIsOwnedByThisProcessUntilItEnds) {
+TEST_F(Store, ARunIsHeldByItsLeaseUntilItEnds) {
   Database db(dir + "/owner.db", Database::Access::write);
   RunStore store(db);
-  const std::int64_t id = store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1});
+  const Lease lease = new_lease({});
+  const std::int64_t id =
+      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
   RunInfo run = store.find_run(std::to_string(id));
-  ASSERT_TRUE(run.owner);
-  EXPECT_EQ(*run.owner, this_process());
-  store.set_status(id, RunStatus::interrupted, "interrupted");
+  EXPECT_EQ(run.lease_owner, lease.owner);
+  EXPECT_TRUE(run.lease_held());
+  EXPECT_NEAR(*run.lease_left, 30, 1);
+  EXPECT_NEAR(*run.heartbeat_age, 0, 1);
+  store.set_status(id, RunStatus::interrupted, "interrupted", lease);
   run = store.find_run(std::to_string(id));
-  EXPECT_FALSE(run.owner);
+  EXPECT_EQ(run.lease_owner, "");
+  EXPECT_FALSE(run.lease_held());
   EXPECT_FALSE(run.pid);
-  store.claim(id, 2, [](const RunInfo&) {});
-  EXPECT_EQ(store.find_run(std::to_string(id)).owner, this_process());
+  const Lease next = new_lease({});
+  EXPECT_NE(next.owner, lease.owner);
+  store.claim(id, 2, next, [](const RunInfo&) {});
+  EXPECT_EQ(store.find_run(std::to_string(id)).lease_owner, next.owner);
+  EXPECT_TRUE(store.renew(id, next).held);
+  EXPECT_FALSE(store.renew(id, lease).held);  // the old holder holds nothing
+}
+
+TEST_F(Store, AnOwnerTokenNamesTheHostThePidAndARandomPart) {
+  const Lease lease = new_lease({});
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  EXPECT_EQ(lease.owner.rfind(std::string(host) + ":" + std::to_string(getpid()) + ":", 0), 0u)
+      << lease.owner;
+  EXPECT_EQ(lease.owner.size() - lease.owner.rfind(':') - 1, 16u) << lease.owner;
+}
+
+TEST_F(Store, ALiveLeaseRefusesAClaimAndAnExpiredOneIsTakenOver) {
+  Database db(dir + "/lease.db", Database::Access::write);
+  RunStore store(db);
+  const Lease first = new_lease(kShortLease);
+  const std::int64_t id =
+      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, first);
+  const Lease second = new_lease(kShortLease);
+  try {
+    store.claim(id, 1, second, [](const RunInfo&) {});
+    ADD_FAILURE() << "a claim of a held run passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is being trained by " + first.owner), std::string::npos)
+        << e.what();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(store.find_run(std::to_string(id)).lease_held());
+  EXPECT_FALSE(store.renew(id, first).held);  // an expired lease is never renewed
+  store.claim(id, 1, second, [](const RunInfo&) {});
+  EXPECT_EQ(store.find_run(std::to_string(id)).lease_owner, second.owner);
+}
+
+// Fencing: a holder whose lease expired writes nothing, even before another
+// takes the run over, and its status change is refused too.
+TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
+  Database db(dir + "/fence.db", Database::Access::write);
+  RunStore store(db);
+  const Lease lease = new_lease(kShortLease);
+  const std::int64_t id =
+      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
+  GenerationRecord record;
+  record.population = {Genes{}};
+  record.carried_from = {-1};
+  record.results = {EvaluationResult{}};
+  record.fitness = {0};
+  record.evaluated = record.evaluations = 1;
+  record.optimizer_state = nlohmann::json::object();
+  store.write_generation(id, record, std::nullopt, lease);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ++record.generation;
+  EXPECT_THROW(store.write_generation(id, record, std::nullopt, lease), LeaseLost);
+  EXPECT_THROW(store.set_store_seconds(id, 0, 1.0, lease), LeaseLost);
+  EXPECT_THROW(store.set_status(id, RunStatus::finished, "max_generations", lease), LeaseLost);
+  EXPECT_EQ(store.generations(id).size(), 1u);
+  EXPECT_EQ(store.find_run(std::to_string(id)).status, "running");
+  EXPECT_FALSE(store.generations(id)[0].store_seconds);
 }
 
 TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
   Database db(dir + "/failure.db", Database::Access::write);
   RunStore store(db);
-  const std::int64_t id = store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1});
+  const Lease lease = new_lease({});
+  const std::int64_t id =
+      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
   GenerationRecord record;
   record.population = {Genes{}};
   record.carried_from = {-1};
@@ -73,7 +117,7 @@ TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
   record.fitness = {0};
   record.evaluated = record.evaluations = 1;
   record.optimizer_state = nlohmann::json::object();
-  store.write_generation(id, record, std::nullopt);
+  store.write_generation(id, record, std::nullopt, lease);
   const GenerationRecord back = store.load_generation(id, 0, 1);
   ASSERT_EQ(back.results.size(), 1u);
   EXPECT_EQ(back.results[0].fail_reason, FailReason::non_finite);

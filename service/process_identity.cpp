@@ -1,10 +1,9 @@
-#include "run_owner.hpp"
+#include "process_identity.hpp"
 
 #include <unistd.h>
 
 #include <fstream>
 #include <iterator>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace deburr {
@@ -43,36 +42,19 @@ std::optional<std::uint64_t> process_start_time(std::int64_t pid) {
   return start;
 }
 
-RunOwner this_process() {
-  RunOwner owner;
-  owner.host = host_name();
-  owner.boot = first_line("/proc/sys/kernel/random/boot_id");
-  owner.pid = getpid();
-  owner.start = process_start_time(owner.pid).value_or(0);
-  return owner;
+ProcessIdentity this_process() {
+  ProcessIdentity process;
+  process.host = host_name();
+  process.boot = first_line("/proc/sys/kernel/random/boot_id");
+  process.pid = getpid();
+  process.start = process_start_time(process.pid).value_or(0);
+  return process;
 }
 
-std::string run_owner_text(const RunOwner& owner) {
-  return nlohmann::json{
-      {"host", owner.host}, {"boot", owner.boot}, {"pid", owner.pid}, {"start", owner.start}}
-      .dump();
-}
-
-std::optional<RunOwner> parse_run_owner(std::string_view text) {
-  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
-  if (!json.is_object()) return std::nullopt;
-  try {
-    return RunOwner{json.at("host").get<std::string>(), json.at("boot").get<std::string>(),
-                    json.at("pid").get<std::int64_t>(), json.at("start").get<std::uint64_t>()};
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
-}
-
-bool run_owner_alive(const RunOwner& owner) {
-  if (owner.host != host_name()) return true;
-  if (owner.boot != first_line("/proc/sys/kernel/random/boot_id")) return false;
-  return process_start_time(owner.pid) == owner.start;
+bool process_alive(const ProcessIdentity& process) {
+  if (process.host != host_name()) return true;
+  if (process.boot != first_line("/proc/sys/kernel/random/boot_id")) return false;
+  return process_start_time(process.pid) == process.start;
 }
 
 }  // namespace deburr

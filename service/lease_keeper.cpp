@@ -1,0 +1,54 @@
+#include "lease_keeper.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <optional>
+
+#include "storage/run_store.hpp"
+
+namespace deburr {
+
+LeaseKeeper::LeaseKeeper(std::string db_path, std::int64_t run, Lease lease)
+    : db_path_(std::move(db_path)),
+      run_(run),
+      lease_(std::move(lease)),
+      thread_(&LeaseKeeper::beat, this) {}
+
+LeaseKeeper::~LeaseKeeper() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  stop_changed_.notify_all();
+  thread_.join();
+}
+
+void LeaseKeeper::beat() {
+  const auto period = std::chrono::duration<double>(lease_.terms.heartbeat_seconds);
+  std::optional<Database> db;
+  std::optional<RunStore> store;
+  std::unique_lock lock(mutex_);
+  while (!stop_changed_.wait_for(lock, period, [&] { return stopping_; })) {
+    lock.unlock();
+    try {
+      if (!db) {
+        db.emplace(db_path_, Database::Access::update);
+        store.emplace(*db);
+      }
+      const RunStore::Renewal renewal = store->renew(run_, lease_);
+      if (renewal.cancel_requested) cancel_requested_.store(true);
+      if (!renewal.held) {
+        lost_.store(true);
+        return;
+      }
+    } catch (const std::exception& e) {
+      // A busy or failing database: the next beat tries again, and if the
+      // lease expires meanwhile, the next commit is refused.
+      spdlog::warn("run {}: renewing the lease failed ({}); trying again", run_, e.what());
+    }
+    lock.lock();
+  }
+}
+
+}  // namespace deburr

@@ -1,0 +1,206 @@
+#include "job_queue.hpp"
+
+#include <fmt/format.h>
+
+namespace deburr {
+
+namespace {
+
+// The condition of a running job whose worker is gone: its run's lease
+// expired, was released, or was never given (a file of an earlier schema).
+const std::string kWorkerGone = fmt::format(
+    "(r.id IS NULL OR r.status <> 'running' OR r.lease_expires IS NULL OR r.lease_expires <= {})",
+    kEpochNow);
+
+}  // namespace
+
+std::string_view job_state_name(JobState state) {
+  switch (state) {
+    case JobState::queued:
+      return "queued";
+    case JobState::running:
+      return "running";
+    case JobState::finished:
+      return "finished";
+    case JobState::failed:
+      return "failed";
+    case JobState::cancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
+std::vector<std::int64_t> JobQueue::submit(std::span<const NewJob> jobs) {
+  std::vector<std::int64_t> ids;
+  db_.transaction([&] {
+    Statement insert = db_.prepare(
+        with_now("INSERT INTO jobs (name, priority, job_given, job_resolved, state, submitted_at) "
+                 "VALUES (?, ?, ?, ?, 'queued', NOW) RETURNING id"));
+    for (const NewJob& job : jobs) {
+      insert.bind(1, job.name)
+          .bind(2, job.priority)
+          .bind(3, job.job_given)
+          .bind(4, job.job_resolved);
+      insert.step();
+      ids.push_back(insert.column_int(0));
+      insert.reset();
+    }
+  });
+  return ids;
+}
+
+void JobQueue::set_state(std::int64_t job, JobState state, std::string_view reason) {
+  const bool ended = state != JobState::queued && state != JobState::running;
+  Statement update = db_.prepare(with_now(std::string("UPDATE jobs SET state = ?, reason = ?") +
+                                          (ended ? ", ended_at = NOW" : "") + " WHERE id = ?"));
+  update.bind(1, job_state_name(state));
+  if (reason.empty()) {
+    update.bind(2, std::nullopt);
+  } else {
+    update.bind(2, reason);
+  }
+  update.bind(3, job).run();
+}
+
+void JobQueue::stop_abandoned_run(std::int64_t run) {
+  db_.prepare(with_now(fmt::format(
+                  "UPDATE runs SET status = 'interrupted', stop_reason = 'cancelled', pid = NULL, "
+                  "owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
+                  "ended_at = NOW WHERE id = ? AND status = 'running' AND "
+                  "(lease_expires IS NULL OR lease_expires <= {})",
+                  kEpochNow)))
+      .bind(1, run)
+      .run();
+}
+
+std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, int threads,
+                                               const RunMaker& make_run) {
+  std::optional<ClaimedJob> claimed;
+  db_.transaction([&] {
+    Statement next = db_.prepare(
+        "SELECT j.id, j.name, j.job_given, j.job_resolved, j.state, j.cancel_requested, "
+        "j.attempts, r.id, r.status, r.owner FROM jobs j LEFT JOIN runs r ON r.id = j.run_id "
+        "WHERE j.state = 'queued' OR (j.state = 'running' AND " +
+        kWorkerGone + ") ORDER BY j.priority DESC, j.id LIMIT 1");
+    while (!claimed && next.step()) {
+      const std::int64_t id = next.column_int(0);
+      const std::string name = next.column_text(1);
+      const std::string given = next.column_text(2), resolved = next.column_text(3);
+      const bool was_running = next.column_text(4) == "running";
+      const bool cancel_requested = next.column_int(5) != 0;
+      const int attempts = static_cast<int>(next.column_int(6)) + 1;
+      const std::optional<std::int64_t> run =
+          next.column_is_null(7) ? std::nullopt : std::optional(next.column_int(7));
+      const std::string run_status = run ? next.column_text(8) : "";
+      const std::string previous = next.column_is_null(9) ? "" : next.column_text(9);
+      next.reset();
+      if (was_running && cancel_requested) {
+        if (run) stop_abandoned_run(*run);
+        set_state(id, JobState::cancelled, "cancelled after its worker was gone");
+        continue;
+      }
+      if (run_status == "finished") {  // its worker ended before it could say so
+        set_state(id, JobState::finished, {});
+        continue;
+      }
+      std::int64_t run_id = 0;
+      try {
+        if (run) {
+          runs_.claim(*run, threads, lease, [](const RunInfo&) {});
+          run_id = *run;
+        } else {
+          run_id = runs_.create_run(make_run(name, resolved, given), lease);
+        }
+      } catch (const InputError& e) {
+        set_state(id, JobState::failed, e.what());
+        continue;
+      }
+      db_.prepare(with_now("UPDATE jobs SET state = 'running', reason = NULL, run_id = ?, "
+                           "attempts = ?, started_at = coalesce(started_at, NOW) WHERE id = ?"))
+          .bind(1, run_id)
+          .bind(2, attempts)
+          .bind(3, id)
+          .run();
+      claimed = ClaimedJob{id, name, run_id, attempts, std::nullopt};
+      if (was_running && run_status == "running") claimed->taken_from = previous;
+    }
+  });
+  return claimed;
+}
+
+void JobQueue::end(std::int64_t job, JobState state, std::string_view reason) {
+  db_.transaction([&] { set_state(job, state, reason); });
+}
+
+bool JobQueue::cancel(std::int64_t job) {
+  bool at_once = false;
+  db_.transaction([&] {
+    const JobInfo info = find(job);
+    if (info.state == "queued") {
+      set_state(job, JobState::cancelled, "cancelled while queued");
+      at_once = true;
+    } else if (info.state == "running") {
+      db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?").bind(1, job).run();
+      if (!info.lease_left || *info.lease_left <= 0) {  // its worker is gone
+        if (info.run) stop_abandoned_run(*info.run);
+        set_state(job, JobState::cancelled, "cancelled after its worker was gone");
+        at_once = true;
+      }
+    } else {
+      throw InputError(fmt::format("job {} is {}: there is nothing to cancel", job, info.state));
+    }
+  });
+  return at_once;
+}
+
+std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std::int64_t> id) {
+  Statement rows = db_.prepare(fmt::format(
+      "SELECT j.id, j.name, j.priority, j.state, coalesce(j.reason, ''), j.cancel_requested, "
+      "j.run_id, j.attempts, j.submitted_at, coalesce(j.started_at, ''), "
+      "coalesce(j.ended_at, ''), j.job_resolved, "
+      "CASE WHEN r.status = 'running' THEN coalesce(r.owner, '') ELSE '' END, "
+      "CASE WHEN r.status = 'running' THEN {0} - r.heartbeat_at END, "
+      "CASE WHEN r.status = 'running' THEN r.lease_expires - {0} END, "
+      "(SELECT count(*) FROM generations g WHERE g.run_id = j.run_id), "
+      "coalesce(json_extract(j.job_resolved, '$.stop.max_generations'), 0), "
+      "(SELECT max(best) FROM generations g WHERE g.run_id = j.run_id) "
+      "FROM jobs j LEFT JOIN runs r ON r.id = j.run_id {1} ORDER BY j.id",
+      kEpochNow, where));
+  if (id) rows.bind(1, *id);
+  std::vector<JobInfo> jobs;
+  while (rows.step()) {
+    JobInfo& j = jobs.emplace_back();
+    j.id = rows.column_int(0);
+    j.name = rows.column_text(1);
+    j.priority = static_cast<int>(rows.column_int(2));
+    j.state = rows.column_text(3);
+    j.reason = rows.column_text(4);
+    j.cancel_requested = rows.column_int(5) != 0;
+    if (!rows.column_is_null(6)) j.run = rows.column_int(6);
+    j.attempts = static_cast<int>(rows.column_int(7));
+    j.submitted_at = rows.column_text(8);
+    j.started_at = rows.column_text(9);
+    j.ended_at = rows.column_text(10);
+    j.job_resolved = rows.column_text(11);
+    j.worker = rows.column_text(12);
+    if (!rows.column_is_null(13)) j.heartbeat_age = rows.column_double(13);
+    if (!rows.column_is_null(14)) j.lease_left = rows.column_double(14);
+    j.generations = static_cast<int>(rows.column_int(15));
+    j.max_generations = static_cast<int>(rows.column_int(16));
+    if (!rows.column_is_null(17)) j.best = rows.column_double(17);
+  }
+  return jobs;
+}
+
+std::vector<JobInfo> JobQueue::jobs() { return select("", std::nullopt); }
+
+JobInfo JobQueue::find(std::int64_t job) {
+  std::vector<JobInfo> found = select("WHERE j.id = ?", job);
+  if (found.empty()) {
+    throw InputError(fmt::format("no job {} in '{}': 'deburr jobs --db {}' lists them", job,
+                                 db_.path(), db_.path()));
+  }
+  return found.front();
+}
+
+}  // namespace deburr

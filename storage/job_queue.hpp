@@ -1,0 +1,106 @@
+// JobQueue: the batch jobs of a results database (schema: docs/SCHEMA.md),
+// waiting their turn for a worker. A worker claims the next job in one write
+// transaction that also creates the job's run, or claims the run again
+// (handed back by a drained worker, or held by a worker whose lease expired):
+// so no job is ever trained by two workers at once, and none stays running
+// after its worker is gone.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "storage/database.hpp"
+#include "storage/lease.hpp"
+#include "storage/run_store.hpp"
+
+namespace deburr {
+
+enum class JobState { queued, running, finished, failed, cancelled };
+
+std::string_view job_state_name(JobState state);
+
+struct NewJob {
+  std::string name;
+  int priority = 0;          // higher runs first; among equals, the older first
+  std::string job_given;     // the job file's text and the overriding flags
+  std::string job_resolved;  // JSON, every value filled in
+};
+
+struct JobInfo {
+  std::int64_t id = 0;
+  std::string name, state, reason;
+  int priority = 0;
+  bool cancel_requested = false;
+  std::optional<std::int64_t> run;  // created when a worker first claims the job
+  int attempts = 0;                 // claims so far (takeovers and resumptions count)
+  std::string submitted_at, started_at, ended_at;
+  std::string job_resolved;
+  // Of its run: the lease holder while running, the seconds since its last
+  // heartbeat and until its lease expires, the generations stored (of
+  // max_generations + 1) and the best fitness so far.
+  std::string worker;
+  std::optional<double> heartbeat_age, lease_left;
+  int generations = 0, max_generations = 0;
+  std::optional<double> best;
+};
+
+// A job a worker has claimed, its run held by the worker's lease.
+struct ClaimedJob {
+  std::int64_t id = 0;
+  std::string name;
+  std::int64_t run = 0;
+  int attempts = 0;
+  // Taken over from a worker whose lease expired (named here), rather than
+  // started or handed back.
+  std::optional<std::string> taken_from;
+};
+
+// Makes the run of a job claimed for the first time: from its name, its
+// resolved job (JSON) and the job as given. Throws InputError for a job that
+// cannot run; the job then fails with that reason.
+using RunMaker = std::function<NewRun(const std::string& name, const std::string& resolved,
+                                      const std::string& given)>;
+
+class JobQueue {
+ public:
+  explicit JobQueue(Database& db) : db_(db), runs_(db) {}
+
+  // Queues `jobs` in one transaction, all or none; returns their ids.
+  std::vector<std::int64_t> submit(std::span<const NewJob> jobs);
+
+  // Claims the next job for `lease`: of the queued jobs and the running ones
+  // whose run's lease has expired, the one of the highest priority, and of
+  // those the oldest. Nothing when there is none. On the way, a running job
+  // asked to be cancelled whose worker is gone is cancelled, one whose run
+  // finished is marked finished, and one whose run cannot be made fails.
+  std::optional<ClaimedJob> claim_next(const Lease& lease, int threads, const RunMaker& make_run);
+
+  // Ends the part a worker had in claimed job `job`: finished, failed (with
+  // `reason`), cancelled, or queued again (handed back, resumable).
+  void end(std::int64_t job, JobState state, std::string_view reason = {});
+
+  // Cancels a queued job at once, and asks a running one to stop at its next
+  // generation boundary (its worker's next heartbeat sees it), unless its
+  // worker is gone, when it is cancelled at once. True when cancelled at
+  // once. InputError for an unknown job and one that has ended.
+  bool cancel(std::int64_t job);
+
+  // Every job, oldest first; or one (InputError when there is no such job).
+  std::vector<JobInfo> jobs();
+  JobInfo find(std::int64_t job);
+
+ private:
+  std::vector<JobInfo> select(std::string_view where, std::optional<std::int64_t> id);
+  void set_state(std::int64_t job, JobState state, std::string_view reason);
+  // Stops the run of a job cancelled after its worker was gone.
+  void stop_abandoned_run(std::int64_t run);
+
+  Database& db_;
+  RunStore runs_;
+};
+
+}  // namespace deburr

@@ -1,0 +1,43 @@
+// Leases: a run in training is held by one process at a time. The holder is
+// named by an owner token (its host, its PID and a random part) and holds the
+// run until an expiry that its heartbeat keeps moving on. A holder that stops
+// renewing (killed, paused, cut off with its machine) loses the run when the
+// lease expires, and another process may then take it over. Every write of a
+// holder checks, in the same transaction, that it still holds the lease
+// (fencing): a holder that comes back late writes nothing.
+#pragma once
+
+#include <string>
+
+#include "storage/database.hpp"
+
+namespace deburr {
+
+struct LeaseTerms {
+  double heartbeat_seconds = 5;  // how often the holder renews
+  double timeout_seconds = 30;   // how long a renewal holds
+
+  // Throws InputError unless 0 < heartbeat < timeout (and both are finite).
+  void validate() const;
+};
+
+struct Lease {
+  std::string owner;  // "host:pid:random"
+  LeaseTerms terms;
+};
+
+// A lease with a fresh owner token for this process.
+Lease new_lease(const LeaseTerms& terms);
+
+// The holder of a run no longer holds its lease: it expired (the holder was
+// paused or cut off for longer than the timeout) and may be another's now.
+class LeaseLost : public StorageError {
+ public:
+  using StorageError::StorageError;
+};
+
+// SQL for the current time in seconds since 1970 (UTC), which lease expiries
+// and heartbeats are stored in: one clock, the database host's.
+inline constexpr std::string_view kEpochNow = "((julianday('now') - 2440587.5) * 86400.0)";
+
+}  // namespace deburr
