@@ -6,8 +6,10 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_executable(deburr
+  batch_commands.cpp
   evaluate_command.cpp
   explain_command.cpp
+  logging.cpp
   main.cpp
   output.cpp
   progress.cpp

@@ -19,5 +19,7 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory,
                          int& exit_code);  // refine, compare
 void add_evaluate_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code);
 void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code);
+void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory,
+                        int& exit_code);  // submit, worker, jobs, cancel
 
 }  // namespace deburr::cli

@@ -1,7 +1,5 @@
 // deburr train and deburr resume: long-running, resumable training runs.
 #include <fmt/format.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -9,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "cli/logging.hpp"
 #include "cli/output.hpp"
 #include "cli/progress.hpp"
 #include "core/input_error.hpp"
@@ -51,20 +50,6 @@ std::string job_as_given(const TrainOptions& o) {
   for (const std::string& assignment : o.assignments) flags += " --set " + assignment;
   if (!flags.empty()) given += "# command-line overrides:" + flags + "\n";
   return given;
-}
-
-// Sets the log level from --log-level and --quiet; throws InputError for an
-// unknown level.
-void configure_logging(const std::string& level, bool quiet) {
-  auto logger = spdlog::stderr_color_mt("deburr");
-  logger->set_pattern("%Y-%m-%d %H:%M:%S %^%l%$ %v");
-  spdlog::set_default_logger(logger);
-  spdlog::level::level_enum parsed = spdlog::level::from_str(level);
-  if (parsed == spdlog::level::off && level != "off") {
-    throw InputError("--log-level '" + level +
-                     "' is not a level: use trace, debug, info, warn, error or off");
-  }
-  spdlog::set_level(quiet ? spdlog::level::warn : parsed);
 }
 
 void print_summary(const TrainingSummary& s, const std::string& db) {
@@ -169,12 +154,6 @@ int run_resume(const ResumeOptions& o, const EvaluatorFactory& factory) {
   ResumeTraining request{o.run, o.threads, std::nullopt, o.lease, std::nullopt};
   if (o.backend) request.backend = *parse_backend(*o.backend);
   return train_and_report(request, o.db, o.quiet, factory);
-}
-
-void add_logging_options(CLI::App* cmd, std::string& level, bool& quiet) {
-  cmd->add_option("--log-level", level, "Log level: trace, debug, info, warn, error, off")
-      ->capture_default_str();
-  cmd->add_flag("--quiet,-q", quiet, "No progress line and no logs below warnings");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ add_library(deburr_optimizer
   cma_es.cpp
   evolution_strategy.cpp
   job.cpp
+  job_sweep.cpp
   nlopt_refiner.cpp
   population_evaluator.cpp
   random.cpp

@@ -6,6 +6,8 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_library(deburr_service
+  batch_queue.cpp
+  batch_worker.cpp
   chunk_messages.cpp
   cluster.cpp
   evaluator_factory.cpp

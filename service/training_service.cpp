@@ -142,21 +142,10 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   return summary;
 }
 
-// Refuses a job that cannot start a run, before the database is touched.
-void check_new_job(const Job& job) {
-  job.validate();
-  validate_new_run_name(job.name);
-  make_problem(job);  // a bad case
-}
-
 Session new_session(RunStore& store, const NewTraining& request) {
   const Job& job = request.job;
-  NewRun run{job.name, job.optimizer,        std::string(objective_name(job.settings.objective)),
-             job.seed, request.job_as_given, job_to_json(job).dump(),
-             {},       DEBURR_VERSION,       resolved_threads(job.threads)};
-  for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
   Lease lease = new_lease(request.lease);
-  const std::int64_t id = store.create_run(run, lease);
+  const std::int64_t id = store.create_run(new_run_of(job, request.job_as_given), lease);
   return {id, job.name, job, job.threads, job.backend, std::move(lease), {}};
 }
 
@@ -175,6 +164,20 @@ Session resume_session(RunStore& store, const ResumeTraining& request) {
 }
 
 }  // namespace
+
+void check_new_job(const Job& job) {
+  job.validate();
+  validate_new_run_name(job.name);
+  make_problem(job);  // a bad case
+}
+
+NewRun new_run_of(const Job& job, const std::string& job_as_given) {
+  NewRun run{job.name, job.optimizer,  std::string(objective_name(job.settings.objective)),
+             job.seed, job_as_given,   job_to_json(job).dump(),
+             {},       DEBURR_VERSION, resolved_threads(job.threads)};
+  for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
+  return run;
+}
 
 TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
                       const EvaluatorFactory& factory, const TrainingHooks& hooks) {

@@ -92,6 +92,13 @@ struct TrainingSummary {
   }
 };
 
+// Refuses (InputError) a job that cannot start a run: an invalid value, a
+// bad name, a case that cannot be read.
+void check_new_job(const Job& job);
+
+// The stored form of a new run of `job`, given as `job_as_given`.
+NewRun new_run_of(const Job& job, const std::string& job_as_given);
+
 // Trains the run `request` names in the results database at `db_path`
 // (created for a new run if missing) until a stop criterion holds, the
 // interrupt or the drain is set, or the run's job is cancelled. Refusals (a

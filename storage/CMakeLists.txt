@@ -1,6 +1,7 @@
 # deburr_storage: the SQLite results database.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+find_package(fmt REQUIRED)
 
 add_library(deburr_storage
   batch_insert.cpp
@@ -11,6 +12,6 @@ add_library(deburr_storage
   run_recorder.cpp
   run_store.cpp
 )
-target_link_libraries(deburr_storage PUBLIC deburr_optimizer PkgConfig::SQLITE3)
+target_link_libraries(deburr_storage PUBLIC deburr_optimizer PkgConfig::SQLITE3 PRIVATE fmt::fmt)
 deburr_include_root(deburr_storage storage)
 target_compile_options(deburr_storage PRIVATE ${DEBURR_WARNINGS})

@@ -19,6 +19,7 @@ add_executable(deburr_tests
   core/table1_test.cpp
   core/text_file_test.cpp
   cli/bad_input_test.cpp
+  cli/batch_test.cpp
   cli/cli_test.cpp
   cli/mpi_test.cpp
   cli/old_database_test.cpp

@@ -190,13 +190,14 @@ TEST_F(Train, AKilledRunIsRefusedUntilItsLeaseExpires) {
                                         "60",    "--population", "30",       "--quiet"};
   test::Background first = test::start_deburr(job);
   wait_for(db("r.db"), "SELECT count(*) FROM generations", 2);
-  kill(first.pid, SIGKILL);
+  const int pid = first.pid;
+  kill(pid, SIGKILL);
   test::wait_deburr(first);
   const test::CommandResult early = run_deburr({"resume", "1", "--db", db("r.db"), "--quiet"});
   EXPECT_EQ(early.status, 2);
   EXPECT_EQ(count_lines(early.err), 1) << early.err;
   EXPECT_NE(early.err.find("run 1 is being trained by"), std::string::npos) << early.err;
-  EXPECT_NE(early.err.find(":" + std::to_string(first.pid) + ":"), std::string::npos) << early.err;
+  EXPECT_NE(early.err.find(":" + std::to_string(pid) + ":"), std::string::npos) << early.err;
   // As if the 30 s had passed.
   test::sql_exec(db("r.db"), "UPDATE runs SET lease_expires = lease_expires - 60");
   const test::CommandResult resumed = run_deburr({"resume", "1", "--db", db("r.db"), "--quiet"});

@@ -67,12 +67,16 @@ std::vector<std::string> run_content(const std::string& path, int run) {
   const std::string id = std::to_string(run);
   std::vector<std::string> content;
   for (const std::string& query :
-       {"SELECT gen, best, mean, stddev, best_index, evaluated, evaluations, optimizer_state "
+       {"SELECT run_id, gen, best, mean, stddev, best_index, evaluated, evaluations, "
+        "optimizer_state "
         "FROM generations WHERE run_id = " +
             id + " ORDER BY gen",
         "SELECT * FROM individuals WHERE run_id = " + id + " ORDER BY gen, idx",
         "SELECT * FROM results WHERE run_id = " + id + " ORDER BY gen, idx, case_index"}) {
-    for (std::string& row : sql_rows(path, query)) content.push_back(std::move(row));
+    for (std::string& row : sql_rows(path, query)) {
+      // Without the run's id, so that a run compares with one stored under another id.
+      content.push_back(row.substr(row.find('|') + 1));
+    }
   }
   return content;
 }

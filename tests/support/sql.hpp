@@ -19,7 +19,8 @@ std::string sql_value(const std::string& path, const std::string& query);
 void sql_exec(const std::string& path, const std::string& sql);
 
 // The stored content of a run that must not depend on threads, timing or
-// interruptions: its generations, individuals and results, without timings.
+// interruptions: its generations, individuals and results, without timings
+// and without the run's id.
 std::vector<std::string> run_content(const std::string& path, int run);
 
 // Waits (up to 4 s) until `query` on the database at `path`, which may not

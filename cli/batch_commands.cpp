@@ -1,0 +1,267 @@
+// deburr submit, worker, jobs and cancel: the batch queue in a results
+// database, and the workers that train its jobs.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/common_options.hpp"
+#include "cli/logging.hpp"
+#include "cli/output.hpp"
+#include "core/input_error.hpp"
+#include "core/text_file.hpp"
+#include "optimizer/job_sweep.hpp"
+#include "service/batch_queue.hpp"
+#include "service/batch_worker.hpp"
+#include "service/stop_signals.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct SubmitOptions {
+  std::string config;
+  std::string db = kDefaultDatabase;
+  std::optional<std::string> name;
+  int priority = 0;
+  std::optional<std::string> seeds;
+  std::vector<std::string> assignments;  // --set name=value
+};
+
+// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order.
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const std::string usage = "--seeds '" + text + "' is not a list of seeds: use e.g. 1-20 or 1,4,9";
+  std::vector<std::uint64_t> seeds;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string part = text.substr(start, comma - start);
+    const std::size_t dash = part.find('-');
+    auto number = [&](const std::string& digits) {
+      std::uint64_t value = 0;
+      const auto [end, error] =
+          std::from_chars(digits.data(), digits.data() + digits.size(), value);
+      if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
+        throw InputError(usage);
+      }
+      return value;
+    };
+    const std::uint64_t first = number(part.substr(0, dash));
+    const std::uint64_t last = dash == std::string::npos ? first : number(part.substr(dash + 1));
+    if (last < first) throw InputError(usage + " (a range runs upwards)");
+    if (last - first >= kMaxSweepJobs || seeds.size() + (last - first) >= kMaxSweepJobs) {
+      throw InputError(fmt::format("--seeds '{}' names more than {} seeds", text, kMaxSweepJobs));
+    }
+    for (std::uint64_t seed = first; seed <= last; ++seed) seeds.push_back(seed);
+    start = comma + 1;
+  }
+  return seeds;
+}
+
+int run_submit(const SubmitOptions& o) {
+  const std::string text = read_text_file(o.config, "job file");
+  std::vector<SweptJob> swept =
+      parse_job_sweep(text, o.config, std::filesystem::path(o.config).parent_path());
+  std::vector<JobRequest> requests;
+  const std::optional<std::vector<std::uint64_t>> seeds =
+      o.seeds ? std::optional(parse_seeds(*o.seeds)) : std::nullopt;
+  for (const SweptJob& s : swept) {
+    for (std::size_t k = 0; k < (seeds ? seeds->size() : 1); ++k) {
+      JobRequest request{s.job, s.toml, o.priority};
+      Job& job = request.job;
+      std::string label = s.label;
+      if (o.name) job.name = *o.name;
+      std::string flags;
+      if (seeds) {
+        job.seed = (*seeds)[k];
+        label += fmt::format("{}seed={}", label.empty() ? "" : " ", job.seed);
+        flags += fmt::format(" --seed {}", job.seed);
+      }
+      for (const std::string& assignment : o.assignments) {
+        apply_assignment(job.settings, assignment);
+        flags += " --set " + assignment;
+      }
+      if (!label.empty()) job.name += " [" + label + "]";
+      if (!flags.empty()) request.job_as_given += "# command-line overrides:" + flags + "\n";
+      requests.push_back(std::move(request));
+    }
+  }
+  const std::vector<std::int64_t> ids = submit_jobs(o.db, requests);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    std::cout << fmt::format("queued job {} ({}) in {}\n", ids[i], requests[i].job.name, o.db);
+  }
+  return 0;
+}
+
+struct WorkerCommandOptions {
+  std::string db = kDefaultDatabase;
+  WorkerOptions worker;
+  std::string log_level = "info";
+  bool quiet = false;
+};
+
+int run_worker_command(const WorkerCommandOptions& o, const EvaluatorFactory& factory) {
+  configure_logging(o.log_level, o.quiet);
+  WorkerHooks hooks;
+  hooks.on_job_start = [&](const ClaimedJob& job, const StartedRun& run) {
+    spdlog::info(
+        "job {}: training run {} on {}{}", job.id, run.id, run.evaluator.text(),
+        run.continues_after ? fmt::format(", after generation {}", *run.continues_after) : "");
+  };
+  hooks.on_job_end = [&](const ClaimedJob& job, const JobOutcome& outcome) {
+    if (outcome.state == JobState::failed) {
+      spdlog::error("job {} failed: {}", job.id, outcome.reason);
+      return;
+    }
+    const TrainingSummary& s = *outcome.summary;
+    spdlog::info("job {} {}: run {} after generation {}, best {}", job.id,
+                 outcome.state == JobState::queued ? "handed back to the queue"
+                                                   : job_state_name(outcome.state),
+                 s.run, s.last_generation ? std::to_string(*s.last_generation) : "-",
+                 s.best ? fmt::format("{:.6f}", s.best->fitness) : "-");
+  };
+  // Under MPI, mpirun passes a signal to every rank, and the other ranks cut
+  // their passes short: the generation in flight cannot be finished, so it is
+  // discarded. On one process, the worker finishes and stores it.
+  const bool on_mpi = factory.resolve(Backend::automatic) == Backend::mpi;
+  hooks.drain = &StopSignals::stop_requested();
+  if (on_mpi) hooks.interrupt = &StopSignals::stop_requested();
+  StopSignals signals;
+  const WorkerSummary summary = run_worker(o.db, o.worker, factory, hooks);
+  spdlog::info("worker stops{}: {} job(s) taken", summary.drained ? " (drained)" : "",
+               summary.jobs);
+  return 0;
+}
+
+struct JobsOptions {
+  std::string db = kDefaultDatabase;
+  bool json = false;
+};
+
+nlohmann::json optional_json(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json job_json(const JobInfo& j) {
+  return {{"id", j.id},
+          {"name", j.name},
+          {"state", j.state},
+          {"reason", j.reason},
+          {"priority", j.priority},
+          {"cancel_requested", j.cancel_requested},
+          {"run", j.run ? nlohmann::json(*j.run) : nlohmann::json(nullptr)},
+          {"attempts", j.attempts},
+          {"worker", j.worker},
+          {"heartbeat_age", optional_json(j.heartbeat_age)},
+          {"lease_expires_in", optional_json(j.lease_left)},
+          {"generations", j.generations},
+          {"max_generations", j.max_generations},
+          {"best", optional_json(j.best)},
+          {"submitted_at", j.submitted_at},
+          {"started_at", j.started_at},
+          {"ended_at", j.ended_at}};
+}
+
+int run_jobs(const JobsOptions& o) {
+  const std::vector<JobInfo> jobs = list_jobs(o.db);
+  if (o.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const JobInfo& j : jobs) out.push_back(job_json(j));
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  constexpr std::string_view kRow =
+      "{:>4}  {:<24} {:<10} {:>4} {:>4} {:>9} {:>11}  {:<28} {:>9}  {}\n";
+  std::cout << fmt::format(kRow, "id", "name", "state", "prio", "run", "progress", "best", "worker",
+                           "heartbeat", "reason");
+  for (const JobInfo& j : jobs) {
+    const std::string state = j.state == "running" && j.cancel_requested ? "cancelling" : j.state;
+    std::cout << fmt::format(
+        kRow, j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
+        fmt::format("{}/{}", j.generations, j.max_generations + 1),
+        j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
+        j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
+  auto submit = std::make_shared<SubmitOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "submit",
+      "Queue a training job (a job file, as for train) for the workers, and print its id. A "
+      "[sweep] table in the job file, or --seeds, queues one job per combination.");
+  cmd->add_option("JOB", submit->config, "Job file (TOML); see 'deburr train --print-default-job'")
+      ->required();
+  add_db_option(cmd, submit->db, "Results database (SQLite), created if missing");
+  cmd->add_option("--name", submit->name, "Name of the job and its run (default: the job's)");
+  cmd->add_option("--priority", submit->priority, "Higher runs first; among equals, the older")
+      ->capture_default_str()
+      ->transform(whole_number(-1000000, 1000000));
+  cmd->add_option("--seeds", submit->seeds, "One job per seed: e.g. 1-20, or 1,4,9-12");
+  cmd->add_option("--set", submit->assignments,
+                  "Override a setting after the job file, e.g. --set objective=paper (repeatable)");
+  cmd->callback([submit, &exit_code] { exit_code = run_submit(*submit); });
+
+  auto worker = std::make_shared<WorkerCommandOptions>();
+  cmd = app.add_subcommand(
+      "worker",
+      "Train queued jobs: the highest priority, the oldest first, one after another, each under "
+      "a lease its heartbeat renews; a job whose worker died is taken over once its lease "
+      "expires. SIGTERM/SIGINT drain: the job at hand stops after the generation in flight "
+      "(stored), goes back to the queue, and the worker exits 0 (a second signal exits at "
+      "once). Under mpirun or srun every rank evaluates.");
+  add_db_option(cmd, worker->db);
+  cmd->add_option("--threads", worker->worker.threads,
+                  "Worker threads, per rank under MPI (default: each job's; 0: OMP_NUM_THREADS, "
+                  "else one per core); results do not depend on it")
+      ->transform(whole_number(0, 1024));
+  cmd->add_flag("--once", worker->worker.once,
+                "Exit when no job is waiting, instead of waiting for more");
+  cmd->add_option("--max-jobs", worker->worker.max_jobs, "Exit after this many jobs")
+      ->transform(whole_number(1, 1000000000));
+  cmd->add_option("--poll", worker->worker.poll_seconds,
+                  "Seconds between two looks at an empty queue")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  add_lease_options(cmd, worker->worker.lease);
+  add_logging_options(cmd, worker->log_level, worker->quiet);
+  cmd->callback(
+      [worker, &factory, &exit_code] { exit_code = run_worker_command(*worker, factory); });
+
+  auto jobs = std::make_shared<JobsOptions>();
+  cmd = app.add_subcommand("jobs",
+                           "List the queued, running and ended jobs: state, priority, run, "
+                           "progress (generations stored), best, worker, heartbeat age.");
+  add_db_option(cmd, jobs->db);
+  cmd->add_flag("--json", jobs->json, "One JSON array");
+  cmd->callback([jobs, &exit_code] { exit_code = run_jobs(*jobs); });
+
+  auto cancel = std::make_shared<std::pair<std::int64_t, std::string>>(0, kDefaultDatabase);
+  cmd = app.add_subcommand("cancel",
+                           "Cancel a queued job, or stop a running one at its next generation "
+                           "boundary; its stored generations are kept.");
+  cmd->add_option("JOB", cancel->first, "Job id (see 'deburr jobs')")
+      ->required()
+      ->transform(whole_number(1, 9007199254740991));
+  add_db_option(cmd, cancel->second);
+  cmd->callback([cancel, &exit_code] {
+    const auto& [job, db] = *cancel;
+    if (cancel_job(db, job)) {
+      std::cout << fmt::format("job {} cancelled\n", job);
+    } else {
+      std::cout << fmt::format(
+          "job {}: its worker stops it at the next generation boundary after its next heartbeat\n",
+          job);
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace deburr::cli
