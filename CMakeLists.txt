@@ -64,6 +64,7 @@ add_subdirectory(core)
 add_subdirectory(optimizer)
 add_subdirectory(storage)
 add_subdirectory(service)
+add_subdirectory(api)
 add_subdirectory(cli)
 
 if(DEBURR_BUILD_TESTS)

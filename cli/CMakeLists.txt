@@ -15,14 +15,14 @@ add_executable(deburr
   progress.cpp
   query_commands.cpp
   refine_command.cpp
-  rules_view.cpp
+  serve_command.cpp
   settings_command.cpp
   settings_options.cpp
   simulate_command.cpp
   table1_option.cpp
   train_command.cpp
 )
-target_link_libraries(deburr PRIVATE deburr_service spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(deburr PRIVATE deburr_api deburr_service spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(deburr PRIVATE DEBURR_VERSION="${PROJECT_VERSION}")
 deburr_include_root(deburr cli)
 target_compile_options(deburr PRIVATE ${DEBURR_WARNINGS})

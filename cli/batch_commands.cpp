@@ -3,18 +3,17 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <charconv>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "api/result_views.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/logging.hpp"
 #include "cli/output.hpp"
 #include "core/input_error.hpp"
 #include "core/text_file.hpp"
-#include "optimizer/job_sweep.hpp"
 #include "service/batch_queue.hpp"
 #include "service/batch_worker.hpp"
 #include "service/stop_signals.hpp"
@@ -26,70 +25,13 @@ namespace {
 struct SubmitOptions {
   std::string config;
   std::string db = kDefaultDatabase;
-  std::optional<std::string> name;
-  int priority = 0;
-  std::optional<std::string> seeds;
-  std::vector<std::string> assignments;  // --set name=value
+  SubmitOverrides overrides;
 };
-
-// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order.
-std::vector<std::uint64_t> parse_seeds(const std::string& text) {
-  const std::string usage = "--seeds '" + text + "' is not a list of seeds: use e.g. 1-20 or 1,4,9";
-  std::vector<std::uint64_t> seeds;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string part = text.substr(start, comma - start);
-    const std::size_t dash = part.find('-');
-    auto number = [&](const std::string& digits) {
-      std::uint64_t value = 0;
-      const auto [end, error] =
-          std::from_chars(digits.data(), digits.data() + digits.size(), value);
-      if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
-        throw InputError(usage);
-      }
-      return value;
-    };
-    const std::uint64_t first = number(part.substr(0, dash));
-    const std::uint64_t last = dash == std::string::npos ? first : number(part.substr(dash + 1));
-    if (last < first) throw InputError(usage + " (a range runs upwards)");
-    if (last - first >= kMaxSweepJobs || seeds.size() + (last - first) >= kMaxSweepJobs) {
-      throw InputError(fmt::format("--seeds '{}' names more than {} seeds", text, kMaxSweepJobs));
-    }
-    for (std::uint64_t seed = first; seed <= last; ++seed) seeds.push_back(seed);
-    start = comma + 1;
-  }
-  return seeds;
-}
 
 int run_submit(const SubmitOptions& o) {
   const std::string text = read_text_file(o.config, "job file");
-  std::vector<SweptJob> swept =
-      parse_job_sweep(text, o.config, std::filesystem::path(o.config).parent_path());
-  std::vector<JobRequest> requests;
-  const std::optional<std::vector<std::uint64_t>> seeds =
-      o.seeds ? std::optional(parse_seeds(*o.seeds)) : std::nullopt;
-  for (const SweptJob& s : swept) {
-    for (std::size_t k = 0; k < (seeds ? seeds->size() : 1); ++k) {
-      JobRequest request{s.job, s.toml, o.priority};
-      Job& job = request.job;
-      std::string label = s.label;
-      if (o.name) job.name = *o.name;
-      std::string flags;
-      if (seeds) {
-        job.seed = (*seeds)[k];
-        label += fmt::format("{}seed={}", label.empty() ? "" : " ", job.seed);
-        flags += fmt::format(" --seed {}", job.seed);
-      }
-      for (const std::string& assignment : o.assignments) {
-        apply_assignment(job.settings, assignment);
-        flags += " --set " + assignment;
-      }
-      if (!label.empty()) job.name += " [" + label + "]";
-      if (!flags.empty()) request.job_as_given += "# command-line overrides:" + flags + "\n";
-      requests.push_back(std::move(request));
-    }
-  }
+  const std::vector<JobRequest> requests =
+      job_requests(text, o.config, std::filesystem::path(o.config).parent_path(), o.overrides);
   const std::vector<std::int64_t> ids = submit_jobs(o.db, requests);
   for (std::size_t i = 0; i < ids.size(); ++i) {
     std::cout << fmt::format("queued job {} ({}) in {}\n", ids[i], requests[i].job.name, o.db);
@@ -142,30 +84,6 @@ struct JobsOptions {
   bool json = false;
 };
 
-nlohmann::json optional_json(const std::optional<double>& value) {
-  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
-}
-
-nlohmann::json job_json(const JobInfo& j) {
-  return {{"id", j.id},
-          {"name", j.name},
-          {"state", j.state},
-          {"reason", j.reason},
-          {"priority", j.priority},
-          {"cancel_requested", j.cancel_requested},
-          {"run", j.run ? nlohmann::json(*j.run) : nlohmann::json(nullptr)},
-          {"attempts", j.attempts},
-          {"worker", j.worker},
-          {"heartbeat_age", optional_json(j.heartbeat_age)},
-          {"lease_expires_in", optional_json(j.lease_left)},
-          {"generations", j.generations},
-          {"max_generations", j.max_generations},
-          {"best", optional_json(j.best)},
-          {"submitted_at", j.submitted_at},
-          {"started_at", j.started_at},
-          {"ended_at", j.ended_at}};
-}
-
 int run_jobs(const JobsOptions& o) {
   const std::vector<JobInfo> jobs = list_jobs(o.db);
   if (o.json) {
@@ -200,12 +118,14 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   cmd->add_option("JOB", submit->config, "Job file (TOML); see 'deburr train --print-default-job'")
       ->required();
   add_db_option(cmd, submit->db, "Results database (SQLite), created if missing");
-  cmd->add_option("--name", submit->name, "Name of the job and its run (default: the job's)");
-  cmd->add_option("--priority", submit->priority, "Higher runs first; among equals, the older")
+  cmd->add_option("--name", submit->overrides.name,
+                  "Name of the job and its run (default: the job's)");
+  cmd->add_option("--priority", submit->overrides.priority,
+                  "Higher runs first; among equals, the older")
       ->capture_default_str()
       ->transform(whole_number(-1000000, 1000000));
-  cmd->add_option("--seeds", submit->seeds, "One job per seed: e.g. 1-20, or 1,4,9-12");
-  cmd->add_option("--set", submit->assignments,
+  cmd->add_option("--seeds", submit->overrides.seeds, "One job per seed: e.g. 1-20, or 1,4,9-12");
+  cmd->add_option("--set", submit->overrides.assignments,
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable)");
   cmd->callback([submit, &exit_code] { exit_code = run_submit(*submit); });
 

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "api/result_views.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"

@@ -6,10 +6,11 @@
 #include <iostream>
 #include <memory>
 
+#include "api/result_views.hpp"
+#include "api/rule_tables.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
-#include "cli/rules_view.hpp"
 #include "core/rule_base.hpp"
 #include "service/rule_analysis.hpp"
 

@@ -26,26 +26,6 @@ void finish_writing(std::ofstream& file, const std::string& path) {
 
 }  // namespace
 
-nlohmann::json result_json(const EvaluationResult& r) {
-  return {
-      {"score", r.score},
-      {"score1", r.score1},
-      {"score2", r.score2},
-      {"position_part", r.position_part},
-      {"force_part", r.force_part},
-      {"time_term", r.time_term},
-      {"q", r.q},
-      {"count", r.count},
-      {"fail_reason", std::string(fail_reason_name(r.fail_reason))},
-      {"max_abs_f1", r.max_abs_f1},
-      {"max_abs_f2", r.max_abs_f2},
-      {"max_gouge", r.max_gouge},
-      {"max_burr_left", r.max_burr_left},
-      // NaN (unknown, in a run stored before it was kept) prints as null.
-      {"removed_frac", r.removed_frac},
-  };
-}
-
 std::string csv_field(std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
   std::string quoted = "\"";

@@ -12,9 +12,6 @@
 
 namespace deburr::cli {
 
-// Every field of an evaluation result; fail_reason as its name.
-nlohmann::json result_json(const EvaluationResult& result);
-
 // `text` as one CSV field (RFC 4180): quoted, with quotes doubled, when it
 // holds a comma, a quote or a line break.
 std::string csv_field(std::string_view text);

@@ -6,10 +6,11 @@
 #include <iostream>
 #include <memory>
 
+#include "api/result_views.hpp"
+#include "api/rule_tables.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
-#include "cli/rules_view.hpp"
 #include "core/input_error.hpp"
 #include "optimizer/job.hpp"
 #include "service/run_lookup.hpp"
@@ -27,72 +28,6 @@ struct QueryOptions {
   bool rules = false;
   std::string format;
 };
-
-// A running run's lease: its holder, whether it holds, and the seconds until
-// it expires (negative: expired) and since the holder's last heartbeat.
-nlohmann::json lease_json(const RunInfo& r) {
-  auto seconds = [](const std::optional<double>& s) {
-    return s ? nlohmann::json(*s) : nlohmann::json(nullptr);
-  };
-  return {{"owner", r.lease_owner},
-          {"held", r.lease_held()},
-          {"expires_in", seconds(r.lease_left)},
-          {"heartbeat_age", seconds(r.heartbeat_age)}};
-}
-
-nlohmann::json run_json(const RunInfo& r) {
-  return {{"id", r.id},
-          {"name", r.name},
-          {"optimizer", r.optimizer},
-          {"objective", r.objective},
-          {"status", r.status},
-          {"lease", r.status == "running" ? lease_json(r) : nlohmann::json(nullptr)},
-          {"stop_reason", r.stop_reason},
-          {"seed", r.seed},
-          {"cases", r.case_names},
-          {"threads", r.threads},
-          {"program_version", r.program_version},
-          {"started_at", r.started_at},
-          {"updated_at", r.updated_at},
-          {"ended_at", r.ended_at},
-          {"generations", r.generations},
-          {"evaluations", r.evaluations},
-          {"best", r.best ? nlohmann::json(*r.best) : nlohmann::json(nullptr)},
-          {"best_removed_frac",
-           r.best_removed_frac ? nlohmann::json(*r.best_removed_frac) : nlohmann::json(nullptr)},
-          {"best_max_burr_left",
-           r.best_max_burr_left ? nlohmann::json(*r.best_max_burr_left) : nlohmann::json(nullptr)}};
-}
-
-nlohmann::json generation_json(const GenerationSummary& g) {
-  return {{"gen", g.gen},
-          {"best", g.best},
-          {"mean", g.mean},
-          {"stddev", g.stddev},
-          {"best_index", g.best_index},
-          {"best_removed_frac", g.best_removed_frac},
-          {"best_max_burr_left", g.best_max_burr_left},
-          {"evaluated", g.evaluated},
-          {"evaluations", g.evaluations},
-          {"wall_seconds", g.wall_seconds},
-          {"store_seconds",
-           g.store_seconds ? nlohmann::json(*g.store_seconds) : nlohmann::json(nullptr)}};
-}
-
-nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) {
-  nlohmann::json out = {{"gen", ind.gen},
-                        {"idx", ind.idx},
-                        {"fitness", ind.fitness},
-                        {"carried_from", ind.carried_from ? nlohmann::json(*ind.carried_from)
-                                                          : nlohmann::json(nullptr)},
-                        {"genes", ind.genes}};
-  for (std::size_t c = 0; c < ind.results.size(); ++c) {
-    nlohmann::json result = result_json(ind.results[c]);
-    result["case"] = run.case_names[c];
-    out["results"].push_back(result);
-  }
-  return out;
-}
 
 int run_runs(const QueryOptions& o) {
   Database db(o.db, Database::Access::read);
@@ -186,14 +121,7 @@ int run_best(const QueryOptions& o) {
   const StoredIndividual best = best_of_run(store, run);
   const Job job = stored_job(run);
   if (o.json) {
-    nlohmann::json out = individual_json(best, run);
-    const BurrRemoval removal = burr_removal(best.results);
-    out["run"] = run.id;
-    out["objective"] = run.objective;
-    out["removed_frac"] = removal.removed_frac;
-    out["max_burr_left"] = removal.max_burr_left;
-    if (o.rules) out["rules"] = rule_tables_json(best.genes, job.settings);
-    std::cout << out.dump() << '\n';
+    std::cout << best_json(best, run, o.rules ? &job.settings : nullptr).dump() << '\n';
     return 0;
   }
   std::cout << fmt::format(

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "api/result_views.hpp"
 #include "cli/commands.hpp"
 #include "cli/output.hpp"
 #include "cli/settings_options.hpp"

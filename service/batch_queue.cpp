@@ -2,9 +2,81 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+
+#include "optimizer/job_sweep.hpp"
 #include "service/training_service.hpp"
 
 namespace deburr {
+
+namespace {
+
+// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order.
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const std::string usage = "--seeds '" + text + "' is not a list of seeds: use e.g. 1-20 or 1,4,9";
+  std::vector<std::uint64_t> seeds;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string part = text.substr(start, comma - start);
+    const std::size_t dash = part.find('-');
+    auto number = [&](const std::string& digits) {
+      std::uint64_t value = 0;
+      const auto [end, error] =
+          std::from_chars(digits.data(), digits.data() + digits.size(), value);
+      if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
+        throw InputError(usage);
+      }
+      return value;
+    };
+    const std::uint64_t first = number(part.substr(0, dash));
+    const std::uint64_t last = dash == std::string::npos ? first : number(part.substr(dash + 1));
+    if (last < first) throw InputError(usage + " (a range runs upwards)");
+    if (last - first >= kMaxSweepJobs || seeds.size() + (last - first) >= kMaxSweepJobs) {
+      throw InputError(fmt::format("--seeds '{}' names more than {} seeds", text, kMaxSweepJobs));
+    }
+    for (std::uint64_t seed = first; seed <= last; ++seed) seeds.push_back(seed);
+    start = comma + 1;
+  }
+  return seeds;
+}
+
+}  // namespace
+
+std::vector<JobRequest> job_requests(std::string_view text, const std::string& source,
+                                     const std::filesystem::path& base_dir,
+                                     const SubmitOverrides& overrides) {
+  const std::vector<SweptJob> swept = parse_job_sweep(text, source, base_dir);
+  const std::optional<std::vector<std::uint64_t>> seeds =
+      overrides.seeds ? std::optional(parse_seeds(*overrides.seeds)) : std::nullopt;
+  if (swept.size() * (seeds ? seeds->size() : 1) > kMaxSweepJobs) {
+    throw InputError(
+        fmt::format("{}: the sweep and the seeds make more than {} jobs", source, kMaxSweepJobs));
+  }
+  std::vector<JobRequest> requests;
+  for (const SweptJob& s : swept) {
+    for (std::size_t k = 0; k < (seeds ? seeds->size() : 1); ++k) {
+      JobRequest request{s.job, s.toml, overrides.priority};
+      Job& job = request.job;
+      std::string label = s.label;
+      std::string flags;
+      if (overrides.name) job.name = *overrides.name;
+      if (seeds) {
+        job.seed = (*seeds)[k];
+        label += fmt::format("{}seed={}", label.empty() ? "" : " ", job.seed);
+        flags += fmt::format(" --seed {}", job.seed);
+      }
+      for (const std::string& assignment : overrides.assignments) {
+        apply_assignment(job.settings, assignment);
+        flags += " --set " + assignment;
+      }
+      if (!label.empty()) job.name += " [" + label + "]";
+      if (!flags.empty()) request.job_as_given += "# overrides:" + flags + "\n";
+      requests.push_back(std::move(request));
+    }
+  }
+  return requests;
+}
 
 std::vector<std::int64_t> submit_jobs(const std::string& db_path,
                                       std::span<const JobRequest> requests) {

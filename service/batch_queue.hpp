@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,6 +20,22 @@ struct JobRequest {
   std::string job_as_given;  // the job file's text and the overrides, as written
   int priority = 0;          // higher first; among equals, the older first
 };
+
+// What a submission asks for beside its job file.
+struct SubmitOverrides {
+  std::optional<std::string> name;       // the jobs' name instead of the file's
+  int priority = 0;                      // of every job
+  std::optional<std::string> seeds;      // one job per seed: "1-20", "3" or "1,4,9-12"
+  std::vector<std::string> assignments;  // settings, name=value, applied after the file
+};
+
+// The jobs a job file's text stands for: one, or one per combination of its
+// [sweep] (optimizer/job_sweep.hpp) and seed, named after the job with the
+// combination, e.g. "default [optimizer=cmaes seed=2]". Profile paths are
+// read relative to `base_dir`. InputError for a bad file, sweep or override.
+std::vector<JobRequest> job_requests(std::string_view text, const std::string& source,
+                                     const std::filesystem::path& base_dir,
+                                     const SubmitOverrides& overrides);
 
 // Queues every request, or none: each job is checked as `train` checks it,
 // and the first that cannot run is refused (InputError naming it) before the

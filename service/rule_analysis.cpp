@@ -60,4 +60,29 @@ Explanation explain_run(const std::string& db_path, const std::string& run, std:
   return e;
 }
 
+TracedPass trace_best_pass(const std::string& db_path, const std::string& run, int case_index) {
+  Database db(db_path, Database::Access::read);
+  RunStore store(db);
+  TracedPass pass;
+  pass.run = store.find_run(run);
+  if (case_index < 0 || case_index >= static_cast<int>(pass.run.case_names.size())) {
+    throw InputError(fmt::format("run {} has no case {}: its cases are 0 to {} ({})", pass.run.id,
+                                 case_index, pass.run.case_names.size() - 1,
+                                 fmt::join(pass.run.case_names, ", ")));
+  }
+  pass.best = best_of_run(store, pass.run);
+  const Job job = stored_job(pass.run);
+  const Problem problem = make_problem(job);
+  const Case& c = problem.cases[static_cast<std::size_t>(case_index)];
+  Workspace workspace;
+  pass.case_name = pass.run.case_names[static_cast<std::size_t>(case_index)];
+  pass.result = evaluate(problem.model, pass.best.genes, c, workspace, &pass.trace);
+  const Grid& grid = problem.model.grid();
+  for (int i = 0; i < grid.cells; ++i) pass.x2.push_back(grid.centre(i));
+  pass.initial = c.surface;
+  pass.final_surface.assign(workspace.surface().begin(), workspace.surface().end());
+  pass.line_length = grid.L;
+  return pass;
+}
+
 }  // namespace deburr

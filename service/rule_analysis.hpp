@@ -1,13 +1,14 @@
 // Rule sets against cases: scoring rule bases (learned or given) on cases
-// they may not have been trained on, and ranking a stored run's rules by how
-// much each matters. The entry points of `deburr evaluate` and `deburr
-// explain`.
+// they may not have been trained on, ranking a stored run's rules by how
+// much each matters, and tracing the pass of a run's best. The entry points
+// of `deburr evaluate` and `deburr explain`, and of the dashboard's pass view.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/simulator.hpp"
 #include "optimizer/job.hpp"
 #include "optimizer/rule_influence.hpp"
 #include "service/evaluator_factory.hpp"
@@ -51,5 +52,23 @@ struct Explanation {
 Explanation explain_run(const std::string& db_path, const std::string& run, std::optional<int> gen,
                         double shift, const EvaluatorFactory& factory, Backend backend,
                         int threads);
+
+// One pass of the best chromosome of a run, traced: the surface before and
+// after it at every cell centre, and the samples of the pass.
+struct TracedPass {
+  RunInfo run;
+  StoredIndividual best;
+  std::string case_name;
+  EvaluationResult result;
+  std::vector<double> x2, initial, final_surface;  // [m]
+  double line_length = 0;                          // L [m]: the cells beyond are the tool's margin
+  Trace trace;
+};
+
+// The pass of run `run`'s best (an id or a name) in the results database at
+// `db_path` on its case number `case_index` (0-based), simulated again: the
+// simulator is deterministic, so it is the pass that was scored. InputError
+// for an unknown run or case, or a run without a stored generation.
+TracedPass trace_best_pass(const std::string& db_path, const std::string& run, int case_index);
 
 }  // namespace deburr

@@ -14,7 +14,7 @@ import os
 import re
 import sys
 
-LAYERS = ["core", "optimizer", "storage", "service", "cli"]
+LAYERS = ["core", "optimizer", "storage", "service", "api", "cli"]
 
 # What a front end must leave to service/: the headers and names of the run
 # lifecycle.
@@ -25,7 +25,6 @@ LIFECYCLE_HEADERS = [
     "optimizer/rule_influence.hpp",
     "storage/run_recorder.hpp",
     "storage/refinement_recorder.hpp",
-    "storage/run_owner.hpp",
     "service/mpi_evaluator.hpp",
     "service/mpi_link.hpp",
     "service/chunk_messages.hpp",

@@ -1,10 +1,10 @@
-#include "rules_view.hpp"
+#include "rule_tables.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-namespace deburr::cli {
+namespace deburr {
 
 namespace {
 
@@ -80,4 +80,4 @@ nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings) {
   return out;
 }
 
-}  // namespace deburr::cli
+}  // namespace deburr

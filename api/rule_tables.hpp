@@ -8,7 +8,7 @@
 #include "core/rule_layout.hpp"
 #include "core/settings.hpp"
 
-namespace deburr::cli {
+namespace deburr {
 
 std::string rule_tables_text(const Genes& genes, const Settings& settings);
 
@@ -17,4 +17,4 @@ nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings);
 // A region bound as JSON: the number, or null for an open end (±inf).
 nlohmann::json bound_json(double bound);
 
-}  // namespace deburr::cli
+}  // namespace deburr

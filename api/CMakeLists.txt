@@ -1,0 +1,36 @@
+# deburr_api: what deburr answers about stored results (JSON views shared by
+# the query commands and the HTTP API), the HTTP API itself and the dashboard
+# it serves.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+# The dashboard's files, built in: edited in api/dashboard/, embedded anew
+# whenever one changes.
+set(DASHBOARD_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html
+  ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/app.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/style.css)
+set(DASHBOARD_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp)
+add_custom_command(
+  OUTPUT ${DASHBOARD_SOURCE}
+  COMMAND ${CMAKE_COMMAND} "-DINPUTS=${DASHBOARD_FILES}" -DOUTPUT=${DASHBOARD_SOURCE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  DEPENDS ${DASHBOARD_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  COMMENT "Embedding the dashboard"
+  VERBATIM)
+
+add_library(deburr_api
+  access_token.cpp
+  http_api.cpp
+  result_views.cpp
+  rule_tables.cpp
+  ${DASHBOARD_SOURCE}
+)
+deburr_include_root(deburr_api api)
+target_link_libraries(deburr_api
+  PUBLIC deburr_service nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt spdlog::spdlog PkgConfig::HTTPLIB)
+target_compile_options(deburr_api PRIVATE ${DEBURR_WARNINGS})

@@ -1,0 +1,18 @@
+# Writes OUTPUT, a C++ source that holds the files INPUTS (a list) as raw
+# string literals: the dashboard's files, built into the program.
+set(code "// Made by api/embed_assets.cmake from api/dashboard/; edit those files.\n")
+string(APPEND code "#include \"api/dashboard_assets.hpp\"\n\nnamespace deburr {\n\n")
+string(APPEND code "namespace {\n\nconst DashboardAsset kAssets[] = {\n")
+foreach(input IN LISTS INPUTS)
+  file(READ "${input}" content)
+  string(FIND "${content}" ")deburr_asset\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${input} holds the raw string delimiter )deburr_asset\"")
+  endif()
+  get_filename_component(name "${input}" NAME)
+  string(APPEND code "    {\"/${name}\", R\"deburr_asset(${content})deburr_asset\"},\n")
+endforeach()
+string(APPEND code "};\n\n}  // namespace\n\n")
+string(APPEND code "std::span<const DashboardAsset> dashboard_assets() { return kAssets; }\n\n")
+string(APPEND code "}  // namespace deburr\n")
+file(WRITE "${OUTPUT}" "${code}")

@@ -1,0 +1,369 @@
+#include "http_api.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "api/access_token.hpp"
+#include "api/dashboard_assets.hpp"
+#include "api/result_views.hpp"
+#include "core/burr_case.hpp"
+#include "core/input_error.hpp"
+#include "core/text_file.hpp"
+#include "service/batch_queue.hpp"
+#include "service/rule_analysis.hpp"
+#include "service/run_lookup.hpp"
+
+// Last: it includes <resolv.h>, whose macro _res breaks Eigen's headers.
+#include <httplib.h>
+#include "service/training_service.hpp"
+
+namespace deburr {
+
+namespace {
+
+constexpr const char* kJson = "application/json";
+constexpr long kDefaultPage = 1000, kMaxPage = 10000;
+
+// A request that cannot be answered: its status and one sentence.
+struct HttpError {
+  int status;
+  std::string message;
+};
+
+void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body.dump(), kJson);
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  send_json(res, {{"error", message}}, status);
+}
+
+// A whole number from a path or query, in [min, max]; 400 otherwise.
+long whole_number(const std::string& text, const std::string& what, long min, long max) {
+  long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < min ||
+      value > max) {
+    throw HttpError{
+        400, fmt::format("{} '{}' is not a whole number from {} to {}", what, text, min, max)};
+  }
+  return value;
+}
+
+long query_number(const httplib::Request& req, const std::string& name, long fallback, long min,
+                  long max) {
+  if (!req.has_param(name.c_str())) return fallback;
+  return whole_number(req.get_param_value(name.c_str()), name, min, max);
+}
+
+// The run a path names (an id or a name); 404 for none.
+RunInfo find_run(RunStore& store, const std::string& id_or_name) {
+  try {
+    return store.find_run(id_or_name);
+  } catch (const StorageError&) {
+    throw;  // the database's problem, not the request's
+  } catch (const InputError& e) {
+    throw HttpError{404, e.what()};
+  }
+}
+
+std::string content_type_of(std::string_view path) {
+  if (path.ends_with(".html")) return "text/html; charset=utf-8";
+  if (path.ends_with(".js")) return "text/javascript; charset=utf-8";
+  if (path.ends_with(".css")) return "text/css; charset=utf-8";
+  return "application/octet-stream";
+}
+
+// The one sentence of an error response that httplib made, not a handler.
+std::string error_sentence(const httplib::Request& req, const httplib::Response& res,
+                           std::size_t max_body) {
+  switch (res.status) {
+    case 404:
+      return fmt::format("there is no {} {}: docs/SERVICE.md lists the endpoints", req.method,
+                         req.path);
+    case 413:
+      return fmt::format("the body is larger than the server takes ({} bytes)", max_body);
+    case 400:
+      return "the request is not well-formed HTTP (a POST needs a Content-Length header, "
+             "even for no body: with curl, -d '')";
+    default:
+      return fmt::format("the request failed with status {}", res.status);
+  }
+}
+
+}  // namespace
+
+struct HttpApi::Routes {
+  ApiSettings settings;
+  httplib::Server server;
+
+  explicit Routes(ApiSettings s) : settings(std::move(s)) {
+    server.set_payload_max_length(settings.max_body_bytes);
+    server.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (res.body.empty())
+        send_error(res, res.status, error_sentence(req, res, settings.max_body_bytes));
+    });
+    mount_reads();
+    mount_writes();
+    mount_dashboard();
+  }
+
+  // `body` as a handler: HttpError answers with its status, a storage
+  // problem (the database's, not the request's) with 500, both as JSON.
+  template <typename Body>
+  httplib::Server::Handler handler(Body body) {
+    return [body](const httplib::Request& req, httplib::Response& res) {
+      try {
+        body(req, res);
+      } catch (const HttpError& e) {
+        send_error(res, e.status, e.message);
+      } catch (const std::exception& e) {
+        send_error(res, 500, e.what());
+      }
+    };
+  }
+
+  // Refuses a write without the right bearer token.
+  void authorize(const httplib::Request& req, httplib::Response& res) const {
+    if (!settings.token) {
+      throw HttpError{403, "this server takes no writes: it was started with --no-token"};
+    }
+    const std::string header = req.get_header_value("Authorization");
+    constexpr std::string_view kScheme = "Bearer ";
+    if (header.empty()) {
+      res.set_header("WWW-Authenticate", "Bearer");
+      throw HttpError{401, fmt::format("this endpoint needs the API token: send the header "
+                                       "'Authorization: Bearer TOKEN' (the token is in '{}')",
+                                       settings.token_file)};
+    }
+    if (!header.starts_with(kScheme) ||
+        !token_matches(header.substr(kScheme.size()), *settings.token)) {
+      res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+      throw HttpError{401, "the bearer token is wrong"};
+    }
+  }
+
+  void mount_reads() {
+    const std::string db_path = settings.db_path;
+    server.Get("/api/runs", handler([db_path](const httplib::Request&, httplib::Response& res) {
+                 Database db(db_path, Database::Access::read);
+                 nlohmann::json out = nlohmann::json::array();
+                 for (const RunInfo& run : RunStore(db).runs()) out.push_back(run_json(run));
+                 send_json(res, out);
+               }));
+    server.Get(R"(/api/runs/([^/]+))",
+               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+                 Database db(db_path, Database::Access::read);
+                 RunStore store(db);
+                 send_json(res, run_json(find_run(store, req.matches[1])));
+               }));
+    server.Get(R"(/api/runs/([^/]+)/generations)",
+               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+                 const long offset = query_number(req, "offset", 0, 0, 1L << 40);
+                 const long limit = query_number(req, "limit", kDefaultPage, 1, kMaxPage);
+                 Database db(db_path, Database::Access::read);
+                 RunStore store(db);
+                 const RunInfo run = find_run(store, req.matches[1]);
+                 const std::vector<GenerationSummary> all = store.generations(run.id);
+                 nlohmann::json page = nlohmann::json::array();
+                 for (long g = offset; g < static_cast<long>(all.size()) && g < offset + limit;
+                      ++g) {
+                   page.push_back(generation_json(all[static_cast<std::size_t>(g)]));
+                 }
+                 send_json(res, {{"run", run_json(run)},
+                                 {"offset", offset},
+                                 {"limit", limit},
+                                 {"total", all.size()},
+                                 {"generations", page}});
+               }));
+    server.Get(R"(/api/runs/([^/]+)/generations/([^/]+))",
+               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+                 const long gen = whole_number(req.matches[2], "generation", 0, 1000000);
+                 Database db(db_path, Database::Access::read);
+                 RunStore store(db);
+                 const RunInfo run = find_run(store, req.matches[1]);
+                 const std::vector<StoredIndividual> individuals = store.individuals(
+                     run.id, static_cast<int>(gen), static_cast<int>(run.case_names.size()));
+                 if (individuals.empty()) {
+                   throw HttpError{404, fmt::format("run {} has no generation {} ({} stored)",
+                                                    run.id, gen, run.generations)};
+                 }
+                 nlohmann::json out = {{"run", run_json(run)}, {"gen", gen}};
+                 for (const StoredIndividual& individual : individuals) {
+                   out["individuals"].push_back(individual_json(individual, run));
+                 }
+                 send_json(res, out);
+               }));
+    server.Get(R"(/api/runs/([^/]+)/best)",
+               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+                 Database db(db_path, Database::Access::read);
+                 RunStore store(db);
+                 const RunInfo run = find_run(store, req.matches[1]);
+                 if (run.generations == 0) {
+                   throw HttpError{404, fmt::format("run {} has no stored generation yet", run.id)};
+                 }
+                 const Job job = stored_job(run);
+                 send_json(res, best_json(best_of_run(store, run), run, &job.settings));
+               }));
+    server.Get(R"(/api/runs/([^/]+)/best/pass)",
+               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+                 RunInfo run;
+                 {
+                   Database db(db_path, Database::Access::read);
+                   RunStore store(db);
+                   run = find_run(store, req.matches[1]);
+                 }
+                 const long case_index = query_number(req, "case", 0, 0, 1000000);
+                 if (run.generations == 0) {
+                   throw HttpError{404, fmt::format("run {} has no stored generation yet", run.id)};
+                 }
+                 TracedPass pass;
+                 try {
+                   pass = trace_best_pass(db_path, std::to_string(run.id),
+                                          static_cast<int>(case_index));
+                 } catch (const StorageError&) {
+                   throw;
+                 } catch (const InputError& e) {
+                   throw HttpError{400, e.what()};  // no such case
+                 }
+                 send_json(res, pass_json(pass));
+               }));
+    server.Get("/api/jobs", handler([db_path](const httplib::Request&, httplib::Response& res) {
+                 nlohmann::json out = nlohmann::json::array();
+                 for (const JobInfo& job : list_jobs(db_path)) out.push_back(job_json(job));
+                 send_json(res, out);
+               }));
+    server.Get(R"(/api/jobs/([^/]+))",
+               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+                 send_json(res, job_json(find_job(db_path, req.matches[1])));
+               }));
+  }
+
+  void mount_writes() {
+    server.Post("/api/jobs", handler([this](const httplib::Request& req, httplib::Response& res) {
+                  authorize(req, res);
+                  if (req.body.empty()) {
+                    throw HttpError{400, "the body is empty: send a job file (TOML)"};
+                  }
+                  SubmitOverrides overrides;
+                  if (req.has_param("name")) overrides.name = req.get_param_value("name");
+                  if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
+                  overrides.priority =
+                      static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
+                  std::vector<JobRequest> requests;
+                  try {
+                    requests = job_requests(req.body, "the job file",
+                                            std::filesystem::current_path(), overrides);
+                    for (const JobRequest& request : requests) check_new_job(request.job);
+                  } catch (const InputError& e) {
+                    throw HttpError{400, e.what()};
+                  }
+                  const std::vector<std::int64_t> ids = submit_jobs(settings.db_path, requests);
+                  nlohmann::json jobs = nlohmann::json::array();
+                  for (const JobInfo& job : list_jobs(settings.db_path)) {
+                    if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
+                      jobs.push_back(job_json(job));
+                    }
+                  }
+                  send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
+                }));
+    server.Post(R"(/api/jobs/([^/]+)/cancel)",
+                handler([this](const httplib::Request& req, httplib::Response& res) {
+                  authorize(req, res);
+                  const JobInfo job = find_job(settings.db_path, req.matches[1]);
+                  bool at_once = false;
+                  try {
+                    at_once = cancel_job(settings.db_path, job.id);
+                  } catch (const StorageError&) {
+                    throw;
+                  } catch (const InputError& e) {
+                    throw HttpError{409, e.what()};
+                  }
+                  send_json(res, {{"job", job.id},
+                                  {"cancelled", at_once},
+                                  {"state", find_job(settings.db_path, req.matches[1]).state}});
+                }));
+  }
+
+  void mount_dashboard() {
+    for (const DashboardAsset& asset : dashboard_assets()) {
+      const std::string type = content_type_of(asset.path);
+      auto serve = [asset, type](const httplib::Request&, httplib::Response& res) {
+        res.set_content(asset.content.data(), asset.content.size(), type.c_str());
+      };
+      server.Get(std::string(asset.path), serve);
+      if (asset.path == "/index.html") server.Get("/", serve);
+    }
+    // Debian's dygraphs, from where the package installed it.
+    for (const char* name : {"dygraph.min.js", "dygraph.css"}) {
+      const std::string path = settings.dygraphs_dir + "/" + name;
+      server.Get(std::string("/lib/") + name,
+                 handler([path](const httplib::Request&, httplib::Response& res) {
+                   if (!std::filesystem::exists(path)) {
+                     throw HttpError{404, fmt::format("'{}' is missing: install Debian's "
+                                                      "libjs-dygraphs (scripts/install-deps.sh)",
+                                                      path)};
+                   }
+                   res.set_content(read_text_file(path, "charting library"),
+                                   content_type_of(path).c_str());
+                 }));
+    }
+  }
+
+  // The job a path names; 404 for none.
+  static JobInfo find_job(const std::string& db_path, const std::string& id) {
+    const long job = whole_number(id, "job", 1, 9007199254740991L);
+    for (const JobInfo& info : list_jobs(db_path)) {
+      if (info.id == job) return info;
+    }
+    throw HttpError{404, fmt::format("there is no job {}", job)};
+  }
+
+  static nlohmann::json pass_json(const TracedPass& pass) {
+    nlohmann::json trace = {{"t", nlohmann::json::array()},  {"F1", nlohmann::json::array()},
+                            {"F2", nlohmann::json::array()}, {"x1", nlohmann::json::array()},
+                            {"x2", nlohmann::json::array()}, {"xd1", nlohmann::json::array()}};
+    for (const TraceRow& row : pass.trace) {
+      trace["t"].push_back(row.t);
+      trace["F1"].push_back(row.F1);
+      trace["F2"].push_back(row.F2);
+      trace["x1"].push_back(row.x1);
+      trace["x2"].push_back(row.x2);
+      trace["xd1"].push_back(row.xd1);
+    }
+    return {
+        {"run", pass.run.id},
+        {"case", pass.case_name},
+        {"result", result_json(pass.result)},
+        {"desired_line", kDesiredLine},
+        {"line_length", pass.line_length},
+        {"surface", {{"x2", pass.x2}, {"initial", pass.initial}, {"final", pass.final_surface}}},
+        {"trace", trace}};
+  }
+};
+
+HttpApi::HttpApi(ApiSettings settings) : routes_(std::make_unique<Routes>(std::move(settings))) {}
+
+HttpApi::~HttpApi() = default;
+
+int HttpApi::bind(const std::string& host, int port) {
+  const int bound = port == 0 ? routes_->server.bind_to_any_port(host.c_str())
+                              : (routes_->server.bind_to_port(host.c_str(), port) ? port : -1);
+  if (bound < 0) {
+    throw InputError(fmt::format(
+        "cannot listen on {}:{}: the address is not this machine's, or the port is taken", host,
+        port));
+  }
+  return bound;
+}
+
+void HttpApi::serve() { routes_->server.listen_after_bind(); }
+
+void HttpApi::stop() { routes_->server.stop(); }
+
+}  // namespace deburr

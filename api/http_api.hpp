@@ -1,0 +1,45 @@
+// The HTTP API of a results database and the dashboard it serves: read-only
+// JSON endpoints that mirror the query commands, and write endpoints (submit
+// a job, cancel one) behind a bearer token. docs/SERVICE.md is the reference.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace deburr {
+
+struct ApiSettings {
+  std::string db_path;
+  // The write endpoints' bearer token; none: they are refused (403).
+  std::optional<std::string> token;
+  std::string token_file;  // where the token is, for the error that asks for it
+  std::size_t max_body_bytes = 1 << 20;
+  // Where Debian's libjs-dygraphs installed the charting library.
+  std::string dygraphs_dir = "/usr/share/javascript/dygraphs";
+};
+
+class HttpApi {
+ public:
+  explicit HttpApi(ApiSettings settings);
+  ~HttpApi();
+  HttpApi(const HttpApi&) = delete;
+  HttpApi& operator=(const HttpApi&) = delete;
+
+  // Binds to `host` and `port` (0: any free port); returns the port.
+  // InputError when the address cannot be bound.
+  int bind(const std::string& host, int port);
+
+  // Serves requests, each on a thread of a pool, until stop().
+  void serve();
+
+  // Stops serve() from another thread (a signal watcher).
+  void stop();
+
+ private:
+  struct Routes;
+  std::unique_ptr<Routes> routes_;
+};
+
+}  // namespace deburr

@@ -1,0 +1,137 @@
+// deburr serve: the HTTP API and the dashboard of a results database.
+#include <fmt/format.h>
+
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "api/access_token.hpp"
+#include "api/http_api.hpp"
+#include "cli/commands.hpp"
+#include "cli/common_options.hpp"
+#include "core/input_error.hpp"
+#include "service/stop_signals.hpp"
+#include "storage/database.hpp"
+
+namespace deburr::cli {
+
+namespace {
+
+struct ServeOptions {
+  std::string db = kDefaultDatabase;
+  std::string listen = "127.0.0.1:8080";
+  std::string token_file;  // default: beside the database
+  bool no_token = false;
+  std::size_t max_body = 1 << 20;
+};
+
+struct ListenAddress {
+  std::string host;
+  int port = 0;
+};
+
+// "HOST:PORT" or "[IPv6]:PORT".
+ListenAddress parse_listen(const std::string& text) {
+  const std::string usage = fmt::format(
+      "--listen '{}' is not an address: use HOST:PORT, e.g. 127.0.0.1:8080 or [::1]:8080", text);
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0) throw InputError(usage);
+  std::string host = text.substr(0, colon);
+  if (host.front() == '[') {
+    if (host.back() != ']') throw InputError(usage);
+    host = host.substr(1, host.size() - 2);
+  }
+  int port = -1;
+  const std::string digits = text.substr(colon + 1);
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), port);
+  if (digits.empty() || error != std::errc() || end != digits.data() + digits.size() || port < 0 ||
+      port > 65535) {
+    throw InputError(usage + " (the port is 0 to 65535; 0: any free one)");
+  }
+  return {host, port};
+}
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+std::string url_host(const std::string& host) {
+  return host.find(':') == std::string::npos ? host : "[" + host + "]";
+}
+
+int run_serve(const ServeOptions& o) {
+  const ListenAddress address = parse_listen(o.listen);
+  if (o.no_token && !is_loopback(address.host)) {
+    throw InputError(fmt::format(
+        "--no-token on {}, which is not a loopback address, would let anyone who reaches it "
+        "read the results: listen on 127.0.0.1, or drop --no-token",
+        address.host));
+  }
+  { Database db(o.db, Database::Access::write); }  // created or migrated before any request
+  ApiSettings settings;
+  settings.db_path = o.db;
+  settings.max_body_bytes = o.max_body;
+  settings.token_file = o.token_file.empty() ? o.db + ".token" : o.token_file;
+  std::optional<AccessToken> token;
+  if (!o.no_token) {
+    token = load_or_create_token(settings.token_file);
+    settings.token = token->token;
+  }
+  HttpApi api(settings);
+  const int port = api.bind(address.host, address.port);
+  std::cout << fmt::format("deburr: serving {} on http://{}:{}/\n", o.db, url_host(address.host),
+                           port);
+  if (!token) {
+    std::cout << "deburr: without a token: submitting and cancelling are refused\n";
+  } else if (token->created) {
+    std::cout << fmt::format(
+        "deburr: the API token, written to {} (mode 0600) and shown this once: {}\n",
+        settings.token_file, token->token);
+  } else {
+    std::cout << fmt::format("deburr: submitting and cancelling need the token in {}\n",
+                             settings.token_file);
+  }
+  std::cout << std::flush;
+  StopSignals signals;
+  std::atomic<bool> served{false};
+  std::thread watcher([&] {
+    while (!served.load() && !StopSignals::stop_requested().load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    api.stop();
+  });
+  api.serve();
+  served.store(true);
+  watcher.join();
+  return 0;
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<ServeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "serve",
+      "Serve the results database over HTTP: JSON endpoints for runs, generations, individuals, "
+      "best rules, passes and jobs; submitting and cancelling jobs with a bearer token; and the "
+      "dashboard at /. SIGINT/SIGTERM stop it (docs/SERVICE.md).");
+  add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
+  cmd->add_option("--listen", o->listen,
+                  "HOST:PORT to listen on (port 0: any free one); other than a loopback address, "
+                  "anyone who reaches it can read the results")
+      ->capture_default_str();
+  cmd->add_option("--token-file", o->token_file,
+                  "The bearer token's file (mode 0600), made with a new token if missing "
+                  "(default: the database's path + .token)");
+  cmd->add_flag("--no-token", o->no_token,
+                "No token: the write endpoints answer 403 (only on a loopback address)");
+  cmd->add_option("--max-body", o->max_body, "The largest request body taken, in bytes")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+  cmd->callback([o, &exit_code] { exit_code = run_serve(*o); });
+}
+
+}  // namespace deburr::cli
