@@ -405,8 +405,8 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
   std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
   select.bind(1, id).bind(2, id_or_name).bind(3, id);
   if (!select.step()) {
-    throw StorageError("no run '" + id_or_name + "' in '" + db_.path() +
-                       "': 'deburr runs' lists the runs");
+    throw InputError("no run '" + id_or_name + "' in '" + db_.path() +
+                     "': 'deburr runs' lists the runs");
   }
   return read_run(select);
 }

@@ -160,7 +160,8 @@ class RunStore {
 
   std::vector<RunInfo> runs();
 
-  // The run with this id or, failing that, the newest run with this name.
+  // The run with this id or, failing that, the newest run with this name;
+  // InputError when there is none.
   RunInfo find_run(const std::string& id_or_name);
 
   std::vector<GenerationSummary> generations(std::int64_t run);

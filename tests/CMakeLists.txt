@@ -1,6 +1,8 @@
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 include(GoogleTest)
 
 # tests/data holds copies of the reference results and the paper's Table 1.
@@ -24,6 +26,7 @@ add_executable(deburr_tests
   cli/mpi_test.cpp
   cli/old_database_test.cpp
   cli/refine_test.cpp
+  cli/serve_test.cpp
   cli/train_test.cpp
   optimizer/cma_es_test.cpp
   optimizer/cma_es_update_test.cpp
@@ -47,7 +50,7 @@ if(EXISTS "${DEBURR_SHARED_DIR}/golden/reference-results.json")
   target_sources(deburr_tests PRIVATE core/test_data_test.cpp)
 endif()
 target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(deburr_tests PRIVATE deburr_service GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(deburr_tests PRIVATE deburr_service GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
 target_compile_definitions(deburr_tests PRIVATE
   DEBURR_SHARED_DIR="${DEBURR_SHARED_DIR}"
