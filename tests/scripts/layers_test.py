@@ -4,8 +4,8 @@
 From the build's compile_commands.json: every source of a library is
 compiled with the include roots of that library and the ones below it, and no
 other; each root holds one link, to its library's folder. From the sources of
-cli/: no run lifecycle (no evaluator, trainer, recorder, run creation or
-claim), only calls into service/.
+the front ends, api/ and cli/: no run lifecycle (no evaluator, trainer,
+recorder, run creation or claim), only calls into service/.
 
 Usage: layers_test.py BUILD_DIR SOURCE_DIR
 """
@@ -16,8 +16,9 @@ import sys
 
 LAYERS = ["core", "optimizer", "storage", "service", "api", "cli"]
 
-# What a front end must leave to service/: the headers and names of the run
-# lifecycle.
+# The front ends, which must leave the run lifecycle to service/: its headers
+# and names.
+FRONT_ENDS = ["api", "cli"]
 LIFECYCLE_HEADERS = [
     "optimizer/training.hpp",
     "optimizer/population_evaluator.hpp",
@@ -61,18 +62,19 @@ def main():
         if count == 0:
             problems.append(f"no source of {layer} in compile_commands.json")
 
-    cli = os.path.join(source, "cli")
-    for name in sorted(os.listdir(cli)):
-        if not name.endswith((".cpp", ".hpp")):
-            continue
-        text = open(os.path.join(cli, name)).read()
-        for header in LIFECYCLE_HEADERS:
-            if f'#include "{header}"' in text:
-                problems.append(f"cli/{name} includes {header}")
-        code = re.sub(r"//.*", "", text)
-        for symbol in LIFECYCLE_NAMES:
-            if symbol in code:
-                problems.append(f"cli/{name} uses {symbol}")
+    for front_end in FRONT_ENDS:
+        folder = os.path.join(source, front_end)
+        for name in sorted(os.listdir(folder)):
+            if not name.endswith((".cpp", ".hpp")):
+                continue
+            text = open(os.path.join(folder, name)).read()
+            for header in LIFECYCLE_HEADERS:
+                if f'#include "{header}"' in text:
+                    problems.append(f"{front_end}/{name} includes {header}")
+            code = re.sub(r"//.*", "", text)
+            for symbol in LIFECYCLE_NAMES:
+                if symbol in code:
+                    problems.append(f"{front_end}/{name} uses {symbol}")
 
     for p in problems:
         print(p)
