@@ -67,6 +67,7 @@ nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings) {
     const RuleTableLayout& table = rule_tables()[t];
     nlohmann::json entry = {{"table", table.name},
                             {"input", input_name(table.input)},
+                            {"input_meaning", input_meaning(table.input)},
                             {"scale", settings.scales()[t]},
                             {"unit", table.si_unit}};
     for (const Region& r : regions(table, genes, settings.scales()[t])) {

@@ -92,17 +92,25 @@ int run_jobs(const JobsOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  constexpr std::string_view kRow =
-      "{:>4}  {:<24} {:<10} {:>4} {:>4} {:>9} {:>11}  {:<28} {:>9}  {}\n";
-  std::cout << fmt::format(kRow, "id", "name", "state", "prio", "run", "progress", "best", "worker",
-                           "heartbeat", "reason");
+  // Names and workers as wide as the longest, so that columns line up.
+  std::size_t name_width = 4, worker_width = 6;
+  for (const JobInfo& j : jobs) {
+    name_width = std::max(name_width, j.name.size());
+    worker_width = std::max(worker_width, j.worker.size());
+  }
+  const std::string row = fmt::format(
+      "{{:>4}}  {{:<{}}} {{:<10}} {{:>4}} {{:>4}} {{:>9}} {{:>11}}  {{:<{}}} {{:>9}}  {{}}\n",
+      name_width, worker_width);
+  const auto print = [&row](auto&&... columns) {
+    std::cout << fmt::vformat(row, fmt::make_format_args(columns...));
+  };
+  print("id", "name", "state", "prio", "run", "progress", "best", "worker", "heartbeat", "reason");
   for (const JobInfo& j : jobs) {
     const std::string state = j.state == "running" && j.cancel_requested ? "cancelling" : j.state;
-    std::cout << fmt::format(
-        kRow, j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
-        fmt::format("{}/{}", j.generations, j.max_generations + 1),
-        j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
-        j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
+    print(j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
+          fmt::format("{}/{}", j.generations, j.max_generations + 1),
+          j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
+          j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
   }
   return 0;
 }

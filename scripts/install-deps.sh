@@ -13,7 +13,7 @@ packages=(
   clang-14 libfuzzer-14-dev
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib
-  libcpp-httplib-dev libjs-dygraphs
+  libcpp-httplib-dev libjs-dygraphs curl
   chromium chromium-driver python3-selenium
 )
 

@@ -15,12 +15,14 @@ jobs="$(nproc)"
 
 # The end-to-end trainings of tests/cli/train_test.cpp (kills at every
 # moment, signals, concurrent starts and resumes, readers beside a writer, a
-# full disk), 10 to 50 s each when sanitized; the plain build's suite runs
-# them, and the thread mode below trains, interrupts and resumes sanitized.
+# full disk) and of tests/cli/batch_test.cpp (workers killed, paused and
+# drained against leases of half a second), 10 to 50 s each when sanitized;
+# the plain build's suite runs them, and the thread mode below trains,
+# interrupts, resumes and works a queue sanitized.
 # The tests under mpirun (tests/cli/mpi_test.cpp) are left out too: Open MPI
 # keeps allocations to its exit, which LeakSanitizer reports; the thread mode
 # trains under mpirun instead.
-long_tests='^Train\.|^Mpi'
+long_tests='^Train\.|^Batch\.|^Mpi'
 
 # -O1 with line tables: reports name the file and line, and the build stays
 # within a few minutes on 2 cores. "Sanitized" is no CMake build type, so
@@ -71,6 +73,30 @@ thread() {
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
     mpirun -np 2 -x TSAN_OPTIONS -x OMP_TOOL_LIBRARIES "$deburr" train --db "$dir/m.db" \
     --threads 2 --population 40 --generations 8 --quiet >/dev/null
+  # A worker's heartbeat thread beside training and the writer thread, and
+  # the HTTP server's request threads.
+  printf '[es]\npopulation = 40\n[stop]\nmax_generations = 20\n' >"$dir/job.toml"
+  "$deburr" submit "$dir/job.toml" --seeds 1-2 --db "$dir/q.db" >/dev/null
+  "$deburr" worker --db "$dir/q.db" --once --threads 2 --heartbeat 0.01 --lease-timeout 5 \
+    --quiet
+  "$deburr" serve --db "$dir/q.db" --listen 127.0.0.1:0 >"$dir/serve.out" &
+  local server=$!
+  local url=""
+  for _ in $(seq 100); do
+    url=$(grep -o 'http://[^ ]*' "$dir/serve.out" || true)
+    [ -n "$url" ] && break
+    sleep 0.1
+  done
+  local requests=()
+  for path in api/runs api/jobs api/runs/1/generations api/runs/1/best api/runs/2/best/pass; do
+    for _ in 1 2; do
+      curl -sf "${url}${path}" >/dev/null &
+      requests+=($!)
+    done
+  done
+  for request in "${requests[@]}"; do wait "$request"; done
+  kill -TERM "$server"
+  wait "$server"
   printf 'optimizer = "cmaes"\n' >"$dir/cmaes.toml"
   "$deburr" train --db "$dir/t.db" --threads 2 --generations 5 --quiet --set objective=paper \
     --config "$dir/cmaes.toml" >/dev/null

@@ -217,6 +217,23 @@ TEST_F(MpiFaults, ARunStartedWithoutMpiResumesUnderMpiIdentical) {
   EXPECT_EQ(test::run_content(db, 1), reference(job));
 }
 
+// A batch worker under mpirun spreads each job over the ranks; every job
+// stores what a plain training stores.
+TEST_F(MpiFaults, AWorkerUnderMpirunTrainsJobsOnEveryRank) {
+  const std::string job = job_file("es", 20, 8), db = path("queue.db");
+  for (int copy = 0; copy < 2; ++copy) {
+    ASSERT_EQ(test::run_deburr({"submit", job, "--db", db}).status, 0);
+  }
+  const test::CommandResult worked =
+      test::run_mpirun(2, {"worker", "--db", db, "--once", "--threads", "1"});
+  ASSERT_EQ(worked.status, 0) << worked.err;
+  EXPECT_NE(worked.err.find("on 2 ranks x 1 thread(s)"), std::string::npos) << worked.err;
+  EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM jobs WHERE state = 'finished'"), "2");
+  const std::vector<std::string> plain = reference(job);
+  EXPECT_EQ(test::run_content(db, 1), plain);
+  EXPECT_EQ(test::run_content(db, 2), plain);
+}
+
 // mpirun with rank 0 as given and rank 1 started by `second` (its program and
 // arguments, after mpirun's own for it).
 test::CommandResult two_programs(const std::vector<std::string>& first,

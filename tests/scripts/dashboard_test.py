@@ -64,7 +64,8 @@ class Deburr:
         done = subprocess.run([self.binary, *args, "--db", self.db], capture_output=True, text=True,
                               timeout=30)
         if done.returncode != 0:
-            raise RuntimeError(f"deburr {' '.join(args)} exited {done.returncode}: {done.stderr.strip()}")
+            raise RuntimeError(
+                f"deburr {' '.join(args)} exited {done.returncode}: {done.stderr.strip()}")
         return done.stdout
 
     def json(self, *args):
@@ -149,7 +150,8 @@ class Api:
     def error_of(self, method, path, body, token):
         """The error sentence the server answers a request with."""
         request = urllib.request.Request(self.url + path.lstrip("/"), data=body.encode(),
-                                         method=method, headers={"Authorization": f"Bearer {token}"})
+                                         method=method,
+                                         headers={"Authorization": f"Bearer {token}"})
         try:
             urllib.request.urlopen(request, timeout=30)
         except urllib.error.HTTPError as e:
@@ -212,7 +214,8 @@ class Dashboard:
         return self.js("""
             let most = 0;
             for (const canvas of document.querySelectorAll(arguments[0] + ' canvas')) {
-              const data = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
+              const { width, height } = canvas;
+              const data = canvas.getContext('2d').getImageData(0, 0, width, height).data;
               let count = 0;
               for (let i = 0; i < data.length; i += 4) {
                 const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
@@ -323,7 +326,8 @@ class Checks:
         listed = {str(r["id"]): r for r in self.api.get("/api/runs")}
         shown = self.page.js("return [...document.querySelectorAll('#runs tr[data-run-id]')]"
                              ".map((r) => [r.dataset.runId, r.dataset.status]);")
-        expect(sorted(i for i, _ in shown) == sorted(listed), f"runs shown {shown}, listed {sorted(listed)}")
+        expect(sorted(i for i, _ in shown) == sorted(listed),
+               f"runs shown {shown}, listed {sorted(listed)}")
         live = dict(shown)[str(self.runs["live"])]
         expect(live == "running", f"the live run shows as {live}, not running")
         return f"{len(shown)} runs, the live one running"
@@ -334,17 +338,19 @@ class Checks:
         page = self.api.get(f"/api/runs/{run}/generations?offset=0&limit=10000")
         stored = stored_generations(self.deburr.db, run)
         rows = self.page.rows("convergence")
-        expect(page["total"] == stored, f"the API has {page['total']} generations, the database {stored}")
+        expect(page["total"] == stored,
+               f"the API has {page['total']} generations, the database {stored}")
         expect(rows == stored, f"{rows} points for {stored} stored generations")
         self.page.find("#x-evaluations").click()
         first = page["generations"][0]["evaluations"]
-        self.page.wait(lambda: self.page.js("return window.deburrCharts.convergence.getValue(0, 0)") == first,
-                       "evaluations on the x axis")
+        first_x = "return window.deburrCharts.convergence.getValue(0, 0)"
+        self.page.wait(lambda: self.page.js(first_x) == first, "evaluations on the x axis")
         rows_by_evaluations = self.page.rows("convergence")
         self.page.find("#x-evaluations").click()
         expect(rows_by_evaluations == stored,
                f"{rows_by_evaluations} points against evaluations for {stored} generations")
-        return f"run {run}: {rows} points for {stored} stored generations, by generation and by evaluations"
+        return (f"run {run}: {rows} points for {stored} stored generations, by generation and "
+                "by evaluations")
 
     def rules(self):
         run = self.runs["seed1"]
@@ -352,7 +358,8 @@ class Checks:
         problems = compare_rules(self.page.shown_rules(), expected)
         expect(not problems, "; ".join(problems[:5]))
         regions = sum(len(t["regions"]) for t in expected)
-        return f"run {run}: {len(expected)} tables, {regions} regions equal deburr best --rules --json"
+        return (f"run {run}: {len(expected)} tables, {regions} regions equal "
+                "deburr best --rules --json")
 
     def pass_charts(self, run, case):
         expected = self.api.get(f"/api/runs/{run}/best/pass?case={case}")
@@ -364,7 +371,8 @@ class Checks:
             pixels = self.page.colored_pixels(chart)
             expect(pixels > 200, f"the {chart} chart's canvas is blank ({pixels} coloured pixels)")
         shown = self.page.find("#pass-summary").text
-        expect(shown.startswith(expected["case"]), f"the pass summary '{shown}' is not of {expected['case']}")
+        expect(shown.startswith(expected["case"]),
+               f"the pass summary '{shown}' is not of {expected['case']}")
         return f"{expected['case']}: {cells} surface cells, {instants} force samples, drawn"
 
     def surface(self):
@@ -395,26 +403,31 @@ class Checks:
         return f"runs {wanted}: {series} curves over {rows} generations"
 
     def submit(self):
-        outcome, message = self.page.submit(self.token, name="from-dashboard", priority="5", seeds="3-4")
+        outcome, message = self.page.submit(self.token, name="from-dashboard", priority="5",
+                                            seeds="3-4")
         expect(outcome == "ok", f"the submission failed: {message}")
         ids = self.page.attribute("#submit-result", "data-ids").split(",")
         expect(len(ids) == 2, f"seeds 3-4 queued {ids}, not two jobs")
         for job in ids:
-            self.page.wait(lambda: self.page.job_state(job) == "queued", f"job {job} queued in the table")
+            self.page.wait(lambda: self.page.job_state(job) == "queued",
+                           f"job {job} queued in the table")
         listed = {str(j["id"]): j for j in self.deburr.json("jobs")}
         for job in ids:
             expect(job in listed, f"deburr jobs does not list job {job}")
-            expect(listed[job]["state"] == "queued", f"deburr jobs lists job {job} as {listed[job]['state']}")
-            expect(listed[job]["priority"] == 5, f"job {job} has priority {listed[job]['priority']}, not 5")
+            state, priority = listed[job]["state"], listed[job]["priority"]
+            expect(state == "queued", f"deburr jobs lists job {job} as {state}")
+            expect(priority == 5, f"job {job} has priority {priority}, not 5")
         self.submitted = ids
         return f"jobs {', '.join(ids)} queued in the table and in deburr jobs ('{message}')"
 
     def cancel(self):
         kept, cancelled = self.submitted
         self.page.find(f'#jobs tr[data-job-id="{cancelled}"] button.cancel').click()
-        self.page.wait(lambda: self.page.job_state(cancelled) == "cancelled", f"job {cancelled} cancelled")
+        self.page.wait(lambda: self.page.job_state(cancelled) == "cancelled",
+                       f"job {cancelled} cancelled")
         listed = {str(j["id"]): j["state"] for j in self.deburr.json("jobs")}
-        expect(listed[cancelled] == "cancelled", f"deburr jobs lists job {cancelled} as {listed[cancelled]}")
+        expect(listed[cancelled] == "cancelled",
+               f"deburr jobs lists job {cancelled} as {listed[cancelled]}")
         expect(listed[kept] == "queued", f"job {kept} became {listed[kept]}")
         return f"job {cancelled} cancelled, job {kept} still queued"
 
@@ -429,7 +442,8 @@ class Checks:
         run = self.runs["live"]
         live.kill()
         live.wait()
-        self.page.wait(lambda: self.page.attribute(f'#runs tr[data-run-id="{run}"]', "data-status") == "stale",
+        row = f'#runs tr[data-run-id="{run}"]'
+        self.page.wait(lambda: self.page.attribute(row, "data-status") == "stale",
                        f"the killed run {run} to show as stale")
         lease = next(r["lease"] for r in self.deburr.json("runs") if r["id"] == run)
         expect(lease and not lease["held"], f"deburr runs gives the killed run the lease {lease}")
@@ -450,7 +464,8 @@ def main():
     args = parser.parse_args()
 
     folder = tempfile.mkdtemp(prefix="deburr-dashboard-")
-    deburr = Deburr(os.path.join(args.build_dir, "cli", "deburr"), os.path.join(folder, "results.db"))
+    deburr = Deburr(os.path.join(args.build_dir, "cli", "deburr"),
+                    os.path.join(folder, "results.db"))
     live = server = driver = None
     failures = 1
     try:
