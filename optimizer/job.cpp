@@ -11,6 +11,7 @@
 #include "core/input_error.hpp"
 #include "core/numbers.hpp"
 #include "core/text_file.hpp"
+#include "optimizer/toml_text.hpp"
 
 namespace deburr {
 
@@ -310,15 +311,18 @@ void Job::validate() const {
   }
 }
 
-Job parse_job_toml(std::string_view text, const std::string& source,
-                   const std::filesystem::path& base_dir) {
-  toml::table root;
+toml::table parse_toml_text(std::string_view text, const std::string& source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
                      std::string(e.description()));
   }
+}
+
+Job parse_job_toml(std::string_view text, const std::string& source,
+                   const std::filesystem::path& base_dir) {
+  const toml::table root = parse_toml_text(text, source);
   Job job;
   read_top_level(job, root, source, base_dir);
   if (const toml::table* es = root["es"].as_table()) read_table(job, *es, "es", source);

@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <toml++/toml.h>
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "optimizer/toml_text.hpp"
 
 namespace deburr {
 
@@ -56,13 +56,7 @@ std::string value_text(const toml::node& value) {
 
 std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& source,
                                       const std::filesystem::path& base_dir) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
-                     std::string(e.description()));
-  }
+  const toml::table root = parse_toml_text(text, source);
   const toml::table* sweep = root["sweep"].as_table();
   if (!root.contains("sweep")) {
     return {{parse_job_toml(text, source, base_dir), "", std::string(text)}};

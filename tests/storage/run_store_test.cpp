@@ -17,6 +17,23 @@ namespace {
 
 class Store : public test::TempDirTest {};
 
+// A run of one case in `store`, held by `lease`.
+std::int64_t new_run(RunStore& store, const Lease& lease) {
+  return store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
+}
+
+// A generation of one individual with `result` on the one case.
+GenerationRecord one_individual(const EvaluationResult& result) {
+  GenerationRecord record;
+  record.population = {Genes{}};
+  record.carried_from = {-1};
+  record.results = {result};
+  record.fitness = {0};
+  record.evaluated = record.evaluations = 1;
+  record.optimizer_state = nlohmann::json::object();
+  return record;
+}
+
 // Lease terms other processes can outlive in a test: 0.2 s without a renewal.
 const LeaseTerms kShortLease{0.05, 0.2};
 
@@ -24,8 +41,7 @@ TEST_F(Store, ARunIsHeldByItsLeaseUntilItEnds) {
   Database db(dir + "/owner.db", Database::Access::write);
   RunStore store(db);
   const Lease lease = new_lease({});
-  const std::int64_t id =
-      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
+  const std::int64_t id = new_run(store, lease);
   RunInfo run = store.find_run(std::to_string(id));
   EXPECT_EQ(run.lease_owner, lease.owner);
   EXPECT_TRUE(run.lease_held());
@@ -57,8 +73,7 @@ TEST_F(Store, ALiveLeaseRefusesAClaimAndAnExpiredOneIsTakenOver) {
   Database db(dir + "/lease.db", Database::Access::write);
   RunStore store(db);
   const Lease first = new_lease(kShortLease);
-  const std::int64_t id =
-      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, first);
+  const std::int64_t id = new_run(store, first);
   const Lease second = new_lease(kShortLease);
   try {
     store.claim(id, 1, second, [](const RunInfo&) {});
@@ -80,15 +95,8 @@ TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
   Database db(dir + "/fence.db", Database::Access::write);
   RunStore store(db);
   const Lease lease = new_lease(kShortLease);
-  const std::int64_t id =
-      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
-  GenerationRecord record;
-  record.population = {Genes{}};
-  record.carried_from = {-1};
-  record.results = {EvaluationResult{}};
-  record.fitness = {0};
-  record.evaluated = record.evaluations = 1;
-  record.optimizer_state = nlohmann::json::object();
+  const std::int64_t id = new_run(store, lease);
+  GenerationRecord record = one_individual(EvaluationResult{});
   store.write_generation(id, record, std::nullopt, lease);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ++record.generation;
@@ -104,19 +112,12 @@ TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
   Database db(dir + "/failure.db", Database::Access::write);
   RunStore store(db);
   const Lease lease = new_lease({});
-  const std::int64_t id =
-      store.create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
-  GenerationRecord record;
-  record.population = {Genes{}};
-  record.carried_from = {-1};
+  const std::int64_t id = new_run(store, lease);
   EvaluationResult failed;
   failed.fail_reason = FailReason::non_finite;
   failed.count = 7;
   failed.max_gouge = 1e-3;
-  record.results = {failed};
-  record.fitness = {0};
-  record.evaluated = record.evaluations = 1;
-  record.optimizer_state = nlohmann::json::object();
+  const GenerationRecord record = one_individual(failed);
   store.write_generation(id, record, std::nullopt, lease);
   const GenerationRecord back = store.load_generation(id, 0, 1);
   ASSERT_EQ(back.results.size(), 1u);
