@@ -10,7 +10,6 @@
 #include <random>
 
 #include "core/input_error.hpp"
-#include "core/text_file.hpp"
 
 namespace deburr {
 
@@ -23,20 +22,57 @@ std::string random_token() {
   return token;
 }
 
-// Writes a new token to `path`, which must not exist yet (O_EXCL: of two
-// servers starting at once, one writes and the other reads).
+// Writes a new token to `path`, which must not exist yet: written whole to a
+// file of its own first, then linked into place, which fails if `path`
+// exists. So of two servers starting at once, one writes and the other
+// reads, and nobody ever reads a half-written token.
 bool create_token_file(const std::string& path, const std::string& token) {
-  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  const std::string draft = fmt::format("{}.{}.new", path, getpid());
+  const int fd = open(draft.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW, 0600);
   if (fd < 0) {
-    if (errno == EEXIST) return false;
     throw InputError(
-        fmt::format("cannot create the token file '{}': {}", path, std::strerror(errno)));
+        fmt::format("cannot create the token file '{}': {}", draft, std::strerror(errno)));
   }
   const std::string line = token + "\n";
   const bool written = write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
   close(fd);
-  if (!written) throw InputError(fmt::format("writing the token file '{}' failed", path));
+  const int linked = written ? link(draft.c_str(), path.c_str()) : -1;
+  const int link_error = errno;
+  unlink(draft.c_str());
+  if (!written) throw InputError(fmt::format("writing the token file '{}' failed", draft));
+  if (linked != 0 && link_error == EEXIST) return false;
+  if (linked != 0) {
+    throw InputError(
+        fmt::format("cannot create the token file '{}': {}", path, std::strerror(link_error)));
+  }
   return true;
+}
+
+// The text of an existing token file, which must be a regular file of this
+// user that nobody else may read or write.
+std::string read_token_file(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) {
+    throw InputError(
+        fmt::format("cannot read the token file '{}': {}", path, std::strerror(errno)));
+  }
+  struct stat info {};
+  const bool regular = fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_uid == geteuid();
+  std::string text;
+  char buffer[256];
+  for (ssize_t n = 0; regular && (n = read(fd, buffer, sizeof buffer)) > 0;) {
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  close(fd);
+  if (!regular) {
+    throw InputError(fmt::format("the token file '{}' is not a regular file of this user", path));
+  }
+  if ((info.st_mode & 077) != 0) {
+    throw InputError(fmt::format(
+        "the token file '{}' may be read or written by others (mode {:o}): chmod 600 '{}'", path,
+        info.st_mode & 0777, path));
+  }
+  return text;
 }
 
 }  // namespace
@@ -44,17 +80,7 @@ bool create_token_file(const std::string& path, const std::string& token) {
 AccessToken load_or_create_token(const std::string& path) {
   const std::string fresh = random_token();
   if (create_token_file(path, fresh)) return {fresh, true};
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) {
-    throw InputError(
-        fmt::format("cannot read the token file '{}': {}", path, std::strerror(errno)));
-  }
-  if ((info.st_mode & 077) != 0) {
-    throw InputError(fmt::format(
-        "the token file '{}' may be read or written by others (mode {:o}): chmod 600 '{}'", path,
-        info.st_mode & 0777, path));
-  }
-  std::string token = read_text_file(path, "token file");
+  std::string token = read_token_file(path);
   while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) {
     token.pop_back();
   }

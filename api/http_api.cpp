@@ -18,7 +18,6 @@
 
 // Last: it includes <resolv.h>, whose macro _res breaks Eigen's headers.
 #include <httplib.h>
-#include "service/training_service.hpp"
 
 namespace deburr {
 
@@ -240,7 +239,7 @@ struct HttpApi::Routes {
                }));
     server.Get(R"(/api/jobs/([^/]+))",
                handler([db_path](const httplib::Request& req, httplib::Response& res) {
-                 send_json(res, job_json(find_job(db_path, req.matches[1])));
+                 send_json(res, job_json(job_named(db_path, req.matches[1])));
                }));
   }
 
@@ -255,15 +254,16 @@ struct HttpApi::Routes {
                   if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
                   overrides.priority =
                       static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
-                  std::vector<JobRequest> requests;
+                  std::vector<std::int64_t> ids;
                   try {
-                    requests = job_requests(req.body, "the job file",
-                                            std::filesystem::current_path(), overrides);
-                    for (const JobRequest& request : requests) check_new_job(request.job);
+                    ids = submit_jobs(settings.db_path,
+                                      job_requests(req.body, "the job file", {}, overrides,
+                                                   ProfileFiles::refused));
+                  } catch (const StorageError&) {
+                    throw;
                   } catch (const InputError& e) {
                     throw HttpError{400, e.what()};
                   }
-                  const std::vector<std::int64_t> ids = submit_jobs(settings.db_path, requests);
                   nlohmann::json jobs = nlohmann::json::array();
                   for (const JobInfo& job : list_jobs(settings.db_path)) {
                     if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
@@ -275,7 +275,7 @@ struct HttpApi::Routes {
     server.Post(R"(/api/jobs/([^/]+)/cancel)",
                 handler([this](const httplib::Request& req, httplib::Response& res) {
                   authorize(req, res);
-                  const JobInfo job = find_job(settings.db_path, req.matches[1]);
+                  const JobInfo job = job_named(settings.db_path, req.matches[1]);
                   bool at_once = false;
                   try {
                     at_once = cancel_job(settings.db_path, job.id);
@@ -286,7 +286,7 @@ struct HttpApi::Routes {
                   }
                   send_json(res, {{"job", job.id},
                                   {"cancelled", at_once},
-                                  {"state", find_job(settings.db_path, req.matches[1]).state}});
+                                  {"state", find_job(settings.db_path, job.id).state}});
                 }));
   }
 
@@ -316,12 +316,15 @@ struct HttpApi::Routes {
   }
 
   // The job a path names; 404 for none.
-  static JobInfo find_job(const std::string& db_path, const std::string& id) {
+  static JobInfo job_named(const std::string& db_path, const std::string& id) {
     const long job = whole_number(id, "job", 1, 9007199254740991L);
-    for (const JobInfo& info : list_jobs(db_path)) {
-      if (info.id == job) return info;
+    try {
+      return find_job(db_path, job);
+    } catch (const StorageError&) {
+      throw;
+    } catch (const InputError& e) {
+      throw HttpError{404, e.what()};
     }
-    throw HttpError{404, fmt::format("there is no job {}", job)};
   }
 
   static nlohmann::json pass_json(const TracedPass& pass) {

@@ -78,12 +78,12 @@ inline void add_lease_options(CLI::App* cmd, LeaseTerms& terms) {
   cmd->add_option("--heartbeat", terms.heartbeat_seconds,
                   "Seconds between renewals of the lease on the run being trained")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 86400.0));
   cmd->add_option("--lease-timeout", terms.timeout_seconds,
                   "Seconds a renewal holds: a process silent this long (killed, paused, cut off) "
                   "loses the run, which another process may then take over")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 86400.0));
 }
 
 }  // namespace deburr::cli

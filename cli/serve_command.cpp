@@ -1,4 +1,5 @@
 // deburr serve: the HTTP API and the dashboard of a results database.
+#include <arpa/inet.h>
 #include <fmt/format.h>
 
 #include <atomic>
@@ -54,8 +55,13 @@ ListenAddress parse_listen(const std::string& text) {
   return {host, port};
 }
 
+// 127.0.0.0/8, ::1 or localhost.
 bool is_loopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  in_addr v4{};
+  if (inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  if (inet_pton(AF_INET6, host.c_str(), &v6) == 1) return IN6_IS_ADDR_LOOPBACK(&v6);
+  return host == "localhost";
 }
 
 std::string url_host(const std::string& host) {
@@ -66,8 +72,8 @@ int run_serve(const ServeOptions& o) {
   const ListenAddress address = parse_listen(o.listen);
   if (o.no_token && !is_loopback(address.host)) {
     throw InputError(fmt::format(
-        "--no-token on {}, which is not a loopback address, would let anyone who reaches it "
-        "read the results: listen on 127.0.0.1, or drop --no-token",
+        "--no-token is for a loopback address only, and {} is not one: listen on 127.0.0.1, "
+        "or drop --no-token (writes then need the token)",
         address.host));
   }
   { Database db(o.db, Database::Access::write); }  // created or migrated before any request

@@ -147,7 +147,7 @@ std::string read_string(const toml::node& node, const std::string& name,
 }
 
 void read_top_level(Job& job, const toml::table& root, const std::string& source,
-                    const std::filesystem::path& base_dir) {
+                    const std::filesystem::path& base_dir, ProfileFiles profiles) {
   for (auto&& [key, node] : root) {
     const std::string name(key.str());
     if (node.is_table()) {
@@ -189,7 +189,15 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
       }
       job.cases.clear();
       for (const toml::node& item : *list) {
-        job.cases.push_back(case_spec(read_string(item, "each case", source), base_dir));
+        const std::string case_name = read_string(item, "each case", source);
+        const auto builtins = builtin_case_names();
+        if (profiles == ProfileFiles::refused &&
+            std::find(builtins.begin(), builtins.end(), case_name) == builtins.end()) {
+          throw InputError(where(source, item) + ": case '" + case_name +
+                           "' is not built in, and profile files are not read for this job: use "
+                           "case1, case2 or case3, or submit it with deburr submit");
+        }
+        job.cases.push_back(case_spec(case_name, base_dir));
       }
     } else if (const NumberKey* number = find_number_key("", name)) {
       set_number(
@@ -321,10 +329,10 @@ toml::table parse_toml_text(std::string_view text, const std::string& source) {
 }
 
 Job parse_job_toml(std::string_view text, const std::string& source,
-                   const std::filesystem::path& base_dir) {
+                   const std::filesystem::path& base_dir, ProfileFiles profiles) {
   const toml::table root = parse_toml_text(text, source);
   Job job;
-  read_top_level(job, root, source, base_dir);
+  read_top_level(job, root, source, base_dir, profiles);
   if (const toml::table* es = root["es"].as_table()) read_table(job, *es, "es", source);
   if (const toml::table* cmaes = root["cmaes"].as_table()) read_table(job, *cmaes, "cmaes", source);
   if (const toml::table* stop = root["stop"].as_table()) read_table(job, *stop, "stop", source);

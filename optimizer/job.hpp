@@ -67,10 +67,16 @@ struct Job {
 // keep their names.
 void validate_new_run_name(const std::string& name);
 
+// Whether a job file's cases may name profile files, which are then read:
+// not for a job file from elsewhere (an HTTP request), which could name any
+// file of the host.
+enum class ProfileFiles { read, refused };
+
 // Parses a TOML job file's text. Profile paths are read relative to
 // `base_dir`. Throws InputError naming the key and its line.
 Job parse_job_toml(std::string_view text, const std::string& source,
-                   const std::filesystem::path& base_dir);
+                   const std::filesystem::path& base_dir,
+                   ProfileFiles profiles = ProfileFiles::read);
 
 // Reads and parses a job file.
 Job load_job_file(const std::string& path);

@@ -55,11 +55,12 @@ std::string value_text(const toml::node& value) {
 }  // namespace
 
 std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& source,
-                                      const std::filesystem::path& base_dir) {
+                                      const std::filesystem::path& base_dir,
+                                      ProfileFiles profiles) {
   const toml::table root = parse_toml_text(text, source);
   const toml::table* sweep = root["sweep"].as_table();
   if (!root.contains("sweep")) {
-    return {{parse_job_toml(text, source, base_dir), "", std::string(text)}};
+    return {{parse_job_toml(text, source, base_dir, profiles), "", std::string(text)}};
   }
   if (!sweep)
     throw InputError(source + ": sweep must be a table of lists, e.g. [sweep] seed = [1, 2]");
@@ -98,7 +99,8 @@ std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& 
     std::ostringstream toml_text;
     toml_text << toml::toml_formatter(combination) << '\n';
     const std::string where = fmt::format("{} ({})", source, label);
-    jobs.push_back({parse_job_toml(toml_text.str(), where, base_dir), label, toml_text.str()});
+    jobs.push_back(
+        {parse_job_toml(toml_text.str(), where, base_dir, profiles), label, toml_text.str()});
     for (std::size_t k = keys.size(); k-- > 0;) {  // the last key varies fastest
       if (++at[k] < keys[k].values.size()) break;
       at[k] = 0;

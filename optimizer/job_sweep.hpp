@@ -28,8 +28,9 @@ inline constexpr std::size_t kMaxSweepJobs = 10000;
 // fastest. Throws
 // InputError naming the file for a bad sweep (not a list, an empty list, a
 // key of no job table, too many combinations) and for a combination that is
-// not a valid job. Profile paths are read relative to `base_dir`.
+// not a valid job. Profile paths are read relative to `base_dir` (or refused).
 std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& source,
-                                      const std::filesystem::path& base_dir);
+                                      const std::filesystem::path& base_dir,
+                                      ProfileFiles profiles = ProfileFiles::read);
 
 }  // namespace deburr

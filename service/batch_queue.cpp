@@ -45,8 +45,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 
 std::vector<JobRequest> job_requests(std::string_view text, const std::string& source,
                                      const std::filesystem::path& base_dir,
-                                     const SubmitOverrides& overrides) {
-  const std::vector<SweptJob> swept = parse_job_sweep(text, source, base_dir);
+                                     const SubmitOverrides& overrides, ProfileFiles profiles) {
+  const std::vector<SweptJob> swept = parse_job_sweep(text, source, base_dir, profiles);
   const std::optional<std::vector<std::uint64_t>> seeds =
       overrides.seeds ? std::optional(parse_seeds(*overrides.seeds)) : std::nullopt;
   if (swept.size() * (seeds ? seeds->size() : 1) > kMaxSweepJobs) {
@@ -102,6 +102,14 @@ std::vector<JobInfo> list_jobs(const std::string& db_path) {
   Database db(db_path, Database::Access::read);
   if (db.schema_version() < 5) return {};
   return JobQueue(db).jobs();
+}
+
+JobInfo find_job(const std::string& db_path, std::int64_t job) {
+  Database db(db_path, Database::Access::read);
+  if (db.schema_version() < 5) {
+    throw InputError(fmt::format("no job {} in '{}': it holds no jobs", job, db_path));
+  }
+  return JobQueue(db).find(job);
 }
 
 bool cancel_job(const std::string& db_path, std::int64_t job) {

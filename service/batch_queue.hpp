@@ -35,7 +35,8 @@ struct SubmitOverrides {
 // read relative to `base_dir`. InputError for a bad file, sweep or override.
 std::vector<JobRequest> job_requests(std::string_view text, const std::string& source,
                                      const std::filesystem::path& base_dir,
-                                     const SubmitOverrides& overrides);
+                                     const SubmitOverrides& overrides,
+                                     ProfileFiles profiles = ProfileFiles::read);
 
 // Queues every request, or none: each job is checked as `train` checks it,
 // and the first that cannot run is refused (InputError naming it) before the
@@ -45,6 +46,9 @@ std::vector<std::int64_t> submit_jobs(const std::string& db_path,
 
 // Every job, oldest first (none in a file of schema < 5).
 std::vector<JobInfo> list_jobs(const std::string& db_path);
+
+// One job; InputError when there is no such job.
+JobInfo find_job(const std::string& db_path, std::int64_t job);
 
 // Cancels a queued job, or asks a running one to stop at its next generation
 // boundary; true when cancelled at once. InputError for an unknown job and

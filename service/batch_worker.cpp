@@ -23,25 +23,27 @@ void pause(double seconds, const WorkerHooks& hooks) {
   }
 }
 
-// The run of a job claimed for the first time.
-NewRun run_of_job(const std::string& name, const std::string& resolved, const std::string& given) {
+// The run of a job claimed for the first time, on `threads` if given.
+NewRun run_of_job(const std::string& name, const std::string& resolved, const std::string& given,
+                  std::optional<int> threads) {
   const nlohmann::json json = nlohmann::json::parse(resolved, nullptr, false);
   if (json.is_discarded()) throw InputError("the queued job is not valid: it is not JSON");
   Job job = job_from_json(json);
   job.name = name;
+  if (threads) job.threads = *threads;
   check_new_job(job);
   return new_run_of(job, given);
 }
 
-// Marks failed the run of a job that failed before its training started (a
-// stored job that does not fit), which would otherwise show as running until
-// its lease expired. A run that training marked failed is not held any more,
-// and stays as it is.
-void release_failed_run(const std::string& db_path, std::int64_t run, const Lease& lease,
-                        const std::string& what) {
+// Lets go of the run of a job whose training ended before it could (it
+// failed before training started, or an MPI rank died), so that the run does
+// not show as running until its lease expires. A run that training released
+// is not held any more, and stays as it is.
+void release_run(const std::string& db_path, std::int64_t run, const Lease& lease, RunStatus status,
+                 const std::string& reason) {
   try {
     Database db(db_path, Database::Access::update);
-    RunStore(db).set_status(run, RunStatus::failed, "error: " + what, lease);
+    RunStore(db).set_status(run, status, reason, lease);
   } catch (const std::exception&) {
     // not held any more, or the database refuses writes
   }
@@ -68,7 +70,7 @@ JobOutcome work_on(const std::string& db_path, const ClaimedJob& claimed, const 
   } catch (const RankLost&) {
     throw;
   } catch (const std::exception& e) {
-    release_failed_run(db_path, claimed.run, lease, e.what());
+    release_run(db_path, claimed.run, lease, RunStatus::failed, std::string("error: ") + e.what());
     outcome.state = JobState::failed;
     outcome.reason = e.what();
     return outcome;
@@ -95,8 +97,13 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
       break;
     }
     const Lease lease = new_lease(options.lease);
-    const std::optional<ClaimedJob> claimed =
-        queue.claim_next(lease, resolved_threads(options.threads.value_or(0)), run_of_job);
+    const std::optional<int> threads =
+        options.threads ? std::optional(resolved_threads(*options.threads)) : std::nullopt;
+    const std::optional<ClaimedJob> claimed = queue.claim_next(
+        lease, threads,
+        [&options](const std::string& name, const std::string& resolved, const std::string& given) {
+          return run_of_job(name, resolved, given, options.threads);
+        });
     if (!claimed) {
       if (options.once) break;
       pause(options.poll_seconds, hooks);
@@ -114,10 +121,18 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
     try {
       outcome = work_on(db_path, *claimed, lease, options, factory, hooks);
     } catch (const RankLost& e) {
-      queue.end(claimed->id, JobState::queued, fmt::format("handed back: {}", e.what()));
+      const std::string reason = fmt::format("handed back: {}", e.what());
+      release_run(db_path, claimed->run, lease, RunStatus::interrupted, reason);
+      queue.end(*claimed, JobState::queued, reason);
       throw;
     }
-    queue.end(claimed->id, outcome.state, outcome.reason);
+    if (!queue.end(*claimed, outcome.state, outcome.reason)) {
+      spdlog::warn(
+          "job {}: another worker took it over, or it was cancelled, while this one "
+          "held it; this worker's outcome is dropped",
+          claimed->id);
+      continue;
+    }
     if (hooks.on_job_end) hooks.on_job_end(*claimed, outcome);
   }
   return summary;

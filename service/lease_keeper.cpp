@@ -29,11 +29,15 @@ void LeaseKeeper::beat() {
   std::optional<Database> db;
   std::optional<RunStore> store;
   std::unique_lock lock(mutex_);
-  while (!stop_changed_.wait_for(lock, period, [&] { return stopping_; })) {
+  // The first renewal at once: the lease was given at the claim, and setting
+  // up training may have taken part of it.
+  bool first = true;
+  while (first || !stop_changed_.wait_for(lock, period, [&] { return stopping_; })) {
+    first = false;
     lock.unlock();
     try {
       if (!db) {
-        db.emplace(db_path_, Database::Access::update);
+        db.emplace(db_path_, Database::Access::update_checked);
         store.emplace(*db);
       }
       const RunStore::Renewal renewal = store->renew(run_, lease_);

@@ -72,7 +72,7 @@ Database::Database(const std::string& path, Access access) : path_(path) {
       throw StorageError("'" + path + "' holds no deburr results");
     }
     if (access != Access::read) {
-      if (version > 0) refuse_damaged();
+      if (version > 0 && access != Access::update_checked) refuse_damaged();
       create_or_migrate();
     }
   } catch (...) {

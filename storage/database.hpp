@@ -36,6 +36,10 @@ class Database {
     write,   // create the file and its schema if needed, migrate an older schema
     update,  // the file must exist and hold a deburr schema; an older one is migrated
     read,    // the file must exist and hold a deburr schema; never written
+    // As update, without the integrity check: a further connection of a
+    // process that has just checked the file (a heartbeat, which must not
+    // spend seconds reading a large file's every page).
+    update_checked,
   };
 
   Database(const std::string& path, Access access);

@@ -12,6 +12,10 @@ const std::string kWorkerGone = fmt::format(
     "(r.id IS NULL OR r.status <> 'running' OR r.lease_expires IS NULL OR r.lease_expires <= {})",
     kEpochNow);
 
+// The condition of a job whose run another process holds (a `deburr resume`
+// of a handed-back job's run): not to be claimed until it lets go.
+const std::string kHeld = "(r.id IS NOT NULL AND NOT " + kWorkerGone + ")";
+
 }  // namespace
 
 std::string_view job_state_name(JobState state) {
@@ -73,15 +77,16 @@ void JobQueue::stop_abandoned_run(std::int64_t run) {
       .run();
 }
 
-std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, int threads,
+std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional<int> threads,
                                                const RunMaker& make_run) {
   std::optional<ClaimedJob> claimed;
   db_.transaction([&] {
     Statement next = db_.prepare(
         "SELECT j.id, j.name, j.job_given, j.job_resolved, j.state, j.cancel_requested, "
         "j.attempts, r.id, r.status, r.owner FROM jobs j LEFT JOIN runs r ON r.id = j.run_id "
-        "WHERE j.state = 'queued' OR (j.state = 'running' AND " +
-        kWorkerGone + ") ORDER BY j.priority DESC, j.id LIMIT 1");
+        "WHERE (j.state = 'queued' AND NOT " +
+        kHeld + ") OR (j.state = 'running' AND " + kWorkerGone +
+        ") ORDER BY j.priority DESC, j.id LIMIT 1");
     while (!claimed && next.step()) {
       const std::int64_t id = next.column_int(0);
       const std::string name = next.column_text(1);
@@ -94,9 +99,9 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, int threads,
       const std::string run_status = run ? next.column_text(8) : "";
       const std::string previous = next.column_is_null(9) ? "" : next.column_text(9);
       next.reset();
-      if (was_running && cancel_requested) {
+      if (cancel_requested) {  // asked while running, then handed back or abandoned
         if (run) stop_abandoned_run(*run);
-        set_state(id, JobState::cancelled, "cancelled after its worker was gone");
+        set_state(id, JobState::cancelled, "cancelled after its worker let go of it");
         continue;
       }
       if (run_status == "finished") {  // its worker ended before it could say so
@@ -128,8 +133,25 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, int threads,
   return claimed;
 }
 
-void JobQueue::end(std::int64_t job, JobState state, std::string_view reason) {
-  db_.transaction([&] { set_state(job, state, reason); });
+bool JobQueue::end(const ClaimedJob& claimed, JobState state, std::string_view reason) {
+  bool ended = false;
+  db_.transaction([&] {
+    // Only the current claim may end it: after a takeover (the job's
+    // attempts moved on) or a cancel, this worker's word is stale.
+    Statement current = db_.prepare(
+        "SELECT cancel_requested FROM jobs WHERE id = ? AND state = 'running' AND attempts = ?");
+    current.bind(1, claimed.id).bind(2, claimed.attempts);
+    if (!current.step()) return;
+    const bool cancel_requested = current.column_int(0) != 0;
+    current.reset();
+    if (state == JobState::queued && cancel_requested) {
+      set_state(claimed.id, JobState::cancelled, "cancelled while it was handed back");
+    } else {
+      set_state(claimed.id, state, reason);
+    }
+    ended = true;
+  });
+  return ended;
 }
 
 bool JobQueue::cancel(std::int64_t job) {
@@ -157,7 +179,7 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
   Statement rows = db_.prepare(fmt::format(
       "SELECT j.id, j.name, j.priority, j.state, coalesce(j.reason, ''), j.cancel_requested, "
       "j.run_id, j.attempts, j.submitted_at, coalesce(j.started_at, ''), "
-      "coalesce(j.ended_at, ''), j.job_resolved, "
+      "coalesce(j.ended_at, ''), "
       "CASE WHEN r.status = 'running' THEN coalesce(r.owner, '') ELSE '' END, "
       "CASE WHEN r.status = 'running' THEN {0} - r.heartbeat_at END, "
       "CASE WHEN r.status = 'running' THEN r.lease_expires - {0} END, "
@@ -181,13 +203,12 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
     j.submitted_at = rows.column_text(8);
     j.started_at = rows.column_text(9);
     j.ended_at = rows.column_text(10);
-    j.job_resolved = rows.column_text(11);
-    j.worker = rows.column_text(12);
-    if (!rows.column_is_null(13)) j.heartbeat_age = rows.column_double(13);
-    if (!rows.column_is_null(14)) j.lease_left = rows.column_double(14);
-    j.generations = static_cast<int>(rows.column_int(15));
-    j.max_generations = static_cast<int>(rows.column_int(16));
-    if (!rows.column_is_null(17)) j.best = rows.column_double(17);
+    j.worker = rows.column_text(11);
+    if (!rows.column_is_null(12)) j.heartbeat_age = rows.column_double(12);
+    if (!rows.column_is_null(13)) j.lease_left = rows.column_double(13);
+    j.generations = static_cast<int>(rows.column_int(14));
+    j.max_generations = static_cast<int>(rows.column_int(15));
+    if (!rows.column_is_null(16)) j.best = rows.column_double(16);
   }
   return jobs;
 }

@@ -38,7 +38,6 @@ struct JobInfo {
   std::optional<std::int64_t> run;  // created when a worker first claims the job
   int attempts = 0;                 // claims so far (takeovers and resumptions count)
   std::string submitted_at, started_at, ended_at;
-  std::string job_resolved;
   // Of its run: the lease holder while running, the seconds since its last
   // heartbeat and until its lease expires, the generations stored (of
   // max_generations + 1) and the best fitness so far.
@@ -72,16 +71,22 @@ class JobQueue {
   // Queues `jobs` in one transaction, all or none; returns their ids.
   std::vector<std::int64_t> submit(std::span<const NewJob> jobs);
 
-  // Claims the next job for `lease`: of the queued jobs and the running ones
-  // whose run's lease has expired, the one of the highest priority, and of
-  // those the oldest. Nothing when there is none. On the way, a running job
-  // asked to be cancelled whose worker is gone is cancelled, one whose run
-  // finished is marked finished, and one whose run cannot be made fails.
-  std::optional<ClaimedJob> claim_next(const Lease& lease, int threads, const RunMaker& make_run);
+  // Claims the next job for `lease`: of the queued jobs (whose run nobody
+  // else holds) and the running ones whose run's lease has expired, the one
+  // of the highest priority, and of those the oldest. Nothing when there is
+  // none. On the way, a job asked to be cancelled whose worker let go of it
+  // is cancelled, one whose run finished is marked finished, and one whose
+  // run cannot be made fails. A run claimed again keeps its threads unless
+  // `threads` is given.
+  std::optional<ClaimedJob> claim_next(const Lease& lease, std::optional<int> threads,
+                                       const RunMaker& make_run);
 
-  // Ends the part a worker had in claimed job `job`: finished, failed (with
-  // `reason`), cancelled, or queued again (handed back, resumable).
-  void end(std::int64_t job, JobState state, std::string_view reason = {});
+  // Ends a worker's turn with a job it claimed: finished, failed (with
+  // `reason`), cancelled, or queued again (handed back, resumable; cancelled
+  // instead if a cancel came meanwhile). False, changing nothing, when the
+  // claim is not the job's current one any more (another worker took it
+  // over, or it was cancelled).
+  bool end(const ClaimedJob& claimed, JobState state, std::string_view reason = {});
 
   // Cancels a queued job at once, and asks a running one to stop at its next
   // generation boundary (its worker's next heartbeat sees it), unless its

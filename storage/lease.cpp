@@ -20,10 +20,14 @@ std::string host_name() {
 }  // namespace
 
 void LeaseTerms::validate() const {
-  if (!std::isfinite(heartbeat_seconds) || heartbeat_seconds <= 0) {
-    throw InputError("the heartbeat period must be a positive number of seconds");
+  constexpr double kDay = 86400;
+  if (!(heartbeat_seconds > 0 && heartbeat_seconds <= kDay)) {
+    throw InputError("the heartbeat period must be more than 0 s and at most a day (86400 s)");
   }
-  if (!std::isfinite(timeout_seconds) || timeout_seconds <= heartbeat_seconds) {
+  if (!(timeout_seconds <= kDay)) {
+    throw InputError("the lease timeout must be at most a day (86400 s)");
+  }
+  if (timeout_seconds <= heartbeat_seconds) {
     throw InputError("the lease timeout (" + std::to_string(timeout_seconds) +
                      " s) must be longer than the heartbeat period (" +
                      std::to_string(heartbeat_seconds) +

@@ -17,7 +17,7 @@ struct LeaseTerms {
   double heartbeat_seconds = 5;  // how often the holder renews
   double timeout_seconds = 30;   // how long a renewal holds
 
-  // Throws InputError unless 0 < heartbeat < timeout (and both are finite).
+  // Throws InputError unless 0 < heartbeat < timeout <= a day.
   void validate() const;
 };
 

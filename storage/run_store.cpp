@@ -175,7 +175,7 @@ std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
   return id;
 }
 
-void RunStore::claim(std::int64_t run, int threads, const Lease& lease,
+void RunStore::claim(std::int64_t run, std::optional<int> threads, const Lease& lease,
                      const std::function<void(const RunInfo&)>& check) {
   db_.transaction([&] {
     const RunInfo info = find_run(std::to_string(run));
@@ -191,7 +191,7 @@ void RunStore::claim(std::int64_t run, int threads, const Lease& lease,
                     "threads = ?, pid = ?, owner = ?, lease_expires = {0} + ?, "
                     "heartbeat_at = {0}, updated_at = NOW WHERE id = ?",
                     kEpochNow)))
-        .bind(1, threads)
+        .bind(1, threads.value_or(info.threads))
         .bind(2, static_cast<std::int64_t>(getpid()))
         .bind(3, lease.owner)
         .bind(4, lease.terms.timeout_seconds)
@@ -203,11 +203,12 @@ void RunStore::claim(std::int64_t run, int threads, const Lease& lease,
 RunStore::Renewal RunStore::renew(std::int64_t run, const Lease& lease) {
   Renewal renewal;
   db_.transaction([&] {
-    Statement update = db_.prepare(fmt::format(
-        "UPDATE runs SET lease_expires = {0} + ?, heartbeat_at = {0} "
-        "WHERE id = ? AND owner = ? AND status = 'running' AND lease_expires > {0} "
-        "RETURNING (SELECT coalesce(max(cancel_requested), 0) FROM jobs WHERE run_id = runs.id)",
-        kEpochNow));
+    Statement update = db_.prepare(
+        fmt::format("UPDATE runs SET lease_expires = {0} + ?, heartbeat_at = {0} "
+                    "WHERE id = ? AND owner = ? AND status = 'running' AND lease_expires > {0} "
+                    "RETURNING (SELECT coalesce(max(cancel_requested), 0) FROM jobs "
+                    "WHERE run_id = runs.id AND state = 'running')",
+                    kEpochNow));
     update.bind(1, lease.terms.timeout_seconds).bind(2, run).bind(3, lease.owner);
     if (update.step()) renewal = {true, update.column_int(0) != 0};
     while (update.step()) {

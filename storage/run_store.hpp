@@ -125,11 +125,12 @@ class RunStore {
   // Adds a run with status running, held by `lease`; returns its id.
   std::int64_t create_run(const NewRun& run, const Lease& lease);
 
-  // Marks a run running again, held by `lease`, with `threads`, in one write
+  // Marks a run running again, held by `lease`, with `threads` (if given; it
+  // keeps its own otherwise), in one write
   // transaction that first reads the run and passes it to `check`, which
   // throws to refuse; so two processes cannot both claim a run. A run whose
   // lease another holder still holds is refused (InputError) before `check`.
-  void claim(std::int64_t run, int threads, const Lease& lease,
+  void claim(std::int64_t run, std::optional<int> threads, const Lease& lease,
              const std::function<void(const RunInfo&)>& check);
 
   // Renews the lease its holder has on a run for another timeout. Not held

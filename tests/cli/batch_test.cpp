@@ -124,6 +124,7 @@ TEST_F(Batch, AWorkerPausedPastItsLeaseNeverWritesAgain) {
   kill(paused.pid, SIGCONT);
   const test::CommandResult woke = test::wait_deburr(paused);
   EXPECT_EQ(woke.status, 2) << woke.err;
+  ASSERT_NE(woke.err.find("deburr: error:"), std::string::npos) << woke.err;
   EXPECT_EQ(count_lines(woke.err.substr(woke.err.find("deburr: error:"))), 1) << woke.err;
   EXPECT_NE(woke.err.find("lost its lease"), std::string::npos) << woke.err;
   const test::CommandResult r = test::wait_deburr(second);
@@ -177,10 +178,10 @@ TEST_F(Batch, CancelStopsAQueuedJobAtOnceAndARunningOneAtAGenerationBoundary) {
             "interrupted cancelled");
   const int kept = std::stoi(test::sql_value(db(), "SELECT count(*) FROM generations"));
   EXPECT_GE(kept, 3);
-  EXPECT_LT(kept, 401);
+  EXPECT_LT(kept, 200);  // stopped soon after the cancel, long before its 401 generations
   EXPECT_EQ(test::sql_value(db(), "SELECT max(gen) + 1 - count(*) FROM generations"), "0");
   // An ended job cannot be cancelled, nor an unknown one.
-  for (const std::string& id : {"1", "9"}) {
+  for (const char* id : {"1", "9"}) {
     const test::CommandResult refused = run_deburr({"cancel", id, "--db", db()});
     EXPECT_EQ(refused.status, 2);
     EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
@@ -188,6 +189,47 @@ TEST_F(Batch, CancelStopsAQueuedJobAtOnceAndARunningOneAtAGenerationBoundary) {
   EXPECT_NE(run_deburr({"cancel", "1", "--db", db()}).err.find("job 1 is cancelled"),
             std::string::npos);
   EXPECT_NE(run_deburr({"cancel", "9", "--db", db()}).err.find("no job 9"), std::string::npos);
+}
+
+// A cancel that meets a drain: the job ends cancelled, not queued, and its
+// run, resumed by hand, trains to the end undisturbed by the old cancel.
+TEST_F(Batch, ACancelBeforeADrainEndsTheJobCancelledAndLeavesItsRunResumable) {
+  const std::string job = job_file(150);
+  ASSERT_EQ(run_deburr({"submit", job, "--db", db()}).status, 0);
+  test::Background worker = start_worker({});
+  wait_for("SELECT count(*) FROM generations", 3);
+  ASSERT_EQ(run_deburr({"cancel", "1", "--db", db()}).status, 0);
+  kill(worker.pid, SIGTERM);
+  EXPECT_EQ(test::wait_deburr(worker).status, 0);
+  EXPECT_EQ(jobs()[0]["state"], "cancelled");
+  test::Background next = start_worker({"--once"});
+  EXPECT_EQ(test::wait_deburr(next).status, 0);
+  EXPECT_EQ(test::sql_value(db(), "SELECT attempts FROM jobs"), "1");
+  const test::CommandResult resumed = run_deburr({"resume", "1", "--db", db(), "--quiet"});
+  EXPECT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(test::sql_value(db(), "SELECT status FROM runs"), "finished");
+  EXPECT_EQ(test::run_content(db(), 1), plain_run(job, 1));
+}
+
+// A handed-back job whose run `deburr resume` holds is left to it, not failed.
+TEST_F(Batch, AQueuedJobWhoseRunIsHeldElsewhereIsSkipped) {
+  const std::string job = job_file(150);
+  ASSERT_EQ(run_deburr({"submit", job, "--db", db()}).status, 0);
+  test::Background worker = start_worker({});
+  wait_for("SELECT count(*) FROM generations", 3);
+  kill(worker.pid, SIGTERM);
+  EXPECT_EQ(test::wait_deburr(worker).status, 0);
+  test::Background resume = test::start_deburr({"resume", "1", "--db", db(), "--quiet"});
+  wait_for("SELECT count(*) FROM runs WHERE status = 'running'", 1);
+  test::Background skipping = start_worker({"--once"});
+  EXPECT_EQ(test::wait_deburr(skipping).status, 0);
+  EXPECT_EQ(jobs()[0]["state"], "queued");
+  EXPECT_EQ(test::wait_deburr(resume).status, 0);
+  // Its run finished meanwhile: the next worker marks the job so.
+  test::Background last = start_worker({"--once"});
+  EXPECT_EQ(test::wait_deburr(last).status, 0);
+  EXPECT_EQ(jobs()[0]["state"], "finished");
+  EXPECT_EQ(test::run_content(db(), 1), plain_run(job, 1));
 }
 
 TEST_F(Batch, TheHighestPriorityRunsFirstAndAmongEqualsTheOldest) {

@@ -179,6 +179,10 @@ TEST_F(Serve, WritesNeedTheTokenAndBadOnesChangeNothing) {
   expect_error(post("/api/jobs", "seed = \n", bearer(token())), 400, "the job file:1");
   expect_error(post("/api/jobs", "[es]\npopulation = 0\n", bearer(token())), 400, "es.population");
   expect_error(post("/api/jobs", "", bearer(token())), 400, "body is empty");
+  // Over HTTP a job names built-in cases only: no file of the host is read.
+  const auto profile = post("/api/jobs", "cases = [\"/etc/passwd\"]\n", bearer(token()));
+  expect_error(profile, 400, "profile files are not read");
+  EXPECT_EQ(profile.second.dump().find("root:"), std::string::npos) << profile.second;
   expect_error(post("/api/jobs?priority=high", job, bearer(token())), 400, "priority");
   expect_error(post("/api/jobs?seeds=9-1", job, bearer(token())), 400, "--seeds");
   expect_error(post("/api/jobs", std::string(5000, '#'), bearer(token())), 413, "4096 bytes");
@@ -206,7 +210,7 @@ TEST_F(Serve, WithoutATokenWritesAreRefusedAndOnlyLoopbackIsServed) {
   const test::CommandResult wide =
       run_deburr({"serve", "--db", db(), "--listen", "0.0.0.0:0", "--no-token"});
   EXPECT_EQ(wide.status, 2);
-  EXPECT_NE(wide.err.find("not a loopback address"), std::string::npos) << wide.err;
+  EXPECT_NE(wide.err.find("for a loopback address only"), std::string::npos) << wide.err;
   const test::CommandResult bad = run_deburr({"serve", "--db", db(), "--listen", "8080"});
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("is not an address"), std::string::npos) << bad.err;

@@ -53,7 +53,7 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
     EXPECT_EQ(run.evaluator.backend, Backend::threads);
     EXPECT_EQ(run.evaluator.threads, 2);
   };
-  const TrainingSummary s = train(db, NewTraining{small_job(), "seed = 3\n"}, factory, hooks);
+  const TrainingSummary s = train(db, NewTraining{small_job(), "seed = 3\n", {}}, factory, hooks);
   EXPECT_EQ(started, 1);
   EXPECT_EQ(s.run, 1);
   EXPECT_EQ(s.stop_reason, StopReason::max_generations);
@@ -83,7 +83,7 @@ TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {
   job.es.population = 60;
   job.stop.max_generations = 1;
   const std::string db = path("runs.db");
-  const TrainingSummary s = train(db, NewTraining{job, ""}, factory);
+  const TrainingSummary s = train(db, NewTraining{job, "", {}}, factory);
   EXPECT_EQ(s.last_generation, 1);
   EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM results"), "240");
   EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM individuals"), "120");
@@ -91,13 +91,13 @@ TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {
 
 TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   const std::string whole = path("whole.db"), cut = path("cut.db");
-  train(whole, NewTraining{small_job(), ""}, factory);
+  train(whole, NewTraining{small_job(), "", {}}, factory);
 
   InterruptAt interrupt(1);
   TrainingHooks hooks;
   hooks.observers = {&interrupt};
   hooks.interrupt = &interrupt.flag;
-  const TrainingSummary first = train(cut, NewTraining{small_job(), ""}, factory, hooks);
+  const TrainingSummary first = train(cut, NewTraining{small_job(), "", {}}, factory, hooks);
   EXPECT_TRUE(first.interrupted());
   EXPECT_EQ(first.last_generation, 1);
   EXPECT_FALSE(first.discarded_generation);  // set between generations: none was cut short
@@ -106,8 +106,8 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   std::optional<int> continued;
   TrainingHooks resume_hooks;
   resume_hooks.on_start = [&](const StartedRun& run) { continued = run.continues_after; };
-  const TrainingSummary second =
-      train(cut, ResumeTraining{"service", 1, Backend::threads}, factory, resume_hooks);
+  const TrainingSummary second = train(
+      cut, ResumeTraining{"service", 1, Backend::threads, {}, std::nullopt}, factory, resume_hooks);
   EXPECT_EQ(continued, 1);
   EXPECT_EQ(second.last_generation, 4);
   EXPECT_EQ(second.evaluator.threads, 1);
@@ -116,10 +116,10 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
 
 TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
   const std::string db = path("runs.db");
-  train(db, NewTraining{small_job(), ""}, factory);
+  train(db, NewTraining{small_job(), "", {}}, factory);
   const std::vector<std::string> before = test::run_content(db, 1);
   try {
-    train(db, ResumeTraining{"1", std::nullopt, std::nullopt}, factory);
+    train(db, ResumeTraining{"1", std::nullopt, std::nullopt, {}, std::nullopt}, factory);
     FAIL() << "a finished run was resumed";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "run 1 is finished (max_generations): there is nothing to resume");
@@ -128,7 +128,7 @@ TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
 
   Job bad = small_job();
   bad.name = "123";
-  EXPECT_THROW(train(path("new.db"), NewTraining{bad, ""}, factory), InputError);
+  EXPECT_THROW(train(path("new.db"), NewTraining{bad, "", {}}, factory), InputError);
   EXPECT_FALSE(std::filesystem::exists(path("new.db")));
 }
 
@@ -145,7 +145,7 @@ TEST_F(Service, WithoutAnMpiWorldEveryBackendIsThreads) {
 
 TEST_F(Service, RefinesScoresAndExplainsAStoredRun) {
   const std::string db = path("runs.db");
-  const TrainingSummary trained = train(db, NewTraining{small_job(), ""}, factory);
+  const TrainingSummary trained = train(db, NewTraining{small_job(), "", {}}, factory);
 
   const std::atomic<bool> never{false};
   RefineRequest request{"1", "best", {}, 1, Backend::automatic};
