@@ -60,15 +60,23 @@ long query_number(const httplib::Request& req, const std::string& name, long fal
   return whole_number(req.get_param_value(name.c_str()), name, min, max);
 }
 
+// What `answer` returns; its InputError, the request's fault, as an HttpError
+// of `status`. A StorageError (an InputError too) stays what it is: the
+// database's problem, not the request's.
+template <typename Answer>
+auto or_refuse(int status, Answer answer) -> decltype(answer()) {
+  try {
+    return answer();
+  } catch (const StorageError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw HttpError{status, e.what()};
+  }
+}
+
 // The run a path names (an id or a name); 404 for none.
 RunInfo find_run(RunStore& store, const std::string& id_or_name) {
-  try {
-    return store.find_run(id_or_name);
-  } catch (const StorageError&) {
-    throw;  // the database's problem, not the request's
-  } catch (const InputError& e) {
-    throw HttpError{404, e.what()};
-  }
+  return or_refuse(404, [&] { return store.find_run(id_or_name); });
 }
 
 std::string content_type_of(std::string_view path) {
@@ -203,11 +211,10 @@ struct HttpApi::Routes {
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
                  const RunInfo run = find_run(store, req.matches[1]);
-                 if (run.generations == 0) {
-                   throw HttpError{404, fmt::format("run {} has no stored generation yet", run.id)};
-                 }
+                 const StoredIndividual best =
+                     or_refuse(404, [&] { return best_of_run(store, run); });
                  const Job job = stored_job(run);
-                 send_json(res, best_json(best_of_run(store, run), run, &job.settings));
+                 send_json(res, best_json(best, run, &job.settings));
                }));
     server.Get(R"(/api/runs/([^/]+)/best/pass)",
                handler([db_path](const httplib::Request& req, httplib::Response& res) {
@@ -221,16 +228,10 @@ struct HttpApi::Routes {
                  if (run.generations == 0) {
                    throw HttpError{404, fmt::format("run {} has no stored generation yet", run.id)};
                  }
-                 TracedPass pass;
-                 try {
-                   pass = trace_best_pass(db_path, std::to_string(run.id),
-                                          static_cast<int>(case_index));
-                 } catch (const StorageError&) {
-                   throw;
-                 } catch (const InputError& e) {
-                   throw HttpError{400, e.what()};  // no such case
-                 }
-                 send_json(res, pass_json(pass));
+                 send_json(res, pass_json(or_refuse(400, [&] {  // no such case
+                             return trace_best_pass(db_path, std::to_string(run.id),
+                                                    static_cast<int>(case_index));
+                           })));
                }));
     server.Get("/api/jobs", handler([db_path](const httplib::Request&, httplib::Response& res) {
                  nlohmann::json out = nlohmann::json::array();
@@ -254,16 +255,11 @@ struct HttpApi::Routes {
                   if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
                   overrides.priority =
                       static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
-                  std::vector<std::int64_t> ids;
-                  try {
-                    ids = submit_jobs(settings.db_path,
-                                      job_requests(req.body, "the job file", {}, overrides,
-                                                   ProfileFiles::refused));
-                  } catch (const StorageError&) {
-                    throw;
-                  } catch (const InputError& e) {
-                    throw HttpError{400, e.what()};
-                  }
+                  const std::vector<std::int64_t> ids = or_refuse(400, [&] {
+                    return submit_jobs(settings.db_path,
+                                       job_requests(req.body, "the job file", {}, overrides,
+                                                    ProfileFiles::refused));
+                  });
                   nlohmann::json jobs = nlohmann::json::array();
                   for (const JobInfo& job : list_jobs(settings.db_path)) {
                     if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
@@ -276,14 +272,8 @@ struct HttpApi::Routes {
                 handler([this](const httplib::Request& req, httplib::Response& res) {
                   authorize(req, res);
                   const JobInfo job = job_named(settings.db_path, req.matches[1]);
-                  bool at_once = false;
-                  try {
-                    at_once = cancel_job(settings.db_path, job.id);
-                  } catch (const StorageError&) {
-                    throw;
-                  } catch (const InputError& e) {
-                    throw HttpError{409, e.what()};
-                  }
+                  const bool at_once =
+                      or_refuse(409, [&] { return cancel_job(settings.db_path, job.id); });
                   send_json(res, {{"job", job.id},
                                   {"cancelled", at_once},
                                   {"state", find_job(settings.db_path, job.id).state}});
@@ -318,13 +308,7 @@ struct HttpApi::Routes {
   // The job a path names; 404 for none.
   static JobInfo job_named(const std::string& db_path, const std::string& id) {
     const long job = whole_number(id, "job", 1, 9007199254740991L);
-    try {
-      return find_job(db_path, job);
-    } catch (const StorageError&) {
-      throw;
-    } catch (const InputError& e) {
-      throw HttpError{404, e.what()};
-    }
+    return or_refuse(404, [&] { return find_job(db_path, job); });
   }
 
   static nlohmann::json pass_json(const TracedPass& pass) {

@@ -79,6 +79,11 @@ int run_worker_command(const WorkerCommandOptions& o, const EvaluatorFactory& fa
   return 0;
 }
 
+struct CancelOptions {
+  std::int64_t job = 0;
+  std::string db = kDefaultDatabase;
+};
+
 struct JobsOptions {
   std::string db = kDefaultDatabase;
   bool json = false;
@@ -171,17 +176,17 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   cmd->add_flag("--json", jobs->json, "One JSON array");
   cmd->callback([jobs, &exit_code] { exit_code = run_jobs(*jobs); });
 
-  auto cancel = std::make_shared<std::pair<std::int64_t, std::string>>(0, kDefaultDatabase);
+  auto cancel = std::make_shared<CancelOptions>();
   cmd = app.add_subcommand("cancel",
                            "Cancel a queued job, or stop a running one at its next generation "
                            "boundary; its stored generations are kept.");
-  cmd->add_option("JOB", cancel->first, "Job id (see 'deburr jobs')")
+  cmd->add_option("JOB", cancel->job, "Job id (see 'deburr jobs')")
       ->required()
       ->transform(whole_number(1, 9007199254740991));
-  add_db_option(cmd, cancel->second);
+  add_db_option(cmd, cancel->db);
   cmd->callback([cancel, &exit_code] {
-    const auto& [job, db] = *cancel;
-    if (cancel_job(db, job)) {
+    const std::int64_t job = cancel->job;
+    if (cancel_job(cancel->db, job)) {
       std::cout << fmt::format("job {} cancelled\n", job);
     } else {
       std::cout << fmt::format(

@@ -47,22 +47,26 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
                                      const std::filesystem::path& base_dir,
                                      const SubmitOverrides& overrides, ProfileFiles profiles) {
   const std::vector<SweptJob> swept = parse_job_sweep(text, source, base_dir, profiles);
-  const std::optional<std::vector<std::uint64_t>> seeds =
-      overrides.seeds ? std::optional(parse_seeds(*overrides.seeds)) : std::nullopt;
-  if (swept.size() * (seeds ? seeds->size() : 1) > kMaxSweepJobs) {
+  // Each job's seed: the file's own (none given), or each of --seeds.
+  std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
+  if (overrides.seeds) {
+    const std::vector<std::uint64_t> given = parse_seeds(*overrides.seeds);
+    seeds.assign(given.begin(), given.end());
+  }
+  if (swept.size() * seeds.size() > kMaxSweepJobs) {
     throw InputError(
         fmt::format("{}: the sweep and the seeds make more than {} jobs", source, kMaxSweepJobs));
   }
   std::vector<JobRequest> requests;
   for (const SweptJob& s : swept) {
-    for (std::size_t k = 0; k < (seeds ? seeds->size() : 1); ++k) {
+    for (const std::optional<std::uint64_t>& seed : seeds) {
       JobRequest request{s.job, s.toml, overrides.priority};
       Job& job = request.job;
       std::string label = s.label;
       std::string flags;
       if (overrides.name) job.name = *overrides.name;
-      if (seeds) {
-        job.seed = (*seeds)[k];
+      if (seed) {
+        job.seed = *seed;
         label += fmt::format("{}seed={}", label.empty() ? "" : " ", job.seed);
         flags += fmt::format(" --seed {}", job.seed);
       }

@@ -66,17 +66,6 @@ void JobQueue::set_state(std::int64_t job, JobState state, std::string_view reas
   update.bind(3, job).run();
 }
 
-void JobQueue::stop_abandoned_run(std::int64_t run) {
-  db_.prepare(with_now(fmt::format(
-                  "UPDATE runs SET status = 'interrupted', stop_reason = 'cancelled', pid = NULL, "
-                  "owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
-                  "ended_at = NOW WHERE id = ? AND status = 'running' AND "
-                  "(lease_expires IS NULL OR lease_expires <= {})",
-                  kEpochNow)))
-      .bind(1, run)
-      .run();
-}
-
 std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional<int> threads,
                                                const RunMaker& make_run) {
   std::optional<ClaimedJob> claimed;
@@ -94,13 +83,13 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
       const bool was_running = next.column_text(4) == "running";
       const bool cancel_requested = next.column_int(5) != 0;
       const int attempts = static_cast<int>(next.column_int(6)) + 1;
-      const std::optional<std::int64_t> run =
-          next.column_is_null(7) ? std::nullopt : std::optional(next.column_int(7));
-      const std::string run_status = run ? next.column_text(8) : "";
+      const bool has_run = !next.column_is_null(7);
+      const std::int64_t run = has_run ? next.column_int(7) : 0;
+      const std::string run_status = has_run ? next.column_text(8) : "";
       const std::string previous = next.column_is_null(9) ? "" : next.column_text(9);
       next.reset();
       if (cancel_requested) {  // asked while running, then handed back or abandoned
-        if (run) stop_abandoned_run(*run);
+        if (has_run) runs_.stop_abandoned(run, "cancelled");
         set_state(id, JobState::cancelled, "cancelled after its worker let go of it");
         continue;
       }
@@ -108,11 +97,10 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
         set_state(id, JobState::finished, {});
         continue;
       }
-      std::int64_t run_id = 0;
+      std::int64_t run_id = run;
       try {
-        if (run) {
-          runs_.claim(*run, threads, lease, [](const RunInfo&) {});
-          run_id = *run;
+        if (has_run) {
+          runs_.claim(run, threads, lease, [](const RunInfo&) {});
         } else {
           run_id = runs_.create_run(make_run(name, resolved, given), lease);
         }
@@ -164,7 +152,7 @@ bool JobQueue::cancel(std::int64_t job) {
     } else if (info.state == "running") {
       db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?").bind(1, job).run();
       if (!info.lease_left || *info.lease_left <= 0) {  // its worker is gone
-        if (info.run) stop_abandoned_run(*info.run);
+        if (info.run) runs_.stop_abandoned(*info.run, "cancelled");
         set_state(job, JobState::cancelled, "cancelled after its worker was gone");
         at_once = true;
       }

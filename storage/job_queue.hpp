@@ -101,8 +101,6 @@ class JobQueue {
  private:
   std::vector<JobInfo> select(std::string_view where, std::optional<std::int64_t> id);
   void set_state(std::int64_t job, JobState state, std::string_view reason);
-  // Stops the run of a job cancelled after its worker was gone.
-  void stop_abandoned_run(std::int64_t run);
 
   Database& db_;
   RunStore runs_;

@@ -10,6 +10,11 @@ namespace deburr {
 
 namespace {
 
+// The columns of a run that stops: its lease released, its end time set.
+constexpr std::string_view kEnded =
+    "pid = NULL, owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
+    "ended_at = NOW";
+
 // The gene columns g1 .. g34 of the individuals table, comma separated.
 std::string gene_columns() {
   std::string columns;
@@ -242,9 +247,8 @@ void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view s
     Statement update = db_.prepare(
         with_now(status == RunStatus::running
                      ? "UPDATE runs SET status = ?, stop_reason = ?, updated_at = NOW WHERE id = ?"
-                     : "UPDATE runs SET status = ?, stop_reason = ?, pid = NULL, owner = NULL, "
-                       "lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
-                       "ended_at = NOW WHERE id = ?"));
+                     : "UPDATE runs SET status = ?, stop_reason = ?, " + std::string(kEnded) +
+                           " WHERE id = ?"));
     update.bind(1, run_status_name(status));
     if (stop_reason.empty()) {
       update.bind(2, std::nullopt);
@@ -252,6 +256,18 @@ void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view s
       update.bind(2, stop_reason);
     }
     update.bind(3, run).run();
+  });
+}
+
+void RunStore::stop_abandoned(std::int64_t run, std::string_view stop_reason) {
+  db_.transaction([&] {
+    db_.prepare(with_now(fmt::format("UPDATE runs SET status = 'interrupted', stop_reason = ?, {} "
+                                     "WHERE id = ? AND status = 'running' AND "
+                                     "(lease_expires IS NULL OR lease_expires <= {})",
+                                     kEnded, kEpochNow)))
+        .bind(1, stop_reason)
+        .bind(2, run)
+        .run();
   });
 }
 

@@ -148,6 +148,10 @@ class RunStore {
   void set_status(std::int64_t run, RunStatus status, std::string_view stop_reason,
                   const Lease& lease);
 
+  // Ends a running run whose lease expired (its holder is gone) as
+  // interrupted with `stop_reason`; a run a live lease holds stays as it is.
+  void stop_abandoned(std::int64_t run, std::string_view stop_reason);
+
   // Stores one generation of a run `lease` holds in one transaction, together
   // with how long the previous generation took to store
   // (`previous_store_seconds`). Throws LeaseLost, storing nothing, when the
