@@ -1,11 +1,12 @@
 # deburr_api: what deburr answers about stored results (JSON views shared by
 # the query commands and the HTTP API), the HTTP API itself and the dashboard
-# it serves.
+# it serves, and rule bases in fuzzylite's formats.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 
 # The dashboard's files, built in: edited in api/dashboard/, embedded anew
 # whenever one changes.
@@ -26,11 +27,13 @@ add_library(deburr_api
   access_token.cpp
   http_api.cpp
   result_views.cpp
+  rule_engine.cpp
+  rule_files.cpp
   rule_tables.cpp
   ${DASHBOARD_SOURCE}
 )
 deburr_include_root(deburr_api api)
 target_link_libraries(deburr_api
-  PUBLIC deburr_service nlohmann_json::nlohmann_json
+  PUBLIC deburr_service nlohmann_json::nlohmann_json PkgConfig::FUZZYLITE
   PRIVATE fmt::fmt spdlog::spdlog PkgConfig::HTTPLIB)
 target_compile_options(deburr_api PRIVATE ${DEBURR_WARNINGS})

@@ -15,6 +15,7 @@ add_executable(deburr
   progress.cpp
   query_commands.cpp
   refine_command.cpp
+  rules_command.cpp
   serve_command.cpp
   settings_command.cpp
   settings_options.cpp

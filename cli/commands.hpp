@@ -19,6 +19,7 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory,
                          int& exit_code);  // refine, compare
 void add_evaluate_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code);
 void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code);
+void add_rules_command(CLI::App& app, int& exit_code);
 void add_serve_command(CLI::App& app, int& exit_code);
 void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory,
                         int& exit_code);  // submit, worker, jobs, cancel

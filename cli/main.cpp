@@ -54,6 +54,7 @@ int run_command(int argc, char** argv, deburr::Cluster& cluster) {
   deburr::cli::add_refine_commands(app, factory, exit_code);
   deburr::cli::add_evaluate_command(app, factory, exit_code);
   deburr::cli::add_explain_command(app, factory, exit_code);
+  deburr::cli::add_rules_command(app, exit_code);
   deburr::cli::add_batch_commands(app, factory, exit_code);
   deburr::cli::add_serve_command(app, exit_code);
   deburr::cli::add_settings_command(app, exit_code);

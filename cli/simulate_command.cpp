@@ -3,8 +3,10 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "api/result_views.hpp"
+#include "api/rule_files.hpp"
 #include "cli/commands.hpp"
 #include "cli/output.hpp"
 #include "cli/settings_options.hpp"
@@ -24,6 +26,7 @@ struct SimulateOptions {
   std::string profile;
   std::string table1 = "1";
   std::string genes_file;
+  std::string rules_file;
   std::vector<std::string> assignments;
   std::string trace_file;
   std::string surface_file;
@@ -43,12 +46,41 @@ std::vector<Candidate> chosen_rules(const SimulateOptions& options) {
   return candidates;
 }
 
+// Whether one of `assignments` sets `name`.
+bool assigns(const std::vector<std::string>& assignments, std::string_view name) {
+  for (std::string_view a : assignments) {
+    std::string_view field = a.substr(0, a.find('='));
+    while (!field.empty() && field.back() == ' ') field.remove_suffix(1);
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    if (field == name) return true;
+  }
+  return false;
+}
+
+// The settings of the pass: the defaults with --set applied, and a rules
+// file's softness, which its ramps fix.
+Settings pass_settings(const SimulateOptions& options, const std::optional<EngineRules>& file) {
+  Settings settings = settings_from_assignments(options.assignments);
+  if (!file) return settings;
+  if (assigns(options.assignments, "softness") && settings.softness != file->softness) {
+    throw InputError(fmt::format(
+        "--set softness={} contradicts rules file '{}', whose ramps are those of softness {}: "
+        "drop the --set, or write the rules again with it",
+        settings.softness, options.rules_file, file->softness));
+  }
+  settings.softness = file->softness;
+  return settings;
+}
+
 int run_simulate(const SimulateOptions& options) {
-  const Settings settings = settings_from_assignments(options.assignments);
+  std::optional<EngineRules> file;
+  if (!options.rules_file.empty()) file = load_rule_file(options.rules_file);
+  const Settings settings = pass_settings(options, file);
   const Model model(settings);
   const Case c = options.profile.empty() ? make_builtin_case(options.case_name, settings)
                                          : load_profile_case(options.profile, settings);
-  const std::vector<Candidate> candidates = chosen_rules(options);
+  const std::vector<Candidate> candidates =
+      file ? std::vector<Candidate>{{options.rules_file, file->genes}} : chosen_rules(options);
   const bool want_trace = !options.trace_file.empty();
   if (candidates.size() > 1 && (want_trace || !options.surface_file.empty())) {
     throw InputError("--trace and --surface write one pass: choose one chromosome with --table1 N");
@@ -112,9 +144,15 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
       cmd->add_option("--table1", options->table1,
                       "Rules: chromosome N (1-10) of the paper's Table 1, or 'all' for a table")
           ->capture_default_str();
-  cmd->add_option("--genes", options->genes_file,
-                  "Rules: a file of 34 numbers (whitespace or comma separated, gene order)")
-      ->excludes(table1_option);
+  auto* genes_option =
+      cmd->add_option("--genes", options->genes_file,
+                      "Rules: a file of 34 numbers (whitespace or comma separated, gene order)")
+          ->excludes(table1_option);
+  cmd->add_option("--rules", options->rules_file,
+                  "Rules: an FLL, FIS or FCL file as 'deburr rules' writes it (its softness "
+                  "applies)")
+      ->excludes(table1_option)
+      ->excludes(genes_option);
   cmd->add_option(
       "--set", options->assignments,
       "Override a setting, e.g. --set kb=2e-4 or --set objective=paper (the default objective "

@@ -15,6 +15,8 @@ packages=(
   python3 python3-matplotlib
   libcpp-httplib-dev libjs-dygraphs curl
   chromium chromium-driver python3-selenium
+  libfuzzylite-dev fuzzylite
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-optuna python3-deap
 )
 
 missing=()

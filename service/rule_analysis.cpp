@@ -9,19 +9,24 @@
 
 namespace deburr {
 
+RuleSet rules_of_run(const std::string& db_path, const std::string& run, std::optional<int> gen,
+                     const std::vector<std::string>& assignments) {
+  Database db(db_path, Database::Access::read);
+  RunStore store(db);
+  const RunInfo info = store.find_run(run);
+  Settings settings = stored_job(info).settings;
+  for (const std::string& a : assignments) apply_assignment(settings, a);
+  const StoredIndividual chosen =
+      gen ? best_of_generation(store, info, *gen) : best_of_run(store, info);
+  return {fmt::format("run {} ({})", info.id, info.name), chosen.genes, settings};
+}
+
 std::vector<RuleSet> best_rules_of_runs(const std::string& db_path,
                                         const std::vector<std::string>& runs,
                                         const std::vector<std::string>& assignments) {
   std::vector<RuleSet> sets;
-  if (runs.empty()) return sets;
-  Database db(db_path, Database::Access::read);
-  RunStore store(db);
-  for (const std::string& name : runs) {
-    const RunInfo run = store.find_run(name);
-    Settings settings = stored_job(run).settings;
-    for (const std::string& a : assignments) apply_assignment(settings, a);
-    sets.push_back(
-        {fmt::format("run {} ({})", run.id, run.name), best_of_run(store, run).genes, settings});
+  for (const std::string& run : runs) {
+    sets.push_back(rules_of_run(db_path, run, std::nullopt, assignments));
   }
   return sets;
 }

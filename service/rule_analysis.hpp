@@ -22,9 +22,14 @@ struct RuleSet {
   Settings settings;  // a run's own settings, or the defaults
 };
 
-// The best rules of each run in `runs` (ids or names) of the results
-// database at `db_path`, with the run's settings and `assignments`
-// (name=value) applied over them.
+// The best rules of run `run` (an id or a name) of the results database at
+// `db_path`, or of its generation `gen`, with the run's settings and
+// `assignments` (name=value) applied over them; labelled "run ID (NAME)".
+// InputError for an unknown run or generation.
+RuleSet rules_of_run(const std::string& db_path, const std::string& run, std::optional<int> gen,
+                     const std::vector<std::string>& assignments);
+
+// rules_of_run() of each run in `runs`, best of all generations.
 std::vector<RuleSet> best_rules_of_runs(const std::string& db_path,
                                         const std::vector<std::string>& runs,
                                         const std::vector<std::string>& assignments);

@@ -9,6 +9,7 @@ include(GoogleTest)
 set(DEBURR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 
 add_executable(deburr_tests
+  api/rule_engine_test.cpp
   core/burr_case_test.cpp
   core/contact_test.cpp
   core/determinism_test.cpp
@@ -26,6 +27,7 @@ add_executable(deburr_tests
   cli/mpi_test.cpp
   cli/old_database_test.cpp
   cli/refine_test.cpp
+  cli/rules_test.cpp
   cli/serve_test.cpp
   cli/train_test.cpp
   optimizer/cma_es_test.cpp
@@ -50,7 +52,7 @@ if(EXISTS "${DEBURR_SHARED_DIR}/golden/reference-results.json")
   target_sources(deburr_tests PRIVATE core/test_data_test.cpp)
 endif()
 target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(deburr_tests PRIVATE deburr_service GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(deburr_tests PRIVATE deburr_api deburr_service GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
 target_compile_definitions(deburr_tests PRIVATE
   DEBURR_SHARED_DIR="${DEBURR_SHARED_DIR}"
