@@ -171,7 +171,7 @@ std::set<std::string> region_term_names(RuleInput input) {
 double softness_of(const fl::Trapezoid& first_region) {
   Settings widest;
   widest.softness = 1;
-  const RuleBase::Ramp& full = RuleBase(widest).ramp(0, 0);
+  const RuleBase::Ramp full = RuleBase(widest).ramp(0, 0);
   const double span = first_region.getVertexD() - first_region.getVertexC();
   return std::stod(fmt::format("{:.12g}", span / (full.span * kEngineUnitsPerSi)));
 }

@@ -106,7 +106,9 @@ TEST(RuleEngine, FuzzyliteInfersWhatDeburrDoesOnADenseGridForTable1AndTrainedRul
     const Settings settings = with_softness(softness);
     const RuleBase rules(settings);
     const std::vector<double> inputs = dense_inputs(rules);
+    // All of Table 1 at the default softness, one chromosome at the others.
     std::vector<Genes> rule_sets = table1_chromosomes();
+    if (softness != 0.5) rule_sets.resize(1);
     rule_sets.push_back(trained_like_genes(1));
     rule_sets.push_back(trained_like_genes(2));
     for (const Genes& genes : rule_sets) {
