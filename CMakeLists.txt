@@ -48,7 +48,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# The layers point one way: cli -> service -> storage -> optimizer -> core.
+# The layers point one way: cli (and python) -> api -> service -> storage -> optimizer -> core.
 # A library's headers are reachable only through its own include root (a
 # folder in the build tree holding one link, to the library's folder), and a
 # target sees the roots of itself and of what it links: core cannot include
@@ -71,6 +71,7 @@ if(DEBURR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(python)  # after enable_testing(): it registers its tests
 if(DEBURR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -1,12 +1,13 @@
 # deburr_service: the run lifecycle every front end shares (training new and
-# resumed runs, refinement, scoring and explaining rules), the evaluator
-# factory, and the MPI world with its evaluator.
+# resumed runs, refinement, scoring and explaining rules, scoring batches),
+# the evaluator factory, and the MPI world with its evaluator.
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_library(deburr_service
   batch_queue.cpp
+  batch_scoring.cpp
   batch_worker.cpp
   chunk_messages.cpp
   cluster.cpp

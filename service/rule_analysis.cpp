@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/input_error.hpp"
+#include "service/batch_scoring.hpp"
 #include "service/run_lookup.hpp"
 
 namespace deburr {
@@ -33,15 +34,11 @@ std::vector<RuleSet> best_rules_of_runs(const std::string& db_path,
 
 RuleScores score_rules(const RuleSet& rules, const std::vector<CaseSpec>& cases,
                        const EvaluatorFactory& factory, Backend backend, int threads) {
-  Job job;
-  job.settings = rules.settings;
-  job.cases = cases;
-  const Problem problem = make_problem(job);
-  Evaluator evaluator = factory.make(job, problem, backend, threads);
+  BatchScores batch = score_batch(std::span(&rules.genes, 1), cases, rules.settings,
+                                  Aggregation::mean, factory, backend, threads);
   RuleScores scores;
-  scores.results.resize(cases.size());
-  evaluator.evaluator->evaluate(std::span(&rules.genes, 1), scores.results);
-  scores.mean = aggregate_fitness(scores.results, Aggregation::mean);
+  scores.results = std::move(batch.results);
+  scores.mean = batch.fitness.front();
   scores.min = aggregate_fitness(scores.results, Aggregation::min);
   return scores;
 }

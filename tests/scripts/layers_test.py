@@ -3,9 +3,11 @@
 
 From the build's compile_commands.json: every source of a library is
 compiled with the include roots of that library and the ones below it, and no
-other; each root holds one link, to its library's folder. From the sources of
-the front ends, api/ and cli/: no run lifecycle (no evaluator, trainer,
-recorder, run creation or claim), only calls into service/.
+other; each root holds one link, to its library's folder. The Python module
+(python/) is a front end beside cli/: it sees core/ to api/ and itself, not
+cli/. From the sources of the front ends, api/, cli/ and python/: no run
+lifecycle (no evaluator, trainer, recorder, run creation or claim), only
+calls into service/.
 
 Usage: layers_test.py BUILD_DIR SOURCE_DIR
 """
@@ -16,9 +18,13 @@ import sys
 
 LAYERS = ["core", "optimizer", "storage", "service", "api", "cli"]
 
+# Folders beside the stack, each on a layer of it: they see that layer, those
+# below it and themselves.
+SIDE_LAYERS = {"python": "api"}
+
 # The front ends, which must leave the run lifecycle to service/: its headers
 # and names.
-FRONT_ENDS = ["api", "cli"]
+FRONT_ENDS = ["api", "cli", "python"]
 LIFECYCLE_HEADERS = [
     "optimizer/training.hpp",
     "optimizer/population_evaluator.hpp",
@@ -37,24 +43,33 @@ LIFECYCLE_NAMES = [
 ]
 
 
+def allowed_roots(layer):
+    """The include roots a layer's sources are compiled with."""
+    base = SIDE_LAYERS.get(layer)
+    if base is None:
+        return set(LAYERS[: LAYERS.index(layer) + 1])
+    return set(LAYERS[: LAYERS.index(base) + 1]) | {layer}
+
+
 def main():
     build, source = sys.argv[1], sys.argv[2]
     problems = []
     roots = os.path.join(build, "include-roots")
-    for layer in LAYERS:
+    layers = LAYERS + list(SIDE_LAYERS)
+    for layer in layers:
         entries = os.listdir(os.path.join(roots, layer))
         if entries != [layer]:
             problems.append(f"include root {layer} holds {entries}, not just {layer}")
 
     commands = json.load(open(os.path.join(build, "compile_commands.json")))
-    checked = {layer: 0 for layer in LAYERS}
+    checked = {layer: 0 for layer in layers}
     for entry in commands:
         path = os.path.relpath(entry["file"], source)
         layer = path.split(os.sep)[0]
-        if layer not in LAYERS:
+        if layer not in layers:
             continue
         seen = set(re.findall(r"-I\S*include-roots/(\w+)", entry["command"]))
-        allowed = set(LAYERS[: LAYERS.index(layer) + 1])
+        allowed = allowed_roots(layer)
         if seen != allowed:
             problems.append(f"{path} sees the roots {sorted(seen)}, not {sorted(allowed)}")
         checked[layer] += 1

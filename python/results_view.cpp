@@ -1,0 +1,206 @@
+#include "results_view.hpp"
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "api/result_views.hpp"
+#include "core/input_error.hpp"
+#include "python/arguments.hpp"
+#include "python/json_objects.hpp"
+#include "service/run_lookup.hpp"
+#include "storage/database.hpp"
+#include "storage/run_store.hpp"
+
+namespace py = pybind11;
+
+namespace deburr::python {
+
+namespace {
+
+// A JSON object as a dict with the `leading` keys first (those it has), then
+// the rest in the JSON's order: how records read and DataFrames order columns.
+py::dict record(const nlohmann::json& object, std::initializer_list<const char*> leading) {
+  py::dict out;
+  for (const char* key : leading) {
+    if (object.contains(key)) out[key] = to_python(object[key]);
+  }
+  for (const auto& [key, value] : object.items()) {
+    if (!out.contains(key)) out[py::str(key)] = to_python(value);
+  }
+  return out;
+}
+
+// A list of records as a pandas DataFrame (with the `leading` columns when
+// there is no record to take them from).
+py::object frame(const py::list& records, std::initializer_list<const char*> leading) {
+  py::object pandas;
+  try {
+    pandas = py::module_::import("pandas");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    throw py::import_error("frame=True needs pandas (Debian: python3-pandas)");
+  }
+  if (records.empty()) {
+    py::list columns;
+    for (const char* key : leading) columns.append(key);
+    return pandas.attr("DataFrame")(py::arg("columns") = columns);
+  }
+  return pandas.attr("DataFrame")(records);
+}
+
+class ResultsView {
+ public:
+  explicit ResultsView(const std::string& path)
+      : path_(path),
+        db_(std::make_unique<Database>(path, Database::Access::read)),
+        store_(std::make_unique<RunStore>(*db_)) {}
+
+  const std::string& path() const { return path_; }
+  bool closed() const { return !store_; }
+
+  void close() {
+    store_.reset();
+    db_.reset();
+  }
+
+  py::object runs(bool as_frame) {
+    py::list out;
+    for (const RunInfo& run : store().runs()) out.append(run_record(run));
+    return as_frame ? frame(out, kRunColumns) : py::object(out);
+  }
+
+  py::dict run(const py::object& run) { return run_record(find(run)); }
+
+  py::object generations(const py::object& run, bool as_frame) {
+    const RunInfo info = find(run);
+    py::list out;
+    for (const GenerationSummary& g : store().generations(info.id)) {
+      out.append(record(generation_json(g), {"gen", "best", "mean", "stddev"}));
+    }
+    return as_frame ? frame(out, {"gen"}) : py::object(out);
+  }
+
+  py::object individuals(const py::object& run, std::optional<int> gen, bool as_frame) {
+    const RunInfo info = find(run);
+    const std::vector<StoredIndividual> stored =
+        store().individuals(info.id, gen, static_cast<int>(info.case_names.size()));
+    if (gen && stored.empty()) {
+      throw InputError(
+          fmt::format("run {} has no generation {} ({} stored)", info.id, *gen, info.generations));
+    }
+    py::list out;
+    for (const StoredIndividual& individual : stored) {
+      const nlohmann::json json = individual_json(individual, info);
+      if (as_frame) {
+        add_case_rows(out, json);
+      } else {
+        out.append(record(json, kIndividualColumns));
+      }
+    }
+    return as_frame ? frame(out, {"gen", "idx", "case"}) : py::object(out);
+  }
+
+  py::dict best(const py::object& run, bool rules) {
+    const RunInfo info = find(run);
+    const StoredIndividual chosen = best_of_run(store(), info);
+    std::optional<Job> job;
+    if (rules) job = stored_job(info);
+    return record(best_json(chosen, info, job ? &job->settings : nullptr),
+                  {"run", "objective", "gen", "idx", "fitness", "removed_frac", "max_burr_left"});
+  }
+
+ private:
+  static constexpr std::initializer_list<const char*> kRunColumns = {
+      "id",          "name",        "status", "optimizer",         "objective",         "cases",
+      "generations", "evaluations", "best",   "best_removed_frac", "best_max_burr_left"};
+  static constexpr std::initializer_list<const char*> kIndividualColumns = {"gen", "idx", "fitness",
+                                                                            "carried_from"};
+
+  RunStore& store() {
+    if (!store_) throw InputError("results database '" + path_ + "' is closed");
+    return *store_;
+  }
+
+  RunInfo find(py::handle run) { return store().find_run(run_argument(run)); }
+
+  static py::dict run_record(const RunInfo& run) { return record(run_json(run), kRunColumns); }
+
+  // One row per case of an individual, as `deburr export --format csv` has
+  // them: the individual's fields, the case's result, then the genes g1..g34.
+  static void add_case_rows(py::list& rows, const nlohmann::json& individual) {
+    for (const nlohmann::json& result : individual["results"]) {
+      py::dict row = record(individual, kIndividualColumns);
+      row.attr("pop")("genes");
+      row.attr("pop")("results");
+      row["case"] = to_python(result["case"]);
+      for (const auto& [key, value] : result.items()) {
+        if (key != "case") row[py::str(key)] = to_python(value);
+      }
+      const nlohmann::json& genes = individual["genes"];
+      for (std::size_t g = 0; g < genes.size(); ++g) {
+        row[py::str(fmt::format("g{}", g + 1))] = to_python(genes[g]);
+      }
+      rows.append(row);
+    }
+  }
+
+  std::string path_;
+  std::unique_ptr<Database> db_;
+  std::unique_ptr<RunStore> store_;  // reads db_: declared after it, destroyed before it
+};
+
+}  // namespace
+
+void add_results_view(py::module_& module) {
+  py::class_<ResultsView>(module, "Results", R"(A read-only view of a results database (deburr.db).
+
+Made by deburr.open_results(path); never writes to the file, and reads a
+file while a run is still writing it. `run` arguments take a run's id or its
+name (the newest run of that name), as the query commands take RUN. A
+context manager: `with deburr.open_results("deburr.db") as db: ...` closes
+it at the end.)")
+      .def_property_readonly("path", &ResultsView::path, "The results file's path.")
+      .def_property_readonly("closed", &ResultsView::closed, "Whether close() was called.")
+      .def("close", &ResultsView::close, "Closes the file; further queries raise InputError.")
+      .def("__enter__", [](py::object self) { return self; })
+      .def("__exit__", [](ResultsView& view, py::args) { view.close(); })
+      .def("__repr__",
+           [](const ResultsView& view) {
+             return fmt::format("<deburr.Results '{}'{}>", view.path(),
+                                view.closed() ? " (closed)" : "");
+           })
+      .def("runs", &ResultsView::runs, py::arg("frame") = false,
+           R"(Every run, as `deburr runs --json` lists them: a list of dicts, or with
+frame=True a pandas DataFrame with one row per run.)")
+      .def("run", &ResultsView::run, py::arg("run"),
+           R"(One run, as in `deburr runs --json` (and "run" of `deburr show RUN --json`).)")
+      .def("generations", &ResultsView::generations, py::arg("run"), py::arg("frame") = false,
+           R"(A run's generations, as "generations" of `deburr show RUN --json`: best,
+mean, stddev, the best's burr removed and burr left, evaluations, timings.
+With frame=True a DataFrame with one row per generation.)")
+      .def("individuals", &ResultsView::individuals, py::arg("run"), py::arg("gen") = py::none(),
+           py::arg("frame") = false,
+           R"(The individuals of generation `gen`, as "individuals" of
+`deburr show RUN --gen GEN --json` (each with its genes and one result per
+case), or of every generation with gen=None (`deburr export RUN --json`).
+With frame=True a DataFrame with one row per individual and case, as
+`deburr export --format csv` has them: gen, idx, fitness, carried_from,
+case, the result's fields, g1 ... g34.)")
+      .def("best", &ResultsView::best, py::arg("run"), py::arg("rules") = false,
+           R"(A run's best individual, as `deburr best RUN --json` prints it; with
+rules=True also its rule tables laid out like Table 1 (`--rules`).)");
+
+  module.def(
+      "open_results",
+      [](const py::object& path) { return ResultsView(path_argument(path, "path")); },
+      py::arg("path"),
+      R"(Opens a results database read-only: a deburr.Results. A missing file, or
+one that is not a deburr results file, raises deburr.StorageError.)");
+}
+
+}  // namespace deburr::python

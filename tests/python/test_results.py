@@ -1,0 +1,122 @@
+"""deburr.open_results: the same runs, generations, individuals and bests as
+the query commands' --json, read-only, also as pandas DataFrames."""
+import hashlib
+import sys
+
+import numpy as np
+import pandas
+import pytest
+
+import deburr
+from conftest import cli_json
+
+
+def digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_runs_equal_cli_runs(results_file):
+    with deburr.open_results(results_file) as db:
+        runs = db.runs()
+    assert runs == cli_json("runs", "--db", results_file, "--json")
+    assert [r["name"] for r in runs] == ["default", "pair"]
+    assert [r["status"] for r in runs] == ["finished", "finished"]
+
+
+def test_a_run_by_id_or_name(results_file):
+    with deburr.open_results(str(results_file)) as db:
+        cli = cli_json("show", "pair", "--db", results_file, "--json")
+        assert db.run("pair") == db.run(2) == db.run(np.int64(2)) == db.run("2") == cli["run"]
+
+
+@pytest.mark.parametrize("run", [1, "pair"])
+def test_generations_equal_cli_show(results_file, run):
+    with deburr.open_results(results_file) as db:
+        generations = db.generations(run)
+    cli = cli_json("show", run, "--db", results_file, "--json")
+    assert generations == cli["generations"]
+    assert [g["gen"] for g in generations] == [0, 1, 2]
+
+
+@pytest.mark.parametrize("run", [1, "pair"])
+def test_individuals_equal_cli_show_gen_and_export(results_file, run):
+    with deburr.open_results(results_file) as db:
+        for gen in (0, 2):
+            cli = cli_json("show", run, "--gen", gen, "--db", results_file, "--json")
+            assert db.individuals(run, gen) == cli["individuals"]
+        cli = cli_json("export", run, "--db", results_file, "--json")
+        assert db.individuals(run) == cli["individuals"]
+
+
+@pytest.mark.parametrize("run", [1, "pair"])
+def test_best_equals_cli_best(results_file, run):
+    with deburr.open_results(results_file) as db:
+        assert db.best(run) == cli_json("best", run, "--db", results_file, "--json")
+        assert db.best(run, rules=True) == cli_json("best", run, "--rules", "--db",
+                                                    results_file, "--json")
+
+
+def test_stored_fitness_equals_a_batch_of_the_stored_genes(results_file):
+    with deburr.open_results(results_file) as db:
+        run = db.run("pair")
+        individuals = db.individuals("pair")
+    genes = np.array([ind["genes"] for ind in individuals])
+    fitness = deburr.evaluate_batch(genes, cases=run["cases"], aggregation="min")
+    assert [f.hex() for f in fitness] == [float(ind["fitness"]).hex() for ind in individuals]
+
+
+def test_frames(results_file):
+    with deburr.open_results(results_file) as db:
+        runs = db.runs(frame=True)
+        assert isinstance(runs, pandas.DataFrame)
+        assert list(runs["id"]) == [1, 2] and list(runs.columns[:2]) == ["id", "name"]
+        assert runs.to_dict("records")[1]["cases"] == ["case1", "case2"]
+
+        generations = db.generations("pair", frame=True)
+        assert generations.to_dict("records") == db.generations("pair")
+
+        individuals = db.individuals("pair")
+        rows = db.individuals("pair", frame=True)
+        assert len(rows) == 2 * len(individuals)
+        genes = [f"g{g}" for g in range(1, 35)]
+        assert list(rows.columns[:3]) == ["gen", "idx", "fitness"]
+        assert list(rows.columns[-34:]) == genes
+        assert list(rows["case"]) == ["case1", "case2"] * len(individuals)
+        assert np.array_equal(rows[genes].to_numpy()[::2],
+                              np.array([ind["genes"] for ind in individuals]))
+        scores = [r["score"] for ind in individuals for r in ind["results"]]
+        assert list(rows["score"]) == scores
+
+        one = db.individuals(1, 1, frame=True)
+        assert list(one["gen"].unique()) == [1] and list(one["case"].unique()) == ["case1"]
+
+
+def test_frames_without_pandas_say_so(results_file, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas now fails
+    with deburr.open_results(results_file) as db:
+        with pytest.raises(ImportError, match="frame=True needs pandas"):
+            db.runs(frame=True)
+        assert len(db.runs()) == 2
+
+
+def test_reading_never_writes(results_file):
+    before = digest(results_file)
+    with deburr.open_results(results_file) as db:
+        db.runs()
+        db.individuals("pair")
+        db.best(1, rules=True)
+    assert digest(results_file) == before
+
+
+def test_close_and_context_manager(results_file):
+    db = deburr.open_results(results_file)
+    assert not db.closed and db.path == str(results_file)
+    assert repr(db) == f"<deburr.Results '{results_file}'>"
+    db.close()
+    assert db.closed
+    with pytest.raises(deburr.InputError, match="is closed"):
+        db.runs()
+    db.close()  # twice is harmless
+    with deburr.open_results(results_file) as db:
+        pass
+    assert db.closed
