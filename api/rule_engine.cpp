@@ -176,28 +176,52 @@ double softness_of(const fl::Trapezoid& first_region) {
   return std::stod(fmt::format("{:.12g}", span / (full.span * kEngineUnitsPerSi)));
 }
 
-void check_shapes(const std::map<std::string, const fl::Trapezoid*>& terms,
-                  const std::string& variable, const RuleBase& rules, double softness,
-                  const std::string& source) {
+// The first term of `variable` whose vertices are not those `softness`
+// gives (to 1e-9 engine units), said as such; nothing if all fit.
+std::optional<std::string> shape_mismatch(const std::map<std::string, const fl::Trapezoid*>& terms,
+                                          const std::string& variable, double softness) {
+  Settings settings;
+  settings.softness = softness;
+  const RuleBase rules(settings);
+  auto close = [](double x, double y) {
+    return x == y || std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y));
+  };
   for (int t = 0; t < kTableCount; ++t) {
     if (input_name(rule_tables()[t].input) != variable) continue;
     for (int r = 0; r < rule_tables()[t].regions; ++r) {
       const fl::Trapezoid& term = *terms.at(region_term_name(t, r));
       const Shape want = region_shape(rules, t, r);
       const Shape got{term.getVertexA(), term.getVertexB(), term.getVertexC(), term.getVertexD()};
-      auto close = [](double x, double y) {
-        return x == y || std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y));
-      };
       if (!close(got.a, want.a) || !close(got.b, want.b) || !close(got.c, want.c) ||
           !close(got.d, want.d) || term.getHeight() != 1) {
-        differs(source, fmt::format("term {} of {} is Trapezoid {}{}, where softness {} puts it "
-                                    "at {} (the regions are fixed; only consequents are learned)",
-                                    term.getName(), variable, shape_text(got),
-                                    term.getHeight() != 1 ? " with a height" : "", softness,
-                                    shape_text(want)));
+        return fmt::format(
+            "term {} of {} is Trapezoid {}{}, where softness {} puts it at {} (the regions are "
+            "fixed; only consequents are learned)",
+            term.getName(), variable, shape_text(got),
+            term.getHeight() != 1 ? " with a height" : "", format_number(softness),
+            shape_text(want));
       }
     }
   }
+  return std::nullopt;
+}
+
+using InputTerms = std::map<std::string, std::map<std::string, const fl::Trapezoid*>>;
+
+std::optional<std::string> shapes_mismatch(const InputTerms& terms, double softness) {
+  for (const auto& [variable, trapezoids] : terms) {
+    if (auto problem = shape_mismatch(trapezoids, variable, softness)) return problem;
+  }
+  return std::nullopt;
+}
+
+// The number that follows `label` in `text` (up to a blank or ';'), if any.
+std::optional<double> number_after(const std::string& text, std::string_view label) {
+  const std::size_t at = text.find(label);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t start = at + label.size();
+  const std::size_t end = text.find_first_of(" ;", start);
+  return parse_finite(std::string_view(text).substr(start, end - start));
 }
 
 // The (table, region) a rule maps, or -1 and the reason it is not one of
@@ -280,7 +304,7 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
   const RuleBase rules(settings);
   auto engine = std::make_unique<fl::Engine>(name);
   engine->setDescription(
-      fmt::format("deburr rule base, zero-order Takagi-Sugeno, softness {}. Inputs in mm "
+      fmt::format("deburr rule base, zero-order Takagi-Sugeno, softness {}; inputs in mm "
                   "and mm/s; outputs in table units, each times its scale the SI change "
                   "of its parameter per control instant",
                   format_number(settings.softness)));
@@ -338,7 +362,8 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
   return engine;
 }
 
-EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source) {
+EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
+                            std::optional<double> softness) {
   std::set<std::string> inputs, tables;
   for (RuleInput input : kInputs) inputs.insert(std::string(input_name(input)));
   for (const RuleTableLayout& table : rule_tables()) tables.insert(std::string(table.name));
@@ -366,24 +391,31 @@ EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source)
       }
       found.genes[table.first_gene + r] = value;
     }
+    found.scales[t] = number_after(output.getDescription(), "table units of ");
   }
 
-  std::map<std::string, std::map<std::string, const fl::Trapezoid*>> trapezoids;
+  InputTerms trapezoids;
   for (RuleInput input : kInputs) {
     const std::string name(input_name(input));
     trapezoids[name] =
         terms_of<fl::Trapezoid>(*engine.getInputVariable(name), region_term_names(input), source);
   }
-  found.softness = softness_of(*trapezoids.at("e1").at(region_term_name(0, 0)));
+  const double inferred = softness_of(*trapezoids.at("e1").at(region_term_name(0, 0)));
+  const std::optional<double> stated = number_after(engine.getDescription(), "softness ");
+  const double from_file = stated && std::abs(*stated - inferred) <= 1e-9 ? *stated : inferred;
+  found.softness = softness.value_or(from_file);
   if (!(found.softness >= 0 && found.softness <= 1)) {
     differs(source, fmt::format("the ramps of its terms are those of softness {}, outside [0, 1]",
                                 found.softness));
   }
-  Settings settings;
-  settings.softness = found.softness;
-  const RuleBase rules(settings);
-  for (const auto& [name, terms] : trapezoids) {
-    check_shapes(terms, name, rules, found.softness, source);
+  if (std::optional<std::string> problem = shapes_mismatch(trapezoids, found.softness)) {
+    if (softness && !shapes_mismatch(trapezoids, from_file)) {
+      throw InputError(
+          fmt::format("{} has the ramps of softness {}, not of softness {}: drop "
+                      "--set softness, or write the rules again with it",
+                      source, format_number(from_file), format_number(*softness)));
+    }
+    differs(source, *problem);
   }
   check_rules(engine, source);
   return found;

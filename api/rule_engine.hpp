@@ -10,7 +10,9 @@
 //   EngineRules back = rules_of_engine(*engine, "run 3");  // back.genes == genes
 #pragma once
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/rule_layout.hpp"
@@ -43,16 +45,23 @@ std::string consequent_term_name(int region);
 std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings& settings,
                                              const std::string& name);
 
-// What an engine says of a rule base: the consequents and the softness of
-// its ramps.
+// What an engine says of a rule base: the consequents, the softness of its
+// ramps, and each table's scale where its description states it (FLL keeps
+// descriptions; FIS and FCL do not).
 struct EngineRules {
   Genes genes{};
   double softness = 0;
+  std::array<std::optional<double>, kTableCount> scales{};
 };
 
 // The rules of an engine shaped as make_rule_engine() makes them (any
-// softness in [0, 1]). Throws InputError, naming `source` and the first thing
-// that differs: a variable, a term, its shape, a rule, the defuzzifier.
-EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source);
+// softness in [0, 1]). Its softness is `softness` if given, else the one its
+// description states (exactly, as written), else the one its ramps have (to
+// 12 digits: the file's vertices carry the conversion to engine units).
+// Throws InputError, naming `source` and the first thing that differs: a
+// variable, a term, its shape, a rule, the defuzzifier, or ramps that are
+// not those of the given softness.
+EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
+                            std::optional<double> softness = std::nullopt);
 
 }  // namespace deburr

@@ -140,7 +140,7 @@ std::string rule_file_text(const Genes& genes, const Settings& settings, RuleFor
   return {};
 }
 
-EngineRules load_rule_file(const std::string& path) {
+EngineRules load_rule_file(const std::string& path, std::optional<double> softness) {
   const std::string extension = std::filesystem::path(path).extension().string();
   std::unique_ptr<fl::Importer> importer;
   if (extension == ".fll") importer = std::make_unique<fl::FllImporter>();
@@ -164,7 +164,7 @@ EngineRules load_rule_file(const std::string& path) {
     throw InputError(fmt::format("{}: fuzzylite cannot read it: {}", source, fuzzylite_reason(e)));
   }
   fl::fuzzylite::setLogging(logging);
-  return rules_of_engine(*engine, source);
+  return rules_of_engine(*engine, source, softness);
 }
 
 std::string rule_outputs_fld(const Genes& genes, const Settings& settings, std::string_view inputs,
@@ -187,15 +187,14 @@ std::string rule_outputs_fld(const Genes& genes, const Settings& settings, std::
       continue;
     }
     if (fields.front().front() == '#') continue;
-    std::array<double, 3> x{};
-    bool numbers = fields.size() == x.size();
-    for (std::size_t i = 0; numbers && i < x.size(); ++i) {
-      const std::optional<double> value = parse_finite(fields[i]);
-      numbers = value.has_value();
-      if (numbers) x[i] = *value;
+    std::vector<double> x;
+    for (std::string_view field : fields) {
+      if (const std::optional<double> value = parse_finite(field)) x.push_back(*value);
     }
-    if (!numbers) {
-      if (line_number == 1) continue;  // a header, as fuzzylite takes a first line it cannot read
+    if (x.size() != fields.size() && line_number == 1) {
+      continue;  // a header, as fuzzylite takes a first line that is not all numbers
+    }
+    if (x.size() != 3 || fields.size() != 3) {
       throw InputError(
           fmt::format("{} line {}: a row is three numbers, e1 (mm), v2 (mm/s) and "
                       "e2 (mm), not '{}'",

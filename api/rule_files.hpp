@@ -5,6 +5,7 @@
 // back by fuzzylite's importers.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,10 +23,10 @@ RuleFormat parse_rule_format(std::string_view name);
 std::string rule_file_text(const Genes& genes, const Settings& settings, RuleFormat format,
                            const std::string& name);
 
-// The rules of the FLL, FIS or FCL file at `path` (by its extension).
-// InputError for a file fuzzylite cannot read or one that is not a deburr
-// rule base, naming what differs.
-EngineRules load_rule_file(const std::string& path);
+// The rules of the FLL, FIS or FCL file at `path` (by its extension), with
+// `softness` if given (see rules_of_engine). InputError for a file fuzzylite
+// cannot read or one that is not a deburr rule base, naming what differs.
+EngineRules load_rule_file(const std::string& path, std::optional<double> softness = std::nullopt);
 
 // deburr's own inference (RuleBase) at the inputs of `inputs`, one row of
 // e1, v2, e2 in engine units per line (fuzzylite's FLD input: '#' comments,

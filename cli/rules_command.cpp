@@ -68,8 +68,16 @@ ChosenRules chosen_rules(const RulesOptions& o) {
     return {engine_name(std::filesystem::path(o.genes_file).stem().string()),
             load_genes_file(o.genes_file), settings};
   }
-  if (o.table1 == "all") throw InputError("--table1 takes one chromosome here, 1 to 10");
-  auto [label, genes] = table1_choice(o.table1).front();
+  const std::string one_chromosome =
+      fmt::format("--table1 takes one chromosome number here, 1 to 10, not '{}'", o.table1);
+  if (o.table1 == "all") throw InputError(one_chromosome);
+  std::vector<std::pair<std::string, Genes>> chosen;
+  try {
+    chosen = table1_choice(o.table1);
+  } catch (const InputError&) {
+    throw InputError(one_chromosome);
+  }
+  auto [label, genes] = chosen.front();
   return {engine_name(label), genes, settings};
 }
 
@@ -101,7 +109,8 @@ void add_rules_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--table1", o->table1, "Rules: chromosome N (1-10) of the paper's Table 1");
   cmd->add_option("--genes", o->genes_file,
                   "Rules: a file of 34 numbers (whitespace or comma separated, gene order)");
-  cmd->add_option("--format", o->format, "fll, fis, fcl or json")->capture_default_str();
+  auto* format =
+      cmd->add_option("--format", o->format, "fll, fis, fcl or json")->capture_default_str();
   cmd->add_option("--set", o->assignments,
                   "Override a setting, e.g. --set softness=0 for crisp rules (over a run's own "
                   "settings; repeatable)");
@@ -109,7 +118,8 @@ void add_rules_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--outputs-at", o->outputs_at,
                   "Instead of the file, print deburr's own outputs at the inputs of FILE (rows "
                   "of e1 mm, v2 mm/s, e2 mm), laid out as 'fuzzylite -of fld -dheader true "
-                  "-dinputs true' prints the engine's");
+                  "-dinputs true' prints the engine's")
+      ->excludes(format);
   cmd->callback([o, &exit_code] { exit_code = run_rules(*o); });
 }
 

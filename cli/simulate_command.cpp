@@ -15,6 +15,7 @@
 #include "core/genes_file.hpp"
 #include "core/input_error.hpp"
 #include "core/model.hpp"
+#include "core/numbers.hpp"
 #include "core/simulator.hpp"
 
 namespace deburr::cli {
@@ -57,25 +58,35 @@ bool assigns(const std::vector<std::string>& assignments, std::string_view name)
   return false;
 }
 
-// The settings of the pass: the defaults with --set applied, and a rules
-// file's softness, which its ramps fix.
-Settings pass_settings(const SimulateOptions& options, const std::optional<EngineRules>& file) {
-  Settings settings = settings_from_assignments(options.assignments);
-  if (!file) return settings;
-  if (assigns(options.assignments, "softness") && settings.softness != file->softness) {
-    throw InputError(fmt::format(
-        "--set softness={} contradicts rules file '{}', whose ramps are those of softness {}: "
-        "drop the --set, or write the rules again with it",
-        settings.softness, options.rules_file, file->softness));
+// `settings` with what rules file `file` fixes: its softness (which its
+// ramps have) and the scales its outputs state, unless --set gives them; a
+// --set scale that contradicts the file is refused.
+void adopt_rule_file(Settings& settings, const EngineRules& file, const SimulateOptions& options) {
+  settings.softness = file.softness;
+  for (int t = 0; t < kTableCount; ++t) {
+    if (!file.scales[t]) continue;
+    const std::string name = fmt::format("scale_{}", rule_tables()[t].name);
+    if (!assigns(options.assignments, name)) {
+      apply_setting(settings, name, format_number(*file.scales[t]));
+    } else if (settings.scales()[t] != *file.scales[t]) {
+      throw InputError(fmt::format(
+          "--set {}={} contradicts rules file '{}', whose {} outputs are in units of {} {}: "
+          "drop the --set, or write the rules again with it",
+          name, format_number(settings.scales()[t]), options.rules_file, rule_tables()[t].name,
+          format_number(*file.scales[t]), rule_tables()[t].si_unit));
+    }
   }
-  settings.softness = file->softness;
-  return settings;
 }
 
 int run_simulate(const SimulateOptions& options) {
+  Settings settings = settings_from_assignments(options.assignments);
   std::optional<EngineRules> file;
-  if (!options.rules_file.empty()) file = load_rule_file(options.rules_file);
-  const Settings settings = pass_settings(options, file);
+  if (!options.rules_file.empty()) {
+    const bool softness_given = assigns(options.assignments, "softness");
+    file = load_rule_file(options.rules_file,
+                          softness_given ? std::optional(settings.softness) : std::nullopt);
+    adopt_rule_file(settings, *file, options);
+  }
   const Model model(settings);
   const Case c = options.profile.empty() ? make_builtin_case(options.case_name, settings)
                                          : load_profile_case(options.profile, settings);

@@ -20,15 +20,10 @@ import numpy as np
 from deap import algorithms, base, creator, tools
 
 import deburr
+from example_support import report
 
 creator.create("FitnessMax", base.Fitness, weights=(1.0,))
 creator.create("Individual", list, fitness=creator.FitnessMax, strategy=None)
-
-
-def report(result, evaluations, seconds):
-    return (f"best score {result['score']:.6f}, burr removed {100 * result['removed_frac']:.1f}%, "
-            f"max burr left {1e3 * result['max_burr_left']:.4f} mm "
-            f"({evaluations} evaluations, {seconds:.1f} s)")
 
 
 def initial_population(mu, sigma, lo, hi):
@@ -127,7 +122,7 @@ def main():
         with open(args.genes_out, "w") as f:
             f.write(" ".join(repr(g) for g in genes) + "\n")
     seconds = time.monotonic() - batch_map.start
-    print(report(deburr.simulate(genes, case=args.case), batch_map.evaluations, seconds))
+    print(report(genes, args.case, batch_map.evaluations, seconds))
 
 
 if __name__ == "__main__":

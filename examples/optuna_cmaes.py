@@ -18,12 +18,7 @@ import numpy as np
 import optuna
 
 import deburr
-
-
-def report(result, evaluations, seconds):
-    return (f"best score {result['score']:.6f}, burr removed {100 * result['removed_frac']:.1f}%, "
-            f"max burr left {1e3 * result['max_burr_left']:.4f} mm "
-            f"({evaluations} evaluations, {seconds:.1f} s)")
+from example_support import report
 
 
 def main():
@@ -84,7 +79,7 @@ def main():
     if args.genes_out:
         with open(args.genes_out, "w") as f:
             f.write(" ".join(repr(g) for g in best) + "\n")
-    print(report(deburr.simulate(best, case=args.case), evaluations, time.monotonic() - start))
+    print(report(best, args.case, evaluations, time.monotonic() - start))
 
 
 if __name__ == "__main__":

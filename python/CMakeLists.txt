@@ -4,6 +4,12 @@
 # Built into ${PROJECT_BINARY_DIR}/python, importable with
 # PYTHONPATH=build/python (docs/PYTHON.md).
 
+# An uninstrumented Python cannot load a sanitized module, so the sanitized
+# and fuzzing builds leave the module and its tests out.
+if(DEBURR_SANITIZE OR DEBURR_BUILD_FUZZERS)
+  return()
+endif()
+
 # Debian's Python 3, which the tests and examples run: a python3 found first
 # on PATH (a virtual environment, pyenv) may be another version without
 # numpy. DEBURR_PYTHON chooses another.
@@ -39,9 +45,8 @@ target_compile_definitions(deburr_python PRIVATE DEBURR_VERSION="${PROJECT_VERSI
 deburr_include_root(deburr_python python)
 target_compile_options(deburr_python PRIVATE ${DEBURR_WARNINGS})
 
-# The tests (tests/python/) and the examples' runs, with pytest. Not under
-# sanitizers: an uninstrumented Python cannot load a sanitized module.
-if(DEBURR_BUILD_TESTS AND NOT DEBURR_SANITIZE)
+# The tests (tests/python/) and the examples' runs, with pytest.
+if(DEBURR_BUILD_TESTS)
   set(tests_dir ${PROJECT_SOURCE_DIR}/tests/python)
   set(test_environment
     PYTHONPATH=${PROJECT_BINARY_DIR}/python

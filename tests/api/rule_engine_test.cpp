@@ -195,6 +195,37 @@ TEST(RuleEngine, EveryFormatReadsBackToTheSameGenesBitForBitCrispAndSoft) {
   EXPECT_EQ(fl::fuzzylite::decimals(), 3) << "an export leaves fuzzylite's settings as they were";
 }
 
+TEST(RuleEngine, AnFllStatesItsExactSoftnessAndScalesOtherFormatsOnlyTheirRamps) {
+  Settings settings = with_softness(0.123456789012345);
+  settings.scale_K1 = 60;
+  const Genes genes = trained_like_genes(8);
+  const std::string fll = rule_file_text(genes, settings, RuleFormat::fll, "digits");
+  const EngineRules from_fll = rules_of_engine(*imported(fll, RuleFormat::fll), "the FLL");
+  EXPECT_EQ(from_fll.softness, settings.softness);
+  for (int t = 0; t < kTableCount; ++t) {
+    ASSERT_TRUE(from_fll.scales[t].has_value());
+    EXPECT_EQ(*from_fll.scales[t], settings.scales()[t]);
+  }
+
+  const std::string fis = rule_file_text(genes, settings, RuleFormat::fis, "digits");
+  const EngineRules from_fis = rules_of_engine(*imported(fis, RuleFormat::fis), "the FIS");
+  EXPECT_NEAR(from_fis.softness, settings.softness, 1e-9);  // read from the ramps
+  EXPECT_FALSE(from_fis.scales[4].has_value());
+  const EngineRules given =
+      rules_of_engine(*imported(fis, RuleFormat::fis), "the FIS", settings.softness);
+  EXPECT_EQ(given.softness, settings.softness);
+  EXPECT_EQ(given.genes, genes);
+
+  try {
+    rules_of_engine(*imported(fll, RuleFormat::fll), "the FLL", 0.3);
+    ADD_FAILURE() << "softness 0.3 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "the FLL has the ramps of softness 0.123456789012345, not of softness 0.3: drop "
+              "--set softness, or write the rules again with it");
+  }
+}
+
 TEST(RuleEngine, TheFileIsReadableAndNamesItsUnits) {
   const std::string fll = rule_file_text(table1_chromosome(0), Settings{}, RuleFormat::fll, "t1");
   EXPECT_NE(fll.find("term: K1_r3 Trapezoid -0.025 0.025 0.075 0.125\n"), std::string::npos);

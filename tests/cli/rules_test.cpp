@@ -136,6 +136,27 @@ TEST_F(Rules, CrispRulesCarryTheirSoftnessIntoTheSimulation) {
   EXPECT_NE(nlohmann::json::parse(soft.out)["score"], got["score"]);
 }
 
+TEST_F(Rules, AnFllCarriesItsSoftnessAndScalesExactly) {
+  const std::vector<std::string> settings = {"--set", "softness=0.123456789012345", "--set",
+                                             "scale_K1=60"};
+  std::vector<std::string> write = {"rules", "--table1", "2"};
+  write.insert(write.end(), settings.begin(), settings.end());
+  deburr_to_file(write, dir + "/t2.fll");
+  std::vector<std::string> direct = {"simulate", "--table1", "2", "--json"};
+  direct.insert(direct.end(), settings.begin(), settings.end());
+  test::CommandResult want = run_deburr(direct);
+  test::CommandResult got = run_deburr({"simulate", "--rules", dir + "/t2.fll", "--json"});
+  ASSERT_EQ(want.status, 0) << want.err;
+  ASSERT_EQ(got.status, 0) << got.err;
+  nlohmann::json a = nlohmann::json::parse(got.out), b = nlohmann::json::parse(want.out);
+  a.erase("rules");
+  b.erase("rules");
+  EXPECT_EQ(a, b);
+  test::CommandResult same = run_deburr(
+      {"simulate", "--rules", dir + "/t2.fll", "--set", "softness=0.123456789012345", "--json"});
+  EXPECT_EQ(same.status, 0) << same.err;
+}
+
 TEST_F(Rules, AGenerationsBestAndJson) {
   test::CommandResult gen =
       run_deburr({"rules", "1", "--gen", "0", "--db", db, "--format", "json"});

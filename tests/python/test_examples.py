@@ -54,3 +54,15 @@ def test_examples_repeat_with_a_seed():
     assert run_example("deap_es.py", *args) == run_example("deap_es.py", *args)
     args = ["--trials", 24, "--popsize", 7, "--seed", 7]
     assert run_example("optuna_cmaes.py", *args) == run_example("optuna_cmaes.py", *args)
+
+
+@pytest.mark.parametrize("example, args", [
+    ("optuna_cmaes.py", ["--trials", 14]),
+    ("deap_es.py", ["--mu", 5, "--lambda", 10, "--generations", 1]),
+])
+def test_examples_search_a_measured_profile(tmp_path, example, args):
+    profile = source_path("profiles", "step.csv")
+    genes_file = tmp_path / "best.txt"
+    score, _, _, _ = run_example(example, *args, "--case", profile, "--genes-out", genes_file)
+    genes = [float(g) for g in genes_file.read_text().split()]
+    assert f"{deburr.simulate(genes, profile=profile)['score']:.6f}" == f"{score:.6f}"
