@@ -55,7 +55,9 @@ def main():
     build, source = sys.argv[1], sys.argv[2]
     problems = []
     roots = os.path.join(build, "include-roots")
-    layers = LAYERS + list(SIDE_LAYERS)
+    # A side layer a build leaves out (the sanitized builds have no Python
+    # module) has no include root there.
+    layers = LAYERS + [s for s in SIDE_LAYERS if os.path.isdir(os.path.join(roots, s))]
     for layer in layers:
         entries = os.listdir(os.path.join(roots, layer))
         if entries != [layer]:
