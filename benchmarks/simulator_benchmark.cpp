@@ -33,6 +33,35 @@ BENCHMARK_CAPTURE(BM_Evaluate, case1, "case1")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Evaluate, case2, "case2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Evaluate, case3, "case3")->Unit(benchmark::kMillisecond);
 
+// Passes stepped K at a time on one thread (evaluate_lanes): 168 passes of
+// Table-1 chromosome 1 on case1 (168 is a multiple of every K but 5, so the
+// last round is full). ns per evaluation-step = time / (168 x physics steps).
+void BM_Lanes(benchmark::State& state) {
+  const int lanes = static_cast<int>(state.range(0));
+  const Settings settings;
+  const Model model(settings);
+  const Case c = make_builtin_case("case1", settings);
+  const Genes& genes = table1_chromosome(0);
+  constexpr int kPasses = 168;
+  std::vector<EvaluationResult> results(kPasses);
+  Workspace ws;
+  for (auto _ : state) {
+    int handed = 0;
+    evaluate_lanes(model, lanes, ws, [&](PassTask& task) {
+      if (handed == kPasses) return false;
+      task = {&genes, &c, &results[handed++]};
+      return true;
+    });
+    benchmark::DoNotOptimize(results.data());
+  }
+  const double steps = static_cast<double>(results[0].count) * model.steps_per_control() * kPasses;
+  state.counters["evaluation_steps"] = steps;
+  state.counters["ns_per_step"] = benchmark::Counter(
+      steps * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+BENCHMARK(BM_Lanes)->DenseRange(1, kMaxLanes)->ArgName("lanes")->Unit(benchmark::kMillisecond);
+
 // The score of a finished pass under each objective, on its own: Table-1
 // chromosome 1's pass on case1 (558 samples), scored again from its samples.
 // `line` sums the position term over the 500 cells of the line twice (final

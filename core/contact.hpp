@@ -125,15 +125,25 @@ inline double removal_growth(double dt_kb, double sigma, double f1, double v2) {
   return dt_kb * std::abs(f1) / (std::abs(v2) + sigma);
 }
 
+// One cell's height after a step that removes `growth` (> 0) under a tool at
+// x1: raised by growth if below x1, never past it. Written as max(h, min(x1,
+// h + growth)), which is "h < x1 ? min(h + growth, x1) : h" for every h, x1
+// (a NaN x1 leaves h as it is), without a branch, so the compiler can raise
+// two cells per instruction.
+inline double raised(double height, double x1, double growth) {
+  return std::max(height, std::min(x1, height + growth));
+}
+
 // Raises every footprint cell below x1 by `growth`, never past x1, and
-// returns the footprint's new lowest height.
-inline double remove_material(std::span<double> surface, Footprint fp, double x1, double growth) {
-  double low = std::numeric_limits<double>::infinity();
-  for (int i = fp.first; i <= fp.last; ++i) {
-    if (surface[i] < x1) surface[i] = std::min(surface[i] + growth, x1);
-    low = std::min(low, surface[i]);
-  }
-  return low;
+// returns the footprint's new lowest height, given its lowest height `low`
+// before. raised() is non-decreasing in the height, so the lowest raised
+// cell is the raised lowest one: raised(low) is exactly the minimum over the
+// raised cells, and the cells need no reading back (it keeps them off the
+// step's chain of dependent operations).
+inline double remove_material(std::span<double> surface, Footprint fp, double x1, double growth,
+                              double low) {
+  for (int i = fp.first; i <= fp.last; ++i) surface[i] = raised(surface[i], x1, growth);
+  return raised(low, x1, growth);  // +inf stays +inf for an empty footprint
 }
 
 }  // namespace deburr

@@ -11,6 +11,8 @@
 // with its own workspace. The physics loop allocates nothing.
 #pragma once
 
+#include <array>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -36,17 +38,25 @@ struct TraceRow {
 
 using Trace = std::vector<TraceRow>;
 
-// Per-thread scratch space: the evolving surface and the samples of a pass.
-// Sized on first use for a model; after evaluate() it holds the pass's final
-// surface.
+// The memory one pass writes: its evolving surface and its samples, one per
+// control instant. Sized on first use; reused by the passes that follow.
+struct PassBuffers {
+  std::vector<double> surface;
+  std::vector<double> sample_x2, sample_f1, sample_f2;
+};
+
+// The most passes evaluate_lanes() steps at once on one thread.
+inline constexpr int kMaxLanes = 8;
+
+// Per-thread scratch space: the buffers of up to kMaxLanes passes at once.
+// After evaluate() the first holds the pass's final surface.
 class Workspace {
  public:
-  std::span<const double> surface() const { return surface_; }
+  std::span<const double> surface() const { return lanes_[0].surface; }
+  PassBuffers& lane(int i) { return lanes_[i]; }
 
  private:
-  friend EvaluationResult evaluate(const Model&, const Genes&, const Case&, Workspace&, Trace*);
-  std::vector<double> surface_;
-  std::vector<double> sample_x2_, sample_f1_, sample_f2_;
+  std::array<PassBuffers, kMaxLanes> lanes_;
 };
 
 // Simulates one pass of `genes` on `c` and scores it. `c` must have been made
@@ -54,5 +64,24 @@ class Workspace {
 // control instant.
 EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c, Workspace& ws,
                           Trace* trace = nullptr);
+
+// One evaluation for evaluate_lanes(): the chromosome, the case (made with the
+// model's settings) and where its result goes.
+struct PassTask {
+  const Genes* genes = nullptr;
+  const Case* c = nullptr;
+  EvaluationResult* result = nullptr;
+};
+
+// Fills `task` with the next evaluation to run; false when there is none.
+// Called once per pass, outside the physics loop.
+using NextPass = std::function<bool(PassTask&)>;
+
+// Runs every evaluation `next` hands out, `lanes` (1..kMaxLanes) at a time
+// in lockstep on this thread: each lane advances one physics step in turn, so
+// the processor overlaps their chains of dependent operations. A lane that
+// ends is scored and refilled at once, so none idles until the last pass.
+// Every result is bit-identical to evaluate() of the same task.
+void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass& next);
 
 }  // namespace deburr

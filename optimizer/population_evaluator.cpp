@@ -33,17 +33,22 @@ void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
                     int threads, const std::atomic<bool>* cancel) {
   const int cases = problem.case_count();
   const long tasks = static_cast<long>(results.size());
+  // Handed out one at a time to whichever thread has a lane free: passes
+  // differ in length, so a static split would leave a thread idle.
+  std::atomic<long> next_task{0};
+  auto next = [&](PassTask& pass) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) return false;
+    const long i = next_task.fetch_add(1, std::memory_order_relaxed);
+    if (i >= tasks) return false;
+    const long task = first_task + i;
+    pass = {&chromosomes[task / cases - first_individual], &problem.cases[task % cases],
+            &results[i]};
+    return true;
+  };
 #pragma omp parallel num_threads(threads)
   {
     Workspace workspace;
-#pragma omp for schedule(dynamic, 1)
-    for (long i = 0; i < tasks; ++i) {
-      // OpenMP cannot leave a worksharing loop early: the remaining tasks are skipped.
-      if (cancel && cancel->load(std::memory_order_relaxed)) continue;
-      const long task = first_task + i;
-      results[i] = deburr::evaluate(problem.model, chromosomes[task / cases - first_individual],
-                                    problem.cases[task % cases], workspace);
-    }
+    evaluate_lanes(problem.model, kLanes, workspace, next);
   }
 }
 

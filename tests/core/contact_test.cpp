@@ -124,7 +124,7 @@ TEST_F(Contact, RemovalRaisesCellsBelowTheToolButNeverPastIt) {
   const double growth = removal_growth(s.dt * s.kb, s.sigma, -10, 0.01);
   EXPECT_NEAR(growth, 1e-4 * 5e-4 * 10 / 0.011, 1e-20);  // 4.545e-7 m
   std::vector<double> surface = {0.3995, 0.4009999, 0.401, 0.402};
-  double low = remove_material(surface, Footprint{0, 3}, 0.401, growth);
+  double low = remove_material(surface, Footprint{0, 3}, 0.401, growth, lowest(surface, {0, 3}));
   EXPECT_DOUBLE_EQ(surface[0], 0.3995 + growth);
   EXPECT_EQ(surface[1], 0.401);  // capped at the tool
   EXPECT_EQ(surface[2], 0.401);  // at the tool: untouched
@@ -132,7 +132,7 @@ TEST_F(Contact, RemovalRaisesCellsBelowTheToolButNeverPastIt) {
   EXPECT_EQ(low, surface[0]);
   // Cells outside the footprint are untouched.
   std::vector<double> other = {0.39, 0.39, 0.39};
-  remove_material(other, Footprint{1, 1}, 0.401, growth);
+  remove_material(other, Footprint{1, 1}, 0.401, growth, 0.39);
   EXPECT_EQ(other[0], 0.39);
   EXPECT_EQ(other[2], 0.39);
 }

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include "support/same_result.hpp"
 
 namespace deburr {
 namespace {
@@ -35,8 +35,6 @@ std::vector<GenerationRecord> train(const Job& job, int threads,
   if (reason) *reason = stop;
   return collector.records;
 }
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void expect_identical(const std::vector<GenerationRecord>& a,
                       const std::vector<GenerationRecord>& b) {
