@@ -5,6 +5,7 @@ add_library(deburr_benchmark_support STATIC generation_one.cpp)
 target_link_libraries(deburr_benchmark_support PUBLIC deburr_optimizer)
 
 add_executable(deburr_benchmarks
+  job_benchmark.cpp
   optimizer_benchmark.cpp
   simulator_benchmark.cpp
   storage_benchmark.cpp

@@ -1,6 +1,7 @@
 // The evaluation side of training: rule inference per control step, and one
 // generation of the paper's ES evaluated at population 10, 100 and 1000 on
-// 1 and 2 threads.
+// 1 and 2 threads, one pass or kLanes passes at a time per thread, under
+// either objective.
 #include <benchmark/benchmark.h>
 
 #include "core/rule_base.hpp"
@@ -23,12 +24,18 @@ void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep);
 
+// One real generation (its children) at a population, threads, passes per
+// thread (1: one at a time, the scalar path) and objective (0: line, 1:
+// paper).
 void BM_Generation(benchmark::State& state) {
   const int population = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  const Problem problem = make_problem(Job{});
+  const int lanes = static_cast<int>(state.range(2));
+  Job job;
+  if (state.range(3) == 1) job.settings.objective = Objective::paper;
+  const Problem problem = make_problem(job);
   const std::vector<Genes> batch = generation_one(problem, population);
-  ThreadPoolEvaluator evaluator(problem, threads);
+  ThreadPoolEvaluator evaluator(problem, threads, nullptr, lanes);
   std::vector<EvaluationResult> results(batch.size());
   for (auto _ : state) evaluator.evaluate(batch, results);
   state.counters["evaluations"] = static_cast<double>(batch.size());
@@ -36,8 +43,8 @@ void BM_Generation(benchmark::State& state) {
                                                      benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Generation)
-    ->ArgNames({"population", "threads"})
-    ->ArgsProduct({{10, 100, 1000}, {1, 2}})
+    ->ArgNames({"population", "threads", "lanes", "paper"})
+    ->ArgsProduct({{10, 100, 1000}, {1, 2}, {1, kLanes}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -47,6 +47,7 @@ class Pass {
     under_ = track_footprint(model.grid(), x_[1]);
     surface_low_ = lowest(buffers.surface, under_.fp);
     dt_kb_ = s.dt * s.kb;
+    steps_per_control_ = model.steps_per_control();
     k_ = 0;
     step_ = 0;
     result_ = {};
@@ -55,13 +56,13 @@ class Pass {
   // Advances the pass by one physics step, first running the control instant
   // where a control period starts (adding a row to `trace` if given). Returns
   // false once the pass has ended: past the line, or failed; then finish().
-  bool advance(Trace* trace) {
+  [[gnu::always_inline]] bool advance(Trace* trace) {
     if (step_ == 0 && !control_instant(trace)) return false;
     if (!physics_step()) {
       ++k_;  // the failing period counts
       return false;
     }
-    if (++step_ == model_->steps_per_control()) {
+    if (++step_ == steps_per_control_) {
       step_ = 0;
       ++k_;
     }
@@ -86,12 +87,12 @@ class Pass {
  private:
   using Array2d = Eigen::Array2d;
 
-  // Whether every coordinate of x and v and both forces are finite: a - a is
-  // 0 for a finite a and NaN otherwise, and a sum with a NaN is NaN. One test
-  // in place of six.
-  static bool all_finite(const Array2d& x, const Array2d& v, const ContactForces& f) {
-    const Array2d zeros = (x - x) + (v - v);
-    return zeros[0] + zeros[1] + (f.f1 - f.f1) + (f.f2 - f.f2) == 0;
+  // Whether every coordinate of x, v and the force F is finite: a - a is 0
+  // for a finite a and NaN otherwise, and a sum with a NaN is NaN. One test
+  // in place of six, on both axes at once.
+  static bool all_finite(const Array2d& x, const Array2d& v, const Array2d& F) {
+    const Array2d zeros = (x - x) + (v - v) + (F - F);
+    return zeros[0] + zeros[1] == 0;
   }
 
   // SPEC 4's end tests, the sample of the instant, and the rule update.
@@ -122,8 +123,9 @@ class Pass {
     return true;
   }
 
-  // One physics step (SPEC 3); false when it fails the pass.
-  bool physics_step() {
+  // One physics step (SPEC 3); false when it fails the pass. Inlined into
+  // the lanes' loop, where a call would cost a tenth of the step.
+  [[gnu::always_inline]] bool physics_step() {
     const Settings& s = model_->settings();
     const Grid& grid = model_->grid();
     const ContactForces f = contact_forces(s, under_.fp, surface_low_, x_, v_, anchor_);
@@ -146,7 +148,7 @@ class Pass {
     if (growth > 0) {
       surface_low_ = remove_material(buffers_->surface, under_.fp, x_[0], growth, surface_low_);
     }
-    if (!all_finite(x_, v_, f) || std::abs(x_[0] - kDesiredLine) > kInstabilityWindow ||
+    if (!all_finite(x_, v_, F) || std::abs(x_[0] - kDesiredLine) > kInstabilityWindow ||
         x_[1] < -0.01) {
       result_.fail_reason = FailReason::unstable;
       return false;
@@ -166,6 +168,7 @@ class Pass {
   TrackedFootprint under_;
   int k_ = 0;     // control instants begun
   int step_ = 0;  // physics step within the current control period
+  int steps_per_control_ = 0;
   EvaluationResult result_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "core/simulator.hpp"
 
@@ -23,14 +24,17 @@ double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation
 }
 
 ThreadPoolEvaluator::ThreadPoolEvaluator(const Problem& problem, int threads,
-                                         const std::atomic<bool>* cancel)
-    : problem_(problem), threads_(resolved_threads(threads)), cancel_(cancel) {}
+                                         const std::atomic<bool>* cancel, int lanes)
+    : problem_(problem), threads_(resolved_threads(threads)), cancel_(cancel), lanes_(lanes) {}
 
 int resolved_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
                     long first_individual, long first_task, std::span<EvaluationResult> results,
-                    int threads, const std::atomic<bool>* cancel) {
+                    int threads, const std::atomic<bool>* cancel, int lanes) {
+  if (lanes < 1 || lanes > kMaxLanes) {
+    throw std::invalid_argument("lanes must be 1 to " + std::to_string(kMaxLanes));
+  }
   const int cases = problem.case_count();
   const long tasks = static_cast<long>(results.size());
   // Handed out one at a time to whichever thread has a lane free: passes
@@ -48,7 +52,7 @@ void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
 #pragma omp parallel num_threads(threads)
   {
     Workspace workspace;
-    evaluate_lanes(problem.model, kLanes, workspace, next);
+    evaluate_lanes(problem.model, lanes, workspace, next);
   }
 }
 
@@ -57,7 +61,7 @@ void ThreadPoolEvaluator::evaluate(std::span<const Genes> batch,
   if (results.size() != batch.size() * problem_.cases.size()) {
     throw std::invalid_argument("results must hold one entry per chromosome and case");
   }
-  evaluate_tasks(problem_, batch, 0, 0, results, threads_, cancel_);
+  evaluate_tasks(problem_, batch, 0, 0, results, threads_, cancel_, lanes_);
 }
 
 }  // namespace deburr

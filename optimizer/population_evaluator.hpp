@@ -46,29 +46,29 @@ class PopulationEvaluator {
 // if set, else one per processor this process may run on (its affinity).
 int resolved_threads(int threads);
 
-// The passes each thread steps at once (evaluate_lanes()): enough for the
-// processor to overlap their dependency chains, measured in
-// docs/BENCHMARKS.md.
+// The passes each thread steps at once (evaluate_lanes()) unless told
+// otherwise: enough for the processor to overlap their dependency chains
+// (docs/BENCHMARKS.md measures 1 to 8).
 inline constexpr int kLanes = 4;
 
 // Evaluates tasks first_task, first_task + 1, ... (task t is chromosome
 // t / case_count on case t % case_count; chromosomes[0] is chromosome
 // `first_individual`) into results[0], results[1], ... on `threads` OpenMP
-// threads, each stepping kLanes passes at once and taking the next task
+// threads, each stepping `lanes` passes at once and taking the next task
 // whenever a pass ends (passes differ in length). Once `cancel` (if given) is
-// set, no further task starts.
+// set, no further task starts. The results do not depend on threads or lanes.
 void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
                     long first_individual, long first_task, std::span<EvaluationResult> results,
-                    int threads, const std::atomic<bool>* cancel);
+                    int threads, const std::atomic<bool>* cancel, int lanes = kLanes);
 
 // Evaluates on this machine's cores with OpenMP: evaluate_tasks().
 class ThreadPoolEvaluator : public PopulationEvaluator {
  public:
   // threads = 0: resolved_threads(0). Once `cancel` (if given) is set, no further
-  // evaluation starts, so a batch ends within kLanes evaluations per thread and
-  // its results are incomplete: the caller, who set it, discards them.
+  // evaluation starts, so a batch ends within `lanes` evaluations per thread
+  // and its results are incomplete: the caller, who set it, discards them.
   ThreadPoolEvaluator(const Problem& problem, int threads,
-                      const std::atomic<bool>* cancel = nullptr);
+                      const std::atomic<bool>* cancel = nullptr, int lanes = kLanes);
 
   void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) override;
   int threads() const { return threads_; }
@@ -77,6 +77,7 @@ class ThreadPoolEvaluator : public PopulationEvaluator {
   const Problem& problem_;
   int threads_;
   const std::atomic<bool>* cancel_;
+  int lanes_;
 };
 
 }  // namespace deburr

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The benchmark harness: builds Release with the benchmarks, runs them (5
-# repetitions each, the fastest kept) and prints one table: ns per physics
-# step, evaluations per second at 1 and 2 threads, speedup and parallel
-# efficiency per population, storage as a share of a training run's wall
-# time, and 2 MPI ranks x 1 thread against 1 rank x 2 threads (efficiency,
-# coordination cost per generation and per evaluation), each against its
+# repetitions each, the fastest kept) and prints one table: the race of the
+# batched simulator against the scalar path built beside it (ns per
+# evaluation-step at 1 to 8 lanes, evaluations per second per core on real
+# generations, whole jobs at 1 and 2 threads), storage as a share of a
+# training run's wall time, 2 MPI ranks x 1 thread against 1 rank x 2
+# threads, and peak memory up to population 10,000, each against its
 # target. `--json FILE` also writes it as JSON.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +13,7 @@ json_out=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --json) json_out="${2:?--json needs a file name}"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench.sh: unknown option '$1' (use --json FILE)" >&2; exit 2 ;;
   esac
 done
@@ -20,7 +21,9 @@ scripts/install-deps.sh
 scripts/build.sh -DDEBURR_BUILD_BENCHMARKS=ON >/dev/null
 raw=$(mktemp)
 mpi=$(mktemp)
-trap 'rm -f "$raw" "$mpi"' EXIT
+rss=$(mktemp)
+scratch=$(mktemp -d)
+trap 'rm -rf "$raw" "$mpi" "$rss" "$scratch"' EXIT
 build/benchmarks/deburr_benchmarks --benchmark_repetitions=5 --benchmark_min_time=0.2 \
   --benchmark_format=json --benchmark_out="$raw" --benchmark_out_format=json >/dev/null
 # One generation on 1 rank x 1 thread, 1 rank x 2 threads and 2 ranks x 1
@@ -37,7 +40,16 @@ for round in 1 2 3 4 5; do
       >>"$mpi"
   done
 done
-/usr/bin/python3 scripts/bench_table.py "$raw" --mpi "$mpi" ${json_out:+--json "$json_out"}
+# Peak memory (RSS) of a training run of one generation after the initial
+# population, on 2 threads, at growing populations: it must grow no more
+# than linearly.
+for population in 100 1000 10000; do
+  kb=$( { /usr/bin/time -f '%M' build/cli/deburr train --quiet --threads 2 \
+          --population "$population" --generations 1 --db "$scratch/rss-$population.db" \
+          --name rss >/dev/null; } 2>&1 | tail -1)
+  echo "{\"population\": $population, \"generations\": 1, \"max_rss_kb\": $kb}" >>"$rss"
+done
+/usr/bin/python3 scripts/bench_table.py "$raw" --mpi "$mpi" --rss "$rss" ${json_out:+--json "$json_out"}
 echo
 echo "MPI scaling model (scripts/scaling_model.py, docs/SCALING.md):"
 /usr/bin/python3 scripts/scaling_model.py "$mpi" --benchmarks "$raw"

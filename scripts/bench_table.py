@@ -68,11 +68,87 @@ def mpi_rows(path):
                      f"{extra * 1e6:.0f} us / {extra * 1e6 / evaluations:.1f} us", "", None))
     return rows
 
+def lanes_in(b, prefix):
+    """The lane counts of the benchmarks whose names start with `prefix`."""
+    return sorted({int(part.split(":")[1]) for name in b if name.startswith(prefix)
+                   for part in name.split("/") if part.startswith("lanes:")})
+
+
+def race_rows(b):
+    """The batched simulator against the scalar path it is built beside.
+
+    Lanes 1 is one pass at a time per thread (the scalar path); the largest
+    lane count measured is the evaluator's default.
+    """
+    rows = []
+    scalar = b["BM_Evaluate/case1"]
+    rows.append(("race: ns per evaluation-step, scalar evaluate() (case1, Table-1 c1)",
+                 f"{1e9 / scalar['steps_per_s']:.1f} ({scalar['ms']:.3f} ms an evaluation)", "",
+                 None))
+    one_lane = b["BM_Lanes/lanes:1"]
+    for lanes in lanes_in(b, "BM_Lanes/"):
+        e = b[f"BM_Lanes/lanes:{lanes}"]
+        ms = e["ms"] / 168
+        rows.append((f"race: ns per evaluation-step, {lanes} lanes on one thread",
+                     f"{e['ns_per_step'] * 1e9:.1f} ({ms:.3f} ms an evaluation, "
+                     f"{one_lane['ms'] / e['ms']:.2f}x)",
+                     "<= 0.9 ms an evaluation" if lanes == 4 else "",
+                     ms <= 0.9 if lanes == 4 else None))
+    batched = max(lanes_in(b, "BM_Generation/"))
+    for paper, objective in ((0, "line"), (1, "paper")):
+        for population in (10, 100, 1000):
+            def gen(threads, lanes):
+                return b[f"BM_Generation/population:{population}/threads:{threads}/"
+                         f"lanes:{lanes}/paper:{paper}/real_time"]
+            s1, b1, b2 = gen(1, 1), gen(1, batched), gen(2, batched)
+            efficiency = b1["ms"] / (2 * b2["ms"])
+            target = {10: None, 100: 0.97, 1000: 0.99}[population]
+            rows.append((f"race: {objective}, population {population}: evaluations/s per core, "
+                         f"scalar / {batched} lanes",
+                         f"{s1['evals_per_s']:.0f} / {b1['evals_per_s']:.0f} "
+                         f"({s1['ms'] / b1['ms']:.2f}x)", ">= 2x" if paper == 0 else "",
+                         s1["ms"] / b1["ms"] >= 2 if paper == 0 else None))
+            rows.append((f"race: {objective}, population {population}: 2-thread efficiency, "
+                         f"{batched} lanes",
+                         f"{efficiency:.1%} ({b2['evals_per_s']:.0f} evaluations/s)",
+                         f">= {target:.0%}" if target and paper == 0 else "",
+                         efficiency >= target if target and paper == 0 else None))
+    for population, job in ((10, "the paper's job"), (100, "population-100 job")):
+        for paper, objective in ((0, "line"), (1, "paper")):
+            for threads in (1, 2):
+                def run(lanes):
+                    return b[f"BM_Job/population:{population}/threads:{threads}/lanes:{lanes}/"
+                             f"paper:{paper}/real_time"]
+                scalar_ms, batched_ms = run(1)["ms"], run(batched)["ms"]
+                wanted = population == 10 and threads == 1 and paper == 0
+                rows.append((f"race: {job}, {objective}, {threads} thread(s): ms scalar / "
+                             f"{batched} lanes", f"{scalar_ms:.0f} / {batched_ms:.0f} "
+                             f"({scalar_ms / batched_ms:.2f}x)", ">= 1.8x" if wanted else "",
+                             scalar_ms / batched_ms >= 1.8 if wanted else None))
+    return rows
+
+
+def rss_rows(path):
+    """Peak resident memory of short training runs at growing populations."""
+    runs = sorted((json.loads(line) for line in open(path)), key=lambda r: r["population"])
+    rows = []
+    for previous, r in zip([None] + runs[:-1], runs):
+        growth = ""
+        if previous:
+            per = (r["max_rss_kb"] - previous["max_rss_kb"]) / (
+                r["population"] - previous["population"])
+            growth = f", +{per:.2f} KiB per individual over {previous['population']}"
+        rows.append((f"peak RSS, population {r['population']} ({r['generations']} generations)",
+                     f"{r['max_rss_kb'] / 1024:.1f} MiB{growth}", "linear", None))
+    return rows
+
+
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("raw")
     parser.add_argument("--mpi", help="deburr_mpi_benchmark's output, one JSON object a line")
+    parser.add_argument("--rss", help="peak memory of training runs, one JSON object a line")
     parser.add_argument("--json")
     args = parser.parse_args()
     context, b = fastest(args.raw)
@@ -93,20 +169,7 @@ def main():
     rows.append(("us to score a pass, objective line / paper (case1, 558 samples)",
                  f"{b['BM_ScorePass/line']['ms'] * 1e3:.2f} / "
                  f"{b['BM_ScorePass/paper']['ms'] * 1e3:.2f}", "", None))
-    for population, target in ((10, 0.85), (100, 0.95), (1000, 0.95)):
-        one = b[f"BM_Generation/population:{population}/threads:1/real_time"]
-        two = b[f"BM_Generation/population:{population}/threads:2/real_time"]
-        speedup = one["ms"] / two["ms"]
-        efficiency = speedup / 2
-        rows.append((f"population {population}: evaluations/s at 1 / 2 threads",
-                     f"{one['evals_per_s']:.0f} / {two['evals_per_s']:.0f} "
-                     f"({spread(f'BM_Generation/population:{population}/threads:2/real_time')})",
-                     "", None))
-        rows.append((f"population {population}: speedup, parallel efficiency",
-                     f"{speedup:.3f}, {efficiency:.1%}", f">= {target:.0%}",
-                     efficiency >= target))
-        rows.append((f"population {population}: ms per evaluation at 1 thread",
-                     f"{one['ms'] / one['evaluations']:.3f}", "not growing with population", None))
+    rows += race_rows(b)
     for population in (10, 100):
         bare = b[f"BM_Training/store:0/population:{population}/real_time"]["ms"]
         stored = b[f"BM_Training/store:1/population:{population}/real_time"]["ms"]
@@ -131,6 +194,8 @@ def main():
 
     if args.mpi:
         rows += mpi_rows(args.mpi)
+    if args.rss:
+        rows += rss_rows(args.rss)
 
     width = max(len(r[0]) for r in rows)
     print(f"deburr benchmarks on {context.get('host_name', '?')}: {context.get('num_cpus')} CPUs, "

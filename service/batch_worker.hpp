@@ -38,7 +38,7 @@ struct WorkerHooks {
   // Set to drain: the job at hand stops at its next generation boundary, is
   // handed back to the queue (resumable) and the worker stops.
   const std::atomic<bool>* drain = nullptr;
-  // Set to stop within one pass per thread (the generation in flight is
+  // Set to stop within the passes in flight (the generation in flight is
   // discarded); the job is handed back too.
   const std::atomic<bool>* interrupt = nullptr;
 };

@@ -38,7 +38,7 @@ class EvaluatorFactory {
 
   // An evaluator of `problem` (made from `job`, which MPI workers rebuild it
   // from) on `threads` per rank (0: one per core). Once `cancel` (if given)
-  // is set, the batch in flight stops within one pass per thread.
+  // is set, the batch in flight stops within the passes in flight.
   Evaluator make(const Job& job, const Problem& problem, Backend backend, int threads,
                  const std::atomic<bool>* cancel = nullptr) const;
 

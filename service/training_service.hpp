@@ -61,7 +61,7 @@ struct TrainingHooks {
   std::function<void(const StartedRun&)> on_start;
   // Told of every generation, after the storing observer.
   std::vector<GenerationObserver*> observers;
-  // Set (by a signal handler, say) to stop within one pass per thread; the
+  // Set (by a signal handler, say) to stop within the passes in flight; the
   // generation in flight is discarded, and the run is resumable.
   const std::atomic<bool>* interrupt = nullptr;
   // Set to stop at the next generation boundary: the generation in flight is
