@@ -1,8 +1,9 @@
-// Pass: one deburring pass in flight (SPEC 2-4), advanced one physics step
-// at a time. evaluate() drives one; evaluate_lanes() drives several in
-// lockstep on one thread, so that the processor overlaps their dependency
-// chains. Both run this same code, so every lane's result is bit-identical to
-// a single evaluation. Inline: it is the simulator's inner loop.
+// Pass: one deburring pass in flight (SPEC 2-4), advanced one control
+// period, and within it one physics step, at a time. evaluate() drives one;
+// evaluate_lanes() drives several in lockstep on one thread, so that the
+// processor overlaps their dependency chains. Both run this same code, so
+// every lane's result is bit-identical to a single evaluation. Inline: it is
+// the simulator's inner loop.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,24 +48,49 @@ class Pass {
     under_ = track_footprint(model.grid(), x_[1]);
     surface_low_ = lowest(buffers.surface, under_.fp);
     dt_kb_ = s.dt * s.kb;
-    steps_per_control_ = model.steps_per_control();
     k_ = 0;
-    step_ = 0;
     result_ = {};
   }
 
-  // Advances the pass by one physics step, first running the control instant
-  // where a control period starts (adding a row to `trace` if given). Returns
-  // false once the pass has ended: past the line, or failed; then finish().
-  [[gnu::always_inline]] bool advance(Trace* trace) {
-    if (step_ == 0 && !control_instant(trace)) return false;
-    if (!physics_step()) {
-      ++k_;  // the failing period counts
+  // Begins the next control period with its control instant (SPEC 4's end
+  // tests, the sample, the rule update; a row of `trace` if given). False if
+  // the pass has ended instead: failed, past the line, or too slow.
+  bool begin_period(Trace* trace) {
+    if (result_.failed() || !control_instant(trace)) return false;
+    ++k_;  // a period begun counts, also if it fails
+    return true;
+  }
+
+  // One physics step of the current period (SPEC 3); false when it fails the
+  // pass. Inlined into the lanes' loop, where a call would cost a tenth of
+  // the step.
+  [[gnu::always_inline]] bool physics_step() {
+    const Settings& s = model_->settings();
+    const Grid& grid = model_->grid();
+    const ContactForces f = contact_forces(s, under_.fp, surface_low_, x_, v_, anchor_);
+    anchor_ = f.anchor;
+    result_.max_abs_f1 = std::max(result_.max_abs_f1, std::abs(f.f1));
+    result_.max_abs_f2 = std::max(result_.max_abs_f2, std::abs(f.f2));
+    if (std::abs(f.f1) > s.F_tol || std::abs(f.f2) > s.F_tol) {
+      result_.fail_reason = FailReason::force_limit;
       return false;
     }
-    if (++step_ == steps_per_control_) {
-      step_ = 0;
-      ++k_;
+    // Impedance damping taken implicitly, so that large B/M stays stable.
+    const Array2d F(f.f1, f.f2);
+    v_ = (v_ + s.dt * (F - K_ * (x_ - xd_)) / M_) / damping_;
+    x_ = x_ + s.dt * v_;
+    if (!footprint_still_holds(grid, under_, x_[1])) {
+      under_ = track_footprint(grid, x_[1]);
+      surface_low_ = lowest(buffers_->surface, under_.fp);
+    }
+    const double growth = removal_growth(dt_kb_, s.sigma, f.f1, v_[1]);
+    if (growth > 0) {
+      surface_low_ = remove_material(buffers_->surface, under_.fp, x_[0], growth, surface_low_);
+    }
+    if (!all_finite(x_, v_, F) || std::abs(x_[0] - kDesiredLine) > kInstabilityWindow ||
+        x_[1] < -0.01) {
+      result_.fail_reason = FailReason::unstable;
+      return false;
     }
     return true;
   }
@@ -123,39 +149,6 @@ class Pass {
     return true;
   }
 
-  // One physics step (SPEC 3); false when it fails the pass. Inlined into
-  // the lanes' loop, where a call would cost a tenth of the step.
-  [[gnu::always_inline]] bool physics_step() {
-    const Settings& s = model_->settings();
-    const Grid& grid = model_->grid();
-    const ContactForces f = contact_forces(s, under_.fp, surface_low_, x_, v_, anchor_);
-    anchor_ = f.anchor;
-    result_.max_abs_f1 = std::max(result_.max_abs_f1, std::abs(f.f1));
-    result_.max_abs_f2 = std::max(result_.max_abs_f2, std::abs(f.f2));
-    if (std::abs(f.f1) > s.F_tol || std::abs(f.f2) > s.F_tol) {
-      result_.fail_reason = FailReason::force_limit;
-      return false;
-    }
-    // Impedance damping taken implicitly, so that large B/M stays stable.
-    const Array2d F(f.f1, f.f2);
-    v_ = (v_ + s.dt * (F - K_ * (x_ - xd_)) / M_) / damping_;
-    x_ = x_ + s.dt * v_;
-    if (!footprint_still_holds(grid, under_, x_[1])) {
-      under_ = track_footprint(grid, x_[1]);
-      surface_low_ = lowest(buffers_->surface, under_.fp);
-    }
-    const double growth = removal_growth(dt_kb_, s.sigma, f.f1, v_[1]);
-    if (growth > 0) {
-      surface_low_ = remove_material(buffers_->surface, under_.fp, x_[0], growth, surface_low_);
-    }
-    if (!all_finite(x_, v_, F) || std::abs(x_[0] - kDesiredLine) > kInstabilityWindow ||
-        x_[1] < -0.01) {
-      result_.fail_reason = FailReason::unstable;
-      return false;
-    }
-    return true;
-  }
-
   const Model* model_ = nullptr;
   const Genes* genes_ = nullptr;
   const Case* case_ = nullptr;
@@ -166,9 +159,7 @@ class Pass {
   double surface_low_ = 0;  // the lowest surface height over under_.fp
   double dt_kb_ = 0;        // the removal rate's constant prefix
   TrackedFootprint under_;
-  int k_ = 0;     // control instants begun
-  int step_ = 0;  // physics step within the current control period
-  int steps_per_control_ = 0;
+  int k_ = 0;  // control periods begun
   EvaluationResult result_;
 };
 

@@ -12,7 +12,10 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
   if (trace) trace->clear();
   Pass pass;
   pass.start(model, genes, c, ws.lane(0));
-  while (pass.advance(trace)) {
+  const int steps = model.steps_per_control();
+  while (pass.begin_period(trace)) {
+    for (int step = 0; step < steps && pass.physics_step(); ++step) {
+    }
   }
   return pass.finish();
 }
@@ -23,24 +26,38 @@ void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass
   }
   std::array<Pass, kMaxLanes> pass;
   std::array<PassTask, kMaxLanes> task;
-  // lane[0 .. active) are the lanes with a pass in flight.
-  std::array<int, kMaxLanes> lane;
-  int active = 0;
+  std::array<int, kMaxLanes> active;      // the lanes with a pass in flight: active[0 .. in_flight)
+  std::array<Pass*, kMaxLanes> stepping;  // the passes still stepping in this period
+  int in_flight = 0;
   auto refill = [&](int l) {
     if (!next(task[l])) return false;
     pass[l].start(model, *task[l].genes, *task[l].c, ws.lane(l));
     return true;
   };
-  for (int l = 0; l < lanes; ++l) {
-    if (!refill(l)) break;
-    lane[active++] = l;
-  }
-  while (active > 0) {
-    for (int i = 0; i < active; ++i) {
-      const int l = lane[i];
-      if (pass[l].advance(nullptr)) continue;
-      *task[l].result = pass[l].finish();
-      if (!refill(l)) lane[i--] = lane[--active];  // the lanes' order does not matter
+  for (int l = 0; l < lanes && refill(l); ++l) active[in_flight++] = l;
+  const int steps = model.steps_per_control();
+  while (in_flight > 0) {
+    // The lanes step whole control periods together; a lane whose pass ended
+    // (in the last period or at this control instant) takes the next task
+    // here, so it idles at most until the period's end.
+    int count = 0;
+    for (int i = 0; i < in_flight; ++i) {
+      const int l = active[i];
+      bool begun;
+      while (!(begun = pass[l].begin_period(nullptr))) {
+        *task[l].result = pass[l].finish();
+        if (!refill(l)) break;
+      }
+      if (begun) {
+        stepping[count++] = &pass[l];
+      } else {
+        active[i--] = active[--in_flight];  // the lanes' order does not matter
+      }
+    }
+    for (int step = 0; step < steps && count > 0; ++step) {
+      for (int i = 0; i < count; ++i) {
+        if (!stepping[i]->physics_step()) stepping[i--] = stepping[--count];  // failed
+      }
     }
   }
 }

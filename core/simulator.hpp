@@ -78,9 +78,11 @@ struct PassTask {
 using NextPass = std::function<bool(PassTask&)>;
 
 // Runs every evaluation `next` hands out, `lanes` (1..kMaxLanes) at a time
-// in lockstep on this thread: each lane advances one physics step in turn, so
-// the processor overlaps their chains of dependent operations. A lane that
-// ends is scored and refilled at once, so none idles until the last pass.
+// in lockstep on this thread: the lanes step each control period together,
+// one physics step of each in turn, so that the processor overlaps their
+// chains of dependent operations. Each lane ends on its own (past the line,
+// failed, too slow); it is scored and takes the next task at the next control
+// instant, so it idles at most one period, never until the last pass ends.
 // Every result is bit-identical to evaluate() of the same task.
 void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass& next);
 
