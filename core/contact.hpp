@@ -142,7 +142,6 @@ inline double raised(double height, double x1, double growth) {
 // step's chain of dependent operations).
 inline double remove_material(std::span<double> surface, Footprint fp, double x1, double growth,
                               double low) {
-#pragma GCC unroll 4
   for (int i = fp.first; i <= fp.last; ++i) surface[i] = raised(surface[i], x1, growth);
   return raised(low, x1, growth);  // +inf stays +inf for an empty footprint
 }

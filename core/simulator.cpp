@@ -9,7 +9,19 @@ namespace deburr {
 
 EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c, Workspace& ws,
                           Trace* trace) {
-  if (trace) trace->clear();
+  if (!trace) {
+    // The lanes' loop with one lane: the same code, which the compiler lays
+    // out better than a loop of its own (1.68 against 2.05 ms on case1).
+    EvaluationResult result;
+    bool handed = false;
+    evaluate_lanes(model, 1, ws, [&](PassTask& task) {
+      if (handed) return false;
+      task = {&genes, &c, &result};
+      return handed = true;
+    });
+    return result;
+  }
+  trace->clear();
   Pass pass;
   pass.start(model, genes, c, ws.lane(0));
   const int steps = model.steps_per_control();
