@@ -89,8 +89,8 @@ def race_rows(b):
     for lanes in lanes_in(b, "BM_Lanes/"):
         e = b[f"BM_Lanes/lanes:{lanes}"]
         ms = e["ms"] / 168
-        rows.append((f"race: ns per evaluation-step, {lanes} lanes on one thread",
-                     f"{e['ns_per_step'] * 1e9:.1f} ({ms:.3f} ms an evaluation, "
+        rows.append((f"race: ns per evaluation-step, {lanes} lane{'s' if lanes > 1 else ''} on one thread",
+                     f"{e['ns_per_step']:.1f} ({ms:.3f} ms an evaluation, "
                      f"{one_lane['ms'] / e['ms']:.2f}x)",
                      "<= 0.9 ms an evaluation" if lanes == 4 else "",
                      ms <= 0.9 if lanes == 4 else None))
