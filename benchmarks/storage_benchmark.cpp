@@ -1,5 +1,6 @@
-// Storage speed: committing one generation (population 10, 100, 1000, one
-// case), as a training run does after every generation.
+// Storage speed: committing one generation (population 1, 10, 100, 1000, one
+// case) on its own, and a group of generations in one commit, as a training
+// run's writer does.
 #include <benchmark/benchmark.h>
 
 #include "optimizer/generation_record.hpp"
@@ -37,13 +38,41 @@ void BM_StoreGeneration(benchmark::State& state) {
   const std::int64_t run =
       store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
   GenerationRecord record = synthetic_generation(static_cast<int>(state.range(0)));
+  std::optional<CommitTime> previous;
   for (auto _ : state) {
-    store.write_generation(run, record, 0.0, lease);
+    store.write_generations(run, {&record, 1}, previous, lease);
+    previous = CommitTime{record.generation, record.generation, 1e-3};
     ++record.generation;
   }
   state.counters["individuals_per_s"] = benchmark::Counter(
       static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
 }
+
+// Committing G generations of N in one transaction, as a run's writer does
+// with the generations of one commit interval.
+void BM_StoreGroup(benchmark::State& state) {
+  const TemporaryDatabase file("deburr-bench-group.db");
+  Database db(file.path(), Database::Access::write);
+  RunStore store(db);
+  const Lease lease = new_lease({});
+  const std::int64_t run =
+      store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
+  std::vector<GenerationRecord> group(static_cast<std::size_t>(state.range(0)),
+                                      synthetic_generation(static_cast<int>(state.range(1))));
+  int next = 0;
+  std::optional<CommitTime> previous;
+  for (auto _ : state) {
+    for (GenerationRecord& record : group) record.generation = next++;
+    store.write_generations(run, group, previous, lease);
+    previous = CommitTime{group.front().generation, group.back().generation, 1e-3};
+  }
+  state.counters["generations_per_s"] = benchmark::Counter(
+      static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_StoreGroup)
+    ->ArgNames({"generations", "population"})
+    ->ArgsProduct({{10, 50}, {10}})
+    ->Unit(benchmark::kMicrosecond);
 
 // What `deburr resume` does before it trains: open the file, find the run,
 // read its generation history and load the last generation in full (a run of
@@ -57,10 +86,9 @@ void BM_OpenRunForResume(benchmark::State& state) {
     const Lease lease = new_lease({});
     const std::int64_t run =
         store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
-    GenerationRecord record = synthetic_generation(10);
-    for (int g = 0; g <= 100; ++g, ++record.generation) {
-      store.write_generation(run, record, 0.0, lease);
-    }
+    std::vector<GenerationRecord> records(101, synthetic_generation(10));
+    for (int g = 0; g <= 100; ++g) records[g].generation = g;
+    store.write_generations(run, records, std::nullopt, lease);
   }
   for (auto _ : state) {
     Database db(path, Database::Access::write);

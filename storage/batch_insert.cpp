@@ -1,5 +1,6 @@
 #include "batch_insert.hpp"
 
+#include <bit>
 #include <stdexcept>
 
 namespace deburr {
@@ -50,14 +51,20 @@ Statement& BatchInsert::statement_for(int rows) {
 
 void BatchInsert::flush() {
   const int rows = static_cast<int>(values_.size()) / columns_;
-  if (rows == 0) return;
-  Statement& insert = statement_for(rows);
-  int index = 1;
-  for (const Value& value : values_) {
-    std::visit([&](const auto& v) { insert.bind(index, v); }, value);
-    ++index;
+  // Fewer rows than a full statement go in as statements of powers of two
+  // rows: a group of generations leaves a remainder of any size, and each
+  // size would be another statement to prepare (costly for wide rows).
+  std::size_t index = 0;
+  for (int left = rows; left > 0;) {
+    const int size =
+        left == rows_per_statement_ ? left : std::bit_floor(static_cast<unsigned>(left));
+    Statement& insert = statement_for(size);
+    for (int parameter = 1; parameter <= size * columns_; ++parameter, ++index) {
+      std::visit([&](const auto& v) { insert.bind(parameter, v); }, values_[index]);
+    }
+    insert.run();
+    left -= size;
   }
-  insert.run();
   values_.clear();
 }
 

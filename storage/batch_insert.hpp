@@ -1,6 +1,7 @@
 // BatchInsert: many rows into one table through multi-row INSERT statements
-// (prepared once per size and reused), which costs SQLite far less per row
-// than one statement per row.
+// (prepared once per size and reused: full statements, and powers of two rows
+// for what is left), which costs SQLite far less per row than one statement
+// per row.
 #pragma once
 
 #include <cstdint>

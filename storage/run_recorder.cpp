@@ -35,12 +35,12 @@ void RunRecorder::write_loop() {
     changed_.wait(lock, [&] { return pending_ || stopping_; });
     if (!pending_) return;
     const GenerationRecord& record = *pending_;
-    std::optional<double> previous = last_seconds_;
+    const std::optional<CommitTime> previous = last_commit_;
     lock.unlock();
     const auto start = std::chrono::steady_clock::now();
     std::exception_ptr error;
     try {
-      store_.write_generation(run_, record, previous, lease_);
+      store_.write_generations(run_, {&record, 1}, previous, lease_);
     } catch (...) {
       error = std::current_exception();
     }
@@ -49,8 +49,7 @@ void RunRecorder::write_loop() {
     if (error) {
       error_ = error;
     } else {
-      last_gen_ = record.generation;
-      last_seconds_ = took;
+      last_commit_ = CommitTime{record.generation, record.generation, took};
       store_seconds_ += took;
     }
     pending_.reset();
@@ -74,8 +73,7 @@ void RunRecorder::finish() {
   stop_writer();
   blocked_seconds_ += seconds_since(start);
   if (error_) std::rethrow_exception(error_);
-  if (last_gen_ && last_seconds_)
-    store_.set_store_seconds(run_, *last_gen_, *last_seconds_, lease_);
+  if (last_commit_) store_.set_store_seconds(run_, *last_commit_, lease_);
 }
 
 }  // namespace deburr

@@ -46,8 +46,7 @@ class RunRecorder : public GenerationObserver {
   std::optional<GenerationRecord> pending_;
   bool stopping_ = false;
   std::exception_ptr error_;
-  std::optional<int> last_gen_;
-  std::optional<double> last_seconds_;
+  std::optional<CommitTime> last_commit_;
   double store_seconds_ = 0;
   double blocked_seconds_ = 0;
   std::thread writer_;

@@ -276,59 +276,76 @@ Statement& RunStore::cached(std::optional<Statement>& slot, std::string_view sql
   return *slot;
 }
 
-void RunStore::write_generation(std::int64_t run, const GenerationRecord& record,
-                                std::optional<double> previous_store_seconds, const Lease& lease) {
-  const int n = static_cast<int>(record.population.size());
-  const int cases = n > 0 ? static_cast<int>(record.results.size()) / n : 0;
+void RunStore::write_generations(std::int64_t run, std::span<const GenerationRecord> records,
+                                 const std::optional<CommitTime>& previous, const Lease& lease) {
   db_.transaction([&] {
     check_held(run, lease);
-    if (previous_store_seconds && record.generation > 0) {
-      update_store_seconds(run, record.generation - 1, *previous_store_seconds);
+    if (previous) update_store_seconds(run, *previous);
+    // Parents before their children, which refer to them: every generation,
+    // then every individual, then every result, each batch flushed before
+    // the next begins (a full batch is inserted as soon as it fills).
+    Statement& now = cached(now_, with_now("SELECT NOW"));
+    now.step();
+    const std::string committed_at = now.column_text(0);
+    now.reset();
+    std::vector<std::string> states;
+    states.reserve(records.size());
+    BatchInsert& generations = generations_batch();
+    for (const GenerationRecord& record : records) {
+      states.push_back(record.optimizer_state.dump());
+      generations.add(run).add(record.generation).add(record.best).add(record.mean);
+      generations.add(record.stddev).add(record.best_index).add(record.evaluated);
+      generations.add(static_cast<std::int64_t>(record.evaluations)).add(record.seconds);
+      generations.add(std::string_view(states.back())).add(std::string_view(committed_at));
+      generations.end_row();
     }
-    cached(insert_generation_,
-           with_now("INSERT INTO generations (run_id, gen, best, mean, stddev, best_index, "
-                    "evaluated, evaluations, wall_seconds, optimizer_state, committed_at) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NOW)"))
-        .bind(1, run)
-        .bind(2, record.generation)
-        .bind(3, record.best)
-        .bind(4, record.mean)
-        .bind(5, record.stddev)
-        .bind(6, record.best_index)
-        .bind(7, record.evaluated)
-        .bind(8, static_cast<std::int64_t>(record.evaluations))
-        .bind(9, record.seconds)
-        .bind(10, record.optimizer_state.dump())
-        .run();
+    generations.flush();
     BatchInsert& individuals = individuals_batch();
-    BatchInsert& results = results_batch();
-    for (int i = 0; i < n; ++i) {
-      individuals.add(run).add(record.generation).add(i).add(record.fitness[i]);
-      if (record.carried_from[i] < 0) {
-        individuals.add(std::nullopt);
-      } else {
-        individuals.add(record.carried_from[i]);
+    for (const GenerationRecord& record : records) {
+      for (std::size_t i = 0; i < record.population.size(); ++i) {
+        individuals.add(run).add(record.generation).add(static_cast<int>(i));
+        individuals.add(record.fitness[i]);
+        if (record.carried_from[i] < 0) {
+          individuals.add(std::nullopt);
+        } else {
+          individuals.add(record.carried_from[i]);
+        }
+        for (double gene : record.population[i]) individuals.add(gene);
+        individuals.end_row();
       }
-      for (double gene : record.population[i]) individuals.add(gene);
-      individuals.end_row();
     }
-    // Every individual before its results, which refer to it: a batch of
-    // results may fill up (and be inserted) before the individuals' batch.
     individuals.flush();
-    for (int i = 0; i < n; ++i) {
-      for (int c = 0; c < cases; ++c) {
-        const EvaluationResult& r = record.results[static_cast<std::size_t>(i) * cases + c];
-        results.add(run).add(record.generation).add(i).add(c);
-        results.add(r.score).add(r.score1).add(r.score2);
-        results.add(r.position_part).add(r.force_part).add(r.time_term);
-        results.add(r.count).add(fail_reason_name(r.fail_reason));
-        results.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
-        results.add(r.q).add(r.removed_frac);
-        results.end_row();
+    BatchInsert& results = results_batch();
+    for (const GenerationRecord& record : records) {
+      const std::size_t n = record.population.size();
+      const std::size_t cases = n > 0 ? record.results.size() / n : 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t c = 0; c < cases; ++c) {
+          const EvaluationResult& r = record.results[i * cases + c];
+          results.add(run).add(record.generation).add(static_cast<int>(i));
+          results.add(static_cast<int>(c));
+          results.add(r.score).add(r.score1).add(r.score2);
+          results.add(r.position_part).add(r.force_part).add(r.time_term);
+          results.add(r.count).add(fail_reason_name(r.fail_reason));
+          results.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
+          results.add(r.q).add(r.removed_frac);
+          results.end_row();
+        }
       }
     }
     results.flush();
   });
+}
+
+BatchInsert& RunStore::generations_batch() {
+  if (!generations_batch_) {
+    generations_batch_.emplace(db_,
+                               "generations (run_id, gen, best, mean, stddev, best_index, "
+                               "evaluated, evaluations, wall_seconds, optimizer_state, "
+                               "committed_at)",
+                               11, 100);
+  }
+  return *generations_batch_;
 }
 
 BatchInsert& RunStore::individuals_batch() {
@@ -350,19 +367,20 @@ BatchInsert& RunStore::results_batch() {
   return *results_batch_;
 }
 
-void RunStore::update_store_seconds(std::int64_t run, int gen, double seconds) {
+void RunStore::update_store_seconds(std::int64_t run, const CommitTime& time) {
   cached(update_store_seconds_,
-         "UPDATE generations SET store_seconds = ? WHERE run_id = ? AND gen = ?")
-      .bind(1, seconds)
+         "UPDATE generations SET store_seconds = ? WHERE run_id = ? AND gen BETWEEN ? AND ?")
+      .bind(1, time.seconds / (time.last - time.first + 1))
       .bind(2, run)
-      .bind(3, gen)
+      .bind(3, time.first)
+      .bind(4, time.last)
       .run();
 }
 
-void RunStore::set_store_seconds(std::int64_t run, int gen, double seconds, const Lease& lease) {
+void RunStore::set_store_seconds(std::int64_t run, const CommitTime& time, const Lease& lease) {
   db_.transaction([&] {
     check_held(run, lease);
-    update_store_seconds(run, gen, seconds);
+    update_store_seconds(run, time);
   });
 }
 

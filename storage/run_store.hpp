@@ -1,7 +1,7 @@
 // RunStore: runs, their generations and every individual with its results,
-// in a results database (schema: docs/SCHEMA.md). One transaction per
-// generation, so a run stopped at any moment keeps every generation it
-// finished.
+// in a results database (schema: docs/SCHEMA.md). Generations are stored in
+// groups, each group in one transaction, so a run stopped at any moment keeps
+// every group it committed and nothing of a group cut short.
 #pragma once
 
 #include <cstdint>
@@ -82,6 +82,13 @@ struct StoredIndividual {
   std::vector<EvaluationResult> results;  // one per case
 };
 
+// How long one commit of generations `first` .. `last` of a run took; each of
+// them is credited an equal share of it.
+struct CommitTime {
+  int first = 0, last = 0;
+  double seconds = 0;
+};
+
 struct NewRefinement {
   std::int64_t run = 0;
   std::string algorithm;
@@ -152,16 +159,15 @@ class RunStore {
   // interrupted with `stop_reason`; a run a live lease holds stays as it is.
   void stop_abandoned(std::int64_t run, std::string_view stop_reason);
 
-  // Stores one generation of a run `lease` holds in one transaction, together
-  // with how long the previous generation took to store
-  // (`previous_store_seconds`). Throws LeaseLost, storing nothing, when the
-  // lease is not held any more.
-  void write_generation(std::int64_t run, const GenerationRecord& record,
-                        std::optional<double> previous_store_seconds, const Lease& lease);
+  // Stores generations of a run `lease` holds, in order, in one transaction,
+  // together with how long the commit before took (`previous`). Throws
+  // LeaseLost, storing nothing, when the lease is not held any more.
+  void write_generations(std::int64_t run, std::span<const GenerationRecord> records,
+                         const std::optional<CommitTime>& previous, const Lease& lease);
 
-  // Records how long generation `gen` of a run `lease` holds took to store
-  // (nothing once the lease is lost).
-  void set_store_seconds(std::int64_t run, int gen, double seconds, const Lease& lease);
+  // Records how long the commit of `time`'s generations of a run `lease`
+  // holds took (nothing once the lease is lost).
+  void set_store_seconds(std::int64_t run, const CommitTime& time, const Lease& lease);
 
   std::vector<RunInfo> runs();
 
@@ -204,18 +210,19 @@ class RunStore {
   RunInfo read_run(Statement& row);
   // Throws LeaseLost unless `lease` holds `run`; called first in a transaction.
   void check_held(std::int64_t run, const Lease& lease);
-  void update_store_seconds(std::int64_t run, int gen, double seconds);
-  // A statement prepared once and reused: storing a generation runs the same
+  void update_store_seconds(std::int64_t run, const CommitTime& time);
+  // A statement prepared once and reused: storing generations runs the same
   // few statements every time.
   Statement& cached(std::optional<Statement>& slot, std::string_view sql);
 
   Database& db_;
   int version_;  // the file's schema version: older files are read with defaults
+  BatchInsert& generations_batch();
   BatchInsert& individuals_batch();
   BatchInsert& results_batch();
 
-  std::optional<Statement> insert_generation_, update_store_seconds_, check_held_;
-  std::optional<BatchInsert> individuals_batch_, results_batch_;
+  std::optional<Statement> now_, update_store_seconds_, check_held_;
+  std::optional<BatchInsert> generations_batch_, individuals_batch_, results_batch_;
 };
 
 }  // namespace deburr

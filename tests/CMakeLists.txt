@@ -41,6 +41,7 @@ add_executable(deburr_tests
   service/training_service_test.cpp
   storage/database_test.cpp
   storage/run_store_test.cpp
+  support/generations.cpp
   support/test_data.cpp
   support/run_command.cpp
   support/sql.cpp

@@ -1,4 +1,5 @@
-// RunStore: the lease on a run, and results that round-trip.
+// RunStore: the lease on a run, results that round-trip, and generations
+// stored in groups.
 #include "storage/run_store.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "support/generations.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
@@ -97,15 +99,42 @@ TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
   const Lease lease = new_lease(kShortLease);
   const std::int64_t id = new_run(store, lease);
   GenerationRecord record = one_individual(EvaluationResult{});
-  store.write_generation(id, record, std::nullopt, lease);
+  store.write_generations(id, {&record, 1}, std::nullopt, lease);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ++record.generation;
-  EXPECT_THROW(store.write_generation(id, record, std::nullopt, lease), LeaseLost);
-  EXPECT_THROW(store.set_store_seconds(id, 0, 1.0, lease), LeaseLost);
+  EXPECT_THROW(store.write_generations(id, {&record, 1}, std::nullopt, lease), LeaseLost);
+  EXPECT_THROW(store.set_store_seconds(id, {0, 0, 1.0}, lease), LeaseLost);
   EXPECT_THROW(store.set_status(id, RunStatus::finished, "max_generations", lease), LeaseLost);
   EXPECT_EQ(store.generations(id).size(), 1u);
   EXPECT_EQ(store.find_run(std::to_string(id)).status, "running");
   EXPECT_FALSE(store.generations(id)[0].store_seconds);
+}
+
+// Generations of 1, 37 and 150 individuals on 2 cases, stored one commit
+// each and all in one: full insert statements and remainders of many sizes.
+TEST_F(Store, AGroupStoresWhatOneCommitPerGenerationStores) {
+  const std::string path = dir + "/group.db";
+  Database db(path, Database::Access::write);
+  RunStore store(db);
+  const std::vector<GenerationRecord> records = {test::synthetic_generation(0, 1, 2),
+                                                 test::synthetic_generation(1, 37, 2),
+                                                 test::synthetic_generation(2, 150, 2)};
+  const Lease lease = new_lease({});
+  const std::int64_t one_each = new_run(store, lease);
+  for (const GenerationRecord& record : records) {
+    store.write_generations(one_each, {&record, 1}, std::nullopt, lease);
+  }
+  const std::int64_t grouped = new_run(store, lease);
+  store.write_generations(grouped, records, std::nullopt, lease);
+  EXPECT_EQ(test::run_content(path, static_cast<int>(grouped)),
+            test::run_content(path, static_cast<int>(one_each)));
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM results WHERE run_id = 2"), "376");
+  // A commit's time is shared equally by its generations.
+  store.set_store_seconds(grouped, {0, 2, 0.3}, lease);
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT group_concat(store_seconds) FROM generations "
+                            "WHERE run_id = 2"),
+            "0.1,0.1,0.1");
 }
 
 TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
@@ -118,7 +147,7 @@ TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
   failed.count = 7;
   failed.max_gouge = 1e-3;
   const GenerationRecord record = one_individual(failed);
-  store.write_generation(id, record, std::nullopt, lease);
+  store.write_generations(id, {&record, 1}, std::nullopt, lease);
   const GenerationRecord back = store.load_generation(id, 0, 1);
   ASSERT_EQ(back.results.size(), 1u);
   EXPECT_EQ(back.results[0].fail_reason, FailReason::non_finite);
