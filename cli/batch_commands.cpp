@@ -164,6 +164,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
       ->capture_default_str()
       ->check(CLI::Range(0.001, 3600.0));
   add_lease_options(cmd, worker->worker.lease);
+  add_commit_interval_option(cmd, worker->worker.commit_interval);
   add_logging_options(cmd, worker->log_level, worker->quiet);
   cmd->callback(
       [worker, &factory, &exit_code] { exit_code = run_worker_command(*worker, factory); });

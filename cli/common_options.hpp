@@ -11,6 +11,7 @@
 #include <string>
 
 #include "optimizer/job.hpp"
+#include "storage/commit_interval.hpp"
 #include "storage/lease.hpp"
 
 namespace deburr::cli {
@@ -84,6 +85,17 @@ inline void add_lease_options(CLI::App* cmd, LeaseTerms& terms) {
                   "loses the run, which another process may then take over")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 86400.0));
+}
+
+// --commit-interval S: how long the writer gathers generations before it
+// commits them together (storage/run_recorder.hpp).
+inline void add_commit_interval_option(CLI::App* cmd, double& seconds) {
+  cmd->add_option("--commit-interval", seconds,
+                  "Seconds the writer gathers generations into one commit (0: commit each as "
+                  "soon as the writer is free); a kill -9 loses at most about this much "
+                  "training, SIGINT/SIGTERM nothing (docs/SCHEMA.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, kMaxCommitInterval));
 }
 
 }  // namespace deburr::cli

@@ -31,6 +31,7 @@ struct TrainOptions {
   std::optional<int> population;
   std::vector<std::string> assignments;  // --set name=value
   LeaseTerms lease;
+  double commit_interval = kDefaultCommitInterval;
   std::string log_level = "info";
   bool quiet = false;
   bool print_default_job = false;
@@ -87,11 +88,11 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
   }
 }
 
-// Trains as `request` says, printing the run's id when it starts, a progress
-// line (unless quiet) and the summary; returns the exit status (0 done, 130
-// interrupted).
-int train_and_report(const TrainingRequest& request, const std::string& db_path, bool quiet,
-                     const EvaluatorFactory& factory) {
+// Trains as `request` says, committing at most every `commit_interval`
+// seconds, printing the run's id when it starts, a progress line (unless
+// quiet) and the summary; returns the exit status (0 done, 130 interrupted).
+int train_and_report(const TrainingRequest& request, const std::string& db_path,
+                     double commit_interval, bool quiet, const EvaluatorFactory& factory) {
   ProgressLine progress(isatty(STDERR_FILENO) == 1);
   TrainingHooks hooks;
   std::optional<std::int64_t> run;
@@ -103,6 +104,7 @@ int train_and_report(const TrainingRequest& request, const std::string& db_path,
   };
   if (!quiet) hooks.observers.push_back(&progress);
   hooks.interrupt = &StopSignals::stop_requested();
+  hooks.commit_interval = commit_interval;
   TrainingSummary summary;
   try {
     StopSignals signals;
@@ -136,7 +138,8 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
   if (o.population)
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
-  return train_and_report(NewTraining{job, job_as_given(o), o.lease}, o.db, o.quiet, factory);
+  return train_and_report(NewTraining{job, job_as_given(o), o.lease}, o.db, o.commit_interval,
+                          o.quiet, factory);
 }
 
 struct ResumeOptions {
@@ -145,6 +148,7 @@ struct ResumeOptions {
   std::optional<int> threads;
   std::optional<std::string> backend;
   LeaseTerms lease;
+  double commit_interval = kDefaultCommitInterval;
   std::string log_level = "info";
   bool quiet = false;
 };
@@ -153,7 +157,7 @@ int run_resume(const ResumeOptions& o, const EvaluatorFactory& factory) {
   configure_logging(o.log_level, o.quiet);
   ResumeTraining request{o.run, o.threads, std::nullopt, o.lease, std::nullopt};
   if (o.backend) request.backend = *parse_backend(*o.backend);
-  return train_and_report(request, o.db, o.quiet, factory);
+  return train_and_report(request, o.db, o.commit_interval, o.quiet, factory);
 }
 
 }  // namespace
@@ -189,6 +193,7 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable; "
                   "'deburr settings' lists them)");
   add_lease_options(cmd, o->lease);
+  add_commit_interval_option(cmd, o->commit_interval);
   add_logging_options(cmd, o->log_level, o->quiet);
   cmd->add_flag("--print-default-job", o->print_default_job,
                 "Print a complete, commented job file with every default (and any --set "
@@ -210,6 +215,7 @@ void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exi
       ->transform(whole_number(0, 1024));
   add_backend_option(cmd, o->backend, "the run's job's");
   add_lease_options(cmd, o->lease);
+  add_commit_interval_option(cmd, o->commit_interval);
   add_logging_options(cmd, o->log_level, o->quiet);
   cmd->callback([o, &factory, &exit_code] { exit_code = run_resume(*o, factory); });
 }

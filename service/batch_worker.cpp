@@ -60,6 +60,7 @@ JobOutcome work_on(const std::string& db_path, const ClaimedJob& claimed, const 
   training.observers = hooks.observers;
   training.drain = hooks.drain;
   training.interrupt = hooks.interrupt;
+  training.commit_interval = options.commit_interval;
   const ResumeTraining request{std::to_string(claimed.run), options.threads, std::nullopt,
                                options.lease, lease};
   JobOutcome outcome;
@@ -88,6 +89,7 @@ JobOutcome work_on(const std::string& db_path, const ClaimedJob& claimed, const 
 WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& options,
                          const EvaluatorFactory& factory, const WorkerHooks& hooks) {
   options.lease.validate();
+  check_commit_interval(options.commit_interval);
   Database db(db_path, Database::Access::write);
   JobQueue queue(db);
   WorkerSummary summary;

@@ -21,7 +21,8 @@ struct WorkerOptions {
   bool once = false;            // stop when no job is waiting, instead of polling
   std::optional<int> max_jobs;  // stop after this many jobs
   LeaseTerms lease;
-  double poll_seconds = 1;  // the wait between two looks at an empty queue
+  double poll_seconds = 1;                          // the wait between two looks at an empty queue
+  double commit_interval = kDefaultCommitInterval;  // see TrainingHooks
 };
 
 // How a job's turn with this worker ended.

@@ -22,7 +22,7 @@ const std::atomic<bool> kNeverInterrupted{false};
 void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run, const Lease& lease,
                  const std::string& what) {
   try {
-    recorder.finish();  // the generation in flight, if the database takes it
+    recorder.finish();  // the generations waiting, if the database takes them
   } catch (const std::exception&) {
     // already reported by the error being handled
   }
@@ -101,7 +101,7 @@ TrainingSummary train_session(RunStore& store, const Session& session,
                evaluator.info.text());
   if (hooks.on_start) hooks.on_start(started);
 
-  RunRecorder recorder(store, session.run, session.lease);
+  RunRecorder recorder(store, session.run, session.lease, hooks.commit_interval);
   std::vector<GenerationObserver*> observers = {&recorder};
   observers.insert(observers.end(), hooks.observers.begin(), hooks.observers.end());
   auto stop_before_next = [&keeper, drain = hooks.drain] {
@@ -181,6 +181,7 @@ NewRun new_run_of(const Job& job, const std::string& job_as_given) {
 
 TrainingSummary train(const std::string& db_path, const TrainingRequest& request,
                       const EvaluatorFactory& factory, const TrainingHooks& hooks) {
+  check_commit_interval(hooks.commit_interval);
   if (const auto* fresh = std::get_if<NewTraining>(&request)) {
     check_new_job(fresh->job);
     fresh->lease.validate();

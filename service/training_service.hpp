@@ -17,6 +17,7 @@
 #include "optimizer/job.hpp"
 #include "optimizer/training.hpp"
 #include "service/evaluator_factory.hpp"
+#include "storage/commit_interval.hpp"
 #include "storage/lease.hpp"
 #include "storage/run_store.hpp"
 
@@ -67,6 +68,10 @@ struct TrainingHooks {
   // Set to stop at the next generation boundary: the generation in flight is
   // finished and stored first. The run is resumable.
   const std::atomic<bool>* drain = nullptr;
+  // The longest the writer waits to commit generations together [s]
+  // (RunRecorder): a kill -9 loses at most about this much training, a stop
+  // by the interrupt or the drain nothing.
+  double commit_interval = kDefaultCommitInterval;
 };
 
 struct TrainingSummary {

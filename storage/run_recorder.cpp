@@ -1,59 +1,78 @@
 #include "run_recorder.hpp"
 
-#include <chrono>
-
 namespace deburr {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
+
 }  // namespace
 
-RunRecorder::RunRecorder(RunStore& store, std::int64_t run, Lease lease)
-    : store_(store), run_(run), lease_(std::move(lease)), writer_(&RunRecorder::write_loop, this) {}
+RunRecorder::RunRecorder(RunStore& store, std::int64_t run, Lease lease, double commit_interval)
+    : store_(store),
+      run_(run),
+      lease_(std::move(lease)),
+      interval_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(commit_interval))),
+      writer_(&RunRecorder::write_loop, this) {}
 
 RunRecorder::~RunRecorder() { stop_writer(); }
 
-void RunRecorder::wait_idle(std::unique_lock<std::mutex>& lock) {
-  changed_.wait(lock, [&] { return !pending_ || error_; });
-}
+bool RunRecorder::full() const { return waiting_individuals_ >= kMaxGroupIndividuals; }
 
 void RunRecorder::on_generation(const GenerationRecord& record) {
-  const auto start = std::chrono::steady_clock::now();
+  GenerationRecord copy = record;  // outside the lock: the writer may want it meanwhile
+  const auto start = Clock::now();
   std::unique_lock lock(mutex_);
-  wait_idle(lock);
+  changed_.wait(lock, [&] { return !full() || error_; });
   blocked_seconds_ += seconds_since(start);
   if (error_) std::rethrow_exception(error_);
-  pending_ = record;
-  changed_.notify_all();
+  // The writer sleeps until the interval is over; it is woken only when the
+  // first generation of a group arrives or a group fills up.
+  const bool wake = waiting_.empty();
+  waiting_individuals_ += copy.population.size();
+  waiting_.push_back(std::move(copy));
+  if (wake || full()) changed_.notify_all();
 }
 
 void RunRecorder::write_loop() {
+  std::vector<GenerationRecord> group;
+  Clock::time_point next_commit = Clock::now() + interval_;
   std::unique_lock lock(mutex_);
   for (;;) {
-    changed_.wait(lock, [&] { return pending_ || stopping_; });
-    if (!pending_) return;
-    const GenerationRecord& record = *pending_;
+    changed_.wait_until(lock, next_commit, [&] { return stopping_ || full(); });
+    changed_.wait(lock, [&] { return stopping_ || !waiting_.empty(); });
+    if (waiting_.empty()) return;  // stopping, and everything is stored
+    group.swap(waiting_);
+    waiting_individuals_ = 0;
     const std::optional<CommitTime> previous = last_commit_;
+    changed_.notify_all();  // training may wait for room
     lock.unlock();
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
+    next_commit = start + interval_;
     std::exception_ptr error;
     try {
-      store_.write_generations(run_, {&record, 1}, previous, lease_);
+      store_.write_generations(run_, group, previous, lease_);
     } catch (...) {
       error = std::current_exception();
     }
-    const double took = seconds_since(start);
+    const CommitTime committed{group.front().generation, group.back().generation,
+                               seconds_since(start)};
+    group.clear();
     lock.lock();
     if (error) {
+      // What waits cannot be stored after the generations that were not:
+      // the run resumes from its last commit.
       error_ = error;
-    } else {
-      last_commit_ = CommitTime{record.generation, record.generation, took};
-      store_seconds_ += took;
+      changed_.notify_all();
+      return;
     }
-    pending_.reset();
-    changed_.notify_all();
+    last_commit_ = committed;
+    store_seconds_ += committed.seconds;
   }
 }
 
@@ -61,7 +80,6 @@ void RunRecorder::stop_writer() {
   {
     std::unique_lock lock(mutex_);
     if (!writer_.joinable()) return;
-    wait_idle(lock);
     stopping_ = true;
     changed_.notify_all();
   }
@@ -69,7 +87,7 @@ void RunRecorder::stop_writer() {
 }
 
 void RunRecorder::finish() {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   stop_writer();
   blocked_seconds_ += seconds_since(start);
   if (error_) std::rethrow_exception(error_);

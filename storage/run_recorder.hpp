@@ -1,33 +1,51 @@
-// RunRecorder: the observer that stores each generation of a run. It commits
-// on a writer thread of its own, one generation at a time, while the next
-// generation is evaluated: training waits only if the previous commit has
-// not finished yet. A storage error stops training at the next generation.
+// RunRecorder: the observer that stores each generation of a run. Training
+// hands it generations without waiting; a writer thread of its own commits
+// them in groups: every generation waiting, in one transaction, at most once
+// per commit interval (from the start of one commit to the next, and from
+// the recorder's start to the first), so that a run of short generations
+// pays for a transaction a few times a second instead of once a generation.
+// A generation longer than the interval is committed as soon as it is
+// handed over. Stopping (finish(), or the destructor) commits what waits at
+// once. A storage error stops training at the next generation; nothing is
+// committed after it. docs/SCHEMA.md: what a kill can lose.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "optimizer/generation_record.hpp"
+#include "storage/commit_interval.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr {
 
+// A group is committed early once it holds this many individuals, and
+// training waits while one that full is waiting: this bounds the memory of
+// the generations waiting (about 50 MB of one-case generations) however
+// long the interval.
+inline constexpr std::size_t kMaxGroupIndividuals = 100000;
+
 class RunRecorder : public GenerationObserver {
  public:
-  // Stores generations of `run`, which `lease` holds.
-  RunRecorder(RunStore& store, std::int64_t run, Lease lease);
-  ~RunRecorder() override;  // waits for the last commit
+  // Stores generations of `run`, which `lease` holds, committing at most once
+  // every `commit_interval` seconds (0: whenever the writer is free).
+  RunRecorder(RunStore& store, std::int64_t run, Lease lease,
+              double commit_interval = kDefaultCommitInterval);
+  ~RunRecorder() override;  // commits what waits, and waits for it
 
-  // Hands the generation to the writer (after the previous one is stored);
-  // rethrows a storage error of an earlier generation.
+  // Queues the generation for the writer; rethrows the storage error of an
+  // earlier commit.
   void on_generation(const GenerationRecord& record) override;
 
-  // Waits until every generation is stored, records the last one's storing
-  // time, and rethrows any storage error. The store may be used again after.
+  // Commits every generation still waiting, records the last commit's time,
+  // and rethrows any storage error. The store may be used again after.
   void finish();
 
   double store_seconds() const { return store_seconds_; }      // the writer's time
@@ -35,15 +53,17 @@ class RunRecorder : public GenerationObserver {
 
  private:
   void write_loop();
-  void wait_idle(std::unique_lock<std::mutex>& lock);
   void stop_writer();
+  bool full() const;  // under the lock
 
   RunStore& store_;
   std::int64_t run_;
   Lease lease_;
+  std::chrono::steady_clock::duration interval_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::optional<GenerationRecord> pending_;
+  std::vector<GenerationRecord> waiting_;
+  std::size_t waiting_individuals_ = 0;
   bool stopping_ = false;
   std::exception_ptr error_;
   std::optional<CommitTime> last_commit_;

@@ -40,6 +40,7 @@ add_executable(deburr_tests
   service/mpi_parts_test.cpp
   service/training_service_test.cpp
   storage/database_test.cpp
+  storage/run_recorder_test.cpp
   storage/run_store_test.cpp
   support/generations.cpp
   support/test_data.cpp

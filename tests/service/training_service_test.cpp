@@ -97,9 +97,10 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   TrainingHooks hooks;
   hooks.observers = {&interrupt};
   hooks.interrupt = &interrupt.flag;
+  hooks.commit_interval = kMaxCommitInterval;  // nothing is committed before the stop
   const TrainingSummary first = train(cut, NewTraining{small_job(), "", {}}, factory, hooks);
   EXPECT_TRUE(first.interrupted());
-  EXPECT_EQ(first.last_generation, 1);
+  EXPECT_EQ(first.last_generation, 1);  // both generations, stored by the stop's commit
   EXPECT_FALSE(first.discarded_generation);  // set between generations: none was cut short
   EXPECT_EQ(test::sql_value(cut, "SELECT status FROM runs"), "interrupted");
 
@@ -129,6 +130,10 @@ TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
   Job bad = small_job();
   bad.name = "123";
   EXPECT_THROW(train(path("new.db"), NewTraining{bad, "", {}}, factory), InputError);
+  TrainingHooks bad_interval;
+  bad_interval.commit_interval = -1;
+  EXPECT_THROW(train(path("new.db"), NewTraining{small_job(), "", {}}, factory, bad_interval),
+               InputError);
   EXPECT_FALSE(std::filesystem::exists(path("new.db")));
 }
 

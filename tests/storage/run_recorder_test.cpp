@@ -1,0 +1,101 @@
+// RunRecorder: generations committed in groups, what waits committed when it
+// finishes, a full group committed early, and a storage error stopping it.
+#include "storage/run_recorder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "support/generations.hpp"
+#include "support/sql.hpp"
+#include "support/temp_dir_test.hpp"
+
+namespace deburr {
+namespace {
+
+class Recorder : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    path = dir + "/runs.db";
+    db.emplace(path, Database::Access::write);
+    store.emplace(*db);
+  }
+  void TearDown() override {
+    store.reset();
+    db.reset();
+    TempDirTest::TearDown();
+  }
+  std::int64_t new_run(const Lease& lease) {
+    return store->create_run({"x", "es", "line", 1, "", "{}", {"case1"}, "t", 1}, lease);
+  }
+  std::string stored() { return test::sql_value(path, "SELECT count(*) FROM generations"); }
+
+  std::string path;
+  std::optional<Database> db;
+  std::optional<RunStore> store;
+};
+
+TEST_F(Recorder, WhatWaitsIsCommittedInOneGroupWhenTheRecorderFinishes) {
+  const Lease lease = new_lease({});
+  const std::int64_t run = new_run(lease);
+  RunRecorder recorder(*store, run, lease, kMaxCommitInterval);
+  for (int gen = 0; gen < 5; ++gen) recorder.on_generation(test::synthetic_generation(gen, 3));
+  EXPECT_EQ(stored(), "0");  // the interval is not over
+  recorder.finish();
+  EXPECT_EQ(stored(), "5");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"), "15");
+  // One commit, its time shared equally: every generation has the same share,
+  // and the shares add up to the writer's time.
+  EXPECT_EQ(test::sql_value(path, "SELECT count(DISTINCT store_seconds) FROM generations"), "1");
+  EXPECT_NEAR(std::stod(test::sql_value(path, "SELECT sum(store_seconds) FROM generations")),
+              recorder.store_seconds(), 1e-9);
+}
+
+TEST_F(Recorder, WithoutAnIntervalEveryGenerationIsStoredAndTimed) {
+  const Lease lease = new_lease({});
+  const std::int64_t run = new_run(lease);
+  RunRecorder recorder(*store, run, lease, 0);
+  for (int gen = 0; gen < 20; ++gen) recorder.on_generation(test::synthetic_generation(gen, 2));
+  recorder.finish();
+  EXPECT_EQ(stored(), "20");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations WHERE store_seconds > 0"),
+            "20");
+  EXPECT_NEAR(std::stod(test::sql_value(path, "SELECT sum(store_seconds) FROM generations")),
+              recorder.store_seconds(), 1e-9);
+}
+
+TEST_F(Recorder, AFullGroupIsCommittedWithoutWaitingForTheInterval) {
+  const Lease lease = new_lease({});
+  const std::int64_t run = new_run(lease);
+  RunRecorder recorder(*store, run, lease, kMaxCommitInterval);
+  recorder.on_generation(test::synthetic_generation(0, static_cast<int>(kMaxGroupIndividuals)));
+  // A generation this large takes a second or more to commit: waited for
+  // generously, the wait being no measure of anything.
+  for (int i = 0; i < 600 && stored() == "0"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(stored(), "1");
+  recorder.on_generation(test::synthetic_generation(1, 1));
+  recorder.finish();
+  EXPECT_EQ(stored(), "2");
+}
+
+// A storage error (here the lease lost) ends the writer: finish() reports
+// it, and neither the generation refused nor a later one is stored.
+TEST_F(Recorder, AStorageErrorStopsStoringAndIsRethrown) {
+  const Lease lease = new_lease({0.05, 0.2});
+  const std::int64_t run = new_run(lease);
+  RunRecorder recorder(*store, run, lease, 0);
+  recorder.on_generation(test::synthetic_generation(0, 2));
+  EXPECT_TRUE(test::wait_for_count(path, "SELECT count(*) FROM generations", 1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the lease expires
+  recorder.on_generation(test::synthetic_generation(1, 2));
+  EXPECT_THROW(recorder.finish(), LeaseLost);
+  EXPECT_THROW(recorder.on_generation(test::synthetic_generation(2, 2)), LeaseLost);
+  EXPECT_EQ(stored(), "1");
+}
+
+}  // namespace
+}  // namespace deburr
