@@ -20,6 +20,10 @@ namespace {
 
 using test::run_deburr;
 
+// What the progress log writes (on standard error, which is no terminal in
+// a test) for every generation training handed to storage.
+const std::string kGenerationLogged = " info generation ";
+
 int count_lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -34,6 +38,14 @@ class Train : public test::TempDirTest {
     return {"train", "--db",         path, "--seed",      "5",   "--generations",
             "10",    "--population", "20", "--heartbeat", "0.1", "--lease-timeout",
             "0.5",   "--quiet"};
+  }
+
+  // The small job at 60 generations: a margin, so that a signal lands
+  // before the run ends.
+  std::vector<std::string> long_job(const std::string& path) {
+    std::vector<std::string> args = small_job(path);
+    args[6] = "60";
+    return args;
   }
 
   // Waits for the short lease of a killed process to expire.
@@ -296,19 +308,20 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
   }
 }
 
-TEST_F(Train, SigtermAndSigintStopTheRunAndMarkItInterrupted) {
-  // 60 generations: a margin, so that the signal lands before the run ends.
-  auto long_job = [&](const std::string& path) {
-    std::vector<std::string> args = small_job(path);
-    args[6] = "60";
-    return args;
-  };
+// SIGTERM and SIGINT commit every generation evaluated before them. With a
+// commit interval longer than the run, nothing is committed before the
+// signal, and then exactly the generations the progress log reported.
+TEST_F(Train, SigtermAndSigintCommitEveryEvaluatedGenerationAndMarkTheRunInterrupted) {
   ASSERT_EQ(run_deburr(long_job(db("reference.db"))).status, 0);
   const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
   for (int signal : {SIGTERM, SIGINT}) {
     const std::string path = db("signal-" + std::to_string(signal) + ".db");
-    test::Background process = test::start_deburr(long_job(path));
-    wait_for(path, "SELECT count(*) FROM generations", 3);
+    std::vector<std::string> args = long_job(path);
+    args.pop_back();  // --quiet: the progress log tells the generations evaluated
+    args.insert(args.end(), {"--commit-interval", "3600"});
+    test::Background process = test::start_deburr(args);
+    ASSERT_TRUE(test::wait_for_output(process, kGenerationLogged, 3));
+    EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), "0");
     kill(process.pid, signal);
     test::CommandResult stopped = test::wait_deburr(process);
     EXPECT_EQ(stopped.status, 130) << stopped.err;
@@ -317,6 +330,7 @@ TEST_F(Train, SigtermAndSigintStopTheRunAndMarkItInterrupted) {
               "interrupted interrupted");
     const int stored = std::stoi(test::sql_value(path, "SELECT count(*) FROM generations"));
     EXPECT_GE(stored, 3);
+    EXPECT_EQ(stored, test::count_of(stopped.err, kGenerationLogged)) << stopped.err;
     if (stored < 61) {
       ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
     }
@@ -325,6 +339,44 @@ TEST_F(Train, SigtermAndSigintStopTheRunAndMarkItInterrupted) {
     EXPECT_EQ(again.status, 2);
     EXPECT_NE(again.err.find("is finished"), std::string::npos) << again.err;
   }
+}
+
+// A kill -9 loses the generations waiting for their commit, and nothing
+// committed before them. Resumed with a commit interval longer than the run,
+// the session killed keeps none of the generations it evaluated, and the run
+// exactly what it had; the next resume evaluates them again, and the run's
+// results are an uninterrupted run's, byte for byte.
+TEST_F(Train, AKillLosesOnlyTheGenerationsWaitingForTheirCommitAndResumeRecomputesThem) {
+  ASSERT_EQ(run_deburr(long_job(db("reference.db"))).status, 0);
+  const std::string path = db("killed.db");
+  std::vector<std::string> first = long_job(path);
+  first.insert(first.end(), {"--commit-interval", "0"});
+  test::Background process = test::start_deburr(first);
+  wait_for(path, "SELECT count(*) FROM generations", 3);
+  kill(process.pid, SIGTERM);
+  ASSERT_EQ(test::wait_deburr(process).status, 130);
+  const std::string stored = test::sql_value(path, "SELECT count(*) FROM generations");
+
+  process = test::start_deburr({"resume", "1", "--db", path, "--heartbeat", "0.1",
+                                "--lease-timeout", "0.5", "--commit-interval", "3600"});
+  ASSERT_TRUE(test::wait_for_output(process, kGenerationLogged, 5));
+  kill(process.pid, SIGKILL);
+  test::wait_deburr(process);
+  wait_out_short_lease();
+  EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), stored);
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"),
+            std::to_string(20 * std::stoi(stored)));
+
+  ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
+  const std::vector<std::string> csv = {"export", "1", "--format", "csv", "--db"};
+  auto exported = [&](const std::string& file) {
+    std::vector<std::string> args = csv;
+    args.push_back(file);
+    return run_deburr(args).out;
+  };
+  EXPECT_EQ(exported(path), exported(db("reference.db")));
+  EXPECT_EQ(test::run_content(path, 1), test::run_content(db("reference.db"), 1));
 }
 
 TEST_F(Train, AnInterruptCutsALongGenerationShortAndASecondStopsAtOnce) {

@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace deburr::test {
 
@@ -78,6 +80,23 @@ CommandResult wait_deburr(Background& process) {
   std::filesystem::remove_all(process.dir);
   process.pid = -1;
   return result;
+}
+
+int count_of(const std::string& output, const std::string& text) {
+  int count = 0;
+  for (std::size_t at = output.find(text); at != std::string::npos;
+       at = output.find(text, at + text.size())) {
+    ++count;
+  }
+  return count;
+}
+
+bool wait_for_output(const Background& process, const std::string& text, int times) {
+  for (int i = 0; i < 100000; ++i) {
+    if (count_of(slurp(process.dir + "/err"), text) >= times) return true;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return false;
 }
 
 CommandResult run_deburr(const std::vector<std::string>& args) {

@@ -39,6 +39,13 @@ CommandResult run_mpirun(int ranks, const std::vector<std::string>& args);
 // Waits for a background deburr and returns its status and output.
 CommandResult wait_deburr(Background& process);
 
+// How often `text` occurs in `output`.
+int count_of(const std::string& output, const std::string& text);
+
+// Waits (up to 20 s) until the standard error of a background deburr holds
+// `text` at least `times` times; false if it never does.
+bool wait_for_output(const Background& process, const std::string& text, int times);
+
 // A fresh, empty temporary directory for one test.
 std::string temp_dir();
 
