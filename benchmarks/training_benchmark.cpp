@@ -31,7 +31,7 @@ void BM_Training(benchmark::State& state) {
       RunStore runs(db);
       const Lease lease = new_lease({});
       RunRecorder recorder(
-          runs,
+          path,
           runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2},
                           lease),
           lease);

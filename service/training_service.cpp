@@ -101,7 +101,7 @@ TrainingSummary train_session(RunStore& store, const Session& session,
                evaluator.info.text());
   if (hooks.on_start) hooks.on_start(started);
 
-  RunRecorder recorder(store, session.run, session.lease, hooks.commit_interval);
+  RunRecorder recorder(store.path(), session.run, session.lease, hooks.commit_interval);
   std::vector<GenerationObserver*> observers = {&recorder};
   observers.insert(observers.end(), hooks.observers.begin(), hooks.observers.end());
   auto stop_before_next = [&keeper, drain = hooks.drain] {

@@ -10,10 +10,21 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// `db` without SQLite's per-row checks of what the writer inserts (see the
+// header). Both pragmas change how statements are compiled, so they are set
+// once, before the first statement.
+Database& without_row_checks(Database& db) {
+  db.exec("PRAGMA foreign_keys = OFF");
+  db.exec("PRAGMA ignore_check_constraints = ON");
+  return db;
+}
+
 }  // namespace
 
-RunRecorder::RunRecorder(RunStore& store, std::int64_t run, Lease lease, double commit_interval)
-    : store_(store),
+RunRecorder::RunRecorder(const std::string& path, std::int64_t run, Lease lease,
+                         double commit_interval)
+    : db_(path, Database::Access::update_checked),
+      store_(without_row_checks(db_)),
       run_(run),
       lease_(std::move(lease)),
       interval_(std::chrono::duration_cast<Clock::duration>(

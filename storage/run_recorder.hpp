@@ -8,6 +8,12 @@
 // handed over. Stopping (finish(), or the destructor) commits what waits at
 // once. A storage error stops training at the next generation; nothing is
 // committed after it. docs/SCHEMA.md: what a kill can lose.
+//
+// The writer has a connection of its own, on which SQLite leaves out its
+// per-row checks of foreign keys and of the fail_reason CHECK (a third of a
+// row's cost): it inserts only rows this program made, every parent before
+// its children in the same transaction, after checking that the run exists
+// and is held (the lease check).
 #pragma once
 
 #include <chrono>
@@ -17,6 +23,7 @@
 #include <exception>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -34,9 +41,11 @@ inline constexpr std::size_t kMaxGroupIndividuals = 100000;
 
 class RunRecorder : public GenerationObserver {
  public:
-  // Stores generations of `run`, which `lease` holds, committing at most once
-  // every `commit_interval` seconds (0: whenever the writer is free).
-  RunRecorder(RunStore& store, std::int64_t run, Lease lease,
+  // Stores generations of `run`, which `lease` holds, in the results database
+  // at `path` (which this process has opened and checked), committing at most
+  // once every `commit_interval` seconds (0: whenever the writer is free).
+  // StorageError when the file cannot be opened again.
+  RunRecorder(const std::string& path, std::int64_t run, Lease lease,
               double commit_interval = kDefaultCommitInterval);
   ~RunRecorder() override;  // commits what waits, and waits for it
 
@@ -45,7 +54,7 @@ class RunRecorder : public GenerationObserver {
   void on_generation(const GenerationRecord& record) override;
 
   // Commits every generation still waiting, records the last commit's time,
-  // and rethrows any storage error. The store may be used again after.
+  // and rethrows any storage error.
   void finish();
 
   double store_seconds() const { return store_seconds_; }      // the writer's time
@@ -56,7 +65,8 @@ class RunRecorder : public GenerationObserver {
   void stop_writer();
   bool full() const;  // under the lock
 
-  RunStore& store_;
+  Database db_;
+  RunStore store_;
   std::int64_t run_;
   Lease lease_;
   std::chrono::steady_clock::duration interval_;

@@ -27,6 +27,12 @@ constexpr std::string_view kResultColumns =
     "max_abs_f1, max_abs_f2, max_gouge, max_burr_left, q, removed_frac";
 constexpr int kResultColumnCount = 14;
 
+// Rows per insert statement of a generation's rows. Preparing a statement
+// costs about as much per row as running two rows through it, and running
+// one costs no less per row beyond 8 rows: at 16, the few statements a run
+// prepares (of 16, 8, 4, 2 and 1 rows per table) cost little beside its rows.
+constexpr int kRowsPerInsert = 16;
+
 // The kResultColumns as a file of schema `version` can give them: before
 // version 3 every run was a paper run (q = 1 for a pass, 0 for a failure)
 // and removed_frac was not kept.
@@ -343,17 +349,16 @@ BatchInsert& RunStore::generations_batch() {
                                "generations (run_id, gen, best, mean, stddev, best_index, "
                                "evaluated, evaluations, wall_seconds, optimizer_state, "
                                "committed_at)",
-                               11, 100);
+                               11, kRowsPerInsert);
   }
   return *generations_batch_;
 }
 
 BatchInsert& RunStore::individuals_batch() {
-  // Rows per statement, within SQLite's limit of 32766 parameters.
   if (!individuals_batch_) {
     individuals_batch_.emplace(
         db_, "individuals (run_id, gen, idx, fitness, carried_from, " + gene_columns() + ")",
-        5 + kGeneCount, 100);
+        5 + kGeneCount, kRowsPerInsert);
   }
   return *individuals_batch_;
 }
@@ -362,7 +367,7 @@ BatchInsert& RunStore::results_batch() {
   if (!results_batch_) {
     results_batch_.emplace(
         db_, "results (run_id, gen, idx, case_index, " + std::string(kResultColumns) + ")",
-        4 + kResultColumnCount, 100);
+        4 + kResultColumnCount, kRowsPerInsert);
   }
   return *results_batch_;
 }

@@ -75,6 +75,10 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), "11");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"), "220");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM results"), "220");
+  // The writer inserts without SQLite's per-row checks: what it stored passes
+  // them all the same (integrity_check checks the CHECK constraints).
+  EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
+  EXPECT_TRUE(test::sql_rows(path, "PRAGMA foreign_key_check").empty());
   EXPECT_EQ(test::sql_value(path, "SELECT status || ' ' || stop_reason FROM runs"),
             "finished max_generations");
   EXPECT_EQ(test::sql_value(path, "SELECT max(evaluations) FROM generations"),

@@ -76,8 +76,8 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
 }
 
 TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {
-  // 60 individuals on 2 cases: 120 results, more than one batch of 100 rows,
-  // filled before the individuals' batch.
+  // 60 individuals on 2 cases: 120 results, several insert statements' worth
+  // and more than the individuals'.
   Job job = small_job();
   job.cases = {{"case1", ""}, {"case2", ""}};
   job.es.population = 60;

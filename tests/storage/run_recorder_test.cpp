@@ -40,7 +40,7 @@ class Recorder : public test::TempDirTest {
 TEST_F(Recorder, WhatWaitsIsCommittedInOneGroupWhenTheRecorderFinishes) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(*store, run, lease, kMaxCommitInterval);
+  RunRecorder recorder(path, run, lease, kMaxCommitInterval);
   for (int gen = 0; gen < 5; ++gen) recorder.on_generation(test::synthetic_generation(gen, 3));
   EXPECT_EQ(stored(), "0");  // the interval is not over
   recorder.finish();
@@ -56,7 +56,7 @@ TEST_F(Recorder, WhatWaitsIsCommittedInOneGroupWhenTheRecorderFinishes) {
 TEST_F(Recorder, WithoutAnIntervalEveryGenerationIsStoredAndTimed) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(*store, run, lease, 0);
+  RunRecorder recorder(path, run, lease, 0);
   for (int gen = 0; gen < 20; ++gen) recorder.on_generation(test::synthetic_generation(gen, 2));
   recorder.finish();
   EXPECT_EQ(stored(), "20");
@@ -69,7 +69,7 @@ TEST_F(Recorder, WithoutAnIntervalEveryGenerationIsStoredAndTimed) {
 TEST_F(Recorder, AFullGroupIsCommittedWithoutWaitingForTheInterval) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(*store, run, lease, kMaxCommitInterval);
+  RunRecorder recorder(path, run, lease, kMaxCommitInterval);
   recorder.on_generation(test::synthetic_generation(0, static_cast<int>(kMaxGroupIndividuals)));
   // A generation this large takes a second or more to commit: waited for
   // generously, the wait being no measure of anything.
@@ -87,7 +87,7 @@ TEST_F(Recorder, AFullGroupIsCommittedWithoutWaitingForTheInterval) {
 TEST_F(Recorder, AStorageErrorStopsStoringAndIsRethrown) {
   const Lease lease = new_lease({0.05, 0.2});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(*store, run, lease, 0);
+  RunRecorder recorder(path, run, lease, 0);
   recorder.on_generation(test::synthetic_generation(0, 2));
   EXPECT_TRUE(test::wait_for_count(path, "SELECT count(*) FROM generations", 1));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the lease expires
