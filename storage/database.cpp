@@ -236,8 +236,13 @@ void Database::refuse_damaged() {
 }
 
 void Database::create_or_migrate() {
-  if (schema_version() == deburr::kSchemaVersion) return;
-  bool created = false;
+  const int found = schema_version();
+  if (found == deburr::kSchemaVersion) return;
+  // A new file is put in WAL mode before its schema is written, so that the
+  // schema commits to the log like every later write, without the rollback
+  // journal's three syncs, and no file ever holds the schema in another mode.
+  // (Another application's file, with tables, is refused below unchanged.)
+  if (found == 0 && table_count() == 0) use_wal();
   transaction([&] {
     // Read under the write lock: another process may have created or
     // migrated the file since, and then there is less, or nothing, to do.
@@ -247,15 +252,14 @@ void Database::create_or_migrate() {
       exec(kMigrations[next - 1]);
     }
     exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
-    created = version == 0;
   });
-  if (created) use_wal();
 }
 
 void Database::use_wal() {
   // WAL lets readers query while a run writes. SQLite switches only outside a
   // transaction and refuses at once, without a busy wait, while another
-  // connection (a second process that just opened the new file) is writing.
+  // connection (a second process that just opened the new file) is writing;
+  // a file that is in WAL mode already stays as it is.
   constexpr int kAttempts = 100;
   int code = SQLITE_BUSY;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {

@@ -103,7 +103,7 @@ class Database {
   void create_or_migrate();
   // Throws for a schema newer than this program's, or another application's file.
   void refuse_unusable(int version);
-  // Puts a newly created file in WAL mode.
+  // Puts a new, empty file in WAL mode.
   void use_wal();
   int table_count();
 
