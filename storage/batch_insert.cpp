@@ -62,7 +62,7 @@ void BatchInsert::flush() {
     for (int parameter = 1; parameter <= size * columns_; ++parameter, ++index) {
       std::visit([&](const auto& v) { insert.bind(parameter, v); }, values_[index]);
     }
-    insert.run();
+    insert.run_keeping_bindings();  // every parameter is bound again before the next run
     left -= size;
   }
   values_.clear();

@@ -129,8 +129,7 @@ void Database::open_immutable() {
   open(uri + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
 }
 
-void Database::check(int code, std::string_view doing) const {
-  if (code == SQLITE_OK || code == SQLITE_ROW || code == SQLITE_DONE) return;
+void Database::fail(int code, std::string_view doing) const {
   const std::string file = "results database '" + path_ + "'";
   switch (code & 0xff) {
     case SQLITE_FULL:
@@ -301,6 +300,11 @@ bool Statement::step() {
 void Statement::run() {
   step();
   reset();
+}
+
+void Statement::run_keeping_bindings() {
+  step();
+  sqlite3_reset(stmt_);
 }
 
 void Statement::reset() {

@@ -84,10 +84,14 @@ class Database {
 
   int schema_version();
 
-  // Throws StorageError for an SQLite result code that is an error.
-  void check(int code, std::string_view doing) const;
+  // Throws StorageError for an SQLite result code that is an error. Inline:
+  // storing a generation checks every value it binds.
+  void check(int code, std::string_view doing) const {
+    if (code != SQLITE_OK && code != SQLITE_ROW && code != SQLITE_DONE) fail(code, doing);
+  }
 
  private:
+  [[noreturn]] void fail(int code, std::string_view doing) const;
   // Opens `name` (a path, or a URI with SQLITE_OPEN_URI) as db_.
   void open(const std::string& name, int flags);
   // Whether a read works where the file is; false when SQLite cannot open
@@ -133,6 +137,9 @@ class Statement {
   // Steps a statement that returns no rows, then resets it for reuse.
   void run();
   void reset();
+  // As run(), keeping the values bound: for a caller that binds every
+  // parameter before each run.
+  void run_keeping_bindings();
 
   double column_double(int column) const { return sqlite3_column_double(stmt_, column); }
   std::int64_t column_int(int column) const { return sqlite3_column_int64(stmt_, column); }

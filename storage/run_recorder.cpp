@@ -23,8 +23,7 @@ Database& without_row_checks(Database& db) {
 
 RunRecorder::RunRecorder(const std::string& path, std::int64_t run, Lease lease,
                          double commit_interval)
-    : db_(path, Database::Access::update_checked),
-      store_(without_row_checks(db_)),
+    : path_(path),
       run_(run),
       lease_(std::move(lease)),
       interval_(std::chrono::duration_cast<Clock::duration>(
@@ -51,6 +50,16 @@ void RunRecorder::on_generation(const GenerationRecord& record) {
 }
 
 void RunRecorder::write_loop() {
+  // Opened here, beside the first generation's evaluation, not before it.
+  try {
+    db_.emplace(path_, Database::Access::update_checked);
+    store_.emplace(without_row_checks(*db_));
+  } catch (...) {
+    const std::lock_guard lock(mutex_);
+    error_ = std::current_exception();
+    changed_.notify_all();
+    return;
+  }
   std::vector<GenerationRecord> group;
   Clock::time_point next_commit = Clock::now() + interval_;
   std::unique_lock lock(mutex_);
@@ -67,7 +76,7 @@ void RunRecorder::write_loop() {
     next_commit = start + interval_;
     std::exception_ptr error;
     try {
-      store_.write_generations(run_, group, previous, lease_);
+      store_->write_generations(run_, group, previous, lease_);
     } catch (...) {
       error = std::current_exception();
     }
@@ -102,7 +111,7 @@ void RunRecorder::finish() {
   stop_writer();
   blocked_seconds_ += seconds_since(start);
   if (error_) std::rethrow_exception(error_);
-  if (last_commit_) store_.set_store_seconds(run_, *last_commit_, lease_);
+  if (last_commit_) store_->set_store_seconds(run_, *last_commit_, lease_);
 }
 
 }  // namespace deburr

@@ -44,7 +44,8 @@ class RunRecorder : public GenerationObserver {
   // Stores generations of `run`, which `lease` holds, in the results database
   // at `path` (which this process has opened and checked), committing at most
   // once every `commit_interval` seconds (0: whenever the writer is free).
-  // StorageError when the file cannot be opened again.
+  // The writer opens the file again for itself; if it cannot, the error is
+  // a storage error like a failed commit's.
   RunRecorder(const std::string& path, std::int64_t run, Lease lease,
               double commit_interval = kDefaultCommitInterval);
   ~RunRecorder() override;  // commits what waits, and waits for it
@@ -65,8 +66,9 @@ class RunRecorder : public GenerationObserver {
   void stop_writer();
   bool full() const;  // under the lock
 
-  Database db_;
-  RunStore store_;
+  std::string path_;
+  std::optional<Database> db_;  // the writer's, opened by the writer thread
+  std::optional<RunStore> store_;
   std::int64_t run_;
   Lease lease_;
   std::chrono::steady_clock::duration interval_;
