@@ -1,9 +1,10 @@
 // Storage speed: committing one generation (population 1, 10, 100, 1000, one
-// case) on its own, and a group of generations in one commit, as a training
-// run's writer does.
+// case) on its own, a group of generations in one commit, as a training
+// run's writer does, and what a run costs besides its generations.
 #include <benchmark/benchmark.h>
 
 #include "optimizer/generation_record.hpp"
+#include "storage/run_recorder.hpp"
 #include "storage/run_store.hpp"
 #include "temporary_database.hpp"
 
@@ -73,6 +74,25 @@ BENCHMARK(BM_StoreGroup)
     ->ArgNames({"generations", "population"})
     ->ArgsProduct({{10, 50}, {10}})
     ->Unit(benchmark::kMicrosecond);
+
+// What a training run's storing costs besides its generations, in a new
+// file: creating the file and its schema, the run, the writer's connection,
+// the run's end, closing (the checkpoint of the log into the file).
+void BM_NewResultsFile(benchmark::State& state) {
+  const TemporaryDatabase file("deburr-bench-new.db");
+  for (auto _ : state) {
+    file.remove();
+    Database db(file.path(), Database::Access::write);
+    RunStore store(db);
+    const Lease lease = new_lease({});
+    const std::int64_t run =
+        store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
+    RunRecorder recorder(file.path(), run, lease);
+    recorder.finish();
+    store.set_status(run, RunStatus::finished, "max_generations", lease);
+  }
+}
+BENCHMARK(BM_NewResultsFile)->Unit(benchmark::kMicrosecond);
 
 // What `deburr resume` does before it trains: open the file, find the run,
 // read its generation history and load the last generation in full (a run of
