@@ -129,8 +129,7 @@ void Database::open_immutable() {
   open(uri + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
 }
 
-void Database::check(int code, std::string_view doing) const {
-  if (code == SQLITE_OK || code == SQLITE_ROW || code == SQLITE_DONE) return;
+void Database::fail(int code, std::string_view doing) const {
   const std::string file = "results database '" + path_ + "'";
   switch (code & 0xff) {
     case SQLITE_FULL:
@@ -236,8 +235,13 @@ void Database::refuse_damaged() {
 }
 
 void Database::create_or_migrate() {
-  if (schema_version() == deburr::kSchemaVersion) return;
-  bool created = false;
+  const int found = schema_version();
+  if (found == deburr::kSchemaVersion) return;
+  // A new file is put in WAL mode before its schema is written, so that the
+  // schema commits to the log like every later write, without the rollback
+  // journal's three syncs, and no file ever holds the schema in another mode.
+  // (Another application's file, with tables, is refused below unchanged.)
+  if (found == 0 && table_count() == 0) use_wal();
   transaction([&] {
     // Read under the write lock: another process may have created or
     // migrated the file since, and then there is less, or nothing, to do.
@@ -247,15 +251,14 @@ void Database::create_or_migrate() {
       exec(kMigrations[next - 1]);
     }
     exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
-    created = version == 0;
   });
-  if (created) use_wal();
 }
 
 void Database::use_wal() {
   // WAL lets readers query while a run writes. SQLite switches only outside a
   // transaction and refuses at once, without a busy wait, while another
-  // connection (a second process that just opened the new file) is writing.
+  // connection (a second process that just opened the new file) is writing;
+  // a file that is in WAL mode already stays as it is.
   constexpr int kAttempts = 100;
   int code = SQLITE_BUSY;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
@@ -297,6 +300,11 @@ bool Statement::step() {
 void Statement::run() {
   step();
   reset();
+}
+
+void Statement::run_keeping_bindings() {
+  step();
+  sqlite3_reset(stmt_);
 }
 
 void Statement::reset() {
