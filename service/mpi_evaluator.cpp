@@ -138,11 +138,13 @@ class MpiEvaluator::Exchange {
  private:
   bool hand_out(int r) {
     const int cases = e_.problem_.case_count();
-    // Guided: a quarter of what is left shared out over every thread, at most
-    // 8 passes per thread, so that chunks shrink to single passes towards
-    // the end and the last ones to come back are short.
+    // Guided: a quarter of what is left shared out over every thread, from
+    // kLanes passes per thread (fewer would leave a worker's lanes empty and
+    // its passes at one-lane speed) to twice that, so that chunks shrink
+    // towards the end and the last ones to come back are short.
     const long left = tasks_ - next_.load();
-    const long size = e_.threads_[r] * std::clamp(left / (4 * all_threads_), 1L, 8L);
+    const long size =
+        e_.threads_[r] * std::clamp(left / (4 * all_threads_), long{kLanes}, 2L * kLanes);
     const long first = next_.fetch_add(size);
     if (first >= tasks_) return false;
     const long count = std::min(size, tasks_ - first);
@@ -218,15 +220,16 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   Exchange exchange(*this, batch, results, next);
-  // Rank 0's share: single tasks from the front of the same queue. The first
-  // thread (the one MPI was initialised on) trades messages between its tasks,
-  // and once the queue is empty until every chunk is back.
+  // Rank 0's share: tasks from the front of the same queue, kLanes passes
+  // side by side per thread. The first thread (the one MPI was initialised
+  // on) trades messages whenever one of its lanes takes a task, and once the
+  // queue is empty until every chunk is back.
 #pragma omp parallel num_threads(threads_[0])
   {
     Workspace workspace;
     const bool trades = omp_get_thread_num() == 0;
     try {
-      for (;;) {
+      evaluate_lanes(problem_.model, kLanes, workspace, [&](PassTask& pass) {
         if (trades) {
           const auto start = Clock::now();
           exchange.step();
@@ -234,13 +237,13 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
         }
         if (failed.load(std::memory_order_relaxed) ||
             (cancel_ && cancel_->load(std::memory_order_relaxed))) {
-          break;
+          return false;
         }
         const long task = next.fetch_add(1);
-        if (task >= tasks) break;
-        results[task] = deburr::evaluate(problem_.model, batch[task / cases],
-                                         problem_.cases[task % cases], workspace);
-      }
+        if (task >= tasks) return false;
+        pass = {&batch[task / cases], &problem_.cases[task % cases], &results[task]};
+        return true;
+      });
       mpi::Backoff backoff;
       while (trades && !failed.load() && !exchange.finished()) {
         exchange.step() ? backoff.reset() : backoff.wait();

@@ -486,7 +486,11 @@ TEST_F(Train, AFullDiskStopsWithOneLineAndKeepsWhatWasStored) {
   }
   const std::string job = storage_heavy_job(dir, 6);
   const std::string path = mount_point + "/full.db";
-  test::CommandResult full = run_deburr({"train", "--config", job, "--db", path, "--quiet"});
+  // Each generation committed as soon as the writer is free, so that the
+  // first commits fit before the disk fills (a group of several of these
+  // generations would not, and the test would depend on how fast they come).
+  test::CommandResult full = run_deburr(
+      {"train", "--config", job, "--db", path, "--quiet", "--commit-interval", "0"});
   EXPECT_EQ(full.status, 2);
   EXPECT_EQ(count_lines(full.err), 1) << full.err;
   EXPECT_NE(full.err.find("disk full"), std::string::npos) << full.err;
