@@ -100,7 +100,7 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   hooks.commit_interval = kMaxCommitInterval;  // nothing is committed before the stop
   const TrainingSummary first = train(cut, NewTraining{small_job(), "", {}}, factory, hooks);
   EXPECT_TRUE(first.interrupted());
-  EXPECT_EQ(first.last_generation, 1);  // both generations, stored by the stop's commit
+  EXPECT_EQ(first.last_generation, 1);       // both generations, stored by the stop's commit
   EXPECT_FALSE(first.discarded_generation);  // set between generations: none was cut short
   EXPECT_EQ(test::sql_value(cut, "SELECT status FROM runs"), "interrupted");
 
