@@ -170,7 +170,8 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
       "storing every generation. Without --config: the paper's job (case1, the ten Table-1 "
       "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
       "the paper's score). SIGINT/SIGTERM stop "
-      "within the passes in flight (four per thread, run side by side), discarding the generation in flight, and exit with status "
+      "within the passes in flight (four per thread, run side by side), discarding the generation "
+      "in flight, and exit with status "
       "130 (a second signal exits at once); 'deburr resume' continues. Under mpirun or srun every "
       "rank evaluates and rank 0 stores and prints (docs/SCALING.md).");
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");

@@ -426,7 +426,7 @@ TEST_F(Train, AnInterruptCutsALongGenerationShortAndASecondStopsAtOnce) {
 TEST_F(Train, ReadersQueryWhileARunIsWriting) {
   const std::string path = db("busy.db");
   test::Background writer =
-      test::start_deburr({"train", "--db", path, "--seed", "2", "--generations", "40", "--quiet"});
+      test::start_deburr({"train", "--db", path, "--seed", "2", "--generations", "400", "--quiet"});
   wait_for(path, "SELECT count(*) FROM generations", 1);
   int queries = 0;
   for (;;) {
@@ -489,8 +489,8 @@ TEST_F(Train, AFullDiskStopsWithOneLineAndKeepsWhatWasStored) {
   // Each generation committed as soon as the writer is free, so that the
   // first commits fit before the disk fills (a group of several of these
   // generations would not, and the test would depend on how fast they come).
-  test::CommandResult full = run_deburr(
-      {"train", "--config", job, "--db", path, "--quiet", "--commit-interval", "0"});
+  test::CommandResult full =
+      run_deburr({"train", "--config", job, "--db", path, "--quiet", "--commit-interval", "0"});
   EXPECT_EQ(full.status, 2);
   EXPECT_EQ(count_lines(full.err), 1) << full.err;
   EXPECT_NE(full.err.find("disk full"), std::string::npos) << full.err;
