@@ -32,10 +32,14 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
   return pass.finish();
 }
 
-void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass& next) {
+void check_lanes(int lanes) {
   if (lanes < 1 || lanes > kMaxLanes) {
     throw std::invalid_argument("lanes must be 1 to " + std::to_string(kMaxLanes));
   }
+}
+
+void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass& next) {
+  check_lanes(lanes);
   std::array<Pass, kMaxLanes> pass;
   std::array<PassTask, kMaxLanes> task;
   std::array<int, kMaxLanes> active;      // the lanes with a pass in flight: active[0 .. in_flight)

@@ -84,6 +84,10 @@ using NextPass = std::function<bool(PassTask&)>;
 // failed, too slow); it is scored and takes the next task at the next control
 // instant, so it idles at most one period, never until the last pass ends.
 // Every result is bit-identical to evaluate() of the same task.
+// Throws std::invalid_argument unless `lanes` is 1..kMaxLanes; evaluate_lanes()
+// checks it, and so can a caller before it starts threads that call it.
+void check_lanes(int lanes);
+
 void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass& next);
 
 }  // namespace deburr

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <string>
 
 #include "core/simulator.hpp"
 
@@ -32,9 +31,7 @@ int resolved_threads(int threads) { return threads > 0 ? threads : omp_get_max_t
 void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
                     long first_individual, long first_task, std::span<EvaluationResult> results,
                     int threads, const std::atomic<bool>* cancel, int lanes) {
-  if (lanes < 1 || lanes > kMaxLanes) {
-    throw std::invalid_argument("lanes must be 1 to " + std::to_string(kMaxLanes));
-  }
+  check_lanes(lanes);  // before the threads: an exception cannot leave them
   const int cases = problem.case_count();
   const long tasks = static_cast<long>(results.size());
   // Handed out one at a time to whichever thread has a lane free: passes
