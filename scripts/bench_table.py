@@ -128,6 +128,31 @@ def race_rows(b):
     return rows
 
 
+def storage_rows(path):
+    """Storage's share of a training run's wall time, from BM_StorageShare.
+
+    Each repetition reports the median of its pairs (the same run with and
+    without storing, back to back); the row is the median repetition, since
+    a slow spell of the machine moves a pair's difference either way, where
+    it only ever adds to a single time.
+    """
+    repetitions = {}
+    for b in json.load(open(path))["benchmarks"]:
+        if b.get("run_type") == "iteration" and b["name"].startswith("BM_StorageShare/"):
+            population = int(b["name"].split("/")[1].split(":")[1])
+            repetitions.setdefault(population, []).append(b)
+    rows = []
+    for population, runs in sorted(repetitions.items()):
+        runs.sort(key=lambda r: r["share_pct"])
+        r = runs[len(runs) // 2]
+        share = r["share_pct"] / 100
+        rows.append((f"storage share of a training run's wall time (population {population})",
+                     f"{share:.1%} (median of {len(runs)}: {r['stored_ms']:.0f} ms against "
+                     f"{r['bare_ms']:.0f} ms; the writer {r['writer_ms']:.1f} ms)", "<= 1%",
+                     share <= 0.01))
+    return rows
+
+
 def rss_rows(path):
     """Peak resident memory of short training runs at growing populations."""
     runs = sorted((json.loads(line) for line in open(path)), key=lambda r: r["population"])
@@ -170,13 +195,7 @@ def main():
                  f"{b['BM_ScorePass/line']['ms'] * 1e3:.2f} / "
                  f"{b['BM_ScorePass/paper']['ms'] * 1e3:.2f}", "", None))
     rows += race_rows(b)
-    for population in (10, 100):
-        bare = b[f"BM_Training/store:0/population:{population}/real_time"]["ms"]
-        stored = b[f"BM_Training/store:1/population:{population}/real_time"]["ms"]
-        share = (stored - bare) / bare
-        rows.append((f"storage share of a training run's wall time (population {population})",
-                     f"{share:.1%} ({stored - bare:+.0f} ms on {bare:.0f} ms)", "<= 1%",
-                     share <= 0.01))
+    rows += storage_rows(args.raw)
     for n in (10, 100, 1000):
         s = b[f"BM_StoreGeneration/{n}"]
         rows.append((f"storing one generation of {n}", f"{s['ms'] * 1e3:.0f} us", "", None))
