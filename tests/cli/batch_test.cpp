@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -53,6 +54,32 @@ class Batch : public test::TempDirTest {
         {"train", "--config", job, "--seed", std::to_string(seed), "--db", path, "--quiet"});
     EXPECT_EQ(r.status, 0) << r.err;
     return test::run_content(path, 1);
+  }
+
+  // Stops the worker `pid` (SIGSTOP) at a moment it holds no write
+  // transaction: one stopped inside a commit keeps SQLite's write lock, and
+  // every other writer of the file waits for it (SQLite's locking; no lease
+  // can take a lock back).
+  void pause_outside_a_write(pid_t pid) const {
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      kill(pid, SIGSTOP);
+      for (int wait = 0; wait < 1000 && process_state(pid) != 'T'; ++wait) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      if (process_state(pid) == 'T' && test::write_lock_free(db())) return;
+      kill(pid, SIGCONT);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    FAIL() << "the worker never stopped outside a write transaction";
+  }
+
+  // The state letter of /proc/PID/stat (R, S, T for stopped, ...).
+  static char process_state(pid_t pid) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const std::size_t end = line.rfind(')');  // the command name may hold spaces
+    return end != std::string::npos && end + 2 < line.size() ? line[end + 2] : '?';
   }
 
   void wait_for(const std::string& query, int at_least) const {
@@ -115,7 +142,7 @@ TEST_F(Batch, AWorkerPausedPastItsLeaseNeverWritesAgain) {
   ASSERT_EQ(run_deburr({"submit", job, "--db", db()}).status, 0);
   test::Background paused = start_worker({});
   wait_for("SELECT count(*) FROM generations", 5);
-  kill(paused.pid, SIGSTOP);
+  pause_outside_a_write(paused.pid);
   test::Background second = start_worker({"--max-jobs", "1"});
   // The second worker holds the job and trains on.
   wait_for("SELECT count(*) FROM jobs WHERE attempts = 2", 1);

@@ -23,6 +23,15 @@ void sql_exec(const std::string& path, const std::string& sql) {
   if (code != SQLITE_OK) throw std::runtime_error(path + ": " + message);
 }
 
+bool write_lock_free(const std::string& path) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
+  const bool free = sqlite3_exec(db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK;
+  if (free) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  return free;
+}
+
 std::vector<std::string> sql_rows(const std::string& path, const std::string& query) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {

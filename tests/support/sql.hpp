@@ -18,6 +18,10 @@ std::string sql_value(const std::string& path, const std::string& query);
 // opened for writing; throws with SQLite's message if it fails.
 void sql_exec(const std::string& path, const std::string& sql);
 
+// Whether a write transaction on the database at `path` can begin now, with
+// no wait: no other connection holds SQLite's write lock.
+bool write_lock_free(const std::string& path);
+
 // The stored content of a run that must not depend on threads, timing or
 // interruptions: its generations, individuals and results, without timings
 // and without the run's id.
