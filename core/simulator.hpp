@@ -73,8 +73,10 @@ struct PassTask {
   EvaluationResult* result = nullptr;
 };
 
-// Fills `task` with the next evaluation to run; false when there is none.
-// Called once per pass, outside the physics loop.
+// Fills `task` with the next evaluation to run; false when there is none
+// (the lane then ends). Called once per pass, outside the physics loop, with
+// the lane's last task in `task`: empty for the lane's first call, else the
+// pass that has just ended, its result written.
 using NextPass = std::function<bool(PassTask&)>;
 
 // Runs every evaluation `next` hands out, `lanes` (1..kMaxLanes) at a time

@@ -51,17 +51,10 @@ int resolved_threads(int threads);
 // (docs/BENCHMARKS.md measures 1 to 8).
 inline constexpr int kLanes = 4;
 
-// Evaluates tasks first_task, first_task + 1, ... (task t is chromosome
-// t / case_count on case t % case_count; chromosomes[0] is chromosome
-// `first_individual`) into results[0], results[1], ... on `threads` OpenMP
-// threads, each stepping `lanes` passes at once and taking the next task
-// whenever a pass ends (passes differ in length). Once `cancel` (if given) is
-// set, no further task starts. The results do not depend on threads or lanes.
-void evaluate_tasks(const Problem& problem, std::span<const Genes> chromosomes,
-                    long first_individual, long first_task, std::span<EvaluationResult> results,
-                    int threads, const std::atomic<bool>* cancel, int lanes = kLanes);
-
-// Evaluates on this machine's cores with OpenMP: evaluate_tasks().
+// Evaluates on this machine's cores with OpenMP: each thread steps `lanes`
+// passes at once (evaluate_lanes()) and a lane takes the next task whenever
+// its pass ends (passes differ in length, so a static split would leave a
+// thread idle). The results do not depend on threads or lanes.
 class ThreadPoolEvaluator : public PopulationEvaluator {
  public:
   // threads = 0: resolved_threads(0). Once `cancel` (if given) is set, no further

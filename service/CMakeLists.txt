@@ -10,6 +10,7 @@ add_library(deburr_service
   batch_scoring.cpp
   batch_worker.cpp
   chunk_messages.cpp
+  chunk_stream.cpp
   cluster.cpp
   evaluator_factory.cpp
   lease_keeper.cpp

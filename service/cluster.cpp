@@ -4,15 +4,19 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "core/input_error.hpp"
 #include "optimizer/job.hpp"
 #include "service/chunk_messages.hpp"
+#include "service/chunk_stream.hpp"
 #include "service/mpi_link.hpp"
 #include "service/stop_signals.hpp"
 
@@ -30,16 +34,6 @@ std::unique_ptr<WorkerJob> build_job(const JobMessage& message) {
   const int threads = resolved_threads(message.threads);
   return std::make_unique<WorkerJob>(
       WorkerJob{make_problem(job_from_json(nlohmann::json::parse(message.job_json))), threads});
-}
-
-ResultChunk evaluate_chunk(const WorkerJob& job, const WorkChunk& chunk,
-                           const std::atomic<bool>& stop) {
-  ResultChunk result{chunk.batch, chunk.first_task, false,
-                     std::vector<EvaluationResult>(static_cast<std::size_t>(chunk.count))};
-  evaluate_tasks(job.problem, chunk.chromosomes, chunk.first_individual, chunk.first_task,
-                 result.results, job.threads, &stop);
-  result.cancelled = stop.load();
-  return result;
 }
 
 }  // namespace
@@ -103,15 +97,16 @@ void Cluster::check_ranks() const {
 }
 
 int Cluster::serve() {
-  StopSignals signals;  // mpirun passes SIGINT on as SIGTERM: cut the chunk at hand short
+  StopSignals signals;  // mpirun passes SIGINT on as SIGTERM: cut the chunks at hand short
   try {
     std::unique_ptr<WorkerJob> job;
     mpi::Inbox inbox(0);
     mpi::PendingSends results;
     mpi::Backoff backoff;
+    std::optional<mpi::Message> held;  // one a stream of chunks took in and left
     for (;;) {
       results.progress();
-      std::optional<mpi::Message> message = inbox.poll();
+      std::optional<mpi::Message> message = held ? std::exchange(held, std::nullopt) : inbox.poll();
       if (!message) {
         backoff.wait();
         continue;
@@ -136,11 +131,10 @@ int Cluster::serve() {
         }
         mpi::send(0, mpi::Tag::job_ready, error);
       } else if (message->tag == mpi::Tag::work && job) {
-        // Not waiting for rank 0 to take the results in: the next chunk is
-        // already here, and rank 0 looks only between two of its own passes.
-        const WorkChunk chunk = unpack_work(message->bytes);
-        results.send(0, mpi::Tag::result,
-                     pack(evaluate_chunk(*job, chunk, StopSignals::stop_requested())));
+        // Every chunk that arrives while lanes are busy joins this one; a
+        // message that is not a chunk ends it and is handled next.
+        held = evaluate_chunks(job->problem, job->threads, unpack_work(message->bytes), inbox,
+                               results, StopSignals::stop_requested());
       } else {
         throw std::runtime_error("a message out of step from rank 0");
       }

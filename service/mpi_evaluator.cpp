@@ -103,8 +103,11 @@ class MpiEvaluator::Exchange {
     bool active = false;
     const bool stopping = e_.cancel_ && e_.cancel_->load();
     if (stopping && !stop_seen_) stop_seen_ = Clock::now();
+    // Three chunks in flight: a worker's lanes run on into the next chunk
+    // waiting (service/chunk_stream.hpp), and with two the next was often
+    // not there yet, rank 0 looking only when one of its own lanes ends.
     for (int r = 1; r < e_.cluster_.size() && !stopping; ++r) {
-      while (in_flight_[r].size() < 2 && hand_out(r)) active = true;
+      while (in_flight_[r].size() < 3 && hand_out(r)) active = true;
     }
     while (std::optional<mpi::Message> message = e_.cluster_.inbox().poll()) {
       take_in(*message);

@@ -1,11 +1,11 @@
 // Evaluation on every rank of the MPI world, behind the population-evaluator
 // interface: rank 0 hands out chunks of tasks on demand (passes differ up to
 // 50x in length, so a static split would idle the ranks that finish first),
-// keeping two chunks in flight per worker, and evaluates single tasks itself
-// on its own threads meanwhile. Its first thread trades messages between two
-// of its own passes: no thread of rank 0 waits for a wake-up while a worker
-// waits for work. Each result is computed by the same deterministic pass
-// wherever it runs, so results do not depend on ranks or threads.
+// keeping three chunks in flight per worker, and evaluates tasks of the same
+// queue itself meanwhile, kLanes passes side by side per thread. Its first
+// thread trades messages whenever one of its lanes takes a task: no thread
+// of rank 0 waits for a wake-up while a worker waits for work. Each result is computed by the same
+// deterministic pass wherever it runs, so results do not depend on ranks or threads.
 #pragma once
 
 #include <atomic>

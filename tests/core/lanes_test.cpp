@@ -120,6 +120,39 @@ TEST_F(Lanes, FewerTasksThanLanesAndNoneAtAll) {
   EXPECT_EQ(asked, 1);
 }
 
+// The MPI workers rely on it: next() is called with the lane's last task,
+// none for the lane's first call, else the pass just ended with its result
+// written, so that a caller can tell when a group of tasks is complete.
+TEST_F(Lanes, EachCallCarriesThePassThatJustEndedWithItsResult) {
+  std::vector<LaneTask> tasks;
+  for (int n = 0; n < kTable1Count; ++n) tasks.push_back(task(0, table1_chromosome(n), n % 3));
+  std::vector<EvaluationResult> single;
+  Workspace ws;
+  for (const LaneTask& t : tasks) single.push_back(evaluate(models[0], t.genes, *t.c, ws));
+  constexpr int kLanesHere = 4;
+  std::vector<EvaluationResult> results(tasks.size());
+  std::vector<int> reported(tasks.size(), 0);
+  std::size_t next = 0;
+  int first_calls = 0;
+  evaluate_lanes(models[0], kLanesHere, ws, [&](PassTask& pass) {
+    if (pass.result == nullptr) {
+      ++first_calls;
+    } else {
+      const std::size_t i = static_cast<std::size_t>(pass.result - results.data());
+      EXPECT_LT(i, next) << "a task not handed out yet";
+      EXPECT_EQ(pass.genes, &tasks[i].genes);
+      EXPECT_TRUE(same_result(*pass.result, single[i])) << "task " << i << " not written yet";
+      ++reported[i];
+    }
+    if (next == tasks.size()) return false;
+    pass = {&tasks[next].genes, tasks[next].c, &results[next]};
+    ++next;
+    return true;
+  });
+  EXPECT_EQ(first_calls, kLanesHere);
+  EXPECT_EQ(reported, std::vector<int>(tasks.size(), 1));
+}
+
 TEST_F(Lanes, ALaneCountOutsideOneToEightIsRefused) {
   Workspace ws;
   auto none = [](PassTask&) { return false; };
