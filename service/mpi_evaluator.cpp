@@ -94,7 +94,8 @@ class MpiEvaluator::Exchange {
         results_(results),
         next_(next),
         tasks_(static_cast<long>(results.size())),
-        in_flight_(evaluator.cluster_.size()) {
+        in_flight_(evaluator.cluster_.size()),
+        held_(evaluator.cluster_.size(), 0) {
     for (int t : e_.threads_) all_threads_ += t;
   }
 
@@ -148,6 +149,12 @@ class MpiEvaluator::Exchange {
     const long left = tasks_ - next_.load();
     const long size =
         e_.threads_[r] * std::clamp(left / (4 * all_threads_), long{kLanes}, 2L * kLanes);
+    // Beyond its first chunk, a worker holds no more than its threads' share
+    // of what is left to do, counting what it holds: with three chunks in
+    // flight a small batch would otherwise go to the workers whole, and the
+    // last chunks would come back long after rank 0's lanes ran dry.
+    const long share = (left + held_all_) * e_.threads_[r] / all_threads_;
+    if (!in_flight_[r].empty() && held_[r] + std::min(size, left) > share) return false;
     const long first = next_.fetch_add(size);
     if (first >= tasks_) return false;
     const long count = std::min(size, tasks_ - first);
@@ -157,6 +164,8 @@ class MpiEvaluator::Exchange {
                                std::vector<Genes>(batch_.begin() + first_individual,
                                                   batch_.begin() + last_individual + 1)}));
     in_flight_[r].push_back({first, count});
+    held_[r] += count;
+    held_all_ += count;
     ++e_.chunks_;
     return true;
   }
@@ -171,6 +180,8 @@ class MpiEvaluator::Exchange {
       out_of_step(r);
     }
     in_flight_[r].pop_front();
+    held_[r] -= expected.count;
+    held_all_ -= expected.count;
     if (chunk.cancelled) {  // incomplete: the batch cannot complete any more
       if (!worker_stopped_) worker_stopped_ = {r, Clock::now()};
       return;
@@ -206,6 +217,8 @@ class MpiEvaluator::Exchange {
   long tasks_;
   long all_threads_ = 0;
   std::vector<std::deque<Chunk>> in_flight_;
+  std::vector<long> held_;  // per worker: the passes of its chunks in flight
+  long held_all_ = 0;       // and of every worker's
   mpi::PendingSends sends_;
   Clock::time_point checked_ = Clock::now();
   std::optional<Clock::time_point> stop_seen_;
