@@ -16,7 +16,12 @@ option(DEBURR_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 
 # Results must be bit-identical on every machine: no FMA contraction, no
 # fast-math, no CPU-specific code generation in the default build.
-add_compile_options(-ffp-contract=off)
+# The libraries are position-independent (the Python module links them), and
+# GCC would then keep every exported function callable through a symbol
+# another library may replace, so it would not inline one into its caller in
+# the same file: the rule inference took 72 ns a control step instead of 41.
+# Nothing here is ever replaced that way; inlining leaves results unchanged.
+add_compile_options(-ffp-contract=off -fno-semantic-interposition)
 set(DEBURR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 # Sanitized builds (scripts/sanitize.sh): "address" is AddressSanitizer with
