@@ -26,11 +26,32 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$raw" "$mpi" "$rss" "$scratch"' EXIT
 build/benchmarks/deburr_benchmarks --benchmark_repetitions=5 --benchmark_min_time=0.2 \
   --benchmark_format=json --benchmark_out="$raw" --benchmark_out_format=json >/dev/null
+# Whether the first two CPUs run alike now: a population-100 generation
+# pinned to each, within 5%. On a shared VM they can be 1.5x apart for
+# minutes, and then a 1-thread run is fast or slow by where it lands while
+# 2 threads always get the slow one: every 2-core comparison is wrong.
+generation_seconds_on() {
+  taskset -c "$1" build/benchmarks/deburr_mpi_benchmark --population 100 --threads 1 |
+    /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin)["seconds"])'
+}
+cpus_alike() {
+  /usr/bin/python3 -c 'import sys; a, b = map(float, sys.argv[1:]); sys.exit(max(a, b) > 1.05 * min(a, b))' \
+    "$(generation_seconds_on 0)" "$(generation_seconds_on 1)"
+}
 # One generation on 1 rank x 1 thread, 1 rank x 2 threads and 2 ranks x 1
 # thread (each the fastest of about 2 s of repetitions), in five rounds
-# taking turns, so that a slow spell of the machine hits every layout alike.
+# taking turns, so that a slow spell of the machine hits every layout alike;
+# a round starts only once the two CPUs run alike (up to 20 tries 10 s apart,
+# then it runs anyway, and the table says how many rounds were disturbed).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+disturbed=0
 for round in 1 2 3 4 5; do
+  tries=0
+  until cpus_alike; do
+    tries=$((tries + 1))
+    if [ "$tries" -ge 20 ]; then disturbed=$((disturbed + 1)); break; fi
+    sleep 10
+  done
   for population in 10 100 1000; do
     for threads in 1 2; do
       build/benchmarks/deburr_mpi_benchmark --population "$population" --threads "$threads" \
@@ -49,7 +70,8 @@ for population in 100 1000 10000; do
           --name rss >/dev/null; } 2>&1 | tail -1)
   echo "{\"population\": $population, \"generations\": 1, \"max_rss_kb\": $kb}" >>"$rss"
 done
-/usr/bin/python3 scripts/bench_table.py "$raw" --mpi "$mpi" --rss "$rss" ${json_out:+--json "$json_out"}
+/usr/bin/python3 scripts/bench_table.py "$raw" --mpi "$mpi" --disturbed-rounds "$disturbed" \
+  --rss "$rss" ${json_out:+--json "$json_out"}
 echo
 echo "MPI scaling model (scripts/scaling_model.py, docs/SCALING.md):"
 /usr/bin/python3 scripts/scaling_model.py "$mpi" --benchmarks "$raw"

@@ -40,16 +40,18 @@ def fastest_layouts(path):
     return runs
 
 
-def mpi_rows(path):
-    """2 ranks x 1 thread against 1 rank x 2 threads on one generation.
+def mpi_rows(path, disturbed_rounds):
+    """1 rank x 2 threads and 2 ranks x 1 thread against 1 x 1 on one generation.
 
-    Both use the same two cores; the difference in wall time per generation
-    is what MPI coordination costs (messages, waiting for rank 0's next look
-    between its passes, the last chunks' tail). Efficiency is against one
-    rank on one thread, as for the threads.
+    The rounds take turns and start only once both CPUs run alike, so these
+    are the 2-thread efficiency's figures for its targets. Both 2-core
+    layouts do the same work; the difference in wall time per generation is
+    what MPI coordination costs (messages, waiting for rank 0's next look,
+    the last chunks' tail).
     """
     runs = fastest_layouts(path)
-    rows = []
+    rows = [("rounds of the 2-core comparison started with the two CPUs unlike "
+             "(after 20 tries)", f"{disturbed_rounds} of 5", "0", disturbed_rounds == 0)]
     for population in sorted({p for p, _, _ in runs}):
         one, threads, ranks = (runs[(population, 1, 1)], runs[(population, 1, 2)],
                                runs[(population, 2, 1)])
@@ -60,6 +62,10 @@ def mpi_rows(path):
         rows.append((f"population {population}: ms per generation, 2 ranks x 1 thread / "
                      f"1 rank x 2 threads", f"{ranks['seconds'] * 1e3:.2f} / "
                      f"{threads['seconds'] * 1e3:.2f}", "", None))
+        target = {100: 0.97, 1000: 0.99}.get(population)
+        rows.append((f"population {population}: 2-thread efficiency (line, 4 lanes)",
+                     f"{e_threads:.1%}", f">= {target:.0%}" if target else "",
+                     e_threads >= target if target else None))
         rows.append((f"population {population}: efficiency, 2 ranks x 1 thread / 2 threads",
                      f"{e_ranks:.1%} / {e_threads:.1%}",
                      "within 2 points" if population >= 1000 else "",
@@ -102,17 +108,14 @@ def race_rows(b):
                          f"lanes:{lanes}/paper:{paper}/real_time"]
             s1, b1, b2 = gen(1, 1), gen(1, batched), gen(2, batched)
             efficiency = b1["ms"] / (2 * b2["ms"])
-            target = {10: None, 100: 0.97, 1000: 0.99}[population]
             rows.append((f"race: {objective}, population {population}: evaluations/s per core, "
                          f"scalar / {batched} lanes",
                          f"{s1['evals_per_s']:.0f} / {b1['evals_per_s']:.0f} "
                          f"({s1['ms'] / b1['ms']:.2f}x)", ">= 2x" if paper == 0 else "",
                          s1["ms"] / b1["ms"] >= 2 if paper == 0 else None))
             rows.append((f"race: {objective}, population {population}: 2-thread efficiency, "
-                         f"{batched} lanes",
-                         f"{efficiency:.1%} ({b2['evals_per_s']:.0f} evaluations/s)",
-                         f">= {target:.0%}" if target and paper == 0 else "",
-                         efficiency >= target if target and paper == 0 else None))
+                         f"{batched} lanes (one pass; the target's figure is the rounds')",
+                         f"{efficiency:.1%} ({b2['evals_per_s']:.0f} evaluations/s)", "", None))
     for population, job in ((10, "the paper's job"), (100, "population-100 job")):
         for paper, objective in ((0, "line"), (1, "paper")):
             for threads in (1, 2):
@@ -173,6 +176,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("raw")
     parser.add_argument("--mpi", help="deburr_mpi_benchmark's output, one JSON object a line")
+    parser.add_argument("--disturbed-rounds", type=int, default=0,
+                        help="rounds of --mpi started while the CPUs ran unlike")
     parser.add_argument("--rss", help="peak memory of training runs, one JSON object a line")
     parser.add_argument("--json")
     args = parser.parse_args()
@@ -212,7 +217,7 @@ def main():
                      f"{1e9 / e['steps_per_s']:.1f} ns/step", "linear: ns/step flat", None))
 
     if args.mpi:
-        rows += mpi_rows(args.mpi)
+        rows += mpi_rows(args.mpi, args.disturbed_rounds)
     if args.rss:
         rows += rss_rows(args.rss)
 
