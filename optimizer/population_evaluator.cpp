@@ -34,7 +34,6 @@ void ThreadPoolEvaluator::evaluate(std::span<const Genes> batch,
     throw std::invalid_argument("results must hold one entry per chromosome and case");
   }
   check_lanes(lanes_);  // before the threads: an exception cannot leave them
-  const int cases = problem_.case_count();
   const long tasks = static_cast<long>(results.size());
   // Handed out one at a time to whichever thread has a lane free.
   std::atomic<long> next_task{0};
@@ -42,7 +41,7 @@ void ThreadPoolEvaluator::evaluate(std::span<const Genes> batch,
     if (cancel_ && cancel_->load(std::memory_order_relaxed)) return false;
     const long task = next_task.fetch_add(1, std::memory_order_relaxed);
     if (task >= tasks) return false;
-    pass = {&batch[task / cases], &problem_.cases[task % cases], &results[task]};
+    pass = problem_.pass_task(batch, 0, task, &results[task]);
     return true;
   };
 #pragma omp parallel num_threads(threads_)

@@ -11,6 +11,7 @@
 #include "core/burr_case.hpp"
 #include "core/evaluation_result.hpp"
 #include "core/model.hpp"
+#include "core/simulator.hpp"
 
 namespace deburr {
 
@@ -30,6 +31,15 @@ struct Problem {
   Aggregation aggregation = Aggregation::mean;
 
   int case_count() const { return static_cast<int>(cases.size()); }
+
+  // Task `task` of a batch for evaluate_lanes(): chromosome task / case_count
+  // on case task % case_count, where chromosomes[0] is chromosome
+  // `first_individual` of the batch, its result written to `result`.
+  PassTask pass_task(std::span<const Genes> chromosomes, long first_individual, long task,
+                     EvaluationResult* result) const {
+    const int n = case_count();
+    return {&chromosomes[task / n - first_individual], &cases[task % n], result};
+  }
 };
 
 class PopulationEvaluator {

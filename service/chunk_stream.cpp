@@ -26,7 +26,6 @@ struct TakenChunk {
 std::optional<mpi::Message> evaluate_chunks(const Problem& problem, int threads, WorkChunk first,
                                             mpi::Inbox& inbox, mpi::PendingSends& results,
                                             const std::atomic<bool>& stop) {
-  const int cases = problem.case_count();
   std::deque<TakenChunk> chunks;  // in the order they came, which is the order rank 0 expects
   std::optional<mpi::Message> other;
   auto take = [&](WorkChunk work) {
@@ -73,8 +72,8 @@ std::optional<mpi::Message> evaluate_chunks(const Problem& problem, int threads,
     for (TakenChunk& chunk : chunks) {
       if (chunk.handed == chunk.work.count) continue;
       const long task = chunk.work.first_task + chunk.handed;
-      pass = {&chunk.work.chromosomes[task / cases - chunk.work.first_individual],
-              &problem.cases[task % cases], &chunk.result.results[chunk.handed]};
+      pass = problem.pass_task(chunk.work.chromosomes, chunk.work.first_individual, task,
+                               &chunk.result.results[chunk.handed]);
       ++chunk.handed;
       return true;
     }

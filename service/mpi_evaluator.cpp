@@ -94,8 +94,7 @@ class MpiEvaluator::Exchange {
         results_(results),
         next_(next),
         tasks_(static_cast<long>(results.size())),
-        in_flight_(evaluator.cluster_.size()),
-        held_(evaluator.cluster_.size(), 0) {
+        in_flight_(evaluator.cluster_.size()) {
     for (int t : e_.threads_) all_threads_ += t;
   }
 
@@ -154,7 +153,9 @@ class MpiEvaluator::Exchange {
     // flight a small batch would otherwise go to the workers whole, and the
     // last chunks would come back long after rank 0's lanes ran dry.
     const long share = (left + held_all_) * e_.threads_[r] / all_threads_;
-    if (!in_flight_[r].empty() && held_[r] + std::min(size, left) > share) return false;
+    long held = 0;
+    for (const Chunk& chunk : in_flight_[r]) held += chunk.count;
+    if (held > 0 && held + std::min(size, left) > share) return false;
     const long first = next_.fetch_add(size);
     if (first >= tasks_) return false;
     const long count = std::min(size, tasks_ - first);
@@ -164,7 +165,6 @@ class MpiEvaluator::Exchange {
                                std::vector<Genes>(batch_.begin() + first_individual,
                                                   batch_.begin() + last_individual + 1)}));
     in_flight_[r].push_back({first, count});
-    held_[r] += count;
     held_all_ += count;
     ++e_.chunks_;
     return true;
@@ -180,7 +180,6 @@ class MpiEvaluator::Exchange {
       out_of_step(r);
     }
     in_flight_[r].pop_front();
-    held_[r] -= expected.count;
     held_all_ -= expected.count;
     if (chunk.cancelled) {  // incomplete: the batch cannot complete any more
       if (!worker_stopped_) worker_stopped_ = {r, Clock::now()};
@@ -217,8 +216,7 @@ class MpiEvaluator::Exchange {
   long tasks_;
   long all_threads_ = 0;
   std::vector<std::deque<Chunk>> in_flight_;
-  std::vector<long> held_;  // per worker: the passes of its chunks in flight
-  long held_all_ = 0;       // and of every worker's
+  long held_all_ = 0;  // the passes of every worker's chunks in flight
   mpi::PendingSends sends_;
   Clock::time_point checked_ = Clock::now();
   std::optional<Clock::time_point> stop_seen_;
@@ -257,7 +255,7 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
         }
         const long task = next.fetch_add(1);
         if (task >= tasks) return false;
-        pass = {&batch[task / cases], &problem_.cases[task % cases], &results[task]};
+        pass = problem_.pass_task(batch, 0, task, &results[task]);
         return true;
       });
       mpi::Backoff backoff;
