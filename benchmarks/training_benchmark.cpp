@@ -20,19 +20,38 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A run's wall time in its parts [s]. Without storing, only `before` (the
+// optimizer and the evaluator made) and `training` are spent.
 struct TrainingRun {
-  double seconds = 0;
+  double before = 0;          // storing, also the new file, its schema and the run's row
+  double training = 0;        // storing, the writer commits beside it
+  double finishing = 0;       // the last group committed
+  double closing = 0;         // the connections closed: the checkpoint
   double writer_seconds = 0;  // the writer thread's time in its commits
+  double total() const { return before + training + finishing + closing; }
 };
 
+double seconds_since(Clock::time_point& mark) {
+  const Clock::time_point now = Clock::now();
+  const double seconds = std::chrono::duration<double>(now - mark).count();
+  mark = now;
+  return seconds;
+}
+
 TrainingRun train_once(const Job& job, const Problem& problem, const TemporaryDatabase* file) {
-  const auto start = Clock::now();
+  Clock::time_point mark = Clock::now();
   std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
   ThreadPoolEvaluator evaluator(problem, 2);
   Trainer trainer(*optimizer, evaluator, problem, job.stop);
   std::atomic<bool> interrupt{false};
   TrainingRun run;
-  if (file) {
+  if (!file) {
+    run.before = seconds_since(mark);
+    trainer.run({}, interrupt);
+    run.training = seconds_since(mark);
+    return run;
+  }
+  {
     Database db(file->path(), Database::Access::write);
     RunStore runs(db);
     const Lease lease = new_lease({});
@@ -40,15 +59,21 @@ TrainingRun train_once(const Job& job, const Problem& problem, const TemporaryDa
         file->path(),
         runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2}, lease),
         lease);
+    run.before = seconds_since(mark);
     GenerationObserver* observers[] = {&recorder};
     trainer.run(observers, interrupt);
+    run.training = seconds_since(mark);
     recorder.finish();
+    run.finishing = seconds_since(mark);
     run.writer_seconds = recorder.store_seconds();
-  } else {
-    trainer.run({}, interrupt);
   }
-  run.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  run.closing = seconds_since(mark);
   return run;
+}
+
+double median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
 }
 
 void BM_StorageShare(benchmark::State& state) {
@@ -57,27 +82,33 @@ void BM_StorageShare(benchmark::State& state) {
   job.stop.max_generations = 1000 / job.es.population;
   const Problem problem = make_problem(job);
   const TemporaryDatabase file("deburr-bench-train.db");
-  std::vector<double> shares;
-  double bare = 0, stored = 0, writer = 0;
+  std::vector<double> shares, bare, stored, before, training, finishing, closing, writer;
   for (auto _ : state) {
     file.remove();
     const bool stored_first = shares.size() % 2 == 1;
     TrainingRun first = train_once(job, problem, stored_first ? &file : nullptr);
     TrainingRun second = train_once(job, problem, stored_first ? nullptr : &file);
     if (stored_first) std::swap(first, second);
-    state.SetIterationTime(first.seconds + second.seconds);
-    shares.push_back((second.seconds - first.seconds) / first.seconds);
-    bare += first.seconds;
-    stored += second.seconds;
-    writer += second.writer_seconds;
+    state.SetIterationTime(first.total() + second.total());
+    shares.push_back((second.total() - first.total()) / first.total());
+    bare.push_back(first.total());
+    stored.push_back(second.total());
+    before.push_back(second.before - first.before);
+    training.push_back(second.training - first.training);
+    finishing.push_back(second.finishing);
+    closing.push_back(second.closing);
+    writer.push_back(second.writer_seconds);
   }
-  // The median pair: one disturbed run moves it least.
-  std::nth_element(shares.begin(), shares.begin() + shares.size() / 2, shares.end());
-  const double n = static_cast<double>(state.iterations());
-  state.counters["share_pct"] = 100 * shares[shares.size() / 2];
-  state.counters["bare_ms"] = 1e3 * bare / n;
-  state.counters["stored_ms"] = 1e3 * stored / n;
-  state.counters["writer_ms"] = 1e3 * writer / n;
+  // Medians: one disturbed run moves them least. The parts are each their
+  // own median, so they need not add up to the whole's.
+  state.counters["share_pct"] = 100 * median(shares);
+  state.counters["bare_ms"] = 1e3 * median(bare);
+  state.counters["stored_ms"] = 1e3 * median(stored);
+  state.counters["before_ms"] = 1e3 * median(before);
+  state.counters["training_ms"] = 1e3 * median(training);
+  state.counters["finishing_ms"] = 1e3 * median(finishing);
+  state.counters["closing_ms"] = 1e3 * median(closing);
+  state.counters["writer_ms"] = 1e3 * median(writer);
 }
 
 BENCHMARK(BM_StorageShare)

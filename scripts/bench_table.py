@@ -151,8 +151,10 @@ def storage_rows(path):
         share = r["share_pct"] / 100
         rows.append((f"storage share of a training run's wall time (population {population})",
                      f"{share:.1%} (median of {len(runs)}: {r['stored_ms']:.0f} ms against "
-                     f"{r['bare_ms']:.0f} ms; the writer {r['writer_ms']:.1f} ms)", "<= 1%",
-                     share <= 0.01))
+                     f"{r['bare_ms']:.0f} ms; more before training {r['before_ms']:.1f}, "
+                     f"in training {r['training_ms']:.1f}, finishing {r['finishing_ms']:.1f}, "
+                     f"closing {r['closing_ms']:.1f} ms; the writer {r['writer_ms']:.1f} ms)",
+                     "<= 1%", share <= 0.01))
     return rows
 
 

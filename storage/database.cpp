@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "storage/fresh_schema.hpp"
 #include "storage/schema.hpp"
 
 namespace deburr {
@@ -247,8 +248,12 @@ void Database::create_or_migrate() {
     // migrated the file since, and then there is less, or nothing, to do.
     const int version = schema_version();
     refuse_unusable(version);
-    for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
-      exec(kMigrations[next - 1]);
+    if (version == 0) {
+      exec(kFreshSchema);  // what the migrations make, in one step
+    } else {
+      for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
+        exec(kMigrations[next - 1]);
+      }
     }
     exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
   });

@@ -3,11 +3,12 @@
 
 From the build's compile_commands.json: every source of a library is
 compiled with the include roots of that library and the ones below it, and no
-other; each root holds one link, to its library's folder. The Python module
-(python/) is a front end beside cli/: it sees core/ to api/ and itself, not
-cli/. From the sources of the front ends, api/, cli/ and python/: no run
-lifecycle (no evaluator, trainer, recorder, run creation or claim), only
-calls into service/.
+other (a program the build runs may see fewer); each root holds one link, to
+its library's folder. The Python module (python/) is a
+front end beside cli/: it sees core/ to api/ and itself, not cli/. From the
+sources of the front ends, api/, cli/ and python/: no run lifecycle (no
+evaluator, trainer, recorder, run creation or claim), only calls into
+service/.
 
 Usage: layers_test.py BUILD_DIR SOURCE_DIR
 """
@@ -21,6 +22,10 @@ LAYERS = ["core", "optimizer", "storage", "service", "api", "cli"]
 # Folders beside the stack, each on a layer of it: they see that layer, those
 # below it and themselves.
 SIDE_LAYERS = {"python": "api"}
+
+# Programs the build runs, in a layer's folder but no part of its library:
+# they may see fewer roots (their own layer's, and none above it).
+BUILD_TOOLS = {"storage/fresh_schema_generator.cpp"}
 
 # The front ends, which must leave the run lifecycle to service/: its headers
 # and names.
@@ -72,7 +77,7 @@ def main():
             continue
         seen = set(re.findall(r"-I\S*include-roots/(\w+)", entry["command"]))
         allowed = allowed_roots(layer)
-        if seen != allowed:
+        if seen != allowed and not (path in BUILD_TOOLS and layer in seen and seen <= allowed):
             problems.append(f"{path} sees the roots {sorted(seen)}, not {sorted(allowed)}")
         checked[layer] += 1
     for layer, count in checked.items():

@@ -50,6 +50,26 @@ TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
 }
 
+// A new file is made in one step (storage/fresh_schema.hpp); a file of an
+// older version is migrated. Both must end with what replaying every
+// migration makes.
+TEST_F(DatabaseFiles, ANewFileAndAMigratedOneHoldTheSchemaTheMigrationsMake) {
+  const std::string replayed = dir + "/replayed.db";
+  std::string all;
+  for (std::string_view migration : kMigrations) all += migration;
+  run_sql(replayed, all);
+  const std::string fresh = dir + "/fresh.db";
+  { Database db(fresh, Database::Access::write); }
+  const std::string v1 = dir + "/v1.db";
+  run_sql(v1, std::string(kMigrations[0]) + "PRAGMA user_version = 1;");
+  { Database db(v1, Database::Access::write); }
+  const std::string schema = "SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY name";
+  const std::vector<std::string> expected = test::sql_rows(replayed, schema);
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(test::sql_rows(fresh, schema), expected);
+  EXPECT_EQ(test::sql_rows(v1, schema), expected);
+}
+
 TEST_F(DatabaseFiles, AnEmptyFileIsInitialised) {
   const std::string path = dir + "/empty.db";
   test::write_file(path, "");
