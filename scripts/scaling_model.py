@@ -12,7 +12,8 @@ generation of P evaluations on R ranks of one thread each:
            messages between its own passes (measured on 2 ranks, the largest
            population), which does not shrink with more ranks
   chunks   how many chunks the guided hand-out makes: a quarter of what is
-           left over all threads, 1 to 8 passes per thread
+           left over all threads, 4 to 8 passes per thread (one to two
+           passes per lane)
   c_tail   the rest of what 2 ranks x 1 thread take over 1 rank x 2 threads
            (the last chunks, a result waiting for rank 0's next look), per
            generation: the least over the populations from 100 up, since it
@@ -30,12 +31,14 @@ import math
 
 from bench_table import fastest, fastest_layouts
 
+LANES = 4  # kLanes (core/simulator.hpp): passes side by side on each thread
+
 
 def chunks(ranks, population):
     """Chunks the guided hand-out makes for ranks - 1 workers of one thread."""
     left, count = population, 0
     while left > 0:
-        left -= min(left, max(1, min(8, left // (4 * ranks))))
+        left -= min(left, max(LANES, min(2 * LANES, left // (4 * ranks))))
         count += 1
     return count * (ranks - 1) / ranks  # rank 0's own share is single passes
 

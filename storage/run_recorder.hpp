@@ -10,7 +10,7 @@
 // committed after it. docs/SCHEMA.md: what a kill can lose.
 //
 // The writer has a connection of its own, on which SQLite leaves out its
-// per-row checks of foreign keys and of the fail_reason CHECK (a third of a
+// per-row checks of foreign keys and of the fail_reason CHECK (a quarter of a
 // row's cost): it inserts only rows this program made, every parent before
 // its children in the same transaction, after checking that the run exists
 // and is held (the lease check).
