@@ -1,5 +1,8 @@
 // The schema of a deburr results file, one entry per version: migration N
 // takes a file from version N - 1 to N. docs/SCHEMA.md describes every column.
+// A new file gets what they make in one step (fresh_schema.hpp), so a
+// migration may change the schema and existing rows, but rows it inserts
+// would never reach a new file: the build refuses them.
 #pragma once
 
 #include <array>
