@@ -4,8 +4,9 @@
 // keeping three chunks in flight per worker, and evaluates tasks of the same
 // queue itself meanwhile, kLanes passes side by side per thread. Its first
 // thread trades messages whenever one of its lanes takes a task: no thread
-// of rank 0 waits for a wake-up while a worker waits for work. Each result is computed by the same
-// deterministic pass wherever it runs, so results do not depend on ranks or threads.
+// of rank 0 waits for a wake-up while a worker waits for work. Each result
+// is computed by the same deterministic pass wherever it runs, so results
+// do not depend on ranks or threads.
 #pragma once
 
 #include <atomic>
