@@ -281,7 +281,10 @@ std::string storage_heavy_job(const std::string& dir, int generations) {
 }
 
 TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
-  const std::string job = storage_heavy_job(dir, 4);
+  // Long enough (about 0.4 s of training) that a later attempt's kill still
+  // lands in the run; one that comes after its end has nothing to resume.
+  const std::string job = storage_heavy_job(dir, 12);
+  int killed_in_the_run = 0;
   ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("reference.db"), "--quiet"}).status,
             0);
   const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
@@ -306,10 +309,14 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
     test::wait_deburr(process);
     wait_out_short_lease();
     EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
-    test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
-    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    if (test::sql_value(path, "SELECT status FROM runs") != "finished") {
+      ++killed_in_the_run;
+      test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+      ASSERT_EQ(resumed.status, 0) << resumed.err;
+    }
     EXPECT_EQ(test::run_content(path, 1), reference) << "attempt " << attempt;
   }
+  EXPECT_GT(killed_in_the_run, 0);
 }
 
 // SIGTERM and SIGINT commit every generation evaluated before them. With a
