@@ -239,10 +239,18 @@ void Database::create_or_migrate() {
   const int found = schema_version();
   if (found == deburr::kSchemaVersion) return;
   // A new file is put in WAL mode before its schema is written, so that the
-  // schema commits to the log like every later write, without the rollback
-  // journal's three syncs, and no file ever holds the schema in another mode.
-  // (Another application's file, with tables, is refused below unchanged.)
-  if (found == 0 && table_count() == 0) use_wal();
+  // schema commits to the log like every later write and no file ever holds
+  // the schema in another mode. (Another application's file, with tables, is
+  // refused below unchanged.) Until the schema is in, nothing is synced (the
+  // switch would take three syncs, the log's first commit two, 1.2 ms of a
+  // new file's 4.0): a power cut before they reach the disk loses a file that
+  // held nothing, and the first checkpoint syncs the log, and the folder that
+  // holds it, before it writes into the file.
+  const bool empty = found == 0 && table_count() == 0;
+  if (empty) {
+    exec("PRAGMA synchronous = OFF");
+    use_wal();
+  }
   transaction([&] {
     // Read under the write lock: another process may have created or
     // migrated the file since, and then there is less, or nothing, to do.
@@ -257,6 +265,7 @@ void Database::create_or_migrate() {
     }
     exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
   });
+  if (empty) exec("PRAGMA synchronous = NORMAL");
 }
 
 void Database::use_wal() {

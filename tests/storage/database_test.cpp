@@ -50,6 +50,18 @@ TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
 }
 
+// A new file's schema is written without syncs; what follows it on the same
+// connection, the runs, must be synced as in any other file (NORMAL is 1).
+TEST_F(DatabaseFiles, ANewFilesConnectionSyncsAfterItsSchema) {
+  const std::string path = dir + "/new.db";
+  for (int opening = 0; opening < 2; ++opening) {  // new, then existing
+    Database db(path, Database::Access::write);
+    Statement synchronous = db.prepare("PRAGMA synchronous");
+    ASSERT_TRUE(synchronous.step());
+    EXPECT_EQ(synchronous.column_int(0), 1) << "opening " << opening;
+  }
+}
+
 // A new file is made in one step (storage/fresh_schema.hpp); a file of an
 // older version is migrated. Both must end with what replaying every
 // migration makes.
