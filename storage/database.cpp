@@ -238,34 +238,47 @@ void Database::refuse_damaged() {
 void Database::create_or_migrate() {
   const int found = schema_version();
   if (found == deburr::kSchemaVersion) return;
-  // A new file is put in WAL mode before its schema is written, so that the
-  // schema commits to the log like every later write and no file ever holds
-  // the schema in another mode. (Another application's file, with tables, is
-  // refused below unchanged.) Until the schema is in, nothing is synced (the
-  // switch would take three syncs, the log's first commit two, 1.2 ms of a
-  // new file's 4.0): a power cut before they reach the disk loses a file that
-  // held nothing, and the first checkpoint syncs the log, and the folder that
-  // holds it, before it writes into the file.
-  const bool empty = found == 0 && table_count() == 0;
-  if (empty) {
-    exec("PRAGMA synchronous = OFF");
-    use_wal();
-  }
+  // (Another application's file, with tables, is refused below unchanged.)
+  if (found == 0 && table_count() == 0 && create_unsynced()) return;
   transaction([&] {
     // Read under the write lock: another process may have created or
     // migrated the file since, and then there is less, or nothing, to do.
     const int version = schema_version();
     refuse_unusable(version);
-    if (version == 0) {
-      exec(kFreshSchema);  // what the migrations make, in one step
-    } else {
-      for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
-        exec(kMigrations[next - 1]);
-      }
+    if (version == deburr::kSchemaVersion) return;
+    for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
+      exec(kMigrations[next - 1]);
     }
     exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
   });
-  if (empty) exec("PRAGMA synchronous = NORMAL");
+}
+
+bool Database::create_unsynced() {
+  // A new file is put in WAL mode before its schema is written, so that the
+  // schema commits to the log like every later write and no file ever holds
+  // the schema in another mode. Neither is synced (the switch would take
+  // three syncs, the log's first commit two: 1.2 ms of a new file's 4.0):
+  // SQLite's first checkpoint syncs the log, and the folder that holds it,
+  // before it writes into the file, and a power cut before then can lose
+  // the file, as it can lose a file's last commits (docs/SCHEMA.md). The
+  // setting can change only outside a transaction, so it is NORMAL again
+  // however this ends, and nothing is written under it into a file that
+  // another process has made meanwhile: its log may hold commits already.
+  struct SyncedAgain {
+    sqlite3* db;
+    ~SyncedAgain() { sqlite3_exec(db, "PRAGMA synchronous = NORMAL", nullptr, nullptr, nullptr); }
+  };
+  exec("PRAGMA synchronous = OFF");
+  const SyncedAgain synced_again{db_};
+  use_wal();
+  bool created = false;
+  transaction([&] {
+    if (schema_version() != 0 || table_count() != 0) return;  // made meanwhile
+    exec(kFreshSchema);  // what the migrations make, in one step
+    exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
+    created = true;
+  });
+  return created;
 }
 
 void Database::use_wal() {

@@ -105,6 +105,9 @@ class Database {
   // Throws for a file whose pages fail SQLite's quick_check.
   void refuse_damaged();
   void create_or_migrate();
+  // Gives a new, empty file its schema without syncs; false (and nothing
+  // written) if another process made the file meanwhile.
+  bool create_unsynced();
   // Throws for a schema newer than this program's, or another application's file.
   void refuse_unusable(int version);
   // Puts a new, empty file in WAL mode.

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "storage/run_store.hpp"
@@ -38,6 +39,69 @@ std::string storage_error(F f) {
 }
 
 class DatabaseFiles : public test::TempDirTest {};
+
+// While it lives, the default VFS is a copy of SQLite's whose files each get
+// a copy of their methods with xSync logged: which kind of file SQLite
+// syncs, in order (the folder's sync is part of a file's first).
+class SyncLog {
+ public:
+  SyncLog() : base_(sqlite3_vfs_find(nullptr)), vfs_(*base_) {
+    vfs_.zName = "deburr-test-sync-log";
+    vfs_.xOpen = &SyncLog::open;
+    current_ = this;
+    sqlite3_vfs_register(&vfs_, 1);
+  }
+  ~SyncLog() {
+    sqlite3_vfs_register(base_, 1);
+    sqlite3_vfs_unregister(&vfs_);
+    current_ = nullptr;
+  }
+  SyncLog(const SyncLog&) = delete;
+  SyncLog& operator=(const SyncLog&) = delete;
+
+  std::vector<std::string> synced;  // "file", "log" or "journal"
+
+ private:
+  static int open(sqlite3_vfs*, const char* name, sqlite3_file* file, int flags, int* out) {
+    SyncLog& log = *current_;
+    const int code = log.base_->xOpen(log.base_, name, file, flags, out);
+    if (code != SQLITE_OK || file->pMethods == nullptr) return code;
+    log.kind_[file] = (flags & SQLITE_OPEN_MAIN_DB) ? "file"
+                      : (flags & SQLITE_OPEN_WAL)   ? "log"
+                                                    : "journal";
+    log.base_methods_[file] = file->pMethods;
+    auto [copy, added] = log.methods_.try_emplace(file->pMethods, *file->pMethods);
+    if (added) copy->second.xSync = &SyncLog::sync;
+    file->pMethods = &copy->second;
+    return code;
+  }
+  static int sync(sqlite3_file* file, int flags) {
+    SyncLog& log = *current_;
+    log.synced.push_back(log.kind_.at(file));
+    return log.base_methods_.at(file)->xSync(file, flags);
+  }
+
+  static inline SyncLog* current_ = nullptr;
+  sqlite3_vfs* base_;
+  sqlite3_vfs vfs_;
+  std::map<const sqlite3_io_methods*, sqlite3_io_methods> methods_;
+  std::map<const sqlite3_file*, std::string> kind_;
+  std::map<const sqlite3_file*, const sqlite3_io_methods*> base_methods_;
+};
+
+// A new file is switched to WAL and given its schema without a sync; its
+// first checkpoint, at the close, syncs the log before it writes into the
+// file, and then the file.
+TEST_F(DatabaseFiles, ANewFileIsMadeWithoutSyncsAndItsCheckpointSyncsTheLogFirst) {
+  SyncLog log;
+  const std::string path = dir + "/new.db";
+  {
+    Database db(path, Database::Access::write);
+    EXPECT_EQ(log.synced, std::vector<std::string>{});
+  }
+  EXPECT_EQ(log.synced, (std::vector<std::string>{"log", "file"}));
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
+}
 
 TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
   const std::string path = dir + "/new.db";
