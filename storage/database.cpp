@@ -262,10 +262,12 @@ bool Database::create_unsynced() {
   // before it writes into the file, and a power cut before then can lose
   // the file, as it can lose a file's last commits (docs/SCHEMA.md). The
   // setting can change only outside a transaction, so it is NORMAL again
-  // however this ends, and nothing is written under it into a file that
-  // another process has made meanwhile: its log may hold commits already.
+  // however this ends, and a file that another process made meanwhile gets
+  // no more than the switch under it (nothing, if that process was deburr):
+  // its log may hold commits already.
   struct SyncedAgain {
     sqlite3* db;
+    // Fails only inside a transaction, and transaction() has ended its own.
     ~SyncedAgain() { sqlite3_exec(db, "PRAGMA synchronous = NORMAL", nullptr, nullptr, nullptr); }
   };
   exec("PRAGMA synchronous = OFF");

@@ -105,7 +105,7 @@ class Database {
   // Throws for a file whose pages fail SQLite's quick_check.
   void refuse_damaged();
   void create_or_migrate();
-  // Gives a new, empty file its schema without syncs; false (and nothing
+  // Gives a new, empty file its schema without syncs; false (and no schema
   // written) if another process made the file meanwhile.
   bool create_unsynced();
   // Throws for a schema newer than this program's, or another application's file.
