@@ -31,7 +31,8 @@ struct TrainingRun {
   double total() const { return before + training + finishing + closing; }
 };
 
-double seconds_since(Clock::time_point& mark) {
+// The seconds since `mark`, which moves on to now: one lap of a stopwatch.
+double lap(Clock::time_point& mark) {
   const Clock::time_point now = Clock::now();
   const double seconds = std::chrono::duration<double>(now - mark).count();
   mark = now;
@@ -46,9 +47,9 @@ TrainingRun train_once(const Job& job, const Problem& problem, const TemporaryDa
   std::atomic<bool> interrupt{false};
   TrainingRun run;
   if (!file) {
-    run.before = seconds_since(mark);
+    run.before = lap(mark);
     trainer.run({}, interrupt);
-    run.training = seconds_since(mark);
+    run.training = lap(mark);
     return run;
   }
   {
@@ -59,15 +60,15 @@ TrainingRun train_once(const Job& job, const Problem& problem, const TemporaryDa
         file->path(),
         runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2}, lease),
         lease);
-    run.before = seconds_since(mark);
+    run.before = lap(mark);
     GenerationObserver* observers[] = {&recorder};
     trainer.run(observers, interrupt);
-    run.training = seconds_since(mark);
+    run.training = lap(mark);
     recorder.finish();
-    run.finishing = seconds_since(mark);
+    run.finishing = lap(mark);
     run.writer_seconds = recorder.store_seconds();
   }
-  run.closing = seconds_since(mark);
+  run.closing = lap(mark);
   return run;
 }
 

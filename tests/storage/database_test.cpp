@@ -66,10 +66,10 @@ class SyncLog {
     SyncLog& log = *current_;
     const int code = log.base_->xOpen(log.base_, name, file, flags, out);
     if (code != SQLITE_OK || file->pMethods == nullptr) return code;
-    log.kind_[file] = (flags & SQLITE_OPEN_MAIN_DB) ? "file"
-                      : (flags & SQLITE_OPEN_WAL)   ? "log"
-                                                    : "journal";
-    log.base_methods_[file] = file->pMethods;
+    const char* kind = (flags & SQLITE_OPEN_MAIN_DB) ? "file"
+                       : (flags & SQLITE_OPEN_WAL)   ? "log"
+                                                     : "journal";
+    log.opened_[file] = {kind, file->pMethods};
     auto [copy, added] = log.methods_.try_emplace(file->pMethods, *file->pMethods);
     if (added) copy->second.xSync = &SyncLog::sync;
     file->pMethods = &copy->second;
@@ -77,16 +77,20 @@ class SyncLog {
   }
   static int sync(sqlite3_file* file, int flags) {
     SyncLog& log = *current_;
-    log.synced.push_back(log.kind_.at(file));
-    return log.base_methods_.at(file)->xSync(file, flags);
+    const Opened& opened = log.opened_.at(file);
+    log.synced.push_back(opened.kind);
+    return opened.base_methods->xSync(file, flags);
   }
 
+  struct Opened {
+    std::string kind;
+    const sqlite3_io_methods* base_methods;  // SQLite's own, which the copy forwards to
+  };
   static inline SyncLog* current_ = nullptr;
   sqlite3_vfs* base_;
   sqlite3_vfs vfs_;
-  std::map<const sqlite3_io_methods*, sqlite3_io_methods> methods_;
-  std::map<const sqlite3_file*, std::string> kind_;
-  std::map<const sqlite3_file*, const sqlite3_io_methods*> base_methods_;
+  std::map<const sqlite3_io_methods*, sqlite3_io_methods> methods_;  // SQLite's → the copy
+  std::map<const sqlite3_file*, Opened> opened_;
 };
 
 // A new file is switched to WAL and given its schema without a sync; its
