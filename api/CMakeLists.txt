@@ -25,6 +25,7 @@ add_custom_command(
 
 add_library(deburr_api
   access_token.cpp
+  guarded_server.cpp
   http_api.cpp
   result_views.cpp
   rule_engine.cpp

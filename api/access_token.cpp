@@ -2,12 +2,14 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
-#include <random>
 
 #include "core/input_error.hpp"
 
@@ -15,11 +17,35 @@ namespace deburr {
 
 namespace {
 
+constexpr std::size_t kTokenBytes = 32;
+
+// kTokenBytes from the kernel's random source, in hex.
 std::string random_token() {
-  std::random_device entropy;
+  unsigned char bytes[kTokenBytes];
+  for (std::size_t got = 0; got < sizeof bytes;) {
+    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0 && errno != EINTR) {
+      throw InputError(
+          fmt::format("no random bytes for a new API token: {}", std::strerror(errno)));
+    }
+    if (n > 0) got += static_cast<std::size_t>(n);
+  }
   std::string token;
-  for (int i = 0; i < 8; ++i) token += fmt::format("{:08x}", entropy());
+  for (const unsigned char byte : bytes) token += fmt::format("{:02x}", byte);
   return token;
+}
+
+// Refuses a token too short or not hex to be what random_token() makes: a
+// word someone typed can be guessed.
+void refuse_weak(const std::string& token, const std::string& path) {
+  const bool hex = std::all_of(token.begin(), token.end(),
+                               [](unsigned char c) { return std::isxdigit(c) != 0; });
+  if (!hex || token.size() < 2 * kTokenBytes) {
+    throw InputError(fmt::format(
+        "the token file '{}' holds no strong token (it needs at least {} hex digits, {} random "
+        "bytes, e.g. from 'openssl rand -hex {}'): replace it, or remove it to have one made",
+        path, 2 * kTokenBytes, kTokenBytes, kTokenBytes));
+  }
 }
 
 // Writes a new token to `path`, which must not exist yet: written whole to a
@@ -84,10 +110,7 @@ AccessToken load_or_create_token(const std::string& path) {
   while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) {
     token.pop_back();
   }
-  if (token.empty()) {
-    throw InputError(
-        fmt::format("the token file '{}' is empty: remove it to have a new token made", path));
-  }
+  refuse_weak(token, path);
   return {token, false};
 }
 

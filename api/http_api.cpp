@@ -16,8 +16,9 @@
 #include "service/rule_analysis.hpp"
 #include "service/run_lookup.hpp"
 
-// Last: it includes <resolv.h>, whose macro _res breaks Eigen's headers.
-#include <httplib.h>
+// Last: it includes httplib.h, and so <resolv.h>, whose macro _res breaks
+// Eigen's headers.
+#include "api/guarded_server.hpp"
 
 namespace deburr {
 
@@ -86,53 +87,140 @@ std::string content_type_of(std::string_view path) {
   return "application/octet-stream";
 }
 
+std::string no_such_endpoint(const httplib::Request& req) {
+  return fmt::format("there is no {} {}: docs/SERVICE.md lists the endpoints", req.method,
+                     req.path);
+}
+
 // The one sentence of an error response that httplib made, not a handler.
-std::string error_sentence(const httplib::Request& req, const httplib::Response& res,
-                           std::size_t max_body) {
+std::string error_sentence(const httplib::Request& req, const httplib::Response& res) {
   switch (res.status) {
     case 404:
-      return fmt::format("there is no {} {}: docs/SERVICE.md lists the endpoints", req.method,
-                         req.path);
-    case 413:
-      return fmt::format("the body is larger than the server takes ({} bytes)", max_body);
+      return no_such_endpoint(req);
     case 400:
-      return "the request is not well-formed HTTP (a POST needs a Content-Length header, "
-             "even for no body: with curl, -d '')";
+      return "the request is not well-formed HTTP";
     default:
       return fmt::format("the request failed with status {}", res.status);
   }
+}
+
+// `body` (no arguments) for a handler: HttpError answers with its status, a
+// storage problem (the database's, not the request's) with 500, both as JSON.
+template <typename Body>
+void answer(httplib::Response& res, Body body) {
+  try {
+    body();
+  } catch (const HttpError& e) {
+    send_error(res, e.status, e.message);
+  } catch (const std::exception& e) {
+    send_error(res, 500, e.what());
+  }
+}
+
+// A request body's length as its Content-Length header states it; none for
+// no such header. 400 for one that is not a number.
+std::optional<std::uint64_t> stated_length(const httplib::Request& req) {
+  if (!req.has_header("Content-Length")) return std::nullopt;
+  const std::string text = req.get_header_value("Content-Length");
+  std::uint64_t length = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), length);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+    throw HttpError{400, fmt::format("the Content-Length '{}' is not a number of bytes", text)};
+  }
+  return length;
 }
 
 }  // namespace
 
 struct HttpApi::Routes {
   ApiSettings settings;
-  httplib::Server server;
+  GuardedServer server;
 
-  explicit Routes(ApiSettings s) : settings(std::move(s)) {
-    server.set_payload_max_length(settings.max_body_bytes);
-    server.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (res.body.empty())
-        send_error(res, res.status, error_sentence(req, res, settings.max_body_bytes));
+  explicit Routes(ApiSettings s) : settings(std::move(s)), server(settings.connections) {
+    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+      if (res.body.empty()) send_error(res, res.status, error_sentence(req, res));
+    });
+    // Every request that may carry a body is judged on its head, before
+    // any of the body is read: at "Expect: 100-continue" when the client
+    // waits for it, and before routing in any case.
+    server.set_expect_100_continue_handler(
+        [this](const httplib::Request& req, httplib::Response& res) {
+          answer(res, [&] { check_head(req, res); });
+          return res.status == -1 ? 100 : res.status;
+        });
+    server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      answer(res, [&] { check_head(req, res); });
+      return res.status == -1 ? httplib::Server::HandlerResponse::Unhandled
+                              : httplib::Server::HandlerResponse::Handled;
     });
     mount_reads();
     mount_writes();
     mount_dashboard();
   }
 
-  // `body` as a handler: HttpError answers with its status, a storage
-  // problem (the database's, not the request's) with 500, both as JSON.
+  // `body` as a handler (see answer()).
   template <typename Body>
-  httplib::Server::Handler handler(Body body) {
+  static httplib::Server::Handler handler(Body body) {
     return [body](const httplib::Request& req, httplib::Response& res) {
-      try {
-        body(req, res);
-      } catch (const HttpError& e) {
-        send_error(res, e.status, e.message);
-      } catch (const std::exception& e) {
-        send_error(res, 500, e.what());
-      }
+      answer(res, [&] { body(req, res); });
     };
+  }
+
+  // `body` as a handler of a request with a body, which `body` reads
+  // through the reader (see read_body()) or leaves unread.
+  template <typename Body>
+  static httplib::Server::HandlerWithContentReader reading_handler(Body body) {
+    return [body](const httplib::Request& req, httplib::Response& res,
+                  const httplib::ContentReader& reader) {
+      answer(res, [&] { body(req, res, reader); });
+    };
+  }
+
+  // Refuses, from its head alone, a request whose body is not to be read:
+  // GET and HEAD are reads and read no body; anything else is a write,
+  // which needs the token, a stated length (Content-Length, or a chunked
+  // body) and no more than the largest body taken.
+  void check_head(const httplib::Request& req, httplib::Response& res) const {
+    if (req.method == "GET" || req.method == "HEAD") return;
+    if (req.method != "POST") {
+      throw HttpError{405, fmt::format("there is no {} {}: the API takes GET and POST only",
+                                       req.method, req.path)};
+    }
+    authorize(req, res);
+    const std::string coding = req.get_header_value("Transfer-Encoding");
+    if (!coding.empty() && coding != "chunked") {
+      throw HttpError{400, fmt::format("the Transfer-Encoding '{}' is not taken: send the body "
+                                       "as it is, or chunked",
+                                       coding)};
+    }
+    const std::optional<std::uint64_t> length = stated_length(req);
+    if (coding.empty() && !length) {
+      throw HttpError{411,
+                      "a POST needs a Content-Length header, even for no body "
+                      "(with curl: -d '')"};
+    }
+    if (length && *length > settings.max_body_bytes) throw body_too_large();
+  }
+
+  HttpError body_too_large() const {
+    return {413, fmt::format("the body is larger than the server takes ({} bytes; serve "
+                             "--max-body sets it)",
+                             settings.max_body_bytes)};
+  }
+
+  // The body of a request check_head() let through, counted as it arrives,
+  // chunked or not: 413 once it passes the largest body taken.
+  std::string read_body(const httplib::ContentReader& reader) const {
+    std::string body;
+    bool too_large = false;
+    const bool whole = reader([&](const char* data, std::size_t size) {
+      too_large = body.size() + size > settings.max_body_bytes;
+      if (!too_large) body.append(data, size);
+      return !too_large;
+    });
+    if (too_large) throw body_too_large();
+    if (!whole) throw HttpError{400, "the body was cut off, or its chunks are not well-formed"};
+    return body;
   }
 
   // Refuses a write without the right bearer token.
@@ -245,38 +333,46 @@ struct HttpApi::Routes {
   }
 
   void mount_writes() {
-    server.Post("/api/jobs", handler([this](const httplib::Request& req, httplib::Response& res) {
-                  authorize(req, res);
-                  if (req.body.empty()) {
-                    throw HttpError{400, "the body is empty: send a job file (TOML)"};
-                  }
-                  SubmitOverrides overrides;
-                  if (req.has_param("name")) overrides.name = req.get_param_value("name");
-                  if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
-                  overrides.priority =
-                      static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
-                  const std::vector<std::int64_t> ids = or_refuse(400, [&] {
-                    return submit_jobs(settings.db_path,
-                                       job_requests(req.body, "the job file", {}, overrides,
-                                                    ProfileFiles::refused));
-                  });
-                  nlohmann::json jobs = nlohmann::json::array();
-                  for (const JobInfo& job : list_jobs(settings.db_path)) {
-                    if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
-                      jobs.push_back(job_json(job));
-                    }
-                  }
-                  send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
-                }));
+    server.Post(
+        "/api/jobs", reading_handler([this](const httplib::Request& req, httplib::Response& res,
+                                            const httplib::ContentReader& reader) {
+          const std::string body = read_body(reader);
+          if (body.empty()) {
+            throw HttpError{400, "the body is empty: send a job file (TOML)"};
+          }
+          SubmitOverrides overrides;
+          if (req.has_param("name")) overrides.name = req.get_param_value("name");
+          if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
+          overrides.priority =
+              static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
+          const std::vector<std::int64_t> ids = or_refuse(400, [&] {
+            return submit_jobs(settings.db_path, job_requests(body, "the job file", {}, overrides,
+                                                              ProfileFiles::refused));
+          });
+          nlohmann::json jobs = nlohmann::json::array();
+          for (const JobInfo& job : list_jobs(settings.db_path)) {
+            if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
+              jobs.push_back(job_json(job));
+            }
+          }
+          send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
+        }));
+    // A cancellation's body, if any, means nothing and is not read.
     server.Post(R"(/api/jobs/([^/]+)/cancel)",
-                handler([this](const httplib::Request& req, httplib::Response& res) {
-                  authorize(req, res);
+                reading_handler([this](const httplib::Request& req, httplib::Response& res,
+                                       const httplib::ContentReader&) {
                   const JobInfo job = job_named(settings.db_path, req.matches[1]);
                   const bool at_once =
                       or_refuse(409, [&] { return cancel_job(settings.db_path, job.id); });
                   send_json(res, {{"job", job.id},
                                   {"cancelled", at_once},
                                   {"state", find_job(settings.db_path, job.id).state}});
+                }));
+    // Any other POST: refused before its body is read (httplib would read
+    // it whole to answer 404).
+    server.Post(".*", reading_handler([](const httplib::Request& req, httplib::Response& res,
+                                         const httplib::ContentReader&) {
+                  send_error(res, 404, no_such_endpoint(req));
                 }));
   }
 
@@ -339,8 +435,7 @@ HttpApi::HttpApi(ApiSettings settings) : routes_(std::make_unique<Routes>(std::m
 HttpApi::~HttpApi() = default;
 
 int HttpApi::bind(const std::string& host, int port) {
-  const int bound = port == 0 ? routes_->server.bind_to_any_port(host.c_str())
-                              : (routes_->server.bind_to_port(host.c_str(), port) ? port : -1);
+  const int bound = routes_->server.bind(host, port);
   if (bound < 0) {
     throw InputError(fmt::format(
         "cannot listen on {}:{}: the address is not this machine's, or the port is taken", host,
@@ -348,6 +443,8 @@ int HttpApi::bind(const std::string& host, int port) {
   }
   return bound;
 }
+
+void HttpApi::take_writes_with(const std::string& token) { routes_->settings.token = token; }
 
 void HttpApi::serve() { routes_->server.listen_after_bind(); }
 

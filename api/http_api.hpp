@@ -8,14 +8,18 @@
 #include <optional>
 #include <string>
 
+#include "api/connection_limits.hpp"
+
 namespace deburr {
 
 struct ApiSettings {
   std::string db_path;
-  // The write endpoints' bearer token; none: they are refused (403).
+  // The write endpoints' bearer token; none: they are refused (403). Also
+  // set by HttpApi::take_writes_with().
   std::optional<std::string> token;
   std::string token_file;  // where the token is, for the error that asks for it
   std::size_t max_body_bytes = 1 << 20;
+  ConnectionLimits connections;
   // Where Debian's libjs-dygraphs installed the charting library.
   std::string dygraphs_dir = "/usr/share/javascript/dygraphs";
 };
@@ -30,6 +34,10 @@ class HttpApi {
   // Binds to `host` and `port` (0: any free port); returns the port.
   // InputError when the address cannot be bound.
   int bind(const std::string& host, int port);
+
+  // From now on, writes need `token` as their bearer token (before serve();
+  // without it, writes are refused with 403).
+  void take_writes_with(const std::string& token);
 
   // Serves requests, each on a thread of a pool, until stop().
   void serve();

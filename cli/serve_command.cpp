@@ -5,6 +5,7 @@
 #include <atomic>
 #include <charconv>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -27,6 +28,7 @@ struct ServeOptions {
   std::string token_file;  // default: beside the database
   bool no_token = false;
   std::size_t max_body = 1 << 20;
+  ConnectionLimits connections;
 };
 
 struct ListenAddress {
@@ -68,6 +70,12 @@ std::string url_host(const std::string& host) {
   return host.find(':') == std::string::npos ? host : "[" + host + "]";
 }
 
+// The API token the server takes writes with, or none under --no-token.
+std::optional<AccessToken> token_of(const ServeOptions& o, const std::string& token_file) {
+  if (o.no_token) return std::nullopt;
+  return load_or_create_token(token_file);
+}
+
 int run_serve(const ServeOptions& o) {
   const ListenAddress address = parse_listen(o.listen);
   if (o.no_token && !is_loopback(address.host)) {
@@ -76,18 +84,30 @@ int run_serve(const ServeOptions& o) {
         "or drop --no-token (writes then need the token)",
         address.host));
   }
-  { Database db(o.db, Database::Access::write); }  // created or migrated before any request
+  o.connections.validate();
+  // Each step that can fail comes before the first that makes a file: a
+  // serve that fails leaves none behind. An existing results file is only
+  // read here (an older schema is migrated by the first submission).
+  const bool new_database = !std::filesystem::exists(o.db);
+  if (!new_database) Database(o.db, Database::Access::read);
   ApiSettings settings;
   settings.db_path = o.db;
   settings.max_body_bytes = o.max_body;
+  settings.connections = o.connections;
   settings.token_file = o.token_file.empty() ? o.db + ".token" : o.token_file;
-  std::optional<AccessToken> token;
-  if (!o.no_token) {
-    token = load_or_create_token(settings.token_file);
-    settings.token = token->token;
-  }
   HttpApi api(settings);
   const int port = api.bind(address.host, address.port);
+  const std::optional<AccessToken> token = token_of(o, settings.token_file);
+  if (token) api.take_writes_with(token->token);
+  if (new_database) {
+    try {
+      Database(o.db, Database::Access::write);
+    } catch (const InputError&) {
+      if (token && token->created) std::filesystem::remove(settings.token_file);
+      throw;
+    }
+    std::cout << fmt::format("deburr: {} did not exist: made a new, empty results file\n", o.db);
+  }
   std::cout << fmt::format("deburr: serving {} on http://{}:{}/\n", o.db, url_host(address.host),
                            port);
   if (!token) {
@@ -124,7 +144,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       "Serve the results database over HTTP: JSON endpoints for runs, generations, individuals, "
       "best rules, passes and jobs; submitting and cancelling jobs with a bearer token; and the "
       "dashboard at /. SIGINT/SIGTERM stop it (docs/SERVICE.md).");
-  add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
+  add_db_option(cmd, o->db, "Results database (SQLite); made, and said so, if missing");
   cmd->add_option("--listen", o->listen,
                   "HOST:PORT to listen on (port 0: any free one); other than a loopback address, "
                   "anyone who reaches it can read the results")
@@ -137,6 +157,20 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-body", o->max_body, "The largest request body taken, in bytes")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+  cmd->add_option("--request-timeout", o->connections.request_seconds,
+                  "Seconds a client has to send its whole request, from when it connects; later: "
+                  "408 and closed")
+      ->capture_default_str();
+  cmd->add_option("--response-timeout", o->connections.response_seconds,
+                  "Seconds a client has to take in the answer, from its first byte")
+      ->capture_default_str();
+  cmd->add_option("--max-connections", o->connections.max_connections,
+                  "Connections served at once (each on a thread of its own); the ones beyond "
+                  "wait their turn")
+      ->capture_default_str();
+  cmd->add_option("--max-per-address", o->connections.max_per_address,
+                  "Connections one client address may have open at once; beyond: 503")
+      ->capture_default_str();
   cmd->callback([o, &exit_code] { exit_code = run_serve(*o); });
 }
 

@@ -1,18 +1,24 @@
 // deburr serve from outside: every endpoint over HTTP, with and without the
 // token, bad requests that change nothing, and readers beside a worker.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <thread>
 
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
+#include "support/test_data.hpp"
 
 // Last: it includes <resolv.h>, whose macro _res breaks other headers.
 #include <httplib.h>
@@ -21,6 +27,67 @@ namespace deburr {
 namespace {
 
 using test::run_deburr;
+
+// A connection of the test's own to 127.0.0.1, for what httplib's client does
+// not send: a request in pieces, a body that never ends, a connection that
+// sends nothing.
+class RawConnection {
+ public:
+  explicit RawConnection(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<std::uint16_t>(port));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+  }
+  ~RawConnection() { close(fd_); }
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+
+  bool connected() const { return connected_; }
+
+  // False once the server has closed its side.
+  bool send_text(const std::string& text) {
+    return ::send(fd_, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size());
+  }
+
+  // Whether the server has sent something within `ms` milliseconds.
+  bool answered_within(int ms) {
+    pollfd entry{fd_, POLLIN, 0};
+    return poll(&entry, 1, ms) > 0;
+  }
+
+  // What the server sends until it closes the connection; a guard of 30 s
+  // keeps a server that never closes from hanging the test.
+  std::string read_all() {
+    std::string text;
+    char buffer[4096];
+    while (answered_within(30000)) {
+      const ssize_t n = recv(fd_, buffer, sizeof buffer, 0);
+      if (n <= 0) break;
+      text.append(buffer, static_cast<std::size_t>(n));
+    }
+    return text;
+  }
+
+  // Sends `line` every 100 ms until the server answers; the answer.
+  std::string dribble_until_answered(const std::string& line) {
+    for (int i = 0; i < 300 && !answered_within(100); ++i) send_text(line);
+    return read_all();
+  }
+
+ private:
+  int fd_;
+  bool connected_ = false;
+};
+
+// The status of an HTTP answer's first line ("HTTP/1.1 408 ..."), or -1.
+int status_of(const std::string& answer) {
+  std::smatch found;
+  return std::regex_search(answer, found, std::regex(R"(^HTTP/1\.1 (\d{3}) )"))
+             ? std::stoi(found[1])
+             : -1;
+}
 
 class Serve : public test::TempDirTest {
  protected:
@@ -46,8 +113,11 @@ class Serve : public test::TempDirTest {
   std::string token_file() const { return dir + "/api.token"; }
 
   // Starts the server on a free port; returns what it printed first.
-  std::string start(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"serve",       "--db",         db(),        "--listen",
+  std::string start(std::vector<std::string> extra = {}) { return start_on(db(), extra); }
+
+  // The same, serving the results file `database`.
+  std::string start_on(const std::string& database, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"serve",       "--db",         database,    "--listen",
                                      "127.0.0.1:0", "--token-file", token_file()};
     args.insert(args.end(), extra.begin(), extra.end());
     server_ = test::start_deburr(args);
@@ -65,6 +135,14 @@ class Serve : public test::TempDirTest {
     }
     ADD_FAILURE() << "the server printed no address: " << test::read_file(server_.dir + "/err");
     return {};
+  }
+
+  // Runs a serve that must refuse to start: if it serves instead, it is
+  // stopped (and the test fails on its status) rather than left running.
+  static test::CommandResult refused_serve(const std::vector<std::string>& args) {
+    test::Background server = test::start_deburr(args);
+    if (!test::wait_for_output(server, "error", 1)) kill(server.pid, SIGTERM);
+    return test::wait_deburr(server);
   }
 
   httplib::Client client() const { return httplib::Client("127.0.0.1", port_); }
@@ -202,6 +280,150 @@ TEST_F(Serve, WritesNeedTheTokenAndBadOnesChangeNothing) {
   EXPECT_EQ(cancelled, 200);
   EXPECT_EQ(answer, nlohmann::json({{"job", 1}, {"cancelled", true}, {"state", "cancelled"}}));
   expect_error(post("/api/jobs/1/cancel", "", bearer(token())), 409, "job 1 is cancelled");
+}
+
+TEST_F(Serve, AChunkedBodyCountsAgainstTheLargestBodyTaken) {
+  start({"--max-body", "4096"});
+  const std::string before = test::read_file(db());
+  std::size_t sent = 0;
+  // No length given: httplib sends the body chunked.
+  httplib::Result r = client().Post(
+      "/api/jobs", bearer(token()),
+      [&sent](std::size_t, httplib::DataSink& sink) {
+        const std::string chunk(1000, '#');
+        if (sent < 20000) {
+          sink.write(chunk.data(), chunk.size());
+          sent += chunk.size();
+        } else {
+          sink.done();
+        }
+        return true;
+      },
+      "application/toml");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413) << r->body;
+  EXPECT_NE(r->body.find("4096 bytes"), std::string::npos) << r->body;
+  EXPECT_EQ(test::sql_value(db(), "SELECT count(*) FROM jobs"), "0");
+  EXPECT_EQ(test::read_file(db()), before);
+}
+
+TEST_F(Serve, TheTokenIsCheckedBeforeAnyOfTheBodyIsRead) {
+  start();
+  // A chunked body that has not ended, and a stated length of 100 MB with
+  // none of it sent: both are refused for the missing token at once.
+  RawConnection chunked(port_);
+  ASSERT_TRUE(
+      chunked.send_text("POST /api/jobs HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n"
+                        "10\r\n################\r\n"));
+  const std::string answer = chunked.read_all();
+  EXPECT_EQ(status_of(answer), 401) << answer;
+  EXPECT_NE(answer.find("Authorization: Bearer"), std::string::npos) << answer;
+  RawConnection stated(port_);
+  ASSERT_TRUE(
+      stated.send_text("POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 104857600\r\n\r\n"));
+  EXPECT_EQ(status_of(stated.read_all()), 401);
+}
+
+TEST_F(Serve, SixteenSlowClientsDoNotKeepAnotherWaiting) {
+  start();
+  // Each sends a header line every 100 ms and never ends its request: under
+  // a read timeout that restarts with every byte, they would hold every
+  // thread for as long as they kept at it.
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  for (int i = 0; i < 16; ++i) {
+    slow.push_back(std::make_unique<RawConnection>(port_));
+    ASSERT_TRUE(slow.back()->send_text("GET /api/runs HTTP/1.1\r\n"));
+  }
+  std::atomic<bool> answered{false};
+  std::thread dribble([&] {
+    while (!answered.load()) {
+      for (const auto& connection : slow) connection->send_text("X-Slow: 1\r\n");
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  httplib::Result r = client().Get("/api/runs");
+  answered.store(true);
+  dribble.join();
+  ASSERT_TRUE(r) << "no answer while 16 slow clients were connected";
+  EXPECT_EQ(r->status, 200);
+}
+
+TEST_F(Serve, ARequestNotWholeByItsDeadlineIsAnswered408AndClosed) {
+  start({"--request-timeout", "1"});
+  RawConnection slow(port_);
+  ASSERT_TRUE(slow.send_text("GET /api/runs HTTP/1.1\r\n"));
+  const std::string answer = slow.dribble_until_answered("X-Slow: 1\r\n");
+  EXPECT_EQ(status_of(answer), 408) << answer;
+  EXPECT_NE(answer.find("within 1 s"), std::string::npos) << answer;
+}
+
+TEST_F(Serve, ConnectionsFromOneAddressAreCapped) {
+  start({"--max-per-address", "2", "--request-timeout", "1"});
+  // Three connections that send nothing: two are taken (and time out), the
+  // third is refused, whichever it is.
+  std::vector<std::unique_ptr<RawConnection>> idle;
+  for (int i = 0; i < 3; ++i) idle.push_back(std::make_unique<RawConnection>(port_));
+  std::multiset<int> statuses;
+  for (const auto& connection : idle) statuses.insert(status_of(connection->read_all()));
+  EXPECT_EQ(statuses, (std::multiset<int>{408, 408, 503}));
+}
+
+TEST_F(Serve, AServerThatCannotStartMakesNoFile) {
+  const std::string other = dir + "/other.db", other_token = dir + "/other.token";
+  // A port another program listens on (without SO_REUSEPORT).
+  const int holder = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(bind(holder, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(listen(holder, 1), 0);
+  ASSERT_EQ(getsockname(holder, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const std::string taken = "127.0.0.1:" + std::to_string(ntohs(address.sin_port));
+  const test::CommandResult on_taken =
+      run_deburr({"serve", "--db", other, "--listen", taken, "--token-file", other_token});
+  close(holder);
+  EXPECT_EQ(on_taken.status, 2);
+  EXPECT_NE(on_taken.err.find("the port is taken"), std::string::npos) << on_taken.err;
+  const test::CommandResult no_folder = run_deburr(
+      {"serve", "--db", other, "--listen", "127.0.0.1:0", "--token-file", dir + "/none/t"});
+  EXPECT_EQ(no_folder.status, 2);
+  EXPECT_NE(no_folder.err.find("token file"), std::string::npos) << no_folder.err;
+  EXPECT_FALSE(std::filesystem::exists(other));
+  EXPECT_FALSE(std::filesystem::exists(other_token));
+}
+
+TEST_F(Serve, ASecondServerOnTheSamePortFailsToStart) {
+  start();
+  const std::string other = dir + "/other.db";
+  const test::CommandResult r =
+      refused_serve({"serve", "--db", other, "--listen", "127.0.0.1:" + std::to_string(port_),
+                     "--token-file", dir + "/other.token"});
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find("the port is taken"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(other));
+}
+
+TEST_F(Serve, AnOlderResultsFileIsServedAsItIs) {
+  const std::string old = dir + "/old.db";
+  std::filesystem::copy_file(test::data_path("schema2.db"), old);
+  const std::string before = test::read_file(old);
+  start_on(old);
+  EXPECT_EQ(get("/api/runs").first, 200);
+  kill(server_.pid, SIGTERM);
+  EXPECT_EQ(test::wait_deburr(server_).status, 0);
+  server_.pid = -1;
+  EXPECT_EQ(test::read_file(old), before);
+}
+
+TEST_F(Serve, AWeakTokenIsRefused) {
+  test::write_file(token_file(), "abc\n");
+  chmod(token_file().c_str(), 0600);
+  const test::CommandResult r = refused_serve(
+      {"serve", "--db", db(), "--listen", "127.0.0.1:0", "--token-file", token_file()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no strong token"), std::string::npos) << r.err;
+  EXPECT_EQ(test::count_of(r.err, "\n"), 1) << r.err;
 }
 
 TEST_F(Serve, WithoutATokenWritesAreRefusedAndOnlyLoopbackIsServed) {

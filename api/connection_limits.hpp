@@ -1,0 +1,19 @@
+// How much of the HTTP server one connection, and one client address, may
+// hold, and for how long (api/guarded_server.hpp enforces them).
+#pragma once
+
+namespace deburr {
+
+struct ConnectionLimits {
+  double request_seconds = 10;   // to receive a request, from the connection's start
+  double response_seconds = 10;  // to send its answer, from the first byte sent
+  int max_connections = 64;      // served at once; the ones beyond wait their turn
+  int max_per_address = 32;      // at once from one client address; beyond: 503
+
+  // InputError naming the bad limit, as the serve option that sets it:
+  // times above 0 and at most a day, 1 to 4096 connections, at most
+  // max_connections from one address.
+  void validate() const;
+};
+
+}  // namespace deburr
