@@ -2,6 +2,7 @@
 // --json output and the HTTP API's bodies are these, so the two never differ.
 #pragma once
 
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include "core/evaluation_result.hpp"
@@ -10,8 +11,17 @@
 
 namespace deburr {
 
-// Every field of an evaluation result; fail_reason as its name.
+// Every field of an evaluation result; fail_reason as its name. The object's
+// keys come out in alphabetical order, as nlohmann::json keeps them.
 nlohmann::json result_json(const EvaluationResult& result);
+
+// The names of result_json()'s fields in the order of `deburr export
+// --format csv`, which a table of results (a CSV, a DataFrame) follows: the
+// score, its parts, the pass's length and ending, then what it left behind.
+inline constexpr std::array<const char*, 14> kResultColumns = {
+    "score",      "score1",    "score2",        "position_part", "force_part",
+    "time_term",  "q",         "count",         "fail_reason",   "max_abs_f1",
+    "max_abs_f2", "max_gouge", "max_burr_left", "removed_frac"};
 
 // A run as `deburr runs --json` lists it, with its lease while running.
 nlohmann::json run_json(const RunInfo& run);

@@ -138,9 +138,7 @@ class ResultsView {
       row.attr("pop")("genes");
       row.attr("pop")("results");
       row["case"] = to_python(result["case"]);
-      for (const auto& [key, value] : result.items()) {
-        if (key != "case") row[py::str(key)] = to_python(value);
-      }
+      for (const char* key : kResultColumns) row[key] = to_python(result[key]);
       const nlohmann::json& genes = individual["genes"];
       for (std::size_t g = 0; g < genes.size(); ++g) {
         row[py::str(fmt::format("g{}", g + 1))] = to_python(genes[g]);

@@ -8,7 +8,7 @@ import pandas
 import pytest
 
 import deburr
-from conftest import cli_json
+from conftest import cli_json, run_cli
 
 
 def digest(path):
@@ -86,6 +86,9 @@ def test_frames(results_file):
                               np.array([ind["genes"] for ind in individuals]))
         scores = [r["score"] for ind in individuals for r in ind["results"]]
         assert list(rows["score"]) == scores
+
+        csv_header = run_cli("export", "pair", "--db", results_file, "--format", "csv")
+        assert list(rows.columns) == csv_header.splitlines()[0].split(",")
 
         one = db.individuals(1, 1, frame=True)
         assert list(one["gen"].unique()) == [1] and list(one["case"].unique()) == ["case1"]
