@@ -190,7 +190,7 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& ex
       ->add_option("--step", o->config.step, "Initial step of the local algorithms [table units]")
       ->capture_default_str();
   refine_cmd->add_option("--seed", o->config.seed, "Seed of the stochastic global algorithms")
-      ->transform(whole_number(0, 9007199254740991))
+      ->transform(whole_number(0, kMaxSeed))
       ->capture_default_str();
   add_threads_option(refine_cmd, o->threads);
   add_backend_option(refine_cmd, o->backend);

@@ -184,7 +184,7 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   add_backend_option(cmd, o->backend, "the job's, auto");
   cmd->add_option("--name", o->name, "Name of the run");
   cmd->add_option("--seed", o->seed, "Random seed (default: the job's, 1)")
-      ->transform(whole_number(0, 9007199254740991));
+      ->transform(whole_number(0, kMaxSeed));
   cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
       ->transform(whole_number(0, 1000000));
   cmd->add_option("--population", o->population,

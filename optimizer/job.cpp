@@ -17,7 +17,6 @@ namespace deburr {
 
 namespace {
 
-constexpr std::uint64_t kMaxSeed = 9007199254740991;  // 2^53 - 1: exact in JSON and SQLite
 // Each case is one more pass per chromosome: a thousand keep a generation of
 // the default population within minutes.
 constexpr std::size_t kMaxCases = 1000;

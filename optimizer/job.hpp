@@ -45,6 +45,9 @@ std::string_view backend_name(Backend backend);  // "auto", "threads", "mpi"
 // The backend called `name`, or nothing.
 std::optional<Backend> parse_backend(std::string_view name);
 
+// The largest seed, 2^53 - 1: exact in JSON and SQLite.
+inline constexpr std::uint64_t kMaxSeed = 9007199254740991;
+
 struct Job {
   std::string name = "default";
   std::uint64_t seed = 1;

@@ -11,31 +11,37 @@ namespace deburr {
 
 namespace {
 
-// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order.
+// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order, each at most
+// kMaxSeed, as many as kMaxSweepJobs.
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   const std::string usage = "--seeds '" + text + "' is not a list of seeds: use e.g. 1-20 or 1,4,9";
+  auto number = [&](const std::string& digits) {
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (digits.empty() || end != digits.data() + digits.size() ||
+        (error != std::errc() && error != std::errc::result_out_of_range)) {
+      throw InputError(usage);
+    }
+    if (error == std::errc::result_out_of_range || value > kMaxSeed) {
+      throw InputError(fmt::format("--seeds '{}': seed {} is out of range: use 0 to {}", text,
+                                   digits, kMaxSeed));
+    }
+    return value;
+  };
   std::vector<std::uint64_t> seeds;
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t comma = std::min(text.find(',', start), text.size());
     const std::string part = text.substr(start, comma - start);
     const std::size_t dash = part.find('-');
-    auto number = [&](const std::string& digits) {
-      std::uint64_t value = 0;
-      const auto [end, error] =
-          std::from_chars(digits.data(), digits.data() + digits.size(), value);
-      if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
-        throw InputError(usage);
-      }
-      return value;
-    };
     const std::uint64_t first = number(part.substr(0, dash));
     const std::uint64_t last = dash == std::string::npos ? first : number(part.substr(dash + 1));
     if (last < first) throw InputError(usage + " (a range runs upwards)");
-    if (last - first >= kMaxSweepJobs || seeds.size() + (last - first) >= kMaxSweepJobs) {
+    const std::uint64_t count = last - first + 1;
+    if (count > kMaxSweepJobs - seeds.size()) {
       throw InputError(fmt::format("--seeds '{}' names more than {} seeds", text, kMaxSweepJobs));
     }
-    for (std::uint64_t seed = first; seed <= last; ++seed) seeds.push_back(seed);
+    for (std::uint64_t k = 0; k < count; ++k) seeds.push_back(first + k);
     start = comma + 1;
   }
   return seeds;

@@ -38,6 +38,7 @@ add_executable(deburr_tests
   optimizer/job_test.cpp
   optimizer/nlopt_refiner_test.cpp
   optimizer/training_test.cpp
+  service/batch_queue_test.cpp
   service/mpi_parts_test.cpp
   service/training_service_test.cpp
   storage/database_test.cpp

@@ -321,5 +321,24 @@ TEST_F(Batch, BadSubmissionsQueueNothing) {
   EXPECT_FALSE(std::filesystem::exists(db()));
 }
 
+// The largest 64-bit number as a seed once wrapped the seed loop around and
+// ended in an allocation failure (exit 1); seeds stop at 2^53 - 1, as for
+// `train --seed`.
+TEST_F(Batch, SeedsPastTwoToThe53rdAreRefusedInOneLine) {
+  const std::string job = job_file(1);
+  for (const std::string seeds :
+       {"18446744073709551615", "9007199254740991-18446744073709551615"}) {
+    const test::CommandResult r = run_deburr({"submit", job, "--seeds", seeds, "--db", db()});
+    EXPECT_EQ(r.status, 2) << seeds << ": " << r.err;
+    EXPECT_EQ(r.err, "deburr: error: --seeds '" + seeds + "': seed 18446744073709551615 is out " +
+                         "of range: use 0 to 9007199254740991\n");
+  }
+  EXPECT_FALSE(std::filesystem::exists(db()));
+  const test::CommandResult largest =
+      run_deburr({"submit", job, "--seeds", "9007199254740991", "--db", db()});
+  EXPECT_EQ(largest.status, 0) << largest.err;
+  EXPECT_EQ(largest.out, "queued job 1 (default [seed=9007199254740991]) in " + db() + "\n");
+}
+
 }  // namespace
 }  // namespace deburr
