@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "core/numbers.hpp"
 #include "optimizer/toml_text.hpp"
 
 namespace deburr {
@@ -41,7 +42,10 @@ void assign(toml::table& root, const std::string& path, const toml::node& value,
   value.visit([&](const auto& v) { table->insert_or_assign(key, v); });
 }
 
+// A swept value as a job's name shows it: floating-point numbers in their
+// shortest form (0.0002, where TOML's writer gives 0.00020000000000000001).
 std::string value_text(const toml::node& value) {
+  if (value.is_floating_point()) return format_number(**value.as_floating_point());
   std::ostringstream out;
   value.visit([&](const auto& v) { out << toml::toml_formatter(v); });
   std::string text = out.str();
@@ -54,13 +58,12 @@ std::string value_text(const toml::node& value) {
 
 }  // namespace
 
-std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& source,
-                                      const std::filesystem::path& base_dir,
-                                      ProfileFiles profiles) {
+JobSweep parse_job_sweep(std::string_view text, const std::string& source,
+                         const std::filesystem::path& base_dir, ProfileFiles profiles) {
   const toml::table root = parse_toml_text(text, source);
   const toml::table* sweep = root["sweep"].as_table();
   if (!root.contains("sweep")) {
-    return {{parse_job_toml(text, source, base_dir, profiles), "", std::string(text)}};
+    return {{}, {{parse_job_toml(text, source, base_dir, profiles), "", std::string(text)}}};
   }
   if (!sweep)
     throw InputError(source + ": sweep must be a table of lists, e.g. [sweep] seed = [1, 2]");
@@ -86,7 +89,8 @@ std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& 
   }
   toml::table base = root;
   base.erase("sweep");
-  std::vector<SweptJob> jobs;
+  JobSweep result;
+  for (const SweptKey& key : keys) result.keys.push_back(key.path);
   std::vector<std::size_t> at(keys.size(), 0);
   for (std::size_t n = 0; n < combinations; ++n) {
     toml::table combination = base;
@@ -99,14 +103,14 @@ std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& 
     std::ostringstream toml_text;
     toml_text << toml::toml_formatter(combination) << '\n';
     const std::string where = fmt::format("{} ({})", source, label);
-    jobs.push_back(
+    result.jobs.push_back(
         {parse_job_toml(toml_text.str(), where, base_dir, profiles), label, toml_text.str()});
     for (std::size_t k = keys.size(); k-- > 0;) {  // the last key varies fastest
       if (++at[k] < keys[k].values.size()) break;
       at[k] = 0;
     }
   }
-  return jobs;
+  return result;
 }
 
 }  // namespace deburr

@@ -23,14 +23,19 @@ struct SweptJob {
 // The most combinations one sweep may make.
 inline constexpr std::size_t kMaxSweepJobs = 10000;
 
+struct JobSweep {
+  std::vector<std::string> keys;  // the keys [sweep] lists, e.g. "seed"; none without it
+  std::vector<SweptJob> jobs;
+};
+
 // The jobs of a job file's text: one for a file without [sweep], else one
 // per combination, the keys taken in alphabetical order, the last varying
 // fastest. Throws
 // InputError naming the file for a bad sweep (not a list, an empty list, a
 // key of no job table, too many combinations) and for a combination that is
 // not a valid job. Profile paths are read relative to `base_dir` (or refused).
-std::vector<SweptJob> parse_job_sweep(std::string_view text, const std::string& source,
-                                      const std::filesystem::path& base_dir,
-                                      ProfileFiles profiles = ProfileFiles::read);
+JobSweep parse_job_sweep(std::string_view text, const std::string& source,
+                         const std::filesystem::path& base_dir,
+                         ProfileFiles profiles = ProfileFiles::read);
 
 }  // namespace deburr

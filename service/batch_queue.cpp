@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <map>
 
 #include "optimizer/job_sweep.hpp"
 #include "service/training_service.hpp"
@@ -44,7 +46,39 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     for (std::uint64_t k = 0; k < count; ++k) seeds.push_back(first + k);
     start = comma + 1;
   }
+  std::vector<std::uint64_t> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+  if (twice != sorted.end()) {
+    throw InputError(
+        fmt::format("--seeds '{}' names seed {} more than once: each seed is one job, name it once",
+                    text, *twice));
+  }
   return seeds;
+}
+
+// A text equal for two jobs exactly when they train alike: the job as
+// stored, but for its name and the table of the optimizer it does not use.
+std::string training_key(const Job& job) {
+  nlohmann::json json = job_to_json(job);
+  json.erase("name");
+  json.erase(job.optimizer == "cmaes" ? "es" : "cmaes");
+  return json.dump();
+}
+
+// Refuses two requests that would train alike: a value swept twice, a
+// setting overridden for every job, a key the optimizer does not use.
+void refuse_twins(std::span<const JobRequest> requests, const std::string& source) {
+  std::map<std::string, const JobRequest*> seen;
+  for (const JobRequest& request : requests) {
+    const auto [first, added] = seen.emplace(training_key(request.job), &request);
+    if (!added) {
+      throw InputError(fmt::format(
+          "{}: jobs '{}' and '{}' would train alike: sweep only values that change the job "
+          "(CMA-ES uses no es.* key, the ES no cmaes.* key)",
+          source, first->second->job.name, request.job.name));
+    }
+  }
 }
 
 }  // namespace
@@ -52,10 +86,16 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 std::vector<JobRequest> job_requests(std::string_view text, const std::string& source,
                                      const std::filesystem::path& base_dir,
                                      const SubmitOverrides& overrides, ProfileFiles profiles) {
-  const std::vector<SweptJob> swept = parse_job_sweep(text, source, base_dir, profiles);
+  const JobSweep sweep = parse_job_sweep(text, source, base_dir, profiles);
+  const std::vector<SweptJob>& swept = sweep.jobs;
   // Each job's seed: the file's own (none given), or each of --seeds.
   std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
   if (overrides.seeds) {
+    if (std::find(sweep.keys.begin(), sweep.keys.end(), "seed") != sweep.keys.end()) {
+      throw InputError(fmt::format(
+          "{}: its [sweep] lists seeds and --seeds names seeds too: name them in one place",
+          source));
+    }
     const std::vector<std::uint64_t> given = parse_seeds(*overrides.seeds);
     seeds.assign(given.begin(), given.end());
   }
@@ -85,6 +125,7 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
       requests.push_back(std::move(request));
     }
   }
+  refuse_twins(requests, source);
   return requests;
 }
 

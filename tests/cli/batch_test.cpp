@@ -291,11 +291,11 @@ TEST_F(Batch, ASweepFileQueuesEveryCombination) {
   const std::string sweep = dir + "/sweep.toml";
   test::write_file(sweep,
                    "[stop]\nmax_generations = 1\n[sweep]\noptimizer = [\"es\", \"cmaes\"]\n"
-                   "\"es.population\" = [10, 20]\n");
+                   "\"settings.kb\" = [1e-4, 2e-4]\n");
   const test::CommandResult r = run_deburr({"submit", sweep, "--seeds", "1,2", "--db", db()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(count_lines(r.out), 8);
-  EXPECT_NE(r.out.find("(default [es.population=20 optimizer=cmaes seed=2])"), std::string::npos)
+  EXPECT_NE(r.out.find("(default [optimizer=cmaes settings.kb=2e-04 seed=2])"), std::string::npos)
       << r.out;
   const nlohmann::json listed = jobs();
   ASSERT_EQ(listed.size(), 8u);
@@ -317,6 +317,30 @@ TEST_F(Batch, BadSubmissionsQueueNothing) {
     const test::CommandResult r = run_deburr(args);
     EXPECT_EQ(r.status, 2) << args[1];
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(db()));
+}
+
+// A [sweep] over seed beside --seeds, a seed named twice and jobs that
+// differ only where the job does not look were queued as separate jobs of
+// one result.
+TEST_F(Batch, SubmissionsOfJobsThatWouldTrainAlikeQueueNothing) {
+  const std::string job = job_file(1);
+  const std::string seeds = dir + "/seeds.toml";
+  test::write_file(seeds, "[sweep]\nseed = [1, 2]\n");
+  const std::string cmaes = dir + "/cmaes.toml";
+  test::write_file(cmaes, "optimizer = \"cmaes\"\n[sweep]\n\"es.population\" = [10, 30]\n");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"submit", seeds, "--seeds", "5", "--db", db()}, "lists seeds and --seeds names seeds too"},
+      {{"submit", job, "--seeds", "1-3,2,2", "--db", db()}, "names seed 2 more than once"},
+      {{"submit", cmaes, "--db", db()},
+       "jobs 'default [es.population=10]' and 'default [es.population=30]' would train alike"},
+  };
+  for (const auto& [args, mention] : cases) {
+    const test::CommandResult r = run_deburr(args);
+    EXPECT_EQ(r.status, 2) << args[1] << ": " << r.out;
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(db()));
 }

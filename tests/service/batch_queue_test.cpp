@@ -11,24 +11,34 @@ namespace {
 
 const std::string kJob = "[stop]\nmax_generations = 1\n";
 
+// The requests of the job file `text` with `overrides`.
+std::vector<JobRequest> requests(const std::string& text, const SubmitOverrides& overrides = {}) {
+  return job_requests(text, "job.toml", {}, overrides, ProfileFiles::refused);
+}
+
 // The seeds of the jobs `seeds` makes of kJob.
 std::vector<std::uint64_t> seeds_of(const std::string& seeds) {
   SubmitOverrides overrides;
   overrides.seeds = seeds;
   std::vector<std::uint64_t> out;
-  for (const JobRequest& r : job_requests(kJob, "job.toml", {}, overrides, ProfileFiles::refused))
-    out.push_back(r.job.seed);
+  for (const JobRequest& r : requests(kJob, overrides)) out.push_back(r.job.seed);
   return out;
 }
 
-// The one-line error job_requests gives for `seeds`, or "" if it gives none.
-std::string seeds_error(const std::string& seeds) {
+// The error job_requests gives for `text` with `overrides`, or "" if none.
+std::string error_of(const std::string& text, const SubmitOverrides& overrides = {}) {
   try {
-    seeds_of(seeds);
+    requests(text, overrides);
   } catch (const InputError& e) {
     return e.what();
   }
   return "";
+}
+
+std::string seeds_error(const std::string& seeds) {
+  SubmitOverrides overrides;
+  overrides.seeds = seeds;
+  return error_of(kJob, overrides);
 }
 
 TEST(JobRequests, SeedsNameRangesAndSingleSeedsInOrder) {
@@ -59,6 +69,50 @@ TEST(JobRequests, OneSubmissionQueuesAtMostTenThousandJobs) {
             std::string::npos);
   EXPECT_NE(seeds_error("0-9007199254740991").find("names more than 10000 seeds"),
             std::string::npos);
+}
+
+// --seeds 1-3,2,2 queued seed 2 three times, three jobs of one result.
+TEST(JobRequests, ASeedNamedTwiceIsRefused) {
+  EXPECT_EQ(seeds_error("1-3,2,2"),
+            "--seeds '1-3,2,2' names seed 2 more than once: each seed is one job, name it once");
+  EXPECT_NE(seeds_error("7,7").find("names seed 7 more than once"), std::string::npos);
+  EXPECT_NE(seeds_error("1-5,5-9").find("names seed 5 more than once"), std::string::npos);
+}
+
+// A [sweep] over seed beside --seeds queued jobs named "default [seed=1
+// seed=5]" and "default [seed=2 seed=5]": --seeds replaced the swept seed.
+TEST(JobRequests, ASweepOfSeedsBesideSeedsIsRefused) {
+  SubmitOverrides overrides;
+  overrides.seeds = "5";
+  EXPECT_EQ(error_of(kJob + "[sweep]\nseed = [1, 2]\n", overrides),
+            "job.toml: its [sweep] lists seeds and --seeds names seeds too: name them in one "
+            "place");
+  EXPECT_EQ(requests(kJob + "[sweep]\nseed = [1, 2]\n").size(), 2u);
+}
+
+// Jobs that differ only where the job does not look train alike: one of
+// them is refused, naming both.
+TEST(JobRequests, JobsThatWouldTrainAlikeAreRefused) {
+  EXPECT_EQ(error_of(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n"
+                            "\"es.population\" = [10, 30]\n"),
+            "job.toml: jobs 'default [es.population=10 optimizer=cmaes]' and 'default "
+            "[es.population=30 optimizer=cmaes]' would train alike: sweep only values that change "
+            "the job (CMA-ES uses no es.* key, the ES no cmaes.* key)");
+  EXPECT_NE(error_of(kJob + "[sweep]\n\"cmaes.population\" = [8, 12]\n").find("would train alike"),
+            std::string::npos);
+  EXPECT_NE(error_of(kJob + "[sweep]\nseed = [3, 3]\n").find("would train alike"),
+            std::string::npos);
+  SubmitOverrides kb;
+  kb.assignments = {"kb=3e-4"};
+  EXPECT_NE(
+      error_of(kJob + "[sweep]\n\"settings.kb\" = [1e-4, 2e-4]\n", kb).find("would train alike"),
+      std::string::npos);
+  // What does change the job is queued: both optimizers, the ES's sizes.
+  EXPECT_EQ(requests(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n"
+                            "\"settings.kb\" = [1e-4, 2e-4]\n")
+                .size(),
+            4u);
+  EXPECT_EQ(requests(kJob + "[sweep]\n\"es.population\" = [10, 30]\n").size(), 2u);
 }
 
 }  // namespace
