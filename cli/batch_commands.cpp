@@ -162,7 +162,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   cmd->add_option("--poll", worker->worker.poll_seconds,
                   "Seconds between two looks at an empty queue")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 3600.0));
+      ->check(finite_number(0.001, 3600.0));
   add_lease_options(cmd, worker->worker.lease);
   add_commit_interval_option(cmd, worker->worker.commit_interval);
   add_logging_options(cmd, worker->log_level, worker->quiet);

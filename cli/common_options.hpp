@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "core/numbers.hpp"
 #include "optimizer/job.hpp"
 #include "storage/commit_interval.hpp"
 #include "storage/lease.hpp"
@@ -40,6 +41,27 @@ inline CLI::Validator whole_number(std::int64_t min, std::int64_t max) {
         return {};
       },
       "in " + range);
+}
+
+// Checks that an option's value is a finite number, in [min, max] when they
+// are given: CLI11 reads "nan" and "inf" as numbers, and CLI::Range lets NaN
+// through (every comparison with it is false). Use with ->check().
+inline CLI::Validator finite_number(std::optional<double> min = std::nullopt,
+                                    std::optional<double> max = std::nullopt) {
+  const std::string range = min && max ? fmt::format("{} to {}", *min, *max) : "";
+  return CLI::Validator(
+      [min, max, range](const std::string& input) -> std::string {
+        const std::optional<double> value = parse_finite(input);
+        if (!value) {
+          return fmt::format("'{}' is not a finite number{}", input,
+                             range.empty() ? "" : ": use " + range);
+        }
+        if ((min && *value < *min) || (max && *value > *max)) {
+          return fmt::format("{} is out of range: use {}", input, range);
+        }
+        return {};
+      },
+      range.empty() ? "finite" : "in " + range);
 }
 
 // --db FILE (default deburr.db).
@@ -79,12 +101,12 @@ inline void add_lease_options(CLI::App* cmd, LeaseTerms& terms) {
   cmd->add_option("--heartbeat", terms.heartbeat_seconds,
                   "Seconds between renewals of the lease on the run being trained")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 86400.0));
+      ->check(finite_number(0.001, 86400.0));
   cmd->add_option("--lease-timeout", terms.timeout_seconds,
                   "Seconds a renewal holds: a process silent this long (killed, paused, cut off) "
                   "loses the run, which another process may then take over")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 86400.0));
+      ->check(finite_number(0.001, 86400.0));
 }
 
 // --commit-interval S: how long the writer gathers generations before it
@@ -95,7 +117,7 @@ inline void add_commit_interval_option(CLI::App* cmd, double& seconds) {
                   "soon as the writer is free); a kill -9 loses at most about this much "
                   "training, SIGINT/SIGTERM nothing (docs/SCHEMA.md)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, kMaxCommitInterval));
+      ->check(finite_number(0.0, kMaxCommitInterval));
 }
 
 }  // namespace deburr::cli

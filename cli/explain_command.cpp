@@ -171,7 +171,9 @@ void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& ex
   add_db_option(cmd, o->db);
   cmd->add_option("--gen", o->gen, "Explain the best of this generation (default: of the run)")
       ->transform(whole_number(0, 1000000));
-  cmd->add_option("--shift", o->shift, "Perturbation [table units]")->capture_default_str();
+  cmd->add_option("--shift", o->shift, "Perturbation [table units]")
+      ->capture_default_str()
+      ->check(finite_number());
   add_threads_option(cmd, o->threads);
   add_backend_option(cmd, o->backend);
   cmd->add_flag("--json", o->json, "Print JSON");

@@ -188,7 +188,8 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& ex
       ->capture_default_str();
   refine_cmd
       ->add_option("--step", o->config.step, "Initial step of the local algorithms [table units]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_number());
   refine_cmd->add_option("--seed", o->config.seed, "Seed of the stochastic global algorithms")
       ->transform(whole_number(0, kMaxSeed))
       ->capture_default_str();
