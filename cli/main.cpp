@@ -12,17 +12,27 @@
 namespace {
 
 // `text` with control characters (a CR, an escape sequence from a file
-// name or a profile line) written as \xNN, so an error stays one clean line.
+// name or a profile line) and the invisible byte order mark (U+FEFF, e.g.
+// in the middle of a file) written as \xNN, so an error stays one clean
+// line that shows what is wrong.
 std::string printable(std::string_view text) {
+  constexpr std::string_view kBom = "\xef\xbb\xbf";
   std::string out;
-  for (unsigned char c : text) {
-    if (c < 0x20 || c == 0x7f) {
-      constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 0xf];
+  auto escape = [&out](unsigned char byte) {
+    constexpr char kHex[] = "0123456789abcdef";
+    out += "\\x";
+    out += kHex[byte >> 4];
+    out += kHex[byte & 0xf];
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (text.substr(i).starts_with(kBom)) {
+      for (char byte : kBom) escape(static_cast<unsigned char>(byte));
+      i += kBom.size() - 1;
+    } else if (c < 0x20 || c == 0x7f) {
+      escape(c);
     } else {
-      out += static_cast<char>(c);
+      out += text[i];
     }
   }
   return out;

@@ -86,7 +86,7 @@ Case make_builtin_case(std::string_view name, const Settings& settings) {
 Case parse_profile_case(std::string_view text, const std::string& source,
                         const Settings& settings) {
   std::vector<ProfilePoint> points;
-  std::istringstream lines{std::string(text)};
+  std::istringstream lines{std::string(without_utf8_bom(text))};
   std::string line;
   int number = 0;
   while (std::getline(lines, line)) {

@@ -47,7 +47,8 @@ double builtin_burr_height(double H, double x2, const Settings& settings);
 Case make_builtin_case(std::string_view name, const Settings& settings);
 
 // A measured burr profile: CSV of "x2,h" pairs in metres, x2 non-decreasing,
-// an optional header line. Throws InputError naming the file and line.
+// an optional header line, after an optional UTF-8 byte order mark. Throws InputError naming the
+// file and line.
 Case load_profile_case(const std::string& path, const Settings& settings);
 
 // The same from text already read (`source` names it in errors).

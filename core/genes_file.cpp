@@ -7,7 +7,7 @@
 namespace deburr {
 
 Genes parse_genes(std::string_view text, const std::string& source) {
-  std::vector<std::string_view> tokens = split_numbers(text);
+  std::vector<std::string_view> tokens = split_numbers(without_utf8_bom(text));
   if (tokens.size() != kGeneCount) {
     throw InputError(source + ": expected " + std::to_string(kGeneCount) + " numbers, found " +
                      std::to_string(tokens.size()));

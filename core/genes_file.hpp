@@ -1,5 +1,5 @@
 // Reading a chromosome from a text file: 34 numbers, whitespace or comma
-// separated, in gene order (SPEC 5).
+// separated, in gene order (SPEC 5), after an optional UTF-8 byte order mark.
 #pragma once
 
 #include <string>

@@ -16,6 +16,10 @@ inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
 // for a file larger than kMaxTextFileBytes.
 std::string read_text_file(const std::filesystem::path& path, std::string_view what);
 
+// `text` without the UTF-8 byte order mark some editors write at its start
+// (EF BB BF), which would otherwise be read as part of the first number.
+std::string_view without_utf8_bom(std::string_view text);
+
 // Whether `text` is well-formed UTF-8 (no overlong forms, no surrogates,
 // nothing past U+10FFFF): the only text JSON, and so a stored job, can hold.
 bool is_utf8(std::string_view text);

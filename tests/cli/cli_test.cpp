@@ -175,6 +175,29 @@ TEST_F(Cli, SetAndGenesFileChangeTheResult) {
   EXPECT_EQ(ja["count"], 554);  // the reference's crisp case1 chromosome 4
 }
 
+// A genes file saved with a UTF-8 byte order mark was refused, the mark
+// invisible in the message; profiles and job files took it.
+TEST_F(Cli, AGenesFileWithAByteOrderMarkReadsAsWithout) {
+  const std::string plain = dir + "/plain.genes", marked = dir + "/marked.genes";
+  const std::string genes =
+      "-3,-2,1,9,11,16\n-3,5,7\n-5,-4,-2,1,3,9\n-2,3,15\n-5,-4,1,3,8,10\n-4,10,15\n-4,-2,-1,0\n"
+      "2,0,-6\n";
+  test::write_file(plain, genes);
+  test::write_file(marked, "\xef\xbb\xbf" + genes);
+  const test::CommandResult a = run_deburr({"simulate", "--genes", plain, "--json"});
+  const test::CommandResult b = run_deburr({"simulate", "--genes", marked, "--json"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  ja.erase("rules");  // the file's name
+  jb.erase("rules");
+  EXPECT_EQ(ja, jb);
+  // A mark inside the file is not skipped, and shows in the message.
+  test::write_file(marked, "-3,\xef\xbb\xbf" + genes.substr(3));
+  expect_one_line_error({"simulate", "--genes", marked},
+                        "gene 2 '\\xef\\xbb\\xbf-2' is not a finite number");
+}
+
 TEST_F(Cli, TraceAndSurfaceFiles) {
   std::string trace = dir + "/trace.csv", surface = dir + "/surface.csv";
   test::CommandResult r =

@@ -77,6 +77,17 @@ TEST(ProfileCase, AZeroLengthSegmentIsAStep) {
   EXPECT_NEAR(kDesiredLine - c.surface[300], 0.0, 1e-15);    // past the last point
 }
 
+// A profile saved with a UTF-8 byte order mark and no header lost its first
+// point: the mark made the first line unreadable, and it passed for a header.
+TEST(ProfileCase, AByteOrderMarkKeepsTheFirstPoint) {
+  Settings s;
+  const std::string points = "0,0.002\n0.01,0.001\n0.02,0.001\n";
+  const Case plain = parse_profile_case(points, "p.csv", s);
+  const Case marked = parse_profile_case("\xef\xbb\xbf" + points, "p.csv", s);
+  EXPECT_EQ(marked.surface, plain.surface);
+  EXPECT_EQ(parse_profile_case("\xef\xbb\xbfx2,h\n" + points, "p.csv", s).surface, plain.surface);
+}
+
 TEST(ProfileCase, MalformedFilesNameTheLine) {
   Settings s;
   auto message = [&](const std::string& text) {

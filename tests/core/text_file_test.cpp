@@ -24,5 +24,18 @@ TEST(Utf8, MalformedTextFails) {
   EXPECT_FALSE(is_utf8("\xff"));
 }
 
+TEST(ByteOrderMark, OnlyALeadingMarkIsDropped) {
+  EXPECT_EQ(without_utf8_bom("\xef\xbb\xbf"
+                             "1 2"),
+            "1 2");
+  EXPECT_EQ(without_utf8_bom("1 2"), "1 2");
+  EXPECT_EQ(without_utf8_bom(""), "");
+  EXPECT_EQ(without_utf8_bom("1 \xef\xbb\xbf"
+                             "2"),
+            "1 \xef\xbb\xbf"
+            "2");
+  EXPECT_EQ(without_utf8_bom("\xef\xbb"), "\xef\xbb");  // cut short: not a mark
+}
+
 }  // namespace
 }  // namespace deburr
