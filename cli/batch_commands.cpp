@@ -106,16 +106,16 @@ int run_jobs(const JobsOptions& o) {
   const std::string row = fmt::format(
       "{{:>4}}  {{:<{}}} {{:<10}} {{:>4}} {{:>4}} {{:>9}} {{:>11}}  {{:<{}}} {{:>9}}  {{}}\n",
       name_width, worker_width);
-  const auto print = [&row](auto&&... columns) {
-    std::cout << fmt::vformat(row, fmt::make_format_args(columns...));
-  };
-  print("id", "name", "state", "prio", "run", "progress", "best", "worker", "heartbeat", "reason");
+  print_row(row, "id", "name", "state", "prio", "run", "progress", "best", "worker", "heartbeat",
+            "reason");
   for (const JobInfo& j : jobs) {
     const std::string state = j.state == "running" && j.cancel_requested ? "cancelling" : j.state;
-    print(j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
-          fmt::format("{}/{}", j.generations, j.max_generations + 1),
-          j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
-          j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
+    // Progress: generations after the initial population (generation 0) of
+    // max_generations, so 400/400 when a job of 400 ends (401 stored).
+    print_row(row, j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
+              fmt::format("{}/{}", std::max(j.generations - 1, 0), j.max_generations),
+              j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
+              j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
   }
   return 0;
 }
@@ -171,8 +171,9 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
 
   auto jobs = std::make_shared<JobsOptions>();
   cmd = app.add_subcommand("jobs",
-                           "List the queued, running and ended jobs: state, priority, run, "
-                           "progress (generations stored), best, worker, heartbeat age.");
+                           "List the queued, running (or cancelling) and ended jobs: state, "
+                           "priority, run, progress (generations after the initial population, "
+                           "of max_generations), best, worker, heartbeat age.");
   add_db_option(cmd, jobs->db);
   cmd->add_flag("--json", jobs->json, "One JSON array");
   cmd->callback([jobs, &exit_code] { exit_code = run_jobs(*jobs); });

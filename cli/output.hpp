@@ -1,6 +1,9 @@
 // Printing and writing results: JSON objects, readable summaries, CSV files.
 #pragma once
 
+#include <fmt/format.h>
+
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -11,6 +14,13 @@
 #include "core/simulator.hpp"
 
 namespace deburr::cli {
+
+// Prints one row of a table: `row` is a format string made at run time (with
+// columns as wide as their longest entry, say), `columns` its values.
+template <typename... Columns>
+void print_row(std::string_view row, const Columns&... columns) {
+  std::cout << fmt::vformat(row, fmt::make_format_args(columns...));
+}
 
 // `text` as one CSV field (RFC 4180): quoted, with quotes doubled, when it
 // holds a comma, a quote or a line break.

@@ -39,18 +39,23 @@ int run_runs(const QueryOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  constexpr std::string_view kRow =
-      "{:>4}  {:<16} {:<11} {:<5} {:<9} {:>5} {:>11} {:>12} {:>8} {:>8}  {:<24} {}\n";
-  std::cout << fmt::format(kRow, "id", "name", "status", "opt", "objective", "gens", "evaluations",
-                           "best", "removed", "left mm", "started", "cases");
+  std::size_t name_width = 16;  // as wide as the longest name, so that columns line up
+  for (const RunInfo& r : runs) name_width = std::max(name_width, r.name.size());
+  const std::string row = fmt::format(
+      "{{:>4}}  {{:<{}}} {{:<11}} {{:<5}} {{:<9}} {{:>5}} {{:>11}} {{:>12}} {{:>8}} {{:>8}}  "
+      "{{:<24}} {{}}\n",
+      name_width);
+  print_row(row, "id", "name", "status", "opt", "objective", "gens", "evaluations", "best",
+            "removed", "left mm", "started", "cases");
   for (const RunInfo& r : runs) {
-    std::cout << fmt::format(
-        kRow, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
-        r.optimizer, r.objective, r.generations, r.evaluations,
-        r.best ? fmt::format("{:.6f}", *r.best) : "-",
-        r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
-        r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
-        r.started_at, fmt::join(r.case_names, ","));
+    // gens: the generations after the initial population (generation 0),
+    // so 100 for a run of max_generations = 100, which stores 101.
+    print_row(row, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
+              r.optimizer, r.objective, r.generations > 0 ? std::to_string(r.generations - 1) : "-",
+              r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
+              r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
+              r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
+              r.started_at, fmt::format("{}", fmt::join(r.case_names, ",")));
   }
   return 0;
 }
@@ -101,12 +106,12 @@ int run_show(const QueryOptions& o) {
       run.program_version, run.started_at, run.ended_at.empty() ? "updated" : "ended",
       run.ended_at.empty() ? run.updated_at : run.ended_at);
   constexpr std::string_view kHeader =
-      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n";
-  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev", "new",
-                           "evaluations", "wall s", "store s");
+      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>9} {:>10} {:>9} {:>9}\n";
+  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev",
+                           "evaluated", "cumulative", "wall s", "store s");
   for (const GenerationSummary& g : generations) {
     std::cout << fmt::format(
-        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12.6f} {:>10.6f} {:>5} {:>11} {:>9.3f} {:>9}\n", g.gen,
+        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12.6f} {:>10.6f} {:>9} {:>10} {:>9.3f} {:>9}\n", g.gen,
         g.best, percent_text(g.best_removed_frac), g.best_max_burr_left * 1e3, g.mean, g.stddev,
         g.evaluated, g.evaluations, g.wall_seconds,
         g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
@@ -197,7 +202,10 @@ CLI::App* add_query(CLI::App& app, const std::string& name, const std::string& h
 
 void add_query_commands(CLI::App& app, int& exit_code) {
   auto runs = std::make_shared<QueryOptions>();
-  add_query(app, "runs", "List the runs in a results database.", runs, false)
+  add_query(app, "runs",
+            "List the runs in a results database. gens: the generations after the initial "
+            "population, generation 0 (the JSON's \"generations\" counts it too).",
+            runs, false)
       ->add_flag("--json", runs->json, "Print JSON");
   app.get_subcommand("runs")->callback([runs, &exit_code] { exit_code = run_runs(*runs); });
 
@@ -205,7 +213,9 @@ void add_query_commands(CLI::App& app, int& exit_code) {
   CLI::App* show_cmd =
       add_query(app, "show",
                 "A run and its generations (best with its burr removed and burr left, mean, "
-                "spread, evaluations, timings), or with --gen every individual of one generation.",
+                "spread, evaluations, timings), or with --gen every individual of one generation. "
+                "evaluated: the individuals evaluated for the generation (elites carried over are "
+                "not evaluated again); cumulative: evaluated since generation 0.",
                 show, true);
   show_cmd->add_option("--gen", show->gen, "Show the individuals of this generation")
       ->transform(whole_number(0, 1000000));

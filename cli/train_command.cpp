@@ -67,12 +67,19 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
         s.run, db);
     return;
   }
+  // A resumed run's evaluations are partly an earlier session's: the time
+  // is only this session's.
+  const std::string evaluations =
+      s.session_evaluations == s.evaluations
+          ? fmt::format("{} evaluations in {:.2f} s", s.evaluations, s.wall_seconds)
+          : fmt::format("{} evaluations, {} of them in this session's {:.2f} s", s.evaluations,
+                        s.session_evaluations, s.wall_seconds);
   std::cout << fmt::format(
-      "run {} {} after generation {} ({}): {} evaluations in {:.2f} s on {}; storing held "
-      "training up {:.4f} s ({:.2f}%), the writer thread took {:.3f} s\n",
+      "run {} {} after generation {} ({}): {} on {}; storing held training up {:.4f} s "
+      "({:.2f}%), the writer thread took {:.3f} s\n",
       s.run, s.interrupted() ? "interrupted" : "finished", *s.last_generation,
-      stop_reason_name(s.stop_reason), s.evaluations, s.wall_seconds, s.evaluator.text(),
-      s.store_blocked_seconds, 100 * s.storage_share(), s.writer_seconds);
+      stop_reason_name(s.stop_reason), evaluations, s.evaluator.text(), s.store_blocked_seconds,
+      100 * s.storage_share(), s.writer_seconds);
   std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "", "score (" + s.objective + ")",
                            "burr removed", "max burr left");
   auto row = [&](const std::string& label, const StoredIndividual& individual) {

@@ -136,6 +136,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   if (!generations.empty()) {
     summary.last_generation = generations.back().gen;
     summary.evaluations = generations.back().evaluations;
+    summary.session_evaluations =
+        summary.evaluations - (stored.empty() ? 0 : stored.back().evaluations);
     summary.best_initial = store.best_of_generation(session.run, 0, problem.case_count());
     summary.best = store.best_individual(session.run, problem.case_count());
   }

@@ -82,7 +82,8 @@ struct TrainingSummary {
   bool cancelled = false;                   // stopped (interrupted) because its job was cancelled
   std::optional<int> discarded_generation;  // cut short by the interrupt
   std::optional<int> last_generation;       // none: stopped before generation 0
-  long evaluations = 0;
+  long evaluations = 0;                     // of the run's stored generations
+  long session_evaluations = 0;             // ... of them evaluated by this session
   std::optional<StoredIndividual> best_initial;  // the best of generation 0
   std::optional<StoredIndividual> best;          // the best of the run
   double wall_seconds = 0;                       // this session's training

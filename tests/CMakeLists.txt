@@ -27,6 +27,7 @@ add_executable(deburr_tests
   cli/cli_test.cpp
   cli/mpi_test.cpp
   cli/old_database_test.cpp
+  cli/output_test.cpp
   cli/refine_test.cpp
   cli/rules_test.cpp
   cli/serve_test.cpp

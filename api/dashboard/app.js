@@ -74,6 +74,13 @@ function trimZeros(text) {
   return text.includes(".") ? text.replace(/\.?0+$/, "") : text;
 }
 
+// The generations after the initial population (generation 0) of a run or
+// job that stores `stored`: 100 for a run of max_generations = 100, as
+// `deburr runs` and `deburr jobs` count them.
+function generationsAfterInitial(stored) {
+  return Math.max(stored - 1, 0);
+}
+
 function formatPercent(fraction) {
   return fraction === null || fraction === undefined ? "–" : `${(fraction * 100).toFixed(1)} %`;
 }
@@ -305,7 +312,8 @@ function fillRunRow(row, run) {
   const status = runStatus(run);
   // The checkbox (0) and the status badge (5) are not plain text.
   const texts = [null, run.id, run.name, run.optimizer, run.objective, null, run.cases.join(", "),
-    run.seed, run.generations, run.evaluations, formatG(run.best),
+    run.seed, run.generations > 0 ? generationsAfterInitial(run.generations) : "–",
+    run.evaluations, formatG(run.best),
     formatPercent(run.best_removed_frac), formatMm(run.best_max_burr_left),
     formatTime(run.updated_at)];
   texts.forEach((text, i) => {
@@ -332,7 +340,8 @@ function runSummary(run) {
     `${run.optimizer}, ${run.objective} objective`,
     `seed ${run.seed}`,
     `cases ${run.cases.join(", ")}`,
-    `${run.generations} generations, ${run.evaluations} evaluations`,
+    `${generationsAfterInitial(run.generations)} generations after the initial one, ` +
+      `${run.evaluations} evaluations`,
     `best ${formatG(run.best)} (burr removed ${formatPercent(run.best_removed_frac)}, ` +
       `max burr left ${formatMm(run.best_max_burr_left)})`,
     `${runStatus(run)}${run.stop_reason ? ` (${run.stop_reason})` : ""}`,
@@ -356,7 +365,10 @@ function makeJobRow(job) {
 
 function fillJobRow(row, job) {
   const max = job.max_generations;
-  const progress = max === null || max === undefined ? null : job.generations / (max + 1);
+  const done = generationsAfterInitial(job.generations);
+  // Of max_generations; a job of none is done once generation 0 is stored.
+  const known = max !== null && max !== undefined;
+  const progress = !known ? null : max > 0 ? done / max : Math.min(job.generations, 1);
   row.cells[0].textContent = job.id;
   row.cells[1].textContent = job.name;
   if (row.dataset.state !== job.state) {
@@ -367,7 +379,7 @@ function fillJobRow(row, job) {
   row.cells[4].replaceChildren(job.run === null ? "–" : runLink(job.run));
   row.cells[5].replaceChildren(
     ...(progress === null ? [] : [el("progress", { max: 1, value: progress })]),
-    ` ${job.generations}${progress === null ? "" : ` / ${max + 1}`}`);
+    ` ${done}${progress === null ? "" : ` / ${max}`}`);
   row.cells[6].textContent = formatG(job.best);
   row.cells[7].textContent = job.worker || "–";
   row.cells[7].title = heartbeat(job);

@@ -1,5 +1,6 @@
 // deburr train, resume and the query commands, as a user runs them: real
 // processes, killed and interrupted, a reader beside a writer, a full disk.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
@@ -46,6 +47,17 @@ class Train : public test::TempDirTest {
     std::vector<std::string> args = small_job(path);
     args[6] = "60";
     return args;
+  }
+
+  // Starts the long job on `path`, committing each generation, and stops it
+  // with SIGTERM once `stored` generations are stored.
+  void interrupt_long_job(const std::string& path, int stored) {
+    std::vector<std::string> args = long_job(path);
+    args.insert(args.end(), {"--commit-interval", "0"});
+    test::Background process = test::start_deburr(args);
+    wait_for(path, "SELECT count(*) FROM generations", stored);
+    kill(process.pid, SIGTERM);
+    ASSERT_EQ(test::wait_deburr(process).status, 130);
   }
 
   // Waits for the short lease of a killed process to expire.
@@ -360,16 +372,12 @@ TEST_F(Train, SigtermAndSigintCommitEveryEvaluatedGenerationAndMarkTheRunInterru
 TEST_F(Train, AKillLosesOnlyTheGenerationsWaitingForTheirCommitAndResumeRecomputesThem) {
   ASSERT_EQ(run_deburr(long_job(db("reference.db"))).status, 0);
   const std::string path = db("killed.db");
-  std::vector<std::string> first = long_job(path);
-  first.insert(first.end(), {"--commit-interval", "0"});
-  test::Background process = test::start_deburr(first);
-  wait_for(path, "SELECT count(*) FROM generations", 3);
-  kill(process.pid, SIGTERM);
-  ASSERT_EQ(test::wait_deburr(process).status, 130);
+  interrupt_long_job(path, 3);
   const std::string stored = test::sql_value(path, "SELECT count(*) FROM generations");
 
-  process = test::start_deburr({"resume", "1", "--db", path, "--heartbeat", "0.1",
-                                "--lease-timeout", "0.5", "--commit-interval", "3600"});
+  test::Background process =
+      test::start_deburr({"resume", "1", "--db", path, "--heartbeat", "0.1", "--lease-timeout",
+                          "0.5", "--commit-interval", "3600"});
   ASSERT_TRUE(test::wait_for_output(process, kGenerationLogged, 5));
   kill(process.pid, SIGKILL);
   test::wait_deburr(process);
@@ -388,6 +396,28 @@ TEST_F(Train, AKillLosesOnlyTheGenerationsWaitingForTheirCommitAndResumeRecomput
   };
   EXPECT_EQ(exported(path), exported(db("reference.db")));
   EXPECT_EQ(test::run_content(path, 1), test::run_content(db("reference.db"), 1));
+}
+
+// After a resume, the closing line divided the whole run's evaluations by
+// the resumed session's time: it says how many this session made.
+TEST_F(Train, AResumeSaysWhichOfTheRunsEvaluationsItMade) {
+  const std::string path = db("resumed.db");
+  interrupt_long_job(path, 3);
+  const long before = std::stol(test::sql_value(path, "SELECT max(evaluations) FROM generations"));
+  const test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  const long total = 20 + 60 * 19;  // one elite carried over each generation
+  EXPECT_NE(resumed.out.find(fmt::format(
+                "after generation 60 (max_generations): {} evaluations, {} of them in this "
+                "session's ",
+                total, total - before)),
+            std::string::npos)
+      << resumed.out;
+  // A run trained in one session says it once.
+  const test::CommandResult whole = run_deburr(small_job(db("whole.db")));
+  EXPECT_NE(whole.out.find("after generation 10 (max_generations): 210 evaluations in "),
+            std::string::npos)
+      << whole.out;
 }
 
 TEST_F(Train, AnInterruptCutsALongGenerationShortAndASecondStopsAtOnce) {

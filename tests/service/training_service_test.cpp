@@ -61,6 +61,7 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
   EXPECT_FALSE(s.discarded_generation);
   EXPECT_EQ(s.last_generation, 4);
   EXPECT_EQ(s.evaluations, 12 + 4 * 11);  // the elite is carried
+  EXPECT_EQ(s.session_evaluations, s.evaluations);
   EXPECT_EQ(s.objective, "line");
   EXPECT_EQ(s.evaluator.text(), "2 thread(s)");
   ASSERT_TRUE(s.best && s.best_initial);
@@ -111,6 +112,9 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
       cut, ResumeTraining{"service", 1, Backend::threads, {}, std::nullopt}, factory, resume_hooks);
   EXPECT_EQ(continued, 1);
   EXPECT_EQ(second.last_generation, 4);
+  EXPECT_EQ(first.session_evaluations, 12 + 11);
+  EXPECT_EQ(second.evaluations, 12 + 4 * 11);
+  EXPECT_EQ(second.session_evaluations, 3 * 11);  // generations 2 to 4
   EXPECT_EQ(second.evaluator.threads, 1);
   EXPECT_EQ(test::run_content(cut, 1), test::run_content(whole, 1));
 }
