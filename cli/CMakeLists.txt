@@ -9,6 +9,7 @@ add_executable(deburr
   batch_commands.cpp
   evaluate_command.cpp
   explain_command.cpp
+  help_format.cpp
   logging.cpp
   main.cpp
   output.cpp

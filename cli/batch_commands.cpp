@@ -126,8 +126,9 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   auto submit = std::make_shared<SubmitOptions>();
   CLI::App* cmd = app.add_subcommand(
       "submit",
-      "Queue a training job (a job file, as for train) for the workers, and print its id. A "
-      "[sweep] table in the job file, or --seeds, queues one job per combination.");
+      "Queue training jobs for the workers\n"
+      "Queues a job file's job (as train runs it) and prints its id; a [sweep] table in the job "
+      "file, or --seeds, queues one job per combination.");
   cmd->add_option("JOB", submit->config, "Job file (TOML); see 'deburr train --print-default-job'")
       ->required();
   add_db_option(cmd, submit->db, "Results database (SQLite), created if missing");
@@ -180,8 +181,9 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
 
   auto cancel = std::make_shared<CancelOptions>();
   cmd = app.add_subcommand("cancel",
-                           "Cancel a queued job, or stop a running one at its next generation "
-                           "boundary; its stored generations are kept.");
+                           "Cancel a queued job, or stop a running one\n"
+                           "A queued job is cancelled at once, a running one stopped at its next "
+                           "generation boundary; its stored generations are kept.");
   cmd->add_option("JOB", cancel->job, "Job id (see 'deburr jobs')")
       ->required()
       ->transform(whole_number(1, 9007199254740991));

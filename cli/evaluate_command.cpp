@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -59,6 +60,81 @@ std::vector<RuleSet> rule_rows(const EvaluateOptions& o) {
   return rows;
 }
 
+// The cases' column headings: a profile's file name rather than its path
+// (unless two profiles share the name), so that the table fits a terminal.
+std::vector<std::string> case_headings(const std::vector<std::string>& case_names) {
+  std::vector<std::string> file_names;
+  for (const std::string& name : case_names)
+    file_names.push_back(std::filesystem::path(name).filename().string());
+  std::vector<std::string> headings;
+  for (std::size_t c = 0; c < case_names.size(); ++c) {
+    const bool shared = std::count(file_names.begin(), file_names.end(), file_names[c]) > 1;
+    headings.push_back(shared ? case_names[c] : file_names[c]);
+  }
+  return headings;
+}
+
+// The table evaluate prints: a row per rule base, a column per case, each
+// column as wide as its longest entry (a result takes up to 30 characters).
+class ScoreTable {
+ public:
+  ScoreTable(const std::vector<std::string>& case_names, const std::vector<RuleSet>& rows)
+      : case_names_(case_names), headings_(case_headings(case_names)) {
+    for (const std::string& heading : headings_)
+      widths_.push_back(std::max<std::size_t>(30, heading.size()));
+    for (const RuleSet& row : rows) label_width_ = std::max(label_width_, row.label.size());
+  }
+
+  std::string header() const {
+    std::string line = fmt::format("{:<{}} {:<9}", "rules", label_width_, "objective");
+    for (std::size_t c = 0; c < headings_.size(); ++c)
+      line += fmt::format(" {:>{}}", headings_[c], widths_[c]);
+    return line + fmt::format(" {:>10} {:>10}\n", "mean", "min");
+  }
+
+  std::string row(const RuleSet& rules, const RuleScores& scores) const {
+    std::string line = fmt::format("{:<{}} {:<9}", rules.label, label_width_,
+                                   objective_name(rules.settings.objective));
+    for (std::size_t c = 0; c < scores.results.size(); ++c) {
+      const EvaluationResult& r = scores.results[c];
+      const std::string cell =
+          r.failed() ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
+                     : fmt::format("{:.4f} ({}, {:.3f} mm)", r.score, percent_text(r.removed_frac),
+                                   r.max_burr_left * 1e3);
+      line += fmt::format(" {:>{}}", cell, widths_[c]);
+    }
+    return line + fmt::format(" {:>10.4f} {:>10.4f}\n", scores.mean, scores.min);
+  }
+
+  // The path of each case its file name heads.
+  std::string legend() const {
+    std::string text;
+    for (std::size_t c = 0; c < headings_.size(); ++c) {
+      if (headings_[c] != case_names_[c]) text += headings_[c] + ": " + case_names_[c] + "\n";
+    }
+    return text;
+  }
+
+ private:
+  std::vector<std::string> case_names_, headings_;
+  std::vector<std::size_t> widths_;
+  std::size_t label_width_ = 24;
+};
+
+nlohmann::json scores_json(const RuleSet& rules, const RuleScores& scores,
+                           const std::vector<std::string>& case_names) {
+  nlohmann::json entry = {{"rules", rules.label},
+                          {"objective", objective_name(rules.settings.objective)},
+                          {"mean", scores.mean},
+                          {"min", scores.min}};
+  for (std::size_t c = 0; c < scores.results.size(); ++c) {
+    nlohmann::json r = result_json(scores.results[c]);
+    r["case"] = case_names[c];
+    entry["results"].push_back(r);
+  }
+  return entry;
+}
+
 int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
   const std::vector<std::string> case_names = split_list(o.cases);
   if (case_names.empty())
@@ -68,43 +144,25 @@ int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
   const std::vector<RuleSet> rows = rule_rows(o);
 
   nlohmann::json out = nlohmann::json::array();
-  std::string header = fmt::format("{:<24} {:<9}", "rules", "objective");
-  for (const std::string& name : case_names) header += fmt::format(" {:>30}", name);
-  header += fmt::format(" {:>10} {:>10}", "mean", "min");
-  if (!o.json) std::cout << header << '\n';
+  const ScoreTable table(case_names, rows);
+  if (!o.json) std::cout << table.header();
   for (const RuleSet& row : rows) {
     const RuleScores scores =
         score_rules(row, cases, factory, backend_option(o.backend), o.threads);
-    const std::vector<EvaluationResult>& results = scores.results;
-    const double mean = scores.mean, min = scores.min;
     if (o.json) {
-      nlohmann::json entry = {{"rules", row.label},
-                              {"objective", objective_name(row.settings.objective)},
-                              {"mean", mean},
-                              {"min", min}};
-      for (std::size_t c = 0; c < results.size(); ++c) {
-        nlohmann::json r = result_json(results[c]);
-        r["case"] = case_names[c];
-        entry["results"].push_back(r);
-      }
-      out.push_back(entry);
-      continue;
+      out.push_back(scores_json(row, scores, case_names));
+    } else {
+      std::cout << table.row(row, scores);
     }
-    std::string line =
-        fmt::format("{:<24} {:<9}", row.label, objective_name(row.settings.objective));
-    for (const EvaluationResult& r : results) {
-      line += fmt::format(
-          " {:>30}", r.failed() ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
-                                : fmt::format("{:.4f} ({}, {:.3f} mm)", r.score,
-                                              percent_text(r.removed_frac), r.max_burr_left * 1e3));
-    }
-    std::cout << line << fmt::format(" {:>10.4f} {:>10.4f}", mean, min) << '\n';
   }
   if (o.json) {
     std::cout << out.dump() << '\n';
-  } else if (std::any_of(rows.begin(), rows.end(), [&](const RuleSet& row) {
-               return row.settings.objective != rows.front().settings.objective;
-             })) {
+    return 0;
+  }
+  std::cout << table.legend();
+  if (std::any_of(rows.begin(), rows.end(), [&](const RuleSet& row) {
+        return row.settings.objective != rows.front().settings.objective;
+      })) {
     std::cout << "note: the rows are scored under different objectives (a run keeps its own); "
                  "--set objective=NAME scores them all under one\n";
   }

@@ -165,8 +165,9 @@ void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& ex
   auto o = std::make_shared<ExplainOptions>();
   CLI::App* cmd =
       app.add_subcommand("explain",
-                         "The best rules of a run as readable statements, ranked by influence: the "
-                         "fitness change when each rule (and each whole table) moves by ±shift.");
+                         "Explain a run's best rules as statements ranked by influence\n"
+                         "The rules read as IF-THEN statements, ranked by the fitness change when "
+                         "each rule (and each whole table) moves by ±shift.");
   cmd->add_option("RUN", o->run, "Run id or name")->required();
   add_db_option(cmd, o->db);
   cmd->add_option("--gen", o->gen, "Explain the best of this generation (default: of the run)")

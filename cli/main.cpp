@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/help_format.hpp"
 #include "core/input_error.hpp"
 #include "service/cluster.hpp"
 #include "service/evaluator_factory.hpp"
@@ -53,6 +54,7 @@ int run_command(int argc, char** argv, deburr::Cluster& cluster) {
   CLI::App app{
       "deburr: searches fuzzy rules that tune a robot's impedance controller while it deburrs a "
       "workpiece, scoring each rule set in a deterministic deburring simulator."};
+  app.formatter(std::make_shared<deburr::cli::HelpFormatter>());
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("deburr ") + DEBURR_VERSION);
   int exit_code = 0;

@@ -75,6 +75,13 @@ std::string result_table_row(std::string_view first_column, const EvaluationResu
       r.max_abs_f1, r.max_abs_f2);
 }
 
+std::string result_table_legend() {
+  return "q: the share of the possible improvement achieved (1 under the paper objective); "
+         "score1,\nscore2: the raw position and force sums; time: the time term; count: the "
+         "control\ninstants the pass took; fail_reason: none, or why the pass failed "
+         "(docs/MODEL.md)\n";
+}
+
 void write_trace_csv(const std::string& path, const Trace& trace) {
   std::ofstream file = open_for_writing(path);
   file << "t,x1,x2,v1,v2,xd1,xd2,M1,M2,B1,B2,K1,K2,F1,F2,surface\n";

@@ -36,9 +36,11 @@ std::string removal_text(const BurrRemoval& removal);
 std::string result_summary(const EvaluationResult& result, Objective objective,
                            double control_period);
 
-// The header and the row of a one-line-per-result table.
+// The header and the row of a one-line-per-result table, and the legend of
+// its terse columns (lines ending in a line break) to print below it.
 std::string result_table_header(std::string_view first_column);
 std::string result_table_row(std::string_view first_column, const EvaluationResult& result);
+std::string result_table_legend();
 
 // CSV of a trace (one row per control instant). Throws InputError if the
 // file cannot be written.

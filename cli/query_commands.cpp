@@ -26,7 +26,7 @@ struct QueryOptions {
   std::optional<int> gen;
   bool json = false;
   bool rules = false;
-  std::string format;
+  std::optional<std::string> format;  // export's; csv when neither it nor --json is given
 };
 
 int run_runs(const QueryOptions& o) {
@@ -89,6 +89,7 @@ int run_show(const QueryOptions& o) {
         std::cout << "  " << result_table_row(run.case_names[c], ind.results[c]) << '\n';
       }
     }
+    std::cout << result_table_legend();
     return 0;
   }
   std::vector<GenerationSummary> generations = store.generations(run.id);
@@ -137,21 +138,19 @@ int run_best(const QueryOptions& o) {
   for (std::size_t c = 0; c < best.results.size(); ++c) {
     std::cout << "  " << result_table_row(run.case_names[c], best.results[c]) << '\n';
   }
+  std::cout << result_table_legend();
   std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best.genes, " ")) << '\n';
   if (o.rules) std::cout << '\n' << rule_tables_text(best.genes, job.settings);
   return 0;
 }
 
-int run_export(QueryOptions o) {
-  if (o.json) {
-    if (!o.format.empty() && o.format != "json") {
-      throw InputError("--json and --format " + o.format + " contradict each other: choose one");
-    }
-    o.format = "json";
+int run_export(const QueryOptions& o) {
+  if (o.json && o.format && *o.format != "json") {
+    throw InputError("--json and --format " + *o.format + " contradict each other: choose one");
   }
-  if (o.format != "csv" && o.format != "json") {
-    throw InputError(o.format.empty() ? "choose the output: --format csv, --format json or --json"
-                                      : "--format must be csv or json, not '" + o.format + "'");
+  const std::string format = o.json ? "json" : o.format.value_or("csv");
+  if (format != "csv" && format != "json") {
+    throw InputError("--format must be csv or json, not '" + format + "'");
   }
   Database db(o.db, Database::Access::read);
   RunStore store(db);
@@ -161,7 +160,7 @@ int run_export(QueryOptions o) {
   if (o.gen && individuals.empty()) {
     throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
   }
-  if (o.format == "json") {
+  if (format == "json") {
     nlohmann::json out = {{"run", run_json(run)}, {"individuals", nlohmann::json::array()}};
     for (const StoredIndividual& ind : individuals)
       out["individuals"].push_back(individual_json(ind, run));
@@ -212,8 +211,9 @@ void add_query_commands(CLI::App& app, int& exit_code) {
   auto show = std::make_shared<QueryOptions>();
   CLI::App* show_cmd =
       add_query(app, "show",
-                "A run and its generations (best with its burr removed and burr left, mean, "
-                "spread, evaluations, timings), or with --gen every individual of one generation. "
+                "Show a run's generations, or one generation's individuals\n"
+                "Each generation's best with its burr removed and burr left, mean, spread, "
+                "evaluations and timings; with --gen, every individual of that generation. "
                 "evaluated: the individuals evaluated for the generation (elites carried over are "
                 "not evaluated again); cumulative: evaluated since generation 0.",
                 show, true);
@@ -232,12 +232,15 @@ void add_query_commands(CLI::App& app, int& exit_code) {
 
   auto exported = std::make_shared<QueryOptions>();
   CLI::App* export_cmd = add_query(
-      app, "export", "Every individual of a run (or of one generation) with its genes and results.",
+      app, "export",
+      "Export a run's individuals with their genes and results\n"
+      "Every individual of the run (or of one generation), as CSV (one row per individual and "
+      "case) or JSON.",
       exported, true);
   export_cmd->add_option("--gen", exported->gen, "Only this generation")
       ->transform(whole_number(0, 1000000));
   export_cmd->add_option("--format", exported->format,
-                         "csv (one row per individual and case) or json");
+                         "csv (one row per individual and case) or json (default: csv)");
   export_cmd->add_flag("--json", exported->json, "The same as --format json");
   export_cmd->callback([exported, &exit_code] { exit_code = run_export(*exported); });
 }

@@ -173,8 +173,9 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& ex
     algorithms += (algorithms.empty() ? "" : ", ") + std::string(name);
   CLI::App* refine_cmd = app.add_subcommand(
       "refine",
-      "Refine a chromosome of a run with NLopt, maximising the run's fitness within the "
-      "gene bounds; every evaluation's best-so-far is stored with the run.");
+      "Refine a run's chromosome with NLopt, a baseline beside training\n"
+      "NLopt maximises the run's fitness within the gene bounds; every evaluation's "
+      "best-so-far is stored with the run ('deburr compare' shows it).");
   refine_cmd->add_option("RUN", o->run, "Run id or name")->required();
   add_db_option(refine_cmd, o->db);
   refine_cmd
@@ -202,6 +203,7 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& ex
   auto c = std::make_shared<CompareOptions>();
   CLI::App* compare_cmd = app.add_subcommand(
       "compare",
+      "Compare a run's optimizer and its refinements\n"
       "The run's optimizer and each of its refinements on one axis: evaluations spent "
       "against the best fitness so far.");
   compare_cmd->add_option("RUN", c->run, "Run id or name")->required();

@@ -135,6 +135,7 @@ int run_simulate(const SimulateOptions& options) {
     for (std::size_t i = 0; i < results.size(); ++i) {
       std::cout << result_table_row(candidates[i].label, results[i]) << '\n';
     }
+    std::cout << result_table_legend();
   }
   return 0;
 }

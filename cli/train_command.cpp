@@ -173,8 +173,8 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand(
       "train",
-      "Train rules with the evolution strategy (or CMA-ES: optimizer = \"cmaes\" in a job file), "
-      "storing every generation. Without --config: the paper's job (case1, the ten Table-1 "
+      "Train rules (the paper's ES or CMA-ES), storing every generation\n"
+      "Without --config: the paper's job (case1, the ten Table-1 "
       "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
       "the paper's score). SIGINT/SIGTERM stop "
       "within the passes in flight (four per thread, run side by side), discarding the generation "
@@ -211,11 +211,11 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
 
 void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<ResumeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "resume",
-      "Continue an interrupted run from its last stored generation, exactly as if it "
-      "had never stopped. A run still held by a live lease (its process trains it, or was "
-      "killed less than its lease timeout ago) is refused.");
+  CLI::App* cmd = app.add_subcommand("resume",
+                                     "Continue an interrupted run from its last stored generation\n"
+                                     "The run ends exactly as if it had never stopped. A run still "
+                                     "held by a live lease (its process trains it, or was "
+                                     "killed less than its lease timeout ago) is refused.");
   cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
   add_db_option(cmd, o->db);
   cmd->add_option("--threads", o->threads,

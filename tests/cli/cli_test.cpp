@@ -238,7 +238,7 @@ TEST_F(Cli, CsvExportQuotesACaseNameWithACommaOrQuote) {
 TEST_F(Cli, AllTableOneChromosomesPrintATable) {
   test::CommandResult r = run_deburr({"simulate", "--table1", "all"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(count_lines(r.out), 12);  // title, header, ten rows
+  EXPECT_EQ(count_lines(r.out), 15);  // title, header, ten rows, the columns' legend
   EXPECT_NE(r.out.find("table1 10"), std::string::npos);
 }
 

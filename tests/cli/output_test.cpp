@@ -2,6 +2,8 @@
 // columns say, and tables and help that fit a terminal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "support/run_command.hpp"
@@ -103,6 +105,80 @@ TEST_F(Output, JobsShowProgressOfMaxGenerations) {
   const std::vector<std::string> after = lines_of(output_of({"jobs", "--db", db()}));
   EXPECT_EQ(words_of(after[1])[6], "3/3") << after[1];
   EXPECT_EQ(words_of(after[2])[6], "0/3") << after[2];
+}
+
+// The commands deburr has, as `deburr --help` lists them.
+const std::vector<std::string> kCommands = {
+    "simulate", "train",   "resume", "runs",   "show",   "best", "export", "refine", "compare",
+    "evaluate", "explain", "rules",  "submit", "worker", "jobs", "cancel", "serve",  "settings"};
+
+// The top-level help wrapped each command's description into a paragraph:
+// it lists each on one line, and every help fits 80 columns.
+TEST_F(Output, HelpListsEachCommandOnOneLineAndFitsEightyColumns) {
+  const std::vector<std::string> lines = lines_of(output_of({"--help"}));
+  const auto listed = std::find(lines.begin(), lines.end(), "Subcommands:");
+  ASSERT_NE(listed, lines.end());
+  ASSERT_GT(lines.end() - listed, static_cast<long>(kCommands.size()));
+  for (std::size_t c = 0; c < kCommands.size(); ++c) {
+    EXPECT_EQ(words_of(listed[1 + c]).front(), kCommands[c]) << listed[1 + c];
+  }
+  EXPECT_EQ(listed[1 + kCommands.size()], "");
+  for (const std::string& command : kCommands) {
+    for (const std::string& line : lines_of(output_of({command, "--help"}))) {
+      EXPECT_LE(line.size(), 80u) << command << " --help: " << line;
+    }
+  }
+  for (const std::string& line : lines) EXPECT_LE(line.size(), 80u) << line;
+  // The detail is under the command's own help.
+  EXPECT_NE(output_of({"train", "--help"}).find("Without --config: the paper's job"),
+            std::string::npos);
+}
+
+// Profile paths were the column headings, as long as the paths: a profile's
+// column is headed by its file name, its path given below the table.
+TEST_F(Output, EvaluateHeadsProfileColumnsWithTheirFileNames) {
+  const std::string folder = dir + "/a folder with a long name for measured burrs";
+  std::filesystem::create_directory(folder);
+  const std::string profile = folder + "/edge.csv";
+  test::write_file(profile, "x2,h\n0,0.001\n0.05,0.001\n");
+  const std::vector<std::string> lines = lines_of(
+      output_of({"evaluate", "--table1", "1", "--cases", "case1," + profile, "--threads", "1"}));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].find(folder), std::string::npos) << lines[0];
+  EXPECT_EQ(words_of(lines[0]),
+            (std::vector<std::string>{"rules", "objective", "case1", "edge.csv", "mean", "min"}));
+  // Each cell ends under its heading's end.
+  const std::size_t heading_end = lines[0].find("edge.csv") + 8;
+  EXPECT_EQ(lines[1].rfind(" mm)") + 4, heading_end) << lines[1];
+  EXPECT_EQ(lines[2], "edge.csv: " + profile);
+}
+
+// q, score1, count and fail_reason headed the per-individual tables with no
+// word on what they are: a legend follows each table.
+TEST_F(Output, TablesOfResultsExplainTheirTerseColumns) {
+  train(1);
+  const std::string legend = "q: the share of the possible improvement achieved";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"show", "1", "--db", db(), "--gen", "0"},
+        {"best", "1", "--db", db()},
+        {"simulate", "--table1", "all"}}) {
+    const std::string out = output_of(args);
+    EXPECT_NE(out.find(legend), std::string::npos) << args[0] << ":\n" << out;
+    for (const char* column : {"score1,", "count:", "fail_reason:", "time:"}) {
+      EXPECT_NE(out.find(column), std::string::npos) << args[0] << ": " << column;
+    }
+  }
+}
+
+// export without --format was refused: it writes CSV, and says so in --help.
+TEST_F(Output, ExportWritesCsvUnlessToldOtherwise) {
+  train(1);
+  const std::string csv = output_of({"export", "1", "--db", db()});
+  EXPECT_EQ(csv.rfind("gen,idx,fitness,", 0), 0u) << csv.substr(0, 80);
+  EXPECT_EQ(csv, output_of({"export", "1", "--db", db(), "--format", "csv"}));
+  EXPECT_EQ(output_of({"export", "1", "--db", db(), "--json"}),
+            output_of({"export", "1", "--db", db(), "--format", "json"}));
+  EXPECT_NE(output_of({"export", "--help"}).find("(default: csv)"), std::string::npos);
 }
 
 }  // namespace
