@@ -139,6 +139,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
       ->capture_default_str()
       ->transform(whole_number(-1000000, 1000000));
   cmd->add_option("--seeds", submit->overrides.seeds, "One job per seed: e.g. 1-20, or 1,4,9-12");
+  add_optimizer_option(cmd, submit->overrides.optimizer);
   cmd->add_option("--set", submit->overrides.assignments,
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable)");
   cmd->callback([submit, &exit_code] { exit_code = run_submit(*submit); });

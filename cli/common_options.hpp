@@ -95,6 +95,14 @@ inline Backend backend_option(const std::optional<std::string>& backend) {
   return backend ? *parse_backend(*backend) : Backend::automatic;
 }
 
+// --optimizer NAME: es or cmaes, over the job file's `optimizer`.
+inline void add_optimizer_option(CLI::App* cmd, std::optional<std::string>& optimizer) {
+  cmd->add_option("--optimizer", optimizer,
+                  "es (the paper's evolution strategy, [es] in a job file) or cmaes (CMA-ES, "
+                  "[cmaes]) (default: the job's, es)")
+      ->check(CLI::IsMember({"es", "cmaes"}));
+}
+
 // --heartbeat S and --lease-timeout S: how a process holds the lease on the
 // run it trains (storage/lease.hpp; LeaseTerms::validate checks the pair).
 inline void add_lease_options(CLI::App* cmd, LeaseTerms& terms) {

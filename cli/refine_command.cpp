@@ -1,6 +1,7 @@
 // deburr refine and deburr compare: NLopt baselines beside a run's ES, on
 // one axis of evaluations spent.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <iostream>
 #include <map>
@@ -10,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
+#include "cli/progress.hpp"
 #include "core/input_error.hpp"
 #include "service/refinement_service.hpp"
 #include "service/stop_signals.hpp"
@@ -29,6 +31,17 @@ struct RefineOptions {
   bool json = false;
 };
 
+// How a refinement ended, in words rather than NLopt's return code `code`.
+std::string ending_text(const std::string& code) {
+  if (code == "MAXEVAL_REACHED") return "stopped at its budget (--max-evals)";
+  if (code == "FORCED_STOP") return "was interrupted";
+  if (code == "SUCCESS" || code == "FTOL_REACHED" || code == "XTOL_REACHED") {
+    return "converged: its steps no longer improved the fitness";
+  }
+  if (code == "ROUNDOFF_LIMITED") return "stopped: rounding errors kept it from improving";
+  return "ended with NLopt's " + code;
+}
+
 int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
   RefineRequest request{o.run, o.from, o.config, o.threads, backend_option(o.backend)};
   const auto announce = [&](const RefinementSummary& started) {
@@ -38,11 +51,16 @@ int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
                              started.config.max_evals)
               << std::flush;
   };
+  // On a terminal, a progress line; in a log, only the outcome.
+  std::optional<RefineProgress> progress;
+  if (isatty(STDERR_FILENO) == 1) progress.emplace(o.config.max_evals);
   RefinementSummary summary;
   {
     StopSignals signals;
-    summary = refine_run(o.db, request, factory, StopSignals::stop_requested(), announce);
+    summary = refine_run(o.db, request, factory, StopSignals::stop_requested(), announce,
+                         progress ? &*progress : nullptr);
   }
+  if (progress) progress->end_line();
   const RefineResult& result = summary.result;
   if (o.json) {
     nlohmann::json out = {{"refinement", summary.id},
@@ -63,7 +81,7 @@ int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
   } else {
     std::cout << fmt::format(
         "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations; {}\n", summary.id,
-        result.return_code, result.start_fitness, result.best_fitness,
+        ending_text(result.return_code), result.start_fitness, result.best_fitness,
         result.best_fitness - result.start_fitness, result.evaluations,
         removal_text(burr_removal(summary.best_results)));
   }

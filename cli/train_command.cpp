@@ -27,6 +27,7 @@ struct TrainOptions {
   std::optional<std::string> backend;
   std::optional<std::string> name;
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> optimizer;
   std::optional<int> generations;
   std::optional<int> population;
   std::vector<std::string> assignments;  // --set name=value
@@ -46,6 +47,7 @@ std::string job_as_given(const TrainOptions& o) {
   if (o.backend) flags += fmt::format(" --backend {}", *o.backend);
   if (o.name) flags += fmt::format(" --name '{}'", *o.name);
   if (o.seed) flags += fmt::format(" --seed {}", *o.seed);
+  if (o.optimizer) flags += fmt::format(" --optimizer {}", *o.optimizer);
   if (o.generations) flags += fmt::format(" --generations {}", *o.generations);
   if (o.population) flags += fmt::format(" --population {}", *o.population);
   for (const std::string& assignment : o.assignments) flags += " --set " + assignment;
@@ -141,6 +143,7 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
   if (o.backend) job.backend = *parse_backend(*o.backend);
   if (o.name) job.name = *o.name;
   if (o.seed) job.seed = *o.seed;
+  if (o.optimizer) job.optimizer = *o.optimizer;
   if (o.generations) job.stop.max_generations = *o.generations;
   if (o.population)
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
@@ -176,7 +179,8 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
       "Train rules (the paper's ES or CMA-ES), storing every generation\n"
       "Without --config: the paper's job (case1, the ten Table-1 "
       "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
-      "the paper's score). SIGINT/SIGTERM stop "
+      "the paper's score). On a terminal a progress line shows each generation; in a log, a "
+      "line every 10 s and the last (every generation with --log-level debug). SIGINT/SIGTERM stop "
       "within the passes in flight (four per thread, run side by side), discarding the generation "
       "in flight, and exit with status "
       "130 (a second signal exits at once); 'deburr resume' continues. Under mpirun or srun every "
@@ -192,6 +196,7 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   cmd->add_option("--name", o->name, "Name of the run");
   cmd->add_option("--seed", o->seed, "Random seed (default: the job's, 1)")
       ->transform(whole_number(0, kMaxSeed));
+  add_optimizer_option(cmd, o->optimizer);
   cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
       ->transform(whole_number(0, 1000000));
   cmd->add_option("--population", o->population,

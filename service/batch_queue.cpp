@@ -57,6 +57,16 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   return seeds;
 }
 
+// Refuses a key both swept and set for every job by `flag`, which would
+// override each value the sweep lists.
+void refuse_swept_and_set(const JobSweep& sweep, std::string_view key, std::string_view flag,
+                          const std::string& source) {
+  if (std::find(sweep.keys.begin(), sweep.keys.end(), key) != sweep.keys.end()) {
+    throw InputError(fmt::format("{}: its [sweep] lists {} and {} sets it too: set it in one place",
+                                 source, key, flag));
+  }
+}
+
 // A text equal for two jobs exactly when they train alike: the job as
 // stored, but for its name and the table of the optimizer it does not use.
 std::string training_key(const Job& job) {
@@ -91,14 +101,11 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
   // Each job's seed: the file's own (none given), or each of --seeds.
   std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
   if (overrides.seeds) {
-    if (std::find(sweep.keys.begin(), sweep.keys.end(), "seed") != sweep.keys.end()) {
-      throw InputError(fmt::format(
-          "{}: its [sweep] lists seeds and --seeds names seeds too: name them in one place",
-          source));
-    }
+    refuse_swept_and_set(sweep, "seed", "--seeds", source);
     const std::vector<std::uint64_t> given = parse_seeds(*overrides.seeds);
     seeds.assign(given.begin(), given.end());
   }
+  if (overrides.optimizer) refuse_swept_and_set(sweep, "optimizer", "--optimizer", source);
   if (swept.size() * seeds.size() > kMaxSweepJobs) {
     throw InputError(
         fmt::format("{}: the sweep and the seeds make more than {} jobs", source, kMaxSweepJobs));
@@ -111,6 +118,10 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
       std::string label = s.label;
       std::string flags;
       if (overrides.name) job.name = *overrides.name;
+      if (overrides.optimizer) {
+        job.optimizer = *overrides.optimizer;
+        flags += " --optimizer " + job.optimizer;
+      }
       if (seed) {
         job.seed = *seed;
         label += fmt::format("{}seed={}", label.empty() ? "" : " ", job.seed);

@@ -26,6 +26,7 @@ struct SubmitOverrides {
   std::optional<std::string> name;       // the jobs' name instead of the file's
   int priority = 0;                      // of every job
   std::optional<std::string> seeds;      // one job per seed: "1-20", "3" or "1,4,9-12"
+  std::optional<std::string> optimizer;  // every job's instead of the file's: "es" or "cmaes"
   std::vector<std::string> assignments;  // settings, name=value, applied after the file
 };
 

@@ -8,6 +8,21 @@ namespace deburr {
 
 namespace {
 
+// Tells the recorder of every evaluation, then `progress`, if any.
+class RecordAndReport : public RefinementObserver {
+ public:
+  RecordAndReport(RefinementRecorder& recorder, RefinementObserver* progress)
+      : recorder_(recorder), progress_(progress) {}
+  void on_evaluation(int n, const Genes& genes, double fitness, double best_so_far) override {
+    recorder_.on_evaluation(n, genes, fitness, best_so_far);
+    if (progress_) progress_->on_evaluation(n, genes, fitness, best_so_far);
+  }
+
+ private:
+  RefinementRecorder& recorder_;
+  RefinementObserver* progress_;
+};
+
 Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) {
   if (from == "best") return best_of_run(store, run).genes;
   if (from == "initial") return best_of_generation(store, run, 0).genes;
@@ -18,7 +33,8 @@ Genes start_point(RunStore& store, const RunInfo& run, const std::string& from) 
 
 RefinementSummary refine_run(const std::string& db_path, const RefineRequest& request,
                              const EvaluatorFactory& factory, const std::atomic<bool>& interrupt,
-                             const std::function<void(const RefinementSummary&)>& on_start) {
+                             const std::function<void(const RefinementSummary&)>& on_start,
+                             RefinementObserver* progress) {
   Database db(db_path, Database::Access::update);
   RunStore store(db);
   RefinementSummary summary;
@@ -37,8 +53,9 @@ RefinementSummary refine_run(const std::string& db_path, const RefineRequest& re
                                         config.max_evals, config.step, config.seed});
   if (on_start) on_start(summary);
   RefinementRecorder recorder(store, summary.id);
+  RecordAndReport observer(recorder, progress);
   try {
-    summary.result = refine(problem, *evaluator.evaluator, start, config, recorder, interrupt);
+    summary.result = refine(problem, *evaluator.evaluator, start, config, observer, interrupt);
     recorder.flush();
   } catch (const StorageError&) {
     throw;

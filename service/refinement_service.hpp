@@ -34,9 +34,11 @@ struct RefinementSummary {
 
 // Refines the chromosome `request` names, storing every evaluation's best so
 // far in the results database at `db_path`. `on_start` is called once the refinement is stored,
-// before its first evaluation. Stops early (return code FORCED_STOP) once `interrupt` is set.
+// before its first evaluation; `progress`, if given, is told of every evaluation. Stops early
+// (return code FORCED_STOP) once `interrupt` is set.
 RefinementSummary refine_run(const std::string& db_path, const RefineRequest& request,
                              const EvaluatorFactory& factory, const std::atomic<bool>& interrupt,
-                             const std::function<void(const RefinementSummary&)>& on_start = {});
+                             const std::function<void(const RefinementSummary&)>& on_start = {},
+                             RefinementObserver* progress = nullptr);
 
 }  // namespace deburr

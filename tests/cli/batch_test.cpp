@@ -331,7 +331,7 @@ TEST_F(Batch, SubmissionsOfJobsThatWouldTrainAlikeQueueNothing) {
   const std::string cmaes = dir + "/cmaes.toml";
   test::write_file(cmaes, "optimizer = \"cmaes\"\n[sweep]\n\"es.population\" = [10, 30]\n");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"submit", seeds, "--seeds", "5", "--db", db()}, "lists seeds and --seeds names seeds too"},
+      {{"submit", seeds, "--seeds", "5", "--db", db()}, "lists seed and --seeds sets it too"},
       {{"submit", job, "--seeds", "1-3,2,2", "--db", db()}, "names seed 2 more than once"},
       {{"submit", cmaes, "--db", db()},
        "jobs 'default [es.population=10]' and 'default [es.population=30]' would train alike"},
@@ -343,6 +343,12 @@ TEST_F(Batch, SubmissionsOfJobsThatWouldTrainAlikeQueueNothing) {
     EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(db()));
+}
+
+TEST_F(Batch, SubmitTakesTheOptimizerFromTheCommandLine) {
+  ASSERT_EQ(run_deburr({"submit", job_file(1), "--optimizer", "cmaes", "--db", db()}).status, 0);
+  EXPECT_EQ(test::sql_value(db(), "SELECT json_extract(job_resolved, '$.optimizer') FROM jobs"),
+            "cmaes");
 }
 
 // The largest 64-bit number as a seed once wrapped the seed loop around and

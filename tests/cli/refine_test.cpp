@@ -24,10 +24,33 @@ class Refine : public ::testing::Test {
   std::string dir, db;
 };
 
+// refine was silent for seconds even on a terminal, and ended on NLopt's
+// raw code: a progress line like train's, and an ending in words (the
+// code stays in the JSON and the database).
+TEST_F(Refine, OnATerminalAProgressLineShowsTheEvaluationsAndTheEndIsInWords) {
+  const test::CommandResult r =
+      test::run_deburr_on_terminal({"refine", "1", "--db", db, "--max-evals", "40"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("\revaluation 1/40  best "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\revaluation 40/40  best "), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("refinement 1 stopped at its budget (--max-evals): "), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("MAXEVAL_REACHED"), std::string::npos) << r.out;
+  // Elsewhere, no progress line.
+  const test::CommandResult piped = run_deburr({"refine", "1", "--db", db, "--max-evals", "5"});
+  ASSERT_EQ(piped.status, 0) << piped.err;
+  EXPECT_EQ(piped.err, "");
+  const nlohmann::json json = nlohmann::json::parse(
+      run_deburr({"refine", "1", "--db", db, "--max-evals", "5", "--json"}).out);
+  EXPECT_EQ(json["return_code"], "MAXEVAL_REACHED");
+}
+
 TEST_F(Refine, StoresEveryEvaluationAndTheResult) {
   test::CommandResult r = run_deburr({"refine", "1", "--db", db, "--max-evals", "60"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("refinement 1 MAXEVAL_REACHED"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("refinement 1 stopped at its budget (--max-evals): fitness "),
+            std::string::npos)
+      << r.out;
   EXPECT_EQ(
       test::sql_value(db, "SELECT count(*) FROM refinement_evaluations WHERE refinement_id = 1"),
       "60");

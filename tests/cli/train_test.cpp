@@ -21,9 +21,10 @@ namespace {
 
 using test::run_deburr;
 
-// What the progress log writes (on standard error, which is no terminal in
-// a test) for every generation training handed to storage.
-const std::string kGenerationLogged = " info generation ";
+// What the progress log writes at --log-level debug (on standard error,
+// which is no terminal in a test) for every generation training handed to
+// storage; at info, the first, the last and one every 10 s.
+const std::string kGenerationLogged = " debug generation ";
 
 int count_lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
@@ -341,7 +342,7 @@ TEST_F(Train, SigtermAndSigintCommitEveryEvaluatedGenerationAndMarkTheRunInterru
     const std::string path = db("signal-" + std::to_string(signal) + ".db");
     std::vector<std::string> args = long_job(path);
     args.pop_back();  // --quiet: the progress log tells the generations evaluated
-    args.insert(args.end(), {"--commit-interval", "3600"});
+    args.insert(args.end(), {"--commit-interval", "3600", "--log-level", "debug"});
     test::Background process = test::start_deburr(args);
     ASSERT_TRUE(test::wait_for_output(process, kGenerationLogged, 3));
     EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), "0");
@@ -377,7 +378,7 @@ TEST_F(Train, AKillLosesOnlyTheGenerationsWaitingForTheirCommitAndResumeRecomput
 
   test::Background process =
       test::start_deburr({"resume", "1", "--db", path, "--heartbeat", "0.1", "--lease-timeout",
-                          "0.5", "--commit-interval", "3600"});
+                          "0.5", "--commit-interval", "3600", "--log-level", "debug"});
   ASSERT_TRUE(test::wait_for_output(process, kGenerationLogged, 5));
   kill(process.pid, SIGKILL);
   test::wait_deburr(process);
@@ -544,6 +545,74 @@ TEST_F(Train, AFullDiskStopsWithOneLineAndKeepsWhatWasStored) {
             0);
   EXPECT_EQ(test::run_content(path, 1), test::run_content(db("reference.db"), 1));
   umount2(mount_point.c_str(), MNT_DETACH);
+}
+
+// In a log, training wrote a line per generation (3,000 for a job of
+// 3,000): it writes the first, one every 10 s and the last, the one an
+// interrupt stopped after too; --log-level debug writes every one.
+TEST_F(Train, ALogHoldsTheFirstAndTheLastGenerationNotEveryOne) {
+  const std::vector<std::string> job = {"train", "--generations", "100", "--population", "10"};
+  auto logged = [&](const std::string& path, std::vector<std::string> extra) {
+    std::vector<std::string> args = job;
+    args.insert(args.end(), {"--db", path});
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CommandResult r = run_deburr(args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.err;
+  };
+  const std::string log = logged(db("info.db"), {});
+  const int lines = test::count_of(log, " info generation ");
+  EXPECT_GE(lines, 2);
+  EXPECT_LT(lines, 101) << log;  // a line every 10 s: 101 would take 1,000 s
+  EXPECT_NE(log.find(" info generation 0/100  best "), std::string::npos) << log;
+  EXPECT_NE(log.find(" info generation 100/100  best "), std::string::npos) << log;
+  EXPECT_EQ(test::count_of(logged(db("debug.db"), {"--log-level", "debug"}), kGenerationLogged),
+            101);
+
+  // An interrupt: the last line is the last generation stored.
+  const std::string path = db("interrupted.db");
+  std::vector<std::string> args = long_job(path);
+  args.pop_back();  // --quiet
+  args.insert(args.end(), {"--commit-interval", "0"});
+  test::Background process = test::start_deburr(args);
+  wait_for(path, "SELECT count(*) FROM generations", 3);
+  kill(process.pid, SIGTERM);
+  const test::CommandResult stopped = test::wait_deburr(process);
+  ASSERT_EQ(stopped.status, 130) << stopped.err;
+  const int last = std::stoi(test::sql_value(path, "SELECT max(gen) FROM generations"));
+  const std::size_t at = stopped.err.rfind(" info generation ");
+  ASSERT_NE(at, std::string::npos) << stopped.err;
+  EXPECT_EQ(stopped.err.substr(at, 22 + std::to_string(last).size()),
+            " info generation " + std::to_string(last) + "/60  ")
+      << stopped.err;
+}
+
+// The optimizer could only be set in a job file: --optimizer sets it.
+TEST_F(Train, OptimizerFromTheCommandLineTrainsAsFromAJobFile) {
+  const std::string job = dir + "/cmaes.toml";
+  test::write_file(job, "optimizer = \"cmaes\"\n");
+  const std::vector<std::string> small = {"--generations", "3", "--seed", "4", "--quiet"};
+  auto trained = [&](const std::string& path, std::vector<std::string> choice) {
+    std::vector<std::string> args = {"train", "--db", path};
+    args.insert(args.end(), choice.begin(), choice.end());
+    args.insert(args.end(), small.begin(), small.end());
+    EXPECT_EQ(run_deburr(args).status, 0);
+    return test::run_content(path, 1);
+  };
+  EXPECT_EQ(trained(db("flag.db"), {"--optimizer", "cmaes"}),
+            trained(db("file.db"), {"--config", job}));
+  EXPECT_EQ(test::sql_value(db("flag.db"), "SELECT optimizer FROM runs"), "cmaes");
+  EXPECT_NE(test::sql_value(db("flag.db"), "SELECT job_given FROM runs").find("--optimizer cmaes"),
+            std::string::npos);
+  // Over a job file's choice, and with --population sizing its population.
+  trained(db("over.db"), {"--config", job, "--optimizer", "es", "--population", "12"});
+  EXPECT_EQ(test::sql_value(db("over.db"),
+                            "SELECT optimizer || ' ' || count(*) FROM runs JOIN "
+                            "individuals ON gen = 0"),
+            "es 12");
+  const test::CommandResult bad = run_deburr({"train", "--optimizer", "pso", "--db", db("bad.db")});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--optimizer: pso not in {es,cmaes}"), std::string::npos) << bad.err;
 }
 
 TEST_F(Train, JobFilesFromTheCommandLine) {

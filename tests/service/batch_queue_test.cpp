@@ -85,8 +85,7 @@ TEST(JobRequests, ASweepOfSeedsBesideSeedsIsRefused) {
   SubmitOverrides overrides;
   overrides.seeds = "5";
   EXPECT_EQ(error_of(kJob + "[sweep]\nseed = [1, 2]\n", overrides),
-            "job.toml: its [sweep] lists seeds and --seeds names seeds too: name them in one "
-            "place");
+            "job.toml: its [sweep] lists seed and --seeds sets it too: set it in one place");
   EXPECT_EQ(requests(kJob + "[sweep]\nseed = [1, 2]\n").size(), 2u);
 }
 
@@ -113,6 +112,23 @@ TEST(JobRequests, JobsThatWouldTrainAlikeAreRefused) {
                 .size(),
             4u);
   EXPECT_EQ(requests(kJob + "[sweep]\n\"es.population\" = [10, 30]\n").size(), 2u);
+}
+
+// The optimizer could only be set in a job file: --optimizer sets every
+// job's, and refuses a sweep over it, whose values it would override.
+TEST(JobRequests, AnOptimizerGivenSetsEveryJobsAndRefusesASweepOverIt) {
+  SubmitOverrides overrides;
+  overrides.optimizer = "cmaes";
+  const std::vector<JobRequest> jobs =
+      requests(kJob + "[sweep]\n\"settings.kb\" = [1e-4, 2e-4]\n", overrides);
+  ASSERT_EQ(jobs.size(), 2u);
+  for (const JobRequest& job : jobs) {
+    EXPECT_EQ(job.job.optimizer, "cmaes");
+    EXPECT_NE(job.job_as_given.find("# overrides: --optimizer cmaes"), std::string::npos);
+  }
+  EXPECT_EQ(error_of(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n", overrides),
+            "job.toml: its [sweep] lists optimizer and --optimizer sets it too: set it in one "
+            "place");
 }
 
 }  // namespace

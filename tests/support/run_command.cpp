@@ -1,6 +1,7 @@
 #include "support/run_command.hpp"
 
 #include <fcntl.h>
+#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,24 @@
 namespace deburr::test {
 
 namespace {
+
+// In a forked child: runs `program` with `args`, stdin from /dev/null,
+// stdout and stderr to `out` and `err`.
+[[noreturn]] void exec_program(const std::string& program, const std::vector<std::string>& args,
+                               int out, int err) {
+  int in = open("/dev/null", O_RDONLY);
+  dup2(in, 0);
+  dup2(out, 1);
+  dup2(err, 2);
+  std::vector<char*> argv;
+  std::string binary = program;
+  argv.push_back(binary.data());
+  std::vector<std::string> copies = args;
+  for (std::string& a : copies) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(binary.c_str(), argv.data());
+  _exit(127);
+}
 
 std::string slurp(const std::string& path) {
   std::ifstream file(path);
@@ -51,20 +70,8 @@ Background start_program(const std::string& program, const std::vector<std::stri
   pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
-    int in = open("/dev/null", O_RDONLY);
-    int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(in, 0);
-    dup2(out, 1);
-    dup2(err, 2);
-    std::vector<char*> argv;
-    std::string binary = program;
-    argv.push_back(binary.data());
-    std::vector<std::string> copies = args;
-    for (std::string& a : copies) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
+    exec_program(program, args, open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+                 open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644));
   }
   process.pid = pid;
   return process;
@@ -102,6 +109,34 @@ bool wait_for_output(const Background& process, const std::string& text, int tim
 CommandResult run_deburr(const std::vector<std::string>& args) {
   Background process = start_deburr(args);
   return wait_deburr(process);
+}
+
+CommandResult run_deburr_on_terminal(const std::vector<std::string>& args) {
+  int terminal = -1, side = -1;
+  if (openpty(&terminal, &side, nullptr, nullptr, nullptr) != 0) {
+    throw std::runtime_error("openpty failed");
+  }
+  const std::string dir = temp_dir(), out_path = dir + "/out";
+  pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    close(terminal);
+    exec_program(DEBURR_BINARY, args, open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+                 side);
+  }
+  close(side);
+  // Read until the program's end closes the terminal (EIO), so that it never
+  // waits for room to write.
+  CommandResult result;
+  char chunk[4096];
+  for (ssize_t n; (n = read(terminal, chunk, sizeof chunk)) > 0;) result.err.append(chunk, n);
+  close(terminal);
+  int wstatus = 0;
+  waitpid(pid, &wstatus, 0);
+  result.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+  result.out = slurp(out_path);
+  std::filesystem::remove_all(dir);
+  return result;
 }
 
 std::string temp_dir() {

@@ -15,6 +15,10 @@ struct CommandResult {
 // Runs the built deburr binary with `args` (no shell), stdin from /dev/null.
 CommandResult run_deburr(const std::vector<std::string>& args);
 
+// Runs deburr with `args` as on a terminal: its standard error is a
+// pseudo-terminal (whose output `err` holds, line ends as "\r\n").
+CommandResult run_deburr_on_terminal(const std::vector<std::string>& args);
+
 // Starts deburr with `args` in the background (no shell); stdout and stderr
 // go to files in a fresh folder. Collect it with wait_deburr().
 struct Background {
