@@ -36,7 +36,7 @@ std::string ending_text(const std::string& code) {
   if (code == "MAXEVAL_REACHED") return "stopped at its budget (--max-evals)";
   if (code == "FORCED_STOP") return "was interrupted";
   if (code == "SUCCESS" || code == "FTOL_REACHED" || code == "XTOL_REACHED") {
-    return "converged: its steps no longer improved the fitness";
+    return "converged: its steps became too small to improve the fitness";
   }
   if (code == "ROUNDOFF_LIMITED") return "stopped: rounding errors kept it from improving";
   return "ended with NLopt's " + code;

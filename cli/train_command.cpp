@@ -176,15 +176,17 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand(
       "train",
-      "Train rules (the paper's ES or CMA-ES), storing every generation\n"
-      "Without --config: the paper's job (case1, the ten Table-1 "
-      "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
-      "the paper's score). On a terminal a progress line shows each generation; in a log, a "
-      "line every 10 s and the last (every generation with --log-level debug). SIGINT/SIGTERM stop "
-      "within the passes in flight (four per thread, run side by side), discarding the generation "
-      "in flight, and exit with status "
-      "130 (a second signal exits at once); 'deburr resume' continues. Under mpirun or srun every "
-      "rank evaluates and rank 0 stores and prints (docs/SCALING.md).");
+      fmt::format(
+          "Train rules (the paper's ES or CMA-ES), storing every generation\n"
+          "Without --config: the paper's job (case1, the ten Table-1 chromosomes, 100 "
+          "generations) scored by the line objective (--set objective=paper for the paper's "
+          "score). On a terminal a progress line shows each generation; in a log, the first, one "
+          "every {} s and the last (every one with --log-level debug). SIGINT/SIGTERM stop within "
+          "the passes in flight (four per thread, run side by side), discarding the generation in "
+          "flight, and exit with status 130 (a second signal exits at once); 'deburr resume' "
+          "continues. Under mpirun or srun every rank evaluates and rank 0 stores and prints "
+          "(docs/SCALING.md).",
+          ProgressLine::kLogInterval.count()));
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
   add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
   cmd->add_option("--threads", o->threads,
