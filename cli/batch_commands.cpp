@@ -106,16 +106,16 @@ int run_jobs(const JobsOptions& o) {
   const std::string row = fmt::format(
       "{{:>4}}  {{:<{}}} {{:<10}} {{:>4}} {{:>4}} {{:>9}} {{:>11}}  {{:<{}}} {{:>9}}  {{}}\n",
       name_width, worker_width);
-  const auto print = [&row](auto&&... columns) {
-    std::cout << fmt::vformat(row, fmt::make_format_args(columns...));
-  };
-  print("id", "name", "state", "prio", "run", "progress", "best", "worker", "heartbeat", "reason");
+  print_row(row, "id", "name", "state", "prio", "run", "progress", "best", "worker", "heartbeat",
+            "reason");
   for (const JobInfo& j : jobs) {
     const std::string state = j.state == "running" && j.cancel_requested ? "cancelling" : j.state;
-    print(j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
-          fmt::format("{}/{}", j.generations, j.max_generations + 1),
-          j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
-          j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
+    // Progress: generations after the initial population (generation 0) of
+    // max_generations, so 400/400 when a job of 400 ends (401 stored).
+    print_row(row, j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
+              fmt::format("{}/{}", std::max(j.generations - 1, 0), j.max_generations),
+              j.best ? fmt::format("{:.6f}", *j.best) : "-", j.worker.empty() ? "-" : j.worker,
+              j.heartbeat_age ? fmt::format("{:.1f} s", *j.heartbeat_age) : "-", j.reason);
   }
   return 0;
 }
@@ -126,8 +126,9 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   auto submit = std::make_shared<SubmitOptions>();
   CLI::App* cmd = app.add_subcommand(
       "submit",
-      "Queue a training job (a job file, as for train) for the workers, and print its id. A "
-      "[sweep] table in the job file, or --seeds, queues one job per combination.");
+      "Queue training jobs for the workers\n"
+      "Queues a job file's job (as train runs it) and prints its id; a [sweep] table in the job "
+      "file, or --seeds, queues one job per combination.");
   cmd->add_option("JOB", submit->config, "Job file (TOML); see 'deburr train --print-default-job'")
       ->required();
   add_db_option(cmd, submit->db, "Results database (SQLite), created if missing");
@@ -138,6 +139,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
       ->capture_default_str()
       ->transform(whole_number(-1000000, 1000000));
   cmd->add_option("--seeds", submit->overrides.seeds, "One job per seed: e.g. 1-20, or 1,4,9-12");
+  add_optimizer_option(cmd, submit->overrides.optimizer);
   cmd->add_option("--set", submit->overrides.assignments,
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable)");
   cmd->callback([submit, &exit_code] { exit_code = run_submit(*submit); });
@@ -162,7 +164,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   cmd->add_option("--poll", worker->worker.poll_seconds,
                   "Seconds between two looks at an empty queue")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 3600.0));
+      ->check(finite_number(0.001, 3600.0));
   add_lease_options(cmd, worker->worker.lease);
   add_commit_interval_option(cmd, worker->worker.commit_interval);
   add_logging_options(cmd, worker->log_level, worker->quiet);
@@ -171,16 +173,18 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
 
   auto jobs = std::make_shared<JobsOptions>();
   cmd = app.add_subcommand("jobs",
-                           "List the queued, running and ended jobs: state, priority, run, "
-                           "progress (generations stored), best, worker, heartbeat age.");
+                           "List the queued, running (or cancelling) and ended jobs: state, "
+                           "priority, run, progress (generations after the initial population, "
+                           "of max_generations), best, worker, heartbeat age.");
   add_db_option(cmd, jobs->db);
   cmd->add_flag("--json", jobs->json, "One JSON array");
   cmd->callback([jobs, &exit_code] { exit_code = run_jobs(*jobs); });
 
   auto cancel = std::make_shared<CancelOptions>();
   cmd = app.add_subcommand("cancel",
-                           "Cancel a queued job, or stop a running one at its next generation "
-                           "boundary; its stored generations are kept.");
+                           "Cancel a queued job, or stop a running one\n"
+                           "A queued job is cancelled at once, a running one stopped at its next "
+                           "generation boundary; its stored generations are kept.");
   cmd->add_option("JOB", cancel->job, "Job id (see 'deburr jobs')")
       ->required()
       ->transform(whole_number(1, 9007199254740991));

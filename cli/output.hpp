@@ -1,6 +1,9 @@
 // Printing and writing results: JSON objects, readable summaries, CSV files.
 #pragma once
 
+#include <fmt/format.h>
+
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -11,6 +14,13 @@
 #include "core/simulator.hpp"
 
 namespace deburr::cli {
+
+// Prints one row of a table: `row` is a format string made at run time (with
+// columns as wide as their longest entry, say), `columns` its values.
+template <typename... Columns>
+void print_row(std::string_view row, const Columns&... columns) {
+  std::cout << fmt::vformat(row, fmt::make_format_args(columns...));
+}
 
 // `text` as one CSV field (RFC 4180): quoted, with quotes doubled, when it
 // holds a comma, a quote or a line break.
@@ -26,9 +36,11 @@ std::string removal_text(const BurrRemoval& removal);
 std::string result_summary(const EvaluationResult& result, Objective objective,
                            double control_period);
 
-// The header and the row of a one-line-per-result table.
+// The header and the row of a one-line-per-result table, and the legend of
+// its terse columns (lines ending in a line break) to print below it.
 std::string result_table_header(std::string_view first_column);
 std::string result_table_row(std::string_view first_column, const EvaluationResult& result);
+std::string result_table_legend();
 
 // CSV of a trace (one row per control instant). Throws InputError if the
 // file cannot be written.

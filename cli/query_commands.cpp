@@ -26,7 +26,7 @@ struct QueryOptions {
   std::optional<int> gen;
   bool json = false;
   bool rules = false;
-  std::string format;
+  std::optional<std::string> format;  // export's; csv when neither it nor --json is given
 };
 
 int run_runs(const QueryOptions& o) {
@@ -39,18 +39,23 @@ int run_runs(const QueryOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  constexpr std::string_view kRow =
-      "{:>4}  {:<16} {:<11} {:<5} {:<9} {:>5} {:>11} {:>12} {:>8} {:>8}  {:<24} {}\n";
-  std::cout << fmt::format(kRow, "id", "name", "status", "opt", "objective", "gens", "evaluations",
-                           "best", "removed", "left mm", "started", "cases");
+  std::size_t name_width = 16;  // as wide as the longest name, so that columns line up
+  for (const RunInfo& r : runs) name_width = std::max(name_width, r.name.size());
+  const std::string row = fmt::format(
+      "{{:>4}}  {{:<{}}} {{:<11}} {{:<5}} {{:<9}} {{:>5}} {{:>11}} {{:>12}} {{:>8}} {{:>8}}  "
+      "{{:<24}} {{}}\n",
+      name_width);
+  print_row(row, "id", "name", "status", "opt", "objective", "gens", "evaluations", "best",
+            "removed", "left mm", "started", "cases");
   for (const RunInfo& r : runs) {
-    std::cout << fmt::format(
-        kRow, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
-        r.optimizer, r.objective, r.generations, r.evaluations,
-        r.best ? fmt::format("{:.6f}", *r.best) : "-",
-        r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
-        r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
-        r.started_at, fmt::join(r.case_names, ","));
+    // gens: the generations after the initial population (generation 0),
+    // so 100 for a run of max_generations = 100, which stores 101.
+    print_row(row, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
+              r.optimizer, r.objective, r.generations > 0 ? std::to_string(r.generations - 1) : "-",
+              r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
+              r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
+              r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
+              r.started_at, fmt::format("{}", fmt::join(r.case_names, ",")));
   }
   return 0;
 }
@@ -84,6 +89,7 @@ int run_show(const QueryOptions& o) {
         std::cout << "  " << result_table_row(run.case_names[c], ind.results[c]) << '\n';
       }
     }
+    std::cout << result_table_legend();
     return 0;
   }
   std::vector<GenerationSummary> generations = store.generations(run.id);
@@ -101,12 +107,12 @@ int run_show(const QueryOptions& o) {
       run.program_version, run.started_at, run.ended_at.empty() ? "updated" : "ended",
       run.ended_at.empty() ? run.updated_at : run.ended_at);
   constexpr std::string_view kHeader =
-      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n";
-  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev", "new",
-                           "evaluations", "wall s", "store s");
+      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>9} {:>10} {:>9} {:>9}\n";
+  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev",
+                           "evaluated", "cumulative", "wall s", "store s");
   for (const GenerationSummary& g : generations) {
     std::cout << fmt::format(
-        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12.6f} {:>10.6f} {:>5} {:>11} {:>9.3f} {:>9}\n", g.gen,
+        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12.6f} {:>10.6f} {:>9} {:>10} {:>9.3f} {:>9}\n", g.gen,
         g.best, percent_text(g.best_removed_frac), g.best_max_burr_left * 1e3, g.mean, g.stddev,
         g.evaluated, g.evaluations, g.wall_seconds,
         g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
@@ -132,21 +138,19 @@ int run_best(const QueryOptions& o) {
   for (std::size_t c = 0; c < best.results.size(); ++c) {
     std::cout << "  " << result_table_row(run.case_names[c], best.results[c]) << '\n';
   }
+  std::cout << result_table_legend();
   std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best.genes, " ")) << '\n';
   if (o.rules) std::cout << '\n' << rule_tables_text(best.genes, job.settings);
   return 0;
 }
 
-int run_export(QueryOptions o) {
-  if (o.json) {
-    if (!o.format.empty() && o.format != "json") {
-      throw InputError("--json and --format " + o.format + " contradict each other: choose one");
-    }
-    o.format = "json";
+int run_export(const QueryOptions& o) {
+  if (o.json && o.format && *o.format != "json") {
+    throw InputError("--json and --format " + *o.format + " contradict each other: choose one");
   }
-  if (o.format != "csv" && o.format != "json") {
-    throw InputError(o.format.empty() ? "choose the output: --format csv, --format json or --json"
-                                      : "--format must be csv or json, not '" + o.format + "'");
+  const std::string format = o.json ? "json" : o.format.value_or("csv");
+  if (format != "csv" && format != "json") {
+    throw InputError("--format must be csv or json, not '" + format + "'");
   }
   Database db(o.db, Database::Access::read);
   RunStore store(db);
@@ -156,7 +160,7 @@ int run_export(QueryOptions o) {
   if (o.gen && individuals.empty()) {
     throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
   }
-  if (o.format == "json") {
+  if (format == "json") {
     nlohmann::json out = {{"run", run_json(run)}, {"individuals", nlohmann::json::array()}};
     for (const StoredIndividual& ind : individuals)
       out["individuals"].push_back(individual_json(ind, run));
@@ -197,15 +201,21 @@ CLI::App* add_query(CLI::App& app, const std::string& name, const std::string& h
 
 void add_query_commands(CLI::App& app, int& exit_code) {
   auto runs = std::make_shared<QueryOptions>();
-  add_query(app, "runs", "List the runs in a results database.", runs, false)
+  add_query(app, "runs",
+            "List the runs in a results database. gens: the generations after the initial "
+            "population, generation 0 (the JSON's \"generations\" counts it too).",
+            runs, false)
       ->add_flag("--json", runs->json, "Print JSON");
   app.get_subcommand("runs")->callback([runs, &exit_code] { exit_code = run_runs(*runs); });
 
   auto show = std::make_shared<QueryOptions>();
   CLI::App* show_cmd =
       add_query(app, "show",
-                "A run and its generations (best with its burr removed and burr left, mean, "
-                "spread, evaluations, timings), or with --gen every individual of one generation.",
+                "Show a run's generations, or one generation's individuals\n"
+                "Each generation's best with its burr removed and burr left, mean, spread, "
+                "evaluations and timings; with --gen, every individual of that generation. "
+                "evaluated: the individuals evaluated for the generation (elites carried over are "
+                "not evaluated again); cumulative: evaluated since generation 0.",
                 show, true);
   show_cmd->add_option("--gen", show->gen, "Show the individuals of this generation")
       ->transform(whole_number(0, 1000000));
@@ -222,12 +232,15 @@ void add_query_commands(CLI::App& app, int& exit_code) {
 
   auto exported = std::make_shared<QueryOptions>();
   CLI::App* export_cmd = add_query(
-      app, "export", "Every individual of a run (or of one generation) with its genes and results.",
+      app, "export",
+      "Export a run's individuals with their genes and results\n"
+      "Every individual of the run (or of one generation), as CSV (one row per individual and "
+      "case) or JSON.",
       exported, true);
   export_cmd->add_option("--gen", exported->gen, "Only this generation")
       ->transform(whole_number(0, 1000000));
   export_cmd->add_option("--format", exported->format,
-                         "csv (one row per individual and case) or json");
+                         "csv (one row per individual and case) or json (default: csv)");
   export_cmd->add_flag("--json", exported->json, "The same as --format json");
   export_cmd->callback([exported, &exit_code] { exit_code = run_export(*exported); });
 }

@@ -27,6 +27,7 @@ struct TrainOptions {
   std::optional<std::string> backend;
   std::optional<std::string> name;
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> optimizer;
   std::optional<int> generations;
   std::optional<int> population;
   std::vector<std::string> assignments;  // --set name=value
@@ -46,6 +47,7 @@ std::string job_as_given(const TrainOptions& o) {
   if (o.backend) flags += fmt::format(" --backend {}", *o.backend);
   if (o.name) flags += fmt::format(" --name '{}'", *o.name);
   if (o.seed) flags += fmt::format(" --seed {}", *o.seed);
+  if (o.optimizer) flags += fmt::format(" --optimizer {}", *o.optimizer);
   if (o.generations) flags += fmt::format(" --generations {}", *o.generations);
   if (o.population) flags += fmt::format(" --population {}", *o.population);
   for (const std::string& assignment : o.assignments) flags += " --set " + assignment;
@@ -67,12 +69,19 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
         s.run, db);
     return;
   }
+  // A resumed run's evaluations are partly an earlier session's: the time
+  // is only this session's.
+  const std::string evaluations =
+      s.session_evaluations == s.evaluations
+          ? fmt::format("{} evaluations in {:.2f} s", s.evaluations, s.wall_seconds)
+          : fmt::format("{} evaluations, {} of them in this session's {:.2f} s", s.evaluations,
+                        s.session_evaluations, s.wall_seconds);
   std::cout << fmt::format(
-      "run {} {} after generation {} ({}): {} evaluations in {:.2f} s on {}; storing held "
-      "training up {:.4f} s ({:.2f}%), the writer thread took {:.3f} s\n",
+      "run {} {} after generation {} ({}): {} on {}; storing held training up {:.4f} s "
+      "({:.2f}%), the writer thread took {:.3f} s\n",
       s.run, s.interrupted() ? "interrupted" : "finished", *s.last_generation,
-      stop_reason_name(s.stop_reason), s.evaluations, s.wall_seconds, s.evaluator.text(),
-      s.store_blocked_seconds, 100 * s.storage_share(), s.writer_seconds);
+      stop_reason_name(s.stop_reason), evaluations, s.evaluator.text(), s.store_blocked_seconds,
+      100 * s.storage_share(), s.writer_seconds);
   std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "", "score (" + s.objective + ")",
                            "burr removed", "max burr left");
   auto row = [&](const std::string& label, const StoredIndividual& individual) {
@@ -134,6 +143,7 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
   if (o.backend) job.backend = *parse_backend(*o.backend);
   if (o.name) job.name = *o.name;
   if (o.seed) job.seed = *o.seed;
+  if (o.optimizer) job.optimizer = *o.optimizer;
   if (o.generations) job.stop.max_generations = *o.generations;
   if (o.population)
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
@@ -166,14 +176,17 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand(
       "train",
-      "Train rules with the evolution strategy (or CMA-ES: optimizer = \"cmaes\" in a job file), "
-      "storing every generation. Without --config: the paper's job (case1, the ten Table-1 "
-      "chromosomes, 100 generations) scored by the line objective (--set objective=paper for "
-      "the paper's score). SIGINT/SIGTERM stop "
-      "within the passes in flight (four per thread, run side by side), discarding the generation "
-      "in flight, and exit with status "
-      "130 (a second signal exits at once); 'deburr resume' continues. Under mpirun or srun every "
-      "rank evaluates and rank 0 stores and prints (docs/SCALING.md).");
+      fmt::format(
+          "Train rules (the paper's ES or CMA-ES), storing every generation\n"
+          "Without --config: the paper's job (case1, the ten Table-1 chromosomes, 100 "
+          "generations) scored by the line objective (--set objective=paper for the paper's "
+          "score). On a terminal a progress line shows each generation; in a log, the first, one "
+          "every {} s and the last (every one with --log-level debug). SIGINT/SIGTERM stop within "
+          "the passes in flight (four per thread, run side by side), discarding the generation in "
+          "flight, and exit with status 130 (a second signal exits at once); 'deburr resume' "
+          "continues. Under mpirun or srun every rank evaluates and rank 0 stores and prints "
+          "(docs/SCALING.md).",
+          ProgressLine::kLogInterval.count()));
   cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
   add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
   cmd->add_option("--threads", o->threads,
@@ -184,7 +197,8 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
   add_backend_option(cmd, o->backend, "the job's, auto");
   cmd->add_option("--name", o->name, "Name of the run");
   cmd->add_option("--seed", o->seed, "Random seed (default: the job's, 1)")
-      ->transform(whole_number(0, 9007199254740991));
+      ->transform(whole_number(0, kMaxSeed));
+  add_optimizer_option(cmd, o->optimizer);
   cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
       ->transform(whole_number(0, 1000000));
   cmd->add_option("--population", o->population,
@@ -204,11 +218,11 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
 
 void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<ResumeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "resume",
-      "Continue an interrupted run from its last stored generation, exactly as if it "
-      "had never stopped. A run still held by a live lease (its process trains it, or was "
-      "killed less than its lease timeout ago) is refused.");
+  CLI::App* cmd = app.add_subcommand("resume",
+                                     "Continue an interrupted run from its last stored generation\n"
+                                     "The run ends exactly as if it had never stopped. A run still "
+                                     "held by a live lease (its process trains it, or was "
+                                     "killed less than its lease timeout ago) is refused.");
   cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
   add_db_option(cmd, o->db);
   cmd->add_option("--threads", o->threads,

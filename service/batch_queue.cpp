@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <map>
 
 #include "optimizer/job_sweep.hpp"
 #include "service/training_service.hpp"
@@ -11,34 +13,82 @@ namespace deburr {
 
 namespace {
 
-// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order.
+// "1-20", "3" or "1,4,9-12": the seeds --seeds names, in order, each at most
+// kMaxSeed, as many as kMaxSweepJobs.
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   const std::string usage = "--seeds '" + text + "' is not a list of seeds: use e.g. 1-20 or 1,4,9";
+  auto number = [&](const std::string& digits) {
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (digits.empty() || end != digits.data() + digits.size() ||
+        (error != std::errc() && error != std::errc::result_out_of_range)) {
+      throw InputError(usage);
+    }
+    if (error == std::errc::result_out_of_range || value > kMaxSeed) {
+      throw InputError(fmt::format("--seeds '{}': seed {} is out of range: use 0 to {}", text,
+                                   digits, kMaxSeed));
+    }
+    return value;
+  };
   std::vector<std::uint64_t> seeds;
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t comma = std::min(text.find(',', start), text.size());
     const std::string part = text.substr(start, comma - start);
     const std::size_t dash = part.find('-');
-    auto number = [&](const std::string& digits) {
-      std::uint64_t value = 0;
-      const auto [end, error] =
-          std::from_chars(digits.data(), digits.data() + digits.size(), value);
-      if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
-        throw InputError(usage);
-      }
-      return value;
-    };
     const std::uint64_t first = number(part.substr(0, dash));
     const std::uint64_t last = dash == std::string::npos ? first : number(part.substr(dash + 1));
     if (last < first) throw InputError(usage + " (a range runs upwards)");
-    if (last - first >= kMaxSweepJobs || seeds.size() + (last - first) >= kMaxSweepJobs) {
+    const std::uint64_t count = last - first + 1;
+    if (count > kMaxSweepJobs - seeds.size()) {
       throw InputError(fmt::format("--seeds '{}' names more than {} seeds", text, kMaxSweepJobs));
     }
-    for (std::uint64_t seed = first; seed <= last; ++seed) seeds.push_back(seed);
+    for (std::uint64_t k = 0; k < count; ++k) seeds.push_back(first + k);
     start = comma + 1;
   }
+  std::vector<std::uint64_t> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+  if (twice != sorted.end()) {
+    throw InputError(
+        fmt::format("--seeds '{}' names seed {} more than once: each seed is one job, name it once",
+                    text, *twice));
+  }
   return seeds;
+}
+
+// Refuses a key both swept and set for every job by `flag`, which would
+// override each value the sweep lists.
+void refuse_swept_and_set(const JobSweep& sweep, std::string_view key, std::string_view flag,
+                          const std::string& source) {
+  if (std::find(sweep.keys.begin(), sweep.keys.end(), key) != sweep.keys.end()) {
+    throw InputError(fmt::format("{}: its [sweep] lists {} and {} sets it too: set it in one place",
+                                 source, key, flag));
+  }
+}
+
+// A text equal for two jobs exactly when they train alike: the job as
+// stored, but for its name and the table of the optimizer it does not use.
+std::string training_key(const Job& job) {
+  nlohmann::json json = job_to_json(job);
+  json.erase("name");
+  json.erase(job.optimizer == "cmaes" ? "es" : "cmaes");
+  return json.dump();
+}
+
+// Refuses two requests that would train alike: a value swept twice, a
+// setting overridden for every job, a key the optimizer does not use.
+void refuse_twins(std::span<const JobRequest> requests, const std::string& source) {
+  std::map<std::string, const JobRequest*> seen;
+  for (const JobRequest& request : requests) {
+    const auto [first, added] = seen.emplace(training_key(request.job), &request);
+    if (!added) {
+      throw InputError(fmt::format(
+          "{}: jobs '{}' and '{}' would train alike: sweep only values that change the job "
+          "(CMA-ES uses no es.* key, the ES no cmaes.* key)",
+          source, first->second->job.name, request.job.name));
+    }
+  }
 }
 
 }  // namespace
@@ -46,13 +96,16 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 std::vector<JobRequest> job_requests(std::string_view text, const std::string& source,
                                      const std::filesystem::path& base_dir,
                                      const SubmitOverrides& overrides, ProfileFiles profiles) {
-  const std::vector<SweptJob> swept = parse_job_sweep(text, source, base_dir, profiles);
+  const JobSweep sweep = parse_job_sweep(text, source, base_dir, profiles);
+  const std::vector<SweptJob>& swept = sweep.jobs;
   // Each job's seed: the file's own (none given), or each of --seeds.
   std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
   if (overrides.seeds) {
+    refuse_swept_and_set(sweep, "seed", "--seeds", source);
     const std::vector<std::uint64_t> given = parse_seeds(*overrides.seeds);
     seeds.assign(given.begin(), given.end());
   }
+  if (overrides.optimizer) refuse_swept_and_set(sweep, "optimizer", "--optimizer", source);
   if (swept.size() * seeds.size() > kMaxSweepJobs) {
     throw InputError(
         fmt::format("{}: the sweep and the seeds make more than {} jobs", source, kMaxSweepJobs));
@@ -65,6 +118,10 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
       std::string label = s.label;
       std::string flags;
       if (overrides.name) job.name = *overrides.name;
+      if (overrides.optimizer) {
+        job.optimizer = *overrides.optimizer;
+        flags += " --optimizer " + job.optimizer;
+      }
       if (seed) {
         job.seed = *seed;
         label += fmt::format("{}seed={}", label.empty() ? "" : " ", job.seed);
@@ -79,6 +136,7 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
       requests.push_back(std::move(request));
     }
   }
+  refuse_twins(requests, source);
   return requests;
 }
 

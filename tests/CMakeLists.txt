@@ -27,6 +27,7 @@ add_executable(deburr_tests
   cli/cli_test.cpp
   cli/mpi_test.cpp
   cli/old_database_test.cpp
+  cli/output_test.cpp
   cli/refine_test.cpp
   cli/rules_test.cpp
   cli/serve_test.cpp
@@ -38,6 +39,7 @@ add_executable(deburr_tests
   optimizer/job_test.cpp
   optimizer/nlopt_refiner_test.cpp
   optimizer/training_test.cpp
+  service/batch_queue_test.cpp
   service/mpi_parts_test.cpp
   service/training_service_test.cpp
   storage/database_test.cpp
@@ -71,6 +73,8 @@ gtest_discover_tests(deburr_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME Scripts.PlotsDrawFromRealOutput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_test.sh $<TARGET_FILE:deburr> ${PROJECT_SOURCE_DIR})
+add_test(NAME Readme.CommandsWorkInTheOrderShown
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME Layers.PointOneWayAndCliHoldsNoRunLifecycle
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # The dashboard in headless Chromium against a live server (tests/scripts/dashboard_test.py).
