@@ -4,6 +4,9 @@
 
 namespace deburr {
 
+inline constexpr int kMostConnections = 4096;
+inline constexpr double kMostTimeoutSeconds = 86400;
+
 struct ConnectionLimits {
   double request_seconds = 10;   // to receive a request, from the connection's start
   double response_seconds = 10;  // to send its answer, from the first byte sent
@@ -11,8 +14,8 @@ struct ConnectionLimits {
   int max_per_address = 32;      // at once from one client address; beyond: 503
 
   // InputError naming the bad limit, as the serve option that sets it:
-  // times above 0 and at most a day, 1 to 4096 connections, at most
-  // max_connections from one address.
+  // times above 0 and at most kMostTimeoutSeconds, 1 to kMostConnections
+  // connections, at most max_connections from one address.
   void validate() const;
 };
 

@@ -141,9 +141,11 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ServeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "serve",
-      "Serve the results database over HTTP: JSON endpoints for runs, generations, individuals, "
-      "best rules, passes and jobs; submitting and cancelling jobs with a bearer token; and the "
-      "dashboard at /. SIGINT/SIGTERM stop it (docs/SERVICE.md).");
+      "Serve the results database over HTTP, with a live dashboard. JSON endpoints for runs, "
+      "generations, individuals, best rules, passes and jobs; submitting and cancelling jobs "
+      "with a bearer token; and the dashboard at /. Each client must send its request within "
+      "--request-timeout and may hold --max-per-address connections. SIGINT/SIGTERM stop it "
+      "(docs/SERVICE.md).");
   add_db_option(cmd, o->db, "Results database (SQLite); made, and said so, if missing");
   cmd->add_option("--listen", o->listen,
                   "HOST:PORT to listen on (port 0: any free one); other than a loopback address, "
@@ -160,17 +162,22 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--request-timeout", o->connections.request_seconds,
                   "Seconds a client has to send its whole request, from when it connects; later: "
                   "408 and closed")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_number(0.001, kMostTimeoutSeconds));
   cmd->add_option("--response-timeout", o->connections.response_seconds,
                   "Seconds a client has to take in the answer, from its first byte")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_number(0.001, kMostTimeoutSeconds));
   cmd->add_option("--max-connections", o->connections.max_connections,
                   "Connections served at once (each on a thread of its own); the ones beyond "
                   "wait their turn")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->transform(whole_number(1, kMostConnections));
   cmd->add_option("--max-per-address", o->connections.max_per_address,
-                  "Connections one client address may have open at once; beyond: 503")
-      ->capture_default_str();
+                  "Connections one client address may have open at once (at most "
+                  "--max-connections); beyond: 503")
+      ->capture_default_str()
+      ->transform(whole_number(1, kMostConnections));
   cmd->callback([o, &exit_code] { exit_code = run_serve(*o); });
 }
 
