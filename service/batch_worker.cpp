@@ -90,7 +90,9 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
                          const EvaluatorFactory& factory, const WorkerHooks& hooks) {
   options.lease.validate();
   check_commit_interval(options.commit_interval);
-  Database db(db_path, Database::Access::write);
+  // A worker takes jobs that were submitted: a file nobody submitted to
+  // (a typo of its name) is an error, not a new, empty queue to wait on.
+  Database db(db_path, Database::Access::update);
   JobQueue queue(db);
   WorkerSummary summary;
   while (!options.max_jobs || summary.jobs < *options.max_jobs) {

@@ -53,7 +53,8 @@ struct WorkerSummary {
 // (with `once`), `max_jobs` were taken, or the drain is set. A job that fails
 // is marked failed with its reason, and the worker goes on. LeaseLost (this
 // worker was paused past its lease, and its job may be another's now) and
-// RankLost (an MPI rank died) end the worker.
+// RankLost (an MPI rank died) end the worker. The file must exist
+// (StorageError otherwise): a worker never creates one.
 WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& options,
                          const EvaluatorFactory& factory, const WorkerHooks& hooks = {});
 

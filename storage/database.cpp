@@ -47,8 +47,9 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     throw StorageError("'" + path + "' is a folder, not a results database");
   }
   if (access != Access::write && !fs::exists(path, error)) {
-    throw StorageError("no results database '" + path +
-                       "': run 'deburr train' first, or name the file with --db");
+    throw StorageError(
+        "no results database '" + path +
+        "': run 'deburr train' or 'deburr submit' first, or name the file with --db");
   }
   int flags = access == Access::read    ? SQLITE_OPEN_READONLY
               : access == Access::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
@@ -74,7 +75,9 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     }
     if (access != Access::read) {
       if (version > 0 && access != Access::update_checked) refuse_damaged();
-      create_or_migrate();
+      // Migrating waits for the first transaction, which is the command's
+      // first write: a command refused before it leaves the file as it was.
+      migration_pending_ = version == 0 ? !create_schema() : version < deburr::kSchemaVersion;
     }
   } catch (...) {
     sqlite3_close(db_);
@@ -187,6 +190,13 @@ void Database::begin() {
     code = sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
   }
   check(code, "starting a transaction");
+  if (!migration_pending_) return;
+  try {
+    migrate();
+  } catch (...) {
+    rollback();
+    throw;
+  }
 }
 
 void Database::commit() {
@@ -203,6 +213,7 @@ void Database::commit() {
       throw;
     }
   }
+  migration_pending_ = false;  // begin() migrated, if it had to
 }
 
 void Database::rollback() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr); }
@@ -235,22 +246,22 @@ void Database::refuse_damaged() {
   }
 }
 
-void Database::create_or_migrate() {
-  const int found = schema_version();
-  if (found == deburr::kSchemaVersion) return;
-  // (Another application's file, with tables, is refused below unchanged.)
-  if (found == 0 && table_count() == 0 && create_unsynced()) return;
-  transaction([&] {
-    // Read under the write lock: another process may have created or
-    // migrated the file since, and then there is less, or nothing, to do.
-    const int version = schema_version();
-    refuse_unusable(version);
-    if (version == deburr::kSchemaVersion) return;
-    for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
-      exec(kMigrations[next - 1]);
-    }
-    exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
-  });
+bool Database::create_schema() {
+  // (Another application's file, with tables, is refused unchanged.)
+  refuse_unusable(0);
+  return create_unsynced();
+}
+
+void Database::migrate() {
+  // Read under the write lock: another process may have created or migrated
+  // the file since it was opened, and then there is less, or nothing, to do.
+  const int version = schema_version();
+  refuse_unusable(version);
+  if (version == deburr::kSchemaVersion) return;
+  for (int next = version + 1; next <= deburr::kSchemaVersion; ++next) {
+    exec(kMigrations[next - 1]);
+  }
+  exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
 }
 
 bool Database::create_unsynced() {

@@ -33,9 +33,13 @@ std::string with_now(std::string sql);
 class Database {
  public:
   enum class Access {
-    write,   // create the file and its schema if needed, migrate an older schema
-    update,  // the file must exist and hold a deburr schema; an older one is migrated
-    read,    // the file must exist and hold a deburr schema; never written
+    // Create the file and its schema if there is none. An older schema is
+    // migrated by the first transaction (see transaction()).
+    write,
+    // The file must exist and hold a deburr schema; an older one is migrated
+    // by the first transaction. Nothing is created.
+    update,
+    read,  // the file must exist and hold a deburr schema; never written
     // As update, without the integrity check: a further connection of a
     // process that has just checked the file (a heartbeat, which must not
     // spend seconds reading a large file's every page).
@@ -55,7 +59,9 @@ class Database {
   Statement prepare(std::string_view sql);
 
   // Runs `body` in one IMMEDIATE transaction: committed if it returns,
-  // rolled back if it throws.
+  // rolled back if it throws. The first one of a file of an older schema
+  // migrates it first, in the same transaction: a command that fails before
+  // it writes, or whose first write fails, leaves the file as it was.
   // Within an enclosing transaction, `body` is a part of it (a savepoint):
   // undone if it throws, and committed or rolled back with the enclosing one.
   template <typename Body>
@@ -99,12 +105,17 @@ class Database {
   bool readable_in_place();
   // Reopens the file read-only as immutable; see database.cpp for when that is safe.
   void open_immutable();
+  // BEGIN IMMEDIATE, then the pending migration, if any.
   void begin();
   void commit();
   void rollback();
   // Throws for a file whose pages fail SQLite's quick_check.
   void refuse_damaged();
-  void create_or_migrate();
+  // Gives a new, empty file its schema (false: another process made the
+  // file meanwhile); another application's file is refused.
+  bool create_schema();
+  // Brings the schema to kSchemaVersion, within the transaction begun.
+  void migrate();
   // Gives a new, empty file its schema without syncs; false (and no schema
   // written) if another process made the file meanwhile.
   bool create_unsynced();
@@ -116,6 +127,9 @@ class Database {
 
   std::string path_;
   sqlite3* db_ = nullptr;
+  // Whether the next transaction must migrate first: set when a writer
+  // opens a file of an older schema, cleared once a transaction commits.
+  bool migration_pending_ = false;
 };
 
 // A prepared statement; bind() by 1-based index, step() until it returns false.

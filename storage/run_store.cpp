@@ -429,7 +429,7 @@ RunInfo RunStore::read_run(Statement& row) {
 }
 
 std::vector<RunInfo> RunStore::runs() {
-  Statement select = db_.prepare("SELECT " + run_select(version_) + " FROM runs r ORDER BY r.id");
+  Statement select = db_.prepare("SELECT " + run_select(version()) + " FROM runs r ORDER BY r.id");
   std::vector<RunInfo> all;
   while (select.step()) all.push_back(read_run(select));
   return all;
@@ -440,7 +440,7 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
                        std::all_of(id_or_name.begin(), id_or_name.end(), ::isdigit) &&
                        id_or_name.size() < 19;
   Statement select = db_.prepare(
-      "SELECT " + run_select(version_) +
+      "SELECT " + run_select(version()) +
       " FROM runs r WHERE r.id = ? OR r.name = ? ORDER BY (r.id = ?) DESC, r.id DESC LIMIT 1");
   std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
   select.bind(1, id).bind(2, id_or_name).bind(3, id);
@@ -452,7 +452,7 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
 }
 
 std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
-  Statement select = db_.prepare("SELECT " + generation_select(version_) +
+  Statement select = db_.prepare("SELECT " + generation_select(version()) +
                                  " FROM generations g WHERE g.run_id = ? ORDER BY g.gen");
   select.bind(1, run);
   std::vector<GenerationSummary> all;
@@ -463,7 +463,7 @@ std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
 std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optional<int> gen,
                                                     int case_count) {
   Statement select = db_.prepare(
-      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " + result_select(version_) +
+      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " + result_select(version()) +
       ", " + gene_columns() +
       " FROM individuals i JOIN results r USING (run_id, gen, idx)"
       " WHERE i.run_id = ? AND (? IS NULL OR i.gen = ?) ORDER BY i.gen, i.idx, r.case_index");
@@ -572,7 +572,7 @@ void RunStore::finish_refinement(std::int64_t refinement, bool failed,
 
 std::vector<RefinementInfo> RunStore::refinements(std::int64_t run) {
   std::vector<RefinementInfo> all;
-  if (version_ < 2) return all;
+  if (version() < 2) return all;
   Statement select = db_.prepare(
       "SELECT id, run_id, algorithm, start, status, coalesce(return_code, ''), started_at, "
       "coalesce(ended_at, ''), max_evals, step, seed, start_fitness, best_fitness, evaluations, "
@@ -632,7 +632,7 @@ std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, i
 
 GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
   Statement select =
-      db_.prepare("SELECT " + generation_select(version_) +
+      db_.prepare("SELECT " + generation_select(version()) +
                   ", g.optimizer_state FROM generations g WHERE g.run_id = ? AND g.gen = ?");
   select.bind(1, run).bind(2, gen);
   if (!select.step()) {

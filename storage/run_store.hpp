@@ -125,7 +125,7 @@ Job stored_job(const RunInfo& run);
 
 class RunStore {
  public:
-  explicit RunStore(Database& db) : db_(db), version_(db.schema_version()) {}
+  explicit RunStore(Database& db) : db_(db) {}
 
   const std::string& path() const { return db_.path(); }
 
@@ -215,8 +215,11 @@ class RunStore {
   // few statements every time.
   Statement& cached(std::optional<Statement>& slot, std::string_view sql);
 
+  // The file's schema version, asked for by every read: older files are read
+  // with defaults, and a writer's first transaction migrates the file.
+  int version() { return db_.schema_version(); }
+
   Database& db_;
-  int version_;  // the file's schema version: older files are read with defaults
   BatchInsert& generations_batch();
   BatchInsert& individuals_batch();
   BatchInsert& results_batch();

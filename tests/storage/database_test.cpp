@@ -142,7 +142,10 @@ TEST_F(DatabaseFiles, ANewFileAndAMigratedOneHoldTheSchemaTheMigrationsMake) {
   { Database db(fresh, Database::Access::write); }
   const std::string v1 = dir + "/v1.db";
   run_sql(v1, std::string(kMigrations[0]) + "PRAGMA user_version = 1;");
-  { Database db(v1, Database::Access::write); }
+  {
+    Database db(v1, Database::Access::write);
+    db.transaction([] {});
+  }
   const std::string schema = "SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY name";
   const std::vector<std::string> expected = test::sql_rows(replayed, schema);
   ASSERT_FALSE(expected.empty());
@@ -199,7 +202,10 @@ TEST_F(DatabaseFiles, AnOlderSchemaIsMigratedAndKeepsItsRuns) {
                     "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, "
                     "status, program_version, threads, started_at, updated_at) VALUES "
                     "('old', 'es', 3, '', '{}', '[]', 'finished', '0.0.9', 2, 'then', 'then');");
-  { Database db(path, Database::Access::write); }
+  {
+    Database db(path, Database::Access::write);
+    db.transaction([] {});
+  }
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
   EXPECT_EQ(test::sql_value(path, "SELECT name || ' ' || seed FROM runs"), "old 3");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM refinements"), "0");
@@ -208,6 +214,24 @@ TEST_F(DatabaseFiles, AnOlderSchemaIsMigratedAndKeepsItsRuns) {
   run_sql(v1, std::string(kMigrations[0]) + "PRAGMA user_version = 1;");
   { Database db(v1, Database::Access::read); }
   EXPECT_EQ(test::sql_value(v1, "PRAGMA user_version"), "1");
+}
+
+// Opening an older file for writing changes nothing: its first transaction
+// migrates it, and one that fails takes the migration back with it, so a
+// command refused before its first write leaves the file as it was.
+TEST_F(DatabaseFiles, AnOlderSchemaIsMigratedByTheFirstTransactionThatCommits) {
+  const std::string path = dir + "/v1.db";
+  run_sql(path, std::string(kMigrations[0]) + "PRAGMA user_version = 1;");
+  const std::string before = test::read_file(path);
+  for (Database::Access access : {Database::Access::write, Database::Access::update}) {
+    Database db(path, access);
+    EXPECT_THROW(db.transaction([] { throw InputError("refused"); }), InputError);
+  }
+  EXPECT_EQ(test::read_file(path), before);
+  Database db(path, Database::Access::update);
+  RunStore store(db);
+  EXPECT_GT(store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1}, new_lease({})), 0);
+  EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
 }
 
 TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
@@ -230,7 +254,7 @@ TEST_F(DatabaseFiles, TemporaryAndUriNamesAreRefused) {
 
 TEST_F(DatabaseFiles, MissingFileForReadingIsAnError) {
   std::string error = storage_error([&] { Database db(dir + "/none.db", Database::Access::read); });
-  EXPECT_NE(error.find("run 'deburr train' first"), std::string::npos) << error;
+  EXPECT_NE(error.find("run 'deburr train' or 'deburr submit' first"), std::string::npos) << error;
   EXPECT_FALSE(std::filesystem::exists(dir + "/none.db"));
 }
 
