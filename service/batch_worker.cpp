@@ -27,7 +27,7 @@ void pause(double seconds, const WorkerHooks& hooks) {
 NewRun run_of_job(const std::string& name, const std::string& resolved, const std::string& given,
                   std::optional<int> threads) {
   const nlohmann::json json = nlohmann::json::parse(resolved, nullptr, false);
-  if (json.is_discarded()) throw InputError("the queued job is not valid: it is not JSON");
+  if (json.is_discarded()) throw InputError(std::string(kQueuedJobNotJson));
   Job job = job_from_json(json);
   job.name = name;
   if (threads) job.threads = *threads;

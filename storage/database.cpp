@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "storage/fresh_schema.hpp"
 #include "storage/schema.hpp"
@@ -73,6 +74,7 @@ Database::Database(const std::string& path, Access access) : path_(path) {
     if (access != Access::write && version == 0) {
       throw StorageError("'" + path + "' holds no deburr results");
     }
+    if (access == Access::read) refuse_damaged_reading();
     if (access != Access::read) {
       if (version > 0 && access != Access::update_checked) refuse_damaged();
       // Migrating waits for the first transaction, which is the command's
@@ -147,7 +149,7 @@ void Database::fail(int code, std::string_view doing) const {
     case SQLITE_NOTADB:
       throw StorageError("'" + path_ + "' is not a deburr results database (not an SQLite file)");
     case SQLITE_CORRUPT:
-      throw StorageError(file + " is damaged (" + sqlite3_errmsg(db_) + ")");
+      throw_damaged(sqlite3_errmsg(db_), "");
     default:
       throw StorageError(file + ": " + std::string(doing) + " failed: " + sqlite3_errmsg(db_));
   }
@@ -231,18 +233,56 @@ void Database::refuse_unusable(int version) {
   }
 }
 
+std::string Database::first_problem(std::string_view scope) {
+  Statement check = prepare("PRAGMA quick_check(" + std::string(scope) + ")");
+  std::string verdict = check.step() ? check.column_text(0) : "no answer";
+  if (verdict == "ok") return {};
+  constexpr std::string_view kHeading = "*** in database main ***\n";
+  if (verdict.starts_with(kHeading)) verdict.erase(0, kHeading.size());
+  std::replace(verdict.begin(), verdict.end(), '\n', ' ');
+  return verdict;
+}
+
+void Database::throw_damaged(std::string_view problem, std::string_view outcome) const {
+  throw StorageError("results database '" + path_ + "' is damaged (" + std::string(problem) +
+                     "): " + std::string(outcome) +
+                     "restore it from a copy, or choose another file with --db");
+}
+
 void Database::refuse_damaged() {
   // Appending to a damaged file could spread the damage into what it still
   // holds intact; quick_check reads every page once (docs/SCHEMA.md: its cost).
-  Statement check = prepare("PRAGMA quick_check(1)");
-  std::string verdict = check.step() ? check.column_text(0) : "no answer";
-  if (verdict != "ok") {
-    constexpr std::string_view kHeading = "*** in database main ***\n";
-    if (verdict.starts_with(kHeading)) verdict.erase(0, kHeading.size());
-    std::replace(verdict.begin(), verdict.end(), '\n', ' ');
-    throw StorageError("results database '" + path_ + "' is damaged (" + verdict +
-                       "): nothing was written; restore it from a copy, or choose another file "
-                       "with --db");
+  const std::string problem = first_problem("1");
+  if (!problem.empty()) throw_damaged(problem, "nothing was written; ");
+}
+
+void Database::refuse_damaged_reading() {
+  // What a read can afford on a file of any size (docs/SCHEMA.md: its
+  // cost): quick_check of every table but the two that hold a row per
+  // individual, which are nearly all of a large file, and of those two
+  // every page's header and cells, which SQLite checks (cell_size_check) as
+  // it counts their rows without decoding them; quick_check then names the
+  // problem.
+  exec("PRAGMA cell_size_check = ON");
+  std::vector<std::string> tables;
+  {
+    Statement names = prepare("SELECT name FROM sqlite_schema WHERE type = 'table'");
+    while (names.step()) tables.push_back(names.column_text(0));
+  }
+  for (const std::string& table : tables) {
+    const std::string quoted = "'" + table + "'";  // deburr's own names: no quote in them
+    std::string problem;
+    if (table == "individuals" || table == "results") {
+      try {
+        prepare("SELECT count(*) FROM " + table).step();
+      } catch (const StorageError&) {
+        problem = first_problem(quoted);
+        if (problem.empty()) throw;
+      }
+    } else {
+      problem = first_problem(quoted);
+    }
+    if (!problem.empty()) throw_damaged(problem, "");
   }
 }
 

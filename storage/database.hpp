@@ -109,8 +109,16 @@ class Database {
   void begin();
   void commit();
   void rollback();
+  // The first problem PRAGMA quick_check(`scope`) finds (a table's name, or
+  // 1 for the whole file); empty if none.
+  std::string first_problem(std::string_view scope);
+  // Throws the StorageError of a damaged file: its `problem`, then `outcome`
+  // ("nothing was written; ", say) and what to do.
+  [[noreturn]] void throw_damaged(std::string_view problem, std::string_view outcome) const;
   // Throws for a file whose pages fail SQLite's quick_check.
   void refuse_damaged();
+  // Throws for a file whose damage a read finds in the time it can afford.
+  void refuse_damaged_reading();
   // Gives a new, empty file its schema (false: another process made the
   // file meanwhile); another application's file is refused.
   bool create_schema();

@@ -172,8 +172,10 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
       "CASE WHEN r.status = 'running' THEN {0} - r.heartbeat_at END, "
       "CASE WHEN r.status = 'running' THEN r.lease_expires - {0} END, "
       "(SELECT count(*) FROM generations g WHERE g.run_id = j.run_id), "
-      "coalesce(json_extract(j.job_resolved, '$.stop.max_generations'), 0), "
-      "(SELECT max(best) FROM generations g WHERE g.run_id = j.run_id) "
+      "CASE WHEN json_valid(j.job_resolved) "
+      "THEN coalesce(json_extract(j.job_resolved, '$.stop.max_generations'), 0) END, "
+      "(SELECT max(best) FROM generations g WHERE g.run_id = j.run_id), "
+      "json_valid(j.job_resolved) "
       "FROM jobs j LEFT JOIN runs r ON r.id = j.run_id {1} ORDER BY j.id",
       kEpochNow, where));
   if (id) rows.bind(1, *id);
@@ -197,6 +199,11 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
     j.generations = static_cast<int>(rows.column_int(14));
     j.max_generations = static_cast<int>(rows.column_int(15));
     if (!rows.column_is_null(16)) j.best = rows.column_double(16);
+    // A job whose stored JSON was damaged (edited by hand, say) is listed
+    // all the same, saying what is wrong with it; a worker fails it.
+    if (rows.column_int(17) == 0) {
+      j.reason = std::string(kQueuedJobNotJson) + (j.reason.empty() ? "" : "; " + j.reason);
+    }
   }
   return jobs;
 }

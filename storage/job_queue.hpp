@@ -23,6 +23,9 @@ enum class JobState { queued, running, finished, failed, cancelled };
 
 std::string_view job_state_name(JobState state);
 
+// Why a job whose stored JSON is not JSON cannot run.
+inline constexpr std::string_view kQueuedJobNotJson = "the queued job is not valid: it is not JSON";
+
 struct NewJob {
   std::string name;
   int priority = 0;          // higher runs first; among equals, the older first
@@ -95,6 +98,8 @@ class JobQueue {
   bool cancel(std::int64_t job);
 
   // Every job, oldest first; or one (InputError when there is no such job).
+  // A job whose stored JSON is not JSON is listed with kQueuedJobNotJson
+  // before its reason (and no max_generations).
   std::vector<JobInfo> jobs();
   JobInfo find(std::int64_t job);
 

@@ -25,6 +25,7 @@ add_executable(deburr_tests
   cli/bad_input_test.cpp
   cli/batch_test.cpp
   cli/cli_test.cpp
+  cli/damaged_rows_test.cpp
   cli/mpi_test.cpp
   cli/old_database_test.cpp
   cli/refine_test.cpp
