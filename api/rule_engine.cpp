@@ -215,13 +215,50 @@ std::optional<std::string> shapes_mismatch(const InputTerms& terms, double softn
   return std::nullopt;
 }
 
-// The number that follows `label` in `text` (up to a blank or ';'), if any.
-std::optional<double> number_after(const std::string& text, std::string_view label) {
+// The number that follows `label` in `text` (up to a blank, ';' or ','), if any.
+std::optional<double> number_after(std::string_view text, std::string_view label) {
   const std::size_t at = text.find(label);
   if (at == std::string::npos) return std::nullopt;
   const std::size_t start = at + label.size();
-  const std::size_t end = text.find_first_of(" ;", start);
-  return parse_finite(std::string_view(text).substr(start, end - start));
+  const std::size_t end = text.find_first_of(" ;,", start);
+  return parse_finite(text.substr(start, end - start));
+}
+
+std::string engine_description(double softness) {
+  return fmt::format(
+      "deburr rule base, zero-order Takagi-Sugeno, softness {}; inputs in mm and mm/s; outputs "
+      "in table units, each times its scale the SI change of its parameter per control instant",
+      format_number(softness));
+}
+
+std::string output_description(const RuleTableLayout& table, double scale) {
+  return fmt::format(
+      "change of {} per control instant in table units of {} {}; term pK is the consequent of "
+      "region K",
+      table.name, format_number(scale), table.si_unit);
+}
+
+// The statement line of a rule base of `softness` and `scales` (see
+// statement_line()).
+std::string statement_text(double softness, const std::array<double, kTableCount>& scales) {
+  std::string units;
+  for (int t = 0; t < kTableCount; ++t) {
+    const RuleTableLayout& table = rule_tables()[t];
+    units += fmt::format("{}{} {} {}", t > 0 ? ", " : "", table.name, format_number(scales[t]),
+                         table.si_unit);
+  }
+  return fmt::format("deburr rule base: softness {}; table units of {}", format_number(softness),
+                     units);
+}
+
+// The number `text` states after `label`, if `text` is exactly what
+// `describe` writes of it.
+template <typename Describe>
+std::optional<double> stated_number(std::string_view text, std::string_view label,
+                                    const Describe& describe) {
+  const std::optional<double> number = number_after(text, label);
+  if (!number || describe(*number) != text) return std::nullopt;
+  return number;
 }
 
 // The (table, region) a rule maps, or -1 and the reason it is not one of
@@ -303,11 +340,7 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
                                              const std::string& name) {
   const RuleBase rules(settings);
   auto engine = std::make_unique<fl::Engine>(name);
-  engine->setDescription(
-      fmt::format("deburr rule base, zero-order Takagi-Sugeno, softness {}; inputs in mm "
-                  "and mm/s; outputs in table units, each times its scale the SI change "
-                  "of its parameter per control instant",
-                  format_number(settings.softness)));
+  engine->setDescription(engine_description(settings.softness));
   for (RuleInput input : kInputs) {
     const InputRange range = engine_range(input);
     auto* variable = new fl::InputVariable(std::string(input_name(input)), range.min, range.max);
@@ -327,10 +360,7 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
     auto* output =
         new fl::OutputVariable(std::string(table.name), settings.gene_min, settings.gene_max);
     engine->addOutputVariable(output);
-    output->setDescription(fmt::format(
-        "change of {} per control instant in table units of {} {}; term pK is the consequent "
-        "of region K",
-        table.name, format_number(settings.scales()[t]), table.si_unit));
+    output->setDescription(output_description(table, settings.scales()[t]));
     output->setAggregation(new fl::UnboundedSum);
     output->setDefuzzifier(new fl::WeightedAverage(fl::WeightedAverage::TakagiSugeno));
     output->setDefaultValue(fl::nan);
@@ -362,8 +392,42 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
   return engine;
 }
 
+std::string statement_line(const Settings& settings) {
+  return statement_text(settings.softness, settings.scales());
+}
+
+std::optional<RuleStatements> parse_statement_line(std::string_view line) {
+  const std::optional<double> softness = number_after(line, "softness ");
+  std::array<double, kTableCount> scales{};
+  for (int t = 0; t < kTableCount; ++t) {
+    const std::optional<double> scale =
+        number_after(line, std::string(rule_tables()[t].name) + " ");
+    if (!scale) return std::nullopt;
+    scales[t] = *scale;
+  }
+  if (!softness || statement_text(*softness, scales) != line) return std::nullopt;
+  RuleStatements stated{softness, {}};
+  std::copy(scales.begin(), scales.end(), stated.scales.begin());
+  return stated;
+}
+
+RuleStatements statements_of_descriptions(const fl::Engine& engine) {
+  RuleStatements stated;
+  stated.softness = stated_number(engine.getDescription(), "softness ", engine_description);
+  for (int t = 0; t < kTableCount; ++t) {
+    const RuleTableLayout& table = rule_tables()[t];
+    const fl::OutputVariable* output = engine.getOutputVariable(std::string(table.name));
+    if (!output) continue;
+    stated.scales[t] =
+        stated_number(output->getDescription(), "table units of ",
+                      [&table](double scale) { return output_description(table, scale); });
+  }
+  return stated;
+}
+
 EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
-                            std::optional<double> softness) {
+                            std::optional<double> softness,
+                            const std::optional<RuleStatements>& stated) {
   std::set<std::string> inputs, tables;
   for (RuleInput input : kInputs) inputs.insert(std::string(input_name(input)));
   for (const RuleTableLayout& table : rule_tables()) tables.insert(std::string(table.name));
@@ -391,8 +455,9 @@ EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
       }
       found.genes[table.first_gene + r] = value;
     }
-    found.scales[t] = number_after(output.getDescription(), "table units of ");
   }
+  const RuleStatements statements = stated.value_or(statements_of_descriptions(engine));
+  found.scales = statements.scales;
 
   InputTerms trapezoids;
   for (RuleInput input : kInputs) {
@@ -401,8 +466,13 @@ EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
         terms_of<fl::Trapezoid>(*engine.getInputVariable(name), region_term_names(input), source);
   }
   const double inferred = softness_of(*trapezoids.at("e1").at(region_term_name(0, 0)));
-  const std::optional<double> stated = number_after(engine.getDescription(), "softness ");
-  const double from_file = stated && std::abs(*stated - inferred) <= 1e-9 ? *stated : inferred;
+  if (statements.softness && std::abs(*statements.softness - inferred) > 1e-9) {
+    throw InputError(fmt::format(
+        "{} contradicts itself: it states softness {}, but its ramps are those of softness {}: "
+        "correct the statement, or write the rules again with 'deburr rules'",
+        source, format_number(*statements.softness), format_number(inferred)));
+  }
+  const double from_file = statements.softness.value_or(inferred);
   found.softness = softness.value_or(from_file);
   if (!(found.softness >= 0 && found.softness <= 1)) {
     differs(source, fmt::format("the ramps of its terms are those of softness {}, outside [0, 1]",

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/rule_layout.hpp"
 #include "core/settings.hpp"
@@ -45,9 +46,32 @@ std::string consequent_term_name(int region);
 std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings& settings,
                                              const std::string& name);
 
+// What a rule file states of its rule base beside its terms: the softness
+// of its ramps and each table's scale (the SI value of one table unit of its
+// consequents). An FLL states them in its descriptions, a FIS or FCL in a
+// comment line (rule_files.hpp); a file another tool wrote, or one whose
+// statements were edited, may state none of them.
+struct RuleStatements {
+  std::optional<double> softness;
+  std::array<std::optional<double>, kTableCount> scales{};
+};
+
+// One line that states the softness and the scales of a rule base under
+// `settings`, for the files that keep no descriptions (FIS, FCL: as a
+// comment): "deburr rule base: softness 0.5; table units of M1 0.0005 kg, ...".
+std::string statement_line(const Settings& settings);
+
+// What a line in the form statement_line() writes states; nothing for a
+// line in any other form.
+std::optional<RuleStatements> parse_statement_line(std::string_view line);
+
+// What the descriptions of `engine` state: only a description exactly as
+// make_rule_engine() writes it states a number, so that free text (edited
+// by hand, say) never changes one.
+RuleStatements statements_of_descriptions(const fl::Engine& engine);
+
 // What an engine says of a rule base: the consequents, the softness of its
-// ramps, and each table's scale where its description states it (FLL keeps
-// descriptions; FIS and FCL do not).
+// ramps, and each table's scale where the file states it.
 struct EngineRules {
   Genes genes{};
   double softness = 0;
@@ -55,13 +79,16 @@ struct EngineRules {
 };
 
 // The rules of an engine shaped as make_rule_engine() makes them (any
-// softness in [0, 1]). Its softness is `softness` if given, else the one its
-// description states (exactly, as written), else the one its ramps have (to
-// 12 digits: the file's vertices carry the conversion to engine units).
+// softness in [0, 1]), where the file states `stated` (by default, what the
+// engine's descriptions state). Its softness is `softness` if given, else
+// the one stated (exactly, as written), else the one its ramps have (to 12
+// digits: the file's vertices carry the conversion to engine units).
 // Throws InputError, naming `source` and the first thing that differs: a
-// variable, a term, its shape, a rule, the defuzzifier, or ramps that are
-// not those of the given softness.
+// variable, a term, its shape, a rule, the defuzzifier, ramps that are not
+// those of the given softness, or a stated softness that is not the one of
+// the ramps.
 EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
-                            std::optional<double> softness = std::nullopt);
+                            std::optional<double> softness = std::nullopt,
+                            const std::optional<RuleStatements>& stated = std::nullopt);
 
 }  // namespace deburr

@@ -107,6 +107,36 @@ std::string engine_json(const fl::Engine& engine) {
   return out.dump(2) + "\n";
 }
 
+// The start of the comment line that states a FIS's or FCL's softness and
+// scales, which those formats have no descriptions for.
+std::string statement_comment(RuleFormat format) { return format == RuleFormat::fis ? "#" : "//"; }
+
+// `text` of a FIS or FCL file with the statement line of `settings` after
+// its first line (fuzzylite's own comment, which names its version).
+std::string with_statement_line(std::string text, const Settings& settings, RuleFormat format) {
+  const std::size_t first_line_end = text.find('\n') + 1;
+  return text.insert(first_line_end, statement_comment(format) + statement_line(settings) + "\n");
+}
+
+// What the statement line of a FIS or FCL `text` states: nothing where it
+// has none (written by another tool); InputError for one that is not in the
+// form deburr writes.
+RuleStatements statements_of_text(std::string_view text, RuleFormat format,
+                                  const std::string& source) {
+  const std::string start = statement_comment(format) + "deburr rule base:";
+  std::size_t at = text.starts_with(start) ? 0 : text.find("\n" + start);
+  if (at == std::string_view::npos) return {};
+  if (at > 0) ++at;
+  const std::size_t comment = statement_comment(format).size();
+  std::string_view line = text.substr(at + comment, text.find('\n', at) - at - comment);
+  if (line.ends_with('\r')) line.remove_suffix(1);
+  if (std::optional<RuleStatements> stated = parse_statement_line(line)) return *stated;
+  throw InputError(fmt::format(
+      "{}: its line '{}' does not state the softness and the scales as 'deburr rules' writes "
+      "them: correct it, or delete it (the settings' scales then apply)",
+      source, line));
+}
+
 // The first line of a fuzzylite error: the rest says where in its sources.
 std::string fuzzylite_reason(const std::exception& e) {
   std::string what = e.what();
@@ -131,9 +161,9 @@ std::string rule_file_text(const Genes& genes, const Settings& settings, RuleFor
     case RuleFormat::fll:
       return fl::FllExporter().toString(engine.get()) + "\n";
     case RuleFormat::fis:
-      return fl::FisExporter().toString(engine.get());
+      return with_statement_line(fl::FisExporter().toString(engine.get()), settings, format);
     case RuleFormat::fcl:
-      return fl::FclExporter().toString(engine.get());
+      return with_statement_line(fl::FclExporter().toString(engine.get()), settings, format);
     case RuleFormat::json:
       return engine_json(*engine);
   }
@@ -142,18 +172,26 @@ std::string rule_file_text(const Genes& genes, const Settings& settings, RuleFor
 
 EngineRules load_rule_file(const std::string& path, std::optional<double> softness) {
   const std::string extension = std::filesystem::path(path).extension().string();
-  std::unique_ptr<fl::Importer> importer;
-  if (extension == ".fll") importer = std::make_unique<fl::FllImporter>();
-  if (extension == ".fis") importer = std::make_unique<fl::FisImporter>();
-  if (extension == ".fcl") importer = std::make_unique<fl::FclImporter>();
-  if (!importer) {
+  const std::optional<RuleFormat> format = extension == ".fll"   ? std::optional(RuleFormat::fll)
+                                           : extension == ".fis" ? std::optional(RuleFormat::fis)
+                                           : extension == ".fcl" ? std::optional(RuleFormat::fcl)
+                                                                 : std::nullopt;
+  if (!format) {
     throw InputError(fmt::format(
         "rules file '{}': name an FLL, FIS or FCL file (.fll, .fis, .fcl), as 'deburr rules' "
         "writes them",
         path));
   }
-  const std::string text = read_text_file(path, "rules file");
-  const std::string source = fmt::format("rules file '{}'", path);
+  return rules_of_file_text(read_text_file(path, "rules file"), *format,
+                            fmt::format("rules file '{}'", path), softness);
+}
+
+EngineRules rules_of_file_text(const std::string& text, RuleFormat format,
+                               const std::string& source, std::optional<double> softness) {
+  std::unique_ptr<fl::Importer> importer;
+  if (format == RuleFormat::fll) importer = std::make_unique<fl::FllImporter>();
+  if (format == RuleFormat::fis) importer = std::make_unique<fl::FisImporter>();
+  if (format == RuleFormat::fcl) importer = std::make_unique<fl::FclImporter>();
   std::unique_ptr<fl::Engine> engine;
   const bool logging = fl::fuzzylite::isLogging();
   fl::fuzzylite::setLogging(false);  // a rule that does not load is reported below, in one line
@@ -164,7 +202,8 @@ EngineRules load_rule_file(const std::string& path, std::optional<double> softne
     throw InputError(fmt::format("{}: fuzzylite cannot read it: {}", source, fuzzylite_reason(e)));
   }
   fl::fuzzylite::setLogging(logging);
-  return rules_of_engine(*engine, source, softness);
+  if (format == RuleFormat::fll) return rules_of_engine(*engine, source, softness);
+  return rules_of_engine(*engine, source, softness, statements_of_text(text, format, source));
 }
 
 std::string rule_outputs_fld(const Genes& genes, const Settings& settings, std::string_view inputs,

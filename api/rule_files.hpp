@@ -19,7 +19,10 @@ enum class RuleFormat { fll, fis, fcl, json };
 RuleFormat parse_rule_format(std::string_view name);
 
 // The file text of the engine of `genes` under `settings`, named `name`.
-// Every number reads back as the same double.
+// Every number reads back as the same double. A FIS or FCL, which keep no
+// descriptions, states the softness and the scales in a comment line
+// after fuzzylite's first (statement_line()), where an FLL's descriptions
+// state them.
 std::string rule_file_text(const Genes& genes, const Settings& settings, RuleFormat format,
                            const std::string& name);
 
@@ -27,6 +30,15 @@ std::string rule_file_text(const Genes& genes, const Settings& settings, RuleFor
 // `softness` if given (see rules_of_engine). InputError for a file fuzzylite
 // cannot read or one that is not a deburr rule base, naming what differs.
 EngineRules load_rule_file(const std::string& path, std::optional<double> softness = std::nullopt);
+
+// The same of a file's `text` in `format` (not json), named `source` in
+// errors. The scales and the softness are those the file states (an FLL in
+// its descriptions, a FIS or FCL in its statement line), none where it
+// states none; InputError for a stated softness its ramps do not have and
+// for a statement line not in deburr's form.
+EngineRules rules_of_file_text(const std::string& text, RuleFormat format,
+                               const std::string& source,
+                               std::optional<double> softness = std::nullopt);
 
 // deburr's own inference (RuleBase) at the inputs of `inputs`, one row of
 // e1, v2, e2 in engine units per line (fuzzylite's FLD input: '#' comments,

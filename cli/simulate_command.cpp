@@ -59,13 +59,18 @@ bool assigns(const std::vector<std::string>& assignments, std::string_view name)
 }
 
 // `settings` with what rules file `file` fixes: its softness (which its
-// ramps have) and the scales its outputs state, unless --set gives them; a
-// --set scale that contradicts the file is refused.
+// ramps have) and the scales it states, unless --set gives them; a --set
+// scale that contradicts the file is refused. A scale neither the file nor
+// --set gives is the settings' own, which a warning says in one line.
 void adopt_rule_file(Settings& settings, const EngineRules& file, const SimulateOptions& options) {
   settings.softness = file.softness;
+  std::vector<std::string> unknown;
   for (int t = 0; t < kTableCount; ++t) {
-    if (!file.scales[t]) continue;
     const std::string name = fmt::format("scale_{}", rule_tables()[t].name);
+    if (!file.scales[t]) {
+      if (!assigns(options.assignments, name)) unknown.push_back(name);
+      continue;
+    }
     if (!assigns(options.assignments, name)) {
       apply_setting(settings, name, format_number(*file.scales[t]));
     } else if (settings.scales()[t] != *file.scales[t]) {
@@ -75,6 +80,12 @@ void adopt_rule_file(Settings& settings, const EngineRules& file, const Simulate
           name, format_number(settings.scales()[t]), options.rules_file, rule_tables()[t].name,
           format_number(*file.scales[t]), rule_tables()[t].si_unit));
     }
+  }
+  if (!unknown.empty()) {
+    std::cerr << fmt::format(
+        "deburr: warning: rules file '{}' does not state {}: the settings' values apply, and "
+        "rules trained with others score differently here (give them with --set {}=...)\n",
+        options.rules_file, fmt::join(unknown, ", "), unknown.front());
   }
 }
 

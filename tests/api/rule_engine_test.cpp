@@ -195,27 +195,36 @@ TEST(RuleEngine, EveryFormatReadsBackToTheSameGenesBitForBitCrispAndSoft) {
   EXPECT_EQ(fl::fuzzylite::decimals(), 3) << "an export leaves fuzzylite's settings as they were";
 }
 
-TEST(RuleEngine, AnFllStatesItsExactSoftnessAndScalesOtherFormatsOnlyTheirRamps) {
+// Rules trained with other scales than the defaults read back with them:
+// an FLL states them in its descriptions, a FIS or FCL in its statement
+// line (before, those two stated none, and simulated under the defaults).
+TEST(RuleEngine, EveryFormatStatesItsExactSoftnessAndScales) {
   Settings settings = with_softness(0.123456789012345);
   settings.scale_K1 = 60;
+  settings.scale_X2d = 7e-5;
   const Genes genes = trained_like_genes(8);
-  const std::string fll = rule_file_text(genes, settings, RuleFormat::fll, "digits");
-  const EngineRules from_fll = rules_of_engine(*imported(fll, RuleFormat::fll), "the FLL");
-  EXPECT_EQ(from_fll.softness, settings.softness);
-  for (int t = 0; t < kTableCount; ++t) {
-    ASSERT_TRUE(from_fll.scales[t].has_value());
-    EXPECT_EQ(*from_fll.scales[t], settings.scales()[t]);
+  for (RuleFormat format : {RuleFormat::fll, RuleFormat::fis, RuleFormat::fcl}) {
+    const std::string text = rule_file_text(genes, settings, format, "digits");
+    const EngineRules back = rules_of_file_text(text, format, "the file");
+    EXPECT_EQ(back.softness, settings.softness) << static_cast<int>(format);
+    EXPECT_EQ(back.genes, genes);
+    for (int t = 0; t < kTableCount; ++t) {
+      ASSERT_TRUE(back.scales[t].has_value()) << "table " << t << " " << static_cast<int>(format);
+      EXPECT_EQ(*back.scales[t], settings.scales()[t]);
+    }
   }
-
   const std::string fis = rule_file_text(genes, settings, RuleFormat::fis, "digits");
-  const EngineRules from_fis = rules_of_engine(*imported(fis, RuleFormat::fis), "the FIS");
-  EXPECT_NEAR(from_fis.softness, settings.softness, 1e-9);  // read from the ramps
-  EXPECT_FALSE(from_fis.scales[4].has_value());
-  const EngineRules given =
-      rules_of_engine(*imported(fis, RuleFormat::fis), "the FIS", settings.softness);
-  EXPECT_EQ(given.softness, settings.softness);
-  EXPECT_EQ(given.genes, genes);
+  EXPECT_NE(fis.find("\n#deburr rule base: softness 0.123456789012345; table units of M1 5e-04 "
+                     "kg, M2 0.001 kg, B1 1 N s/m, B2 1 N s/m, K1 60 N/m, K2 1 N/m, X1d 1e-05 m, "
+                     "X2d 7e-05 m\n"),
+            std::string::npos)
+      << fis;
 
+  // The engine alone, without the FIS's comment line: the ramps give the softness.
+  const EngineRules from_ramps = rules_of_engine(*imported(fis, RuleFormat::fis), "the FIS");
+  EXPECT_NEAR(from_ramps.softness, settings.softness, 1e-9);
+  EXPECT_FALSE(from_ramps.scales[4].has_value());
+  const std::string fll = rule_file_text(genes, settings, RuleFormat::fll, "digits");
   try {
     rules_of_engine(*imported(fll, RuleFormat::fll), "the FLL", 0.3);
     ADD_FAILURE() << "softness 0.3 accepted";
@@ -224,6 +233,67 @@ TEST(RuleEngine, AnFllStatesItsExactSoftnessAndScalesOtherFormatsOnlyTheirRamps)
               "the FLL has the ramps of softness 0.123456789012345, not of softness 0.3: drop "
               "--set softness, or write the rules again with it");
   }
+}
+
+// `text` with `from` replaced by `to`.
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+std::string refusal_of(const std::string& text, RuleFormat format) {
+  try {
+    rules_of_file_text(text, format, "rules file 'x'");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// A file whose statements disagree with its ramps is refused in one line,
+// whichever format states them; before, an FLL's description was dropped
+// without a word for the softness of the ramps.
+TEST(RuleEngine, AStatedSoftnessThatIsNotTheRampsIsRefused) {
+  const Genes genes = table1_chromosome(0);
+  const std::string want =
+      "rules file 'x' contradicts itself: it states softness 0.3, but its ramps are those of "
+      "softness 0.5: correct the statement, or write the rules again with 'deburr rules'";
+  for (RuleFormat format : {RuleFormat::fll, RuleFormat::fis, RuleFormat::fcl}) {
+    const std::string text = rule_file_text(genes, Settings{}, format, "t1");
+    EXPECT_EQ(refusal_of(edited(text, "softness 0.5;", "softness 0.3;"), format), want)
+        << static_cast<int>(format);
+  }
+}
+
+// Only a description or statement line in the form deburr writes states a
+// number: free text that happens to hold "table units of 90" states no scale
+// (before, it changed the scale), and a statement line not in deburr's form
+// is refused naming it.
+TEST(RuleEngine, FreeTextStatesNoScaleAndAnEditedStatementLineIsRefused) {
+  Settings settings;
+  settings.scale_K1 = 60;
+  const Genes genes = table1_chromosome(0);
+  const std::string fll = rule_file_text(genes, settings, RuleFormat::fll, "t1");
+  const std::string free_text =
+      edited(fll, "change of K1 per control instant in table units of 60 N/m",
+             "K1 gains, in table units of 90 N/m");
+  const EngineRules back = rules_of_file_text(free_text, RuleFormat::fll, "the FLL");
+  EXPECT_FALSE(back.scales[4].has_value());
+  ASSERT_TRUE(back.scales[5].has_value());
+  EXPECT_EQ(*back.scales[5], settings.scale_K2);
+
+  const std::string fis = rule_file_text(genes, settings, RuleFormat::fis, "t1");
+  EXPECT_EQ(refusal_of(edited(fis, "K1 60 N/m", "K1 60 N/m (trained)"), RuleFormat::fis),
+            "rules file 'x': its line 'deburr rule base: softness 0.5; table units of M1 5e-04 "
+            "kg, M2 0.001 kg, B1 1 N s/m, B2 1 N s/m, K1 60 N/m (trained), K2 1 N/m, X1d 1e-05 "
+            "m, X2d 5e-05 m' does not state the softness and the scales as 'deburr rules' writes "
+            "them: correct it, or delete it (the settings' scales then apply)");
+  // Without the line (a FIS another tool wrote), nothing is stated.
+  const std::size_t line = fis.find("#deburr");
+  std::string without = fis;
+  without.erase(line, fis.find('\n', line) + 1 - line);
+  EXPECT_FALSE(rules_of_file_text(without, RuleFormat::fis, "the FIS").scales[4].has_value());
 }
 
 TEST(RuleEngine, TheFileIsReadableAndNamesItsUnits) {

@@ -3,6 +3,7 @@
 // deburr's outputs; every format reads back into the same pass.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -155,6 +156,45 @@ TEST_F(Rules, AnFllCarriesItsSoftnessAndScalesExactly) {
   test::CommandResult same = run_deburr(
       {"simulate", "--rules", dir + "/t2.fll", "--set", "softness=0.123456789012345", "--json"});
   EXPECT_EQ(same.status, 0) << same.err;
+}
+
+// A run trained with a scale other than the default: its rules in every
+// format simulate to the run's own best fitness (a FIS or FCL once scored
+// under the default scales without a word).
+TEST_F(Rules, RulesTrainedWithOtherScalesSimulateAsTheRunInEveryFormat) {
+  const std::string scaled = dir + "/scaled.db";
+  ASSERT_EQ(
+      run_deburr({"train", "--db", scaled, "--generations", "2", "--set", "scale_K1=60", "--quiet"})
+          .status,
+      0);
+  test::CommandResult best = run_deburr({"best", "1", "--db", scaled, "--json"});
+  ASSERT_EQ(best.status, 0) << best.err;
+  const double fitness = nlohmann::json::parse(best.out)["fitness"];
+  for (const char* format : {"fll", "fis", "fcl"}) {
+    const std::string file = dir + "/scaled." + format;
+    deburr_to_file({"rules", "1", "--db", scaled, "--format", format}, file);
+    test::CommandResult back = run_deburr({"simulate", "--rules", file, "--json"});
+    ASSERT_EQ(back.status, 0) << back.err;
+    EXPECT_EQ(back.err, "") << format;
+    EXPECT_EQ(nlohmann::json::parse(back.out)["score"].get<double>(), fitness) << format;
+  }
+}
+
+// A FIS that does not state its scales (one another tool wrote, without
+// deburr's statement line) is simulated under the settings' scales with a
+// one-line warning saying so.
+TEST_F(Rules, AFisThatStatesNoScalesIsSimulatedWithAOneLineWarning) {
+  std::string fis = run_deburr({"rules", "1", "--db", db, "--format", "fis"}).out;
+  const std::size_t line = fis.find("#deburr rule base:");
+  if (line != std::string::npos) fis.erase(line, fis.find('\n', line) + 1 - line);
+  test::write_file(dir + "/other-tool.fis", fis);
+  test::CommandResult warned = run_deburr({"simulate", "--rules", dir + "/other-tool.fis"});
+  EXPECT_EQ(warned.status, 0) << warned.err;
+  EXPECT_EQ(warned.err.find("deburr: warning: rules file '" + dir +
+                            "/other-tool.fis' does not state scale_M1, scale_M2"),
+            0u)
+      << warned.err;
+  EXPECT_EQ(std::count(warned.err.begin(), warned.err.end(), '\n'), 1) << warned.err;
 }
 
 TEST_F(Rules, AGenerationsBestAndJson) {
