@@ -19,6 +19,18 @@ nlohmann::json lease_json(const RunInfo& r) {
           {"heartbeat_age", optional_json(r.heartbeat_age)}};
 }
 
+nlohmann::json sessions_json(const std::vector<RunSession>& sessions) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RunSession& s : sessions) {
+    out.push_back({{"first_gen", s.first_gen},
+                   {"backend", s.backend},
+                   {"ranks", s.ranks},
+                   {"threads", s.threads},
+                   {"started_at", s.started_at}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json result_json(const EvaluationResult& r) {
@@ -52,6 +64,7 @@ nlohmann::json run_json(const RunInfo& r) {
           {"seed", r.seed},
           {"cases", r.case_names},
           {"threads", r.threads},
+          {"sessions", sessions_json(r.sessions)},
           {"program_version", r.program_version},
           {"started_at", r.started_at},
           {"updated_at", r.updated_at},

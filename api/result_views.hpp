@@ -13,7 +13,9 @@ namespace deburr {
 // Every field of an evaluation result; fail_reason as its name.
 nlohmann::json result_json(const EvaluationResult& result);
 
-// A run as `deburr runs --json` lists it, with its lease while running.
+// A run as `deburr runs --json` lists it, with its lease while running and
+// its sessions (the ranks and threads of each train, resume or worker's
+// turn; none recorded before schema 6).
 nlohmann::json run_json(const RunInfo& run);
 
 // A generation's summary, as `deburr show RUN --json` lists them.

@@ -55,6 +55,18 @@ int run_runs(const QueryOptions& o) {
   return 0;
 }
 
+// What evaluated a run's generations, session by session: "3 ranks x 2
+// thread(s) from generation 0; 1 rank x 2 thread(s) from generation 6".
+std::string sessions_text(const std::vector<RunSession>& sessions) {
+  if (sessions.empty()) return "not recorded (trained before deburr recorded its ranks)";
+  std::string text;
+  for (const RunSession& s : sessions) {
+    text += fmt::format("{}{} rank{} x {} thread(s) from generation {}", text.empty() ? "" : "; ",
+                        s.ranks, s.ranks == 1 ? "" : "s", s.threads, s.first_gen);
+  }
+  return text;
+}
+
 int run_show(const QueryOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
@@ -95,11 +107,12 @@ int run_show(const QueryOptions& o) {
   }
   std::cout << fmt::format(
       "run {} ({}): {}{}, {} on {}, {} objective, seed {}, {} thread(s), deburr {}\n"
-      "  started {}, {} {}\n",
+      "  started {}, {} {}\n"
+      "  evaluated on {}\n",
       run.id, run.name, run.status, run.stop_reason.empty() ? "" : " (" + run.stop_reason + ")",
       run.optimizer, fmt::join(run.case_names, ", "), run.objective, run.seed, run.threads,
       run.program_version, run.started_at, run.ended_at.empty() ? "updated" : "ended",
-      run.ended_at.empty() ? run.updated_at : run.ended_at);
+      run.ended_at.empty() ? run.updated_at : run.ended_at, sessions_text(run.sessions));
   constexpr std::string_view kHeader =
       "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>5} {:>11} {:>9} {:>9}\n";
   std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev", "new",

@@ -88,6 +88,13 @@ TrainingSummary train_session(RunStore& store, const Session& session,
     }
   }
   if (session.claim) session.claim(stored.size());
+  // Which ranks and threads evaluate this session's generations: a resumed
+  // run may use others than its train did.
+  const EvaluatorInfo& info = evaluator.info;
+  store.add_session(session.run,
+                    {static_cast<int>(stored.size()), std::string(backend_name(info.backend)),
+                     info.ranks, info.threads},
+                    session.lease);
   LeaseKeeper keeper(store.path(), session.run, session.lease);
   StartedRun started{session.run, session.name, &job, std::nullopt, evaluator.info};
   if (!stored.empty()) {

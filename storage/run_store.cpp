@@ -172,15 +172,16 @@ std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
     // and the new run would take them for its own.
     Statement orphans = db_.prepare(
         "SELECT (SELECT count(*) FROM generations WHERE run_id = ?1) + "
-        "(SELECT count(*) FROM refinements WHERE run_id = ?1)");
+        "(SELECT count(*) FROM refinements WHERE run_id = ?1) + "
+        "(SELECT count(*) FROM sessions WHERE run_id = ?1)");
     orphans.bind(1, id);
     if (orphans.step() && orphans.column_int(0) > 0) {
-      throw StorageError("results database '" + db_.path() +
-                         "' still holds rows of a deleted run " + std::to_string(id) +
-                         ": remove them with sqlite3 '" + db_.path() +
-                         "' 'PRAGMA foreign_keys = ON; DELETE FROM generations WHERE run_id = " +
-                         std::to_string(id) +
-                         "; DELETE FROM refinements WHERE run_id = " + std::to_string(id) + "'");
+      throw StorageError(
+          "results database '" + db_.path() + "' still holds rows of a deleted run " +
+          std::to_string(id) + ": remove them with sqlite3 '" + db_.path() +
+          "' 'PRAGMA foreign_keys = ON; DELETE FROM generations WHERE run_id = " +
+          std::to_string(id) + "; DELETE FROM refinements WHERE run_id = " + std::to_string(id) +
+          "; DELETE FROM sessions WHERE run_id = " + std::to_string(id) + "'");
     }
   });
   return id;
@@ -262,6 +263,20 @@ void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view s
       update.bind(2, stop_reason);
     }
     update.bind(3, run).run();
+  });
+}
+
+void RunStore::add_session(std::int64_t run, const RunSession& session, const Lease& lease) {
+  db_.transaction([&] {
+    check_held(run, lease);
+    db_.prepare(with_now("INSERT INTO sessions (run_id, first_gen, backend, ranks, threads, "
+                         "started_at) VALUES (?, ?, ?, ?, ?, NOW)"))
+        .bind(1, run)
+        .bind(2, session.first_gen)
+        .bind(3, session.backend)
+        .bind(4, session.ranks)
+        .bind(5, session.threads)
+        .run();
   });
 }
 
@@ -425,7 +440,22 @@ RunInfo RunStore::read_run(Statement& row) {
   if (!row.column_is_null(21)) info.lease_owner = row.column_text(21);
   if (!row.column_is_null(22)) info.lease_left = row.column_double(22);
   if (!row.column_is_null(23)) info.heartbeat_age = row.column_double(23);
+  if (version() >= 6) info.sessions = sessions_of(info.id);
   return info;
+}
+
+std::vector<RunSession> RunStore::sessions_of(std::int64_t run) {
+  Statement select = db_.prepare(
+      "SELECT first_gen, backend, ranks, threads, started_at FROM sessions WHERE run_id = ? "
+      "ORDER BY id");
+  select.bind(1, run);
+  std::vector<RunSession> all;
+  while (select.step()) {
+    all.push_back({static_cast<int>(select.column_int(0)), select.column_text(1),
+                   static_cast<int>(select.column_int(2)), static_cast<int>(select.column_int(3)),
+                   select.column_text(4)});
+  }
+  return all;
 }
 
 std::vector<RunInfo> RunStore::runs() {

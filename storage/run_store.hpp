@@ -35,6 +35,17 @@ struct NewRun {
   int threads = 0;
 };
 
+// One session of a run: its train, or a resume or a worker's turn, from
+// generation `first_gen` (the first it evaluates) on `ranks` MPI ranks (1
+// with the thread backend) of `threads` threads each (rank 0's count).
+struct RunSession {
+  int first_gen = 0;
+  std::string backend;  // "threads" or "mpi"
+  int ranks = 1;
+  int threads = 1;
+  std::string started_at;  // set when read back
+};
+
 struct RunInfo {
   std::int64_t id = 0;
   std::string name, optimizer, objective, status, stop_reason, program_version;
@@ -55,6 +66,8 @@ struct RunInfo {
   // schema < 3 does not know it) and max burr left [m], once there is one.
   std::optional<double> best_removed_frac, best_max_burr_left;
   long evaluations = 0;
+  // Oldest first; none for a run trained before schema 6 recorded them.
+  std::vector<RunSession> sessions;
 
   // Whether a live lease holds the run: only its holder may write to it.
   bool lease_held() const { return status == "running" && lease_left && *lease_left > 0; }
@@ -155,6 +168,10 @@ class RunStore {
   void set_status(std::int64_t run, RunStatus status, std::string_view stop_reason,
                   const Lease& lease);
 
+  // Records the start of a session of a run `lease` holds (LeaseLost, with
+  // nothing written, when it does not hold it any more).
+  void add_session(std::int64_t run, const RunSession& session, const Lease& lease);
+
   // Ends a running run whose lease expired (its holder is gone) as
   // interrupted with `stop_reason`; a run a live lease holds stays as it is.
   void stop_abandoned(std::int64_t run, std::string_view stop_reason);
@@ -208,6 +225,7 @@ class RunStore {
 
  private:
   RunInfo read_run(Statement& row);
+  std::vector<RunSession> sessions_of(std::int64_t run);
   // Throws LeaseLost unless `lease` holds `run`; called first in a transaction.
   void check_held(std::int64_t run, const Lease& lease);
   void update_store_seconds(std::int64_t run, const CommitTime& time);

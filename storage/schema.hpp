@@ -10,7 +10,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 5> kMigrations = {
+inline constexpr std::array<std::string_view, 6> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -245,6 +245,22 @@ CREATE TABLE jobs (
 );
 CREATE INDEX jobs_by_turn ON jobs (state, priority DESC, id);
 CREATE INDEX jobs_by_run ON jobs (run_id);
+)sql",
+    // Version 6: each session of a run (its train, then every resume or
+    // worker's turn) with the backend, ranks and threads that evaluated it,
+    // since a resumed run may use another count. Earlier sessions were not
+    // recorded.
+    R"sql(
+CREATE TABLE sessions (
+  id         INTEGER PRIMARY KEY,
+  run_id     INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  first_gen  INTEGER NOT NULL,
+  backend    TEXT    NOT NULL CHECK (backend IN ('threads', 'mpi')),
+  ranks      INTEGER NOT NULL,
+  threads    INTEGER NOT NULL,
+  started_at TEXT    NOT NULL
+);
+CREATE INDEX sessions_by_run ON sessions (run_id);
 )sql",
 };
 

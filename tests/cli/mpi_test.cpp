@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "support/run_command.hpp"
@@ -202,19 +203,40 @@ TEST_F(MpiFaults, SigintToMpirunStopsEveryRankAndTheRunResumesIdenticalOnOtherRa
   EXPECT_EQ(test::run_content(db, 1), reference(job));
 }
 
-TEST_F(MpiFaults, ARunStartedWithoutMpiResumesUnderMpiIdentical) {
+// Each session of the run is stored with the ranks and threads that
+// evaluated it, and `show` says them (the rank count was once not kept).
+TEST_F(MpiFaults, ARunStartedWithoutMpiResumesUnderMpiIdenticalAndShowsEachSessionsRanks) {
   const std::string job = long_job(), db = path("threads.db");
   test::Background process =
       test::start_deburr({"train", "--config", job, "--db", db, "--threads", "1", "-q"});
   ASSERT_TRUE(test::wait_for_count(db, "SELECT count(*) FROM generations", 2));
   kill(process.pid, SIGINT);
   ASSERT_EQ(test::wait_deburr(process).status, 130);
+  const std::string stored = test::sql_value(db, "SELECT count(*) FROM generations");
 
   const test::CommandResult resumed =
       test::run_mpirun(2, {"resume", "1", "--db", db, "--threads", "2", "-q"});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("on 2 ranks x 2 thread(s)"), std::string::npos) << resumed.out;
   EXPECT_EQ(test::run_content(db, 1), reference(job));
+
+  const test::CommandResult shown = test::run_deburr({"show", "1", "--db", db});
+  ASSERT_EQ(shown.status, 0) << shown.err;
+  EXPECT_NE(shown.out.find("\n  evaluated on 1 rank x 1 thread(s) from generation 0; 2 ranks x "
+                           "2 thread(s) from generation " +
+                           stored + "\n"),
+            std::string::npos)
+      << shown.out;
+  const test::CommandResult json = test::run_deburr({"show", "1", "--db", db, "--json"});
+  ASSERT_EQ(json.status, 0) << json.err;
+  const nlohmann::json sessions = nlohmann::json::parse(json.out)["run"]["sessions"];
+  ASSERT_EQ(sessions.size(), 2u) << sessions;
+  EXPECT_EQ(sessions[0]["backend"], "threads");
+  EXPECT_EQ(sessions[0]["ranks"], 1);
+  EXPECT_EQ(sessions[1]["backend"], "mpi");
+  EXPECT_EQ(sessions[1]["ranks"], 2);
+  EXPECT_EQ(sessions[1]["threads"], 2);
+  EXPECT_EQ(sessions[1]["first_gen"], std::stoi(stored));
 }
 
 // A batch worker under mpirun spreads each job over the ranks; every job
