@@ -117,6 +117,14 @@ std::string run_select(int version) {
               : std::string(", NULL, NULL, NULL"));
 }
 
+// Every row of `select`, each as `read` makes it.
+template <typename Read>
+auto all_rows(Statement& select, const Read& read) {
+  std::vector<decltype(read(select))> rows;
+  while (select.step()) rows.push_back(read(select));
+  return rows;
+}
+
 }  // namespace
 
 Job stored_job(const RunInfo& run) {
@@ -449,13 +457,11 @@ std::vector<RunSession> RunStore::sessions_of(std::int64_t run) {
       "SELECT first_gen, backend, ranks, threads, started_at FROM sessions WHERE run_id = ? "
       "ORDER BY id");
   select.bind(1, run);
-  std::vector<RunSession> all;
-  while (select.step()) {
-    all.push_back({static_cast<int>(select.column_int(0)), select.column_text(1),
-                   static_cast<int>(select.column_int(2)), static_cast<int>(select.column_int(3)),
-                   select.column_text(4)});
-  }
-  return all;
+  return all_rows(select, [](const Statement& row) {
+    return RunSession{static_cast<int>(row.column_int(0)), row.column_text(1),
+                      static_cast<int>(row.column_int(2)), static_cast<int>(row.column_int(3)),
+                      row.column_text(4)};
+  });
 }
 
 std::vector<RunInfo> RunStore::runs() {
@@ -644,12 +650,10 @@ std::vector<RefinementPoint> RunStore::refinement_points(std::int64_t refinement
       "SELECT evaluation, fitness, best_so_far FROM refinement_evaluations "
       "WHERE refinement_id = ? ORDER BY evaluation");
   select.bind(1, refinement);
-  std::vector<RefinementPoint> points;
-  while (select.step()) {
-    points.push_back(
-        {static_cast<int>(select.column_int(0)), select.column_double(1), select.column_double(2)});
-  }
-  return points;
+  return all_rows(select, [](const Statement& row) {
+    return RefinementPoint{static_cast<int>(row.column_int(0)), row.column_double(1),
+                           row.column_double(2)};
+  });
 }
 
 std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, int gen,
