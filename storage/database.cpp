@@ -287,8 +287,14 @@ void Database::refuse_damaged_reading() {
 }
 
 bool Database::create_schema() {
-  // (Another application's file, with tables, is refused unchanged.)
-  refuse_unusable(0);
+  // Tables in a file of version 0 are another application's (refused
+  // unchanged), unless another process has just given the file deburr's
+  // schema: the version, read again after the tables, tells which.
+  if (table_count() > 0) {
+    const int version = schema_version();
+    refuse_unusable(version);
+    return version == deburr::kSchemaVersion;
+  }
   return create_unsynced();
 }
 

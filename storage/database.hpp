@@ -119,8 +119,9 @@ class Database {
   void refuse_damaged();
   // Throws for a file whose damage a read finds in the time it can afford.
   void refuse_damaged_reading();
-  // Gives a new, empty file its schema (false: another process made the
-  // file meanwhile); another application's file is refused.
+  // Gives a new, empty file its schema; false where the file holds an
+  // older one (another process made it meanwhile), for the first
+  // transaction to migrate. Another application's file is refused.
   bool create_schema();
   // Brings the schema to kSchemaVersion, within the transaction begun.
   void migrate();
