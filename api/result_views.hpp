@@ -23,7 +23,9 @@ inline constexpr std::array<const char*, 14> kResultColumns = {
     "time_term",  "q",         "count",         "fail_reason",   "max_abs_f1",
     "max_abs_f2", "max_gouge", "max_burr_left", "removed_frac"};
 
-// A run as `deburr runs --json` lists it, with its lease while running.
+// A run as `deburr runs --json` lists it, with its lease while running and
+// its sessions (the ranks and threads of each train, resume or worker's
+// turn; none recorded before schema 6).
 nlohmann::json run_json(const RunInfo& run);
 
 // A generation's summary, as `deburr show RUN --json` lists them.

@@ -27,7 +27,7 @@ void pause(double seconds, const WorkerHooks& hooks) {
 NewRun run_of_job(const std::string& name, const std::string& resolved, const std::string& given,
                   std::optional<int> threads) {
   const nlohmann::json json = nlohmann::json::parse(resolved, nullptr, false);
-  if (json.is_discarded()) throw InputError("the queued job is not valid: it is not JSON");
+  if (json.is_discarded()) throw InputError(std::string(kQueuedJobNotJson));
   Job job = job_from_json(json);
   job.name = name;
   if (threads) job.threads = *threads;
@@ -90,7 +90,9 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
                          const EvaluatorFactory& factory, const WorkerHooks& hooks) {
   options.lease.validate();
   check_commit_interval(options.commit_interval);
-  Database db(db_path, Database::Access::write);
+  // A worker takes jobs that were submitted: a file nobody submitted to
+  // (a typo of its name) is an error, not a new, empty queue to wait on.
+  Database db(db_path, Database::Access::update);
   JobQueue queue(db);
   WorkerSummary summary;
   while (!options.max_jobs || summary.jobs < *options.max_jobs) {

@@ -117,6 +117,14 @@ std::string run_select(int version) {
               : std::string(", NULL, NULL, NULL"));
 }
 
+// Every row of `select`, each as `read` makes it.
+template <typename Read>
+auto all_rows(Statement& select, const Read& read) {
+  std::vector<decltype(read(select))> rows;
+  while (select.step()) rows.push_back(read(select));
+  return rows;
+}
+
 }  // namespace
 
 Job stored_job(const RunInfo& run) {
@@ -172,15 +180,16 @@ std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
     // and the new run would take them for its own.
     Statement orphans = db_.prepare(
         "SELECT (SELECT count(*) FROM generations WHERE run_id = ?1) + "
-        "(SELECT count(*) FROM refinements WHERE run_id = ?1)");
+        "(SELECT count(*) FROM refinements WHERE run_id = ?1) + "
+        "(SELECT count(*) FROM sessions WHERE run_id = ?1)");
     orphans.bind(1, id);
     if (orphans.step() && orphans.column_int(0) > 0) {
-      throw StorageError("results database '" + db_.path() +
-                         "' still holds rows of a deleted run " + std::to_string(id) +
-                         ": remove them with sqlite3 '" + db_.path() +
-                         "' 'PRAGMA foreign_keys = ON; DELETE FROM generations WHERE run_id = " +
-                         std::to_string(id) +
-                         "; DELETE FROM refinements WHERE run_id = " + std::to_string(id) + "'");
+      throw StorageError(
+          "results database '" + db_.path() + "' still holds rows of a deleted run " +
+          std::to_string(id) + ": remove them with sqlite3 '" + db_.path() +
+          "' 'PRAGMA foreign_keys = ON; DELETE FROM generations WHERE run_id = " +
+          std::to_string(id) + "; DELETE FROM refinements WHERE run_id = " + std::to_string(id) +
+          "; DELETE FROM sessions WHERE run_id = " + std::to_string(id) + "'");
     }
   });
   return id;
@@ -262,6 +271,20 @@ void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view s
       update.bind(2, stop_reason);
     }
     update.bind(3, run).run();
+  });
+}
+
+void RunStore::add_session(std::int64_t run, const RunSession& session, const Lease& lease) {
+  db_.transaction([&] {
+    check_held(run, lease);
+    db_.prepare(with_now("INSERT INTO sessions (run_id, first_gen, backend, ranks, threads, "
+                         "started_at) VALUES (?, ?, ?, ?, ?, NOW)"))
+        .bind(1, run)
+        .bind(2, session.first_gen)
+        .bind(3, session.backend)
+        .bind(4, session.ranks)
+        .bind(5, session.threads)
+        .run();
   });
 }
 
@@ -425,11 +448,24 @@ RunInfo RunStore::read_run(Statement& row) {
   if (!row.column_is_null(21)) info.lease_owner = row.column_text(21);
   if (!row.column_is_null(22)) info.lease_left = row.column_double(22);
   if (!row.column_is_null(23)) info.heartbeat_age = row.column_double(23);
+  if (version() >= 6) info.sessions = sessions_of(info.id);
   return info;
 }
 
+std::vector<RunSession> RunStore::sessions_of(std::int64_t run) {
+  Statement select = db_.prepare(
+      "SELECT first_gen, backend, ranks, threads, started_at FROM sessions WHERE run_id = ? "
+      "ORDER BY id");
+  select.bind(1, run);
+  return all_rows(select, [](const Statement& row) {
+    return RunSession{static_cast<int>(row.column_int(0)), row.column_text(1),
+                      static_cast<int>(row.column_int(2)), static_cast<int>(row.column_int(3)),
+                      row.column_text(4)};
+  });
+}
+
 std::vector<RunInfo> RunStore::runs() {
-  Statement select = db_.prepare("SELECT " + run_select(version_) + " FROM runs r ORDER BY r.id");
+  Statement select = db_.prepare("SELECT " + run_select(version()) + " FROM runs r ORDER BY r.id");
   std::vector<RunInfo> all;
   while (select.step()) all.push_back(read_run(select));
   return all;
@@ -440,7 +476,7 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
                        std::all_of(id_or_name.begin(), id_or_name.end(), ::isdigit) &&
                        id_or_name.size() < 19;
   Statement select = db_.prepare(
-      "SELECT " + run_select(version_) +
+      "SELECT " + run_select(version()) +
       " FROM runs r WHERE r.id = ? OR r.name = ? ORDER BY (r.id = ?) DESC, r.id DESC LIMIT 1");
   std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
   select.bind(1, id).bind(2, id_or_name).bind(3, id);
@@ -452,7 +488,7 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
 }
 
 std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
-  Statement select = db_.prepare("SELECT " + generation_select(version_) +
+  Statement select = db_.prepare("SELECT " + generation_select(version()) +
                                  " FROM generations g WHERE g.run_id = ? ORDER BY g.gen");
   select.bind(1, run);
   std::vector<GenerationSummary> all;
@@ -463,7 +499,7 @@ std::vector<GenerationSummary> RunStore::generations(std::int64_t run) {
 std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optional<int> gen,
                                                     int case_count) {
   Statement select = db_.prepare(
-      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " + result_select(version_) +
+      "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " + result_select(version()) +
       ", " + gene_columns() +
       " FROM individuals i JOIN results r USING (run_id, gen, idx)"
       " WHERE i.run_id = ? AND (? IS NULL OR i.gen = ?) ORDER BY i.gen, i.idx, r.case_index");
@@ -572,7 +608,7 @@ void RunStore::finish_refinement(std::int64_t refinement, bool failed,
 
 std::vector<RefinementInfo> RunStore::refinements(std::int64_t run) {
   std::vector<RefinementInfo> all;
-  if (version_ < 2) return all;
+  if (version() < 2) return all;
   Statement select = db_.prepare(
       "SELECT id, run_id, algorithm, start, status, coalesce(return_code, ''), started_at, "
       "coalesce(ended_at, ''), max_evals, step, seed, start_fitness, best_fitness, evaluations, "
@@ -614,12 +650,10 @@ std::vector<RefinementPoint> RunStore::refinement_points(std::int64_t refinement
       "SELECT evaluation, fitness, best_so_far FROM refinement_evaluations "
       "WHERE refinement_id = ? ORDER BY evaluation");
   select.bind(1, refinement);
-  std::vector<RefinementPoint> points;
-  while (select.step()) {
-    points.push_back(
-        {static_cast<int>(select.column_int(0)), select.column_double(1), select.column_double(2)});
-  }
-  return points;
+  return all_rows(select, [](const Statement& row) {
+    return RefinementPoint{static_cast<int>(row.column_int(0)), row.column_double(1),
+                           row.column_double(2)};
+  });
 }
 
 std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, int gen,
@@ -632,7 +666,7 @@ std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, i
 
 GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
   Statement select =
-      db_.prepare("SELECT " + generation_select(version_) +
+      db_.prepare("SELECT " + generation_select(version()) +
                   ", g.optimizer_state FROM generations g WHERE g.run_id = ? AND g.gen = ?");
   select.bind(1, run).bind(2, gen);
   if (!select.step()) {
