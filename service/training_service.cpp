@@ -91,10 +91,12 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   // Which ranks and threads evaluate this session's generations: a resumed
   // run may use others than its train did.
   const EvaluatorInfo& info = evaluator.info;
-  store.add_session(session.run,
-                    {static_cast<int>(stored.size()), std::string(backend_name(info.backend)),
-                     info.ranks, info.threads},
-                    session.lease);
+  RunSession evaluated_on;
+  evaluated_on.first_gen = static_cast<int>(stored.size());
+  evaluated_on.backend = backend_name(info.backend);
+  evaluated_on.ranks = info.ranks;
+  evaluated_on.threads = info.threads;
+  store.add_session(session.run, evaluated_on, session.lease);
   LeaseKeeper keeper(store.path(), session.run, session.lease);
   StartedRun started{session.run, session.name, &job, std::nullopt, evaluator.info};
   if (!stored.empty()) {

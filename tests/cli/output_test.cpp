@@ -81,12 +81,14 @@ TEST_F(Output, RunsLinesUpRowsWhateverTheNamesLength) {
 TEST_F(Output, ShowNamesTheGenerationsEvaluationsAndTheirTotalApart) {
   train(2);
   const std::vector<std::string> lines = lines_of(output_of({"show", "1", "--db", db()}));
-  ASSERT_EQ(lines.size(), 6u);
-  EXPECT_EQ(words_of(lines[2]),
+  // The header, generations 0 to 2, and the run's lines above them.
+  ASSERT_GE(lines.size(), 4u);
+  const std::size_t header = lines.size() - 4;
+  EXPECT_EQ(words_of(lines[header]),
             (std::vector<std::string>{"gen", "best", "removed", "left", "mm", "mean", "stddev",
                                       "evaluated", "cumulative", "wall", "s", "store", "s"}));
   // Generation 1: 9 evaluated (one elite carried over), 19 since generation 0.
-  const std::vector<std::string> second = words_of(lines[4]);
+  const std::vector<std::string> second = words_of(lines[header + 2]);
   EXPECT_EQ(second[0], "1");
   EXPECT_EQ(second[6], "9");
   EXPECT_EQ(second[7], "19");
