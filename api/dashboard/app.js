@@ -19,8 +19,10 @@ const COLORS = {
 
 const state = {
   runs: new Map(),         // id → run, as of the last poll
+  jobs: new Map(),         // id → job, as of the last poll
   generations: new Map(),  // id → the run's generations fetched so far
   selected: null,          // the selected run's id
+  firstView: false,        // whether the first runs listed still choose the selection
   compared: new Set(),     // ids of the runs ticked for the comparison
   passCase: 0,             // the case of the selected run's pass
   // What each view was last drawn from, so that a poll redraws only what changed.
@@ -74,17 +76,23 @@ function trimZeros(text) {
   return text.includes(".") ? text.replace(/\.?0+$/, "") : text;
 }
 
-function formatPercent(fraction) {
-  return fraction === null || fraction === undefined ? "–" : `${(fraction * 100).toFixed(1)} %`;
+// `unit` follows the number; a table whose header names the unit passes "".
+function formatPercent(fraction, unit = " %") {
+  return fraction === null || fraction === undefined ? "–" : `${(fraction * 100).toFixed(1)}${unit}`;
 }
 
-function formatMm(metres) {
-  return metres === null || metres === undefined ? "–" : `${(metres * 1000).toFixed(3)} mm`;
+function formatMm(metres, unit = " mm") {
+  return metres === null || metres === undefined ? "–" : `${(metres * 1000).toFixed(3)}${unit}`;
 }
 
 // The tables' headers say the times are UTC.
 function formatTime(iso) {
   return iso ? iso.replace("T", " ").replace(/(\.\d+)?Z$/, "") : "–";
+}
+
+// The header's clock, in the tables' time: UTC, 24-hour, saying so.
+function formatClock(date) {
+  return `${date.toISOString().slice(11, 19)} UTC`;
 }
 
 function formatBound(bound, open) {
@@ -126,6 +134,29 @@ function syncRows(tbody, items, keyAttribute, makeRow, fillRow) {
     if (tbody.rows[i] !== row) tbody.insertBefore(row, tbody.rows[i] || null);
   });
   old.forEach((row) => row.remove());
+}
+
+// A time as formatTime writes it, which may wrap between its date and its
+// clock but never inside either.
+function timeNodes(iso) {
+  const [date, clock] = formatTime(iso).split(" ");
+  if (!clock) return [date];
+  return [el("span", { class: "nowrap" }, date), " ", el("span", { class: "nowrap" }, clock)];
+}
+
+// Text that may also wrap after each colon (a worker's host:pid:random).
+function breakingAfterColons(text) {
+  return text.split(/(?<=:)/).flatMap((part, i) => (i === 0 ? [part] : [el("wbr"), part]));
+}
+
+// Live work first, newest (the highest id) first within each group: the
+// groups named in `liveGroups`, in their order, then everything else.
+function liveFirst(items, groupOf, liveGroups) {
+  const rank = (item) => {
+    const i = liveGroups.indexOf(groupOf(item));
+    return i < 0 ? liveGroups.length : i;
+  };
+  return [...items].sort((a, b) => rank(a) - rank(b) || b.id - a.id);
 }
 
 function cellsRow(count, attributes) {
@@ -295,6 +326,8 @@ function makeRunRow(run) {
   });
   row.cells[0].append(tick);
   for (const i of [7, 8, 9, 10, 11, 12]) row.cells[i].className = "num";
+  row.cells[2].className = "name";
+  for (const i of [6, 13]) row.cells[i].className = "text";
   row.addEventListener("click", (event) => {
     if (event.target !== tick) location.hash = `run=${run.id}`;
   });
@@ -303,14 +336,16 @@ function makeRunRow(run) {
 
 function fillRunRow(row, run) {
   const status = runStatus(run);
-  // The checkbox (0) and the status badge (5) are not plain text.
+  // The checkbox (0), the status badge (5) and the time (13) are not plain text.
   const texts = [null, run.id, run.name, run.optimizer, run.objective, null, run.cases.join(", "),
     run.seed, run.generations, run.evaluations, formatG(run.best),
-    formatPercent(run.best_removed_frac), formatMm(run.best_max_burr_left),
-    formatTime(run.updated_at)];
+    formatPercent(run.best_removed_frac, ""), formatMm(run.best_max_burr_left, "")];
   texts.forEach((text, i) => {
     if (text !== null && row.cells[i].textContent !== String(text)) row.cells[i].textContent = text;
   });
+  if (row.cells[13].textContent !== formatTime(run.updated_at)) {
+    row.cells[13].replaceChildren(...timeNodes(run.updated_at));
+  }
   if (row.dataset.status !== status) {
     const title = status === "stale"
       ? "Its process died without stopping it: 'deburr resume' continues it"
@@ -322,9 +357,12 @@ function fillRunRow(row, run) {
   row.classList.toggle("selected", run.id === state.selected);
 }
 
+// Running runs, then stale ones (which 'deburr resume' would continue), then
+// the rest (the hint under the table says so).
 function renderRuns(runs) {
   state.runs = new Map(runs.map((run) => [run.id, run]));
-  syncRows($("#runs tbody"), runs, "data-run-id", makeRunRow, fillRunRow);
+  const ordered = liveFirst(runs, runStatus, ["running", "stale"]);
+  syncRows($("#runs tbody"), ordered, "data-run-id", makeRunRow, fillRunRow);
 }
 
 function runSummary(run) {
@@ -347,7 +385,8 @@ function runSummary(run) {
 function makeJobRow(job) {
   const row = cellsRow(10, { "data-job-id": job.id });
   for (const i of [3, 6]) row.cells[i].className = "num";
-  row.cells[1].className = "wrap";
+  row.cells[1].className = "name";
+  for (const i of [5, 7, 8]) row.cells[i].className = "text";
   const cancel = el("button", { type: "button", class: "cancel" }, "Cancel");
   cancel.addEventListener("click", () => cancelJob(job.id));
   row.cells[9].append(cancel);
@@ -367,11 +406,11 @@ function fillJobRow(row, job) {
   row.cells[4].replaceChildren(job.run === null ? "–" : runLink(job.run));
   row.cells[5].replaceChildren(
     ...(progress === null ? [] : [el("progress", { max: 1, value: progress })]),
-    ` ${job.generations}${progress === null ? "" : ` / ${max + 1}`}`);
+    ` ${job.generations}${progress === null ? "" : `\u00a0/\u00a0${max + 1}`}`);
   row.cells[6].textContent = formatG(job.best);
-  row.cells[7].textContent = job.worker || "–";
+  row.cells[7].replaceChildren(...breakingAfterColons(job.worker || "–"));
   row.cells[7].title = heartbeat(job);
-  row.cells[8].textContent = formatTime(job.submitted_at);
+  row.cells[8].replaceChildren(...timeNodes(job.submitted_at));
   const cancel = row.cells[9].firstChild;
   cancel.hidden = !["queued", "running"].includes(job.state);
   cancel.disabled = job.cancel_requested;
@@ -387,15 +426,28 @@ function runLink(id) {
   return el("a", { href: `#run=${id}` }, `#${id}`);
 }
 
+// Running jobs, then queued ones, then those that ended (the hint under the
+// table says so).
 function renderJobs(jobs) {
-  syncRows($("#jobs tbody"), jobs, "data-job-id", makeJobRow, fillJobRow);
+  state.jobs = new Map(jobs.map((job) => [job.id, job]));
+  const ordered = liveFirst(jobs, (job) => job.state, ["running", "queued"]);
+  syncRows($("#jobs tbody"), ordered, "data-job-id", makeJobRow, fillJobRow);
 }
 
 async function refreshJobs() {
   renderJobs(await api("/api/jobs"));
 }
 
+// What cancelling does to the job, asked before it is done.
+function confirmCancel(job) {
+  const effect = job.state === "queued"
+    ? "It is queued: it is cancelled at once and never runs."
+    : "It is running: it stops at its next generation boundary, keeping the generations it stored.";
+  return window.confirm(`Cancel job ${job.id} (${job.name})?\n\n${effect}`);
+}
+
 async function cancelJob(id) {
+  if (!confirmCancel(state.jobs.get(id))) return;
   const message = $("#jobs-message");
   try {
     const answer = await api(`/api/jobs/${id}/cancel`, { method: "POST", headers: authHeaders() });
@@ -565,6 +617,7 @@ function selectedInHash() {
 }
 
 function selectFromHash() {
+  state.firstView = false;
   const id = selectedInHash();
   if (id === state.selected) return;
   state.selected = id;
@@ -579,6 +632,16 @@ function selectFromHash() {
   refresh();
 }
 
+// With no run in the address, the first view shows the newest running run,
+// or else the newest run. The address is replaced, not added to, so that Back
+// leaves the page instead of coming back to it with nothing selected.
+function selectFirstView(runs) {
+  if (!state.firstView || runs.length === 0) return;
+  const [run] = liveFirst(runs, runStatus, ["running"]);
+  history.replaceState(null, "", `#run=${run.id}`);
+  selectFromHash();
+}
+
 // ---------------------------------------------------------------- polling
 
 function reportConnection(error) {
@@ -586,7 +649,10 @@ function reportConnection(error) {
   if (error) {
     setMessage(connection, `error: ${error.message}`, "error");
   } else {
-    setMessage(connection, `updated ${new Date().toLocaleTimeString()}`, "ok");
+    const now = new Date();
+    connection.replaceChildren("updated ",
+      el("time", { dateTime: now.toISOString() }, formatClock(now)));
+    connection.dataset.outcome = "ok";
   }
 }
 
@@ -594,6 +660,7 @@ async function poll() {
   try {
     const [runs, jobs] = await Promise.all([api("/api/runs"), api("/api/jobs")]);
     renderRuns(runs);
+    selectFirstView(runs);
     renderJobs(jobs);
     reportConnection(null);
     await refresh();
@@ -619,8 +686,10 @@ function start() {
     refresh();
   });
   window.addEventListener("hashchange", selectFromHash);
-  // The first poll draws the run selected in the address, once runs are known.
+  // The first poll draws the run selected in the address, once runs are
+  // known, or else chooses one.
   state.selected = selectedInHash();
+  state.firstView = state.selected === null;
   clearBest(state.selected === null ? "Select a run." : "Loading…");
   // Ready once the first poll has filled the tables (and drawn a selected run).
   window.deburrReady = poll().then(() => {

@@ -1,9 +1,18 @@
 #!/usr/bin/python3
 """The dashboard in a real browser, served by a real `deburr serve`.
 
-In a fresh folder: finished runs (seeds 1 and 2, and one on two cases), a run
-that keeps training, and `deburr serve` on a free port with a new token file.
-Headless Chromium then loads the dashboard and checks that
+In a fresh folder: finished runs (seeds 1 and 2, and one on two cases), a job
+whose run keeps training (older than the seed-2 run), a queued and a cancelled
+job (newer than it), and `deburr serve` on a free port with a new token file.
+Headless Chromium, in a time zone 5:45 from UTC, then loads the dashboard and
+checks that
+  - both tables show live work first (running, then stale runs; running,
+    then queued jobs), newest first within each group, then the rest;
+  - the first view, with no run in the address, selects the newest running
+    run and puts it in the address without adding a history entry; a run
+    named in the address is selected instead;
+  - no cell of either table is cut off, at a 1400 and a 1000 px window;
+  - the header's clock is UTC, 24-hour, and says so;
   - the runs table lists the runs the API lists, the live one as running;
   - the convergence chart has one point per stored generation, on either x axis;
   - the best rules shown equal `deburr best RUN --rules --json`, every value;
@@ -11,18 +20,22 @@ Headless Chromium then loads the dashboard and checks that
     and its forces, on a run's case and on the second case of a run with two;
   - the comparison chart overlays the ticked runs;
   - a job submitted with the form is queued (in the table and for
-    `deburr jobs`), its cancel button cancels it, and a wrong token shows the
-    server's error sentence;
-  - the live run, killed, shows as stale once its lease expires;
+    `deburr jobs`), and a wrong token shows the server's error sentence;
+  - a cancel button asks first, naming the job and what cancelling does to
+    it: declined, nothing changes; accepted, the job is cancelled;
+  - the live run, killed, shows as stale once its lease expires; then, with
+    none running, the first view selects the newest run;
   - the page logs no error.
 One line per check; the exit status is 0 only if every check passes.
 
 Usage: dashboard_test.py BUILD_DIR [--screenshots DIR]
 """
 import argparse
+import datetime
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import sqlite3
@@ -37,12 +50,19 @@ from selenium import webdriver
 from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+from selenium.webdriver.support import expected_conditions
 from selenium.webdriver.support.ui import Select, WebDriverWait
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"
 WAIT_SECONDS = 15
 JOB_TOML = "seed = 3\n[stop]\nmax_generations = 20\n"
+LIVE_JOB_TOML = "[stop]\nmax_generations = 100000\n"
+# The browser's time zone: 5:45 from UTC, so that a clock in local time cannot
+# pass for UTC.
+BROWSER_ZONE = "Asia/Kathmandu"
+# The window widths at which no table cell may be cut off.
+WIDTHS = (1400, 1000)
 
 
 class CheckFailed(Exception):
@@ -76,12 +96,22 @@ class Deburr:
                                 stderr=subprocess.STDOUT, text=True)
 
 
+def train(deburr, seed, name):
+    deburr.run("train", "--generations", "15", "--population", "10", "--quiet", "--seed",
+               str(seed), "--name", name)
+
+
+def submit(deburr, folder, name, toml, *options):
+    """Queues a job file of the text `toml` as `name`, with submit's `options`."""
+    job_file = os.path.join(folder, f"{name}.toml")
+    with open(job_file, "w") as f:
+        f.write(toml)
+    deburr.run("submit", job_file, "--name", name, *options)
+
+
 def make_database(deburr, folder):
-    """Three finished runs, named after what they are."""
-    deburr.run("train", "--generations", "15", "--population", "10", "--quiet", "--seed", "1",
-               "--name", "seed1")
-    deburr.run("train", "--generations", "15", "--population", "10", "--quiet", "--seed", "2",
-               "--name", "seed2")
+    """Two finished runs, named after what they are."""
+    train(deburr, 1, "seed1")
     two_cases = os.path.join(folder, "two-cases.toml")
     with open(two_cases, "w") as f:
         f.write('name = "two-cases"\ncases = ["case1", "case2"]\n')
@@ -99,17 +129,27 @@ def wait_for(predicate, what, seconds=WAIT_SECONDS):
     raise RuntimeError(f"timed out after {seconds} s waiting for {what}")
 
 
-def start_live_run(deburr, folder):
-    """A run that trains until killed (on one thread, leaving the others to the
-    browser; its lease short, so that it soon shows as stale once killed);
-    with it running, no worker is."""
-    log = open(os.path.join(folder, "live-run.log"), "w")
-    process = deburr.background(["train", "--generations", "100000", "--population", "10",
-                                 "--threads", "1", "--heartbeat", "0.25", "--lease-timeout", "2",
-                                 "--quiet", "--name", "live"], log)
+def start_live_job(deburr, folder):
+    """A job whose run trains until its worker is killed (on one thread,
+    leaving the others to the browser; its lease short, so that the run soon
+    shows as stale once killed). The worker takes this job only, so that the
+    jobs queued after it stay queued."""
+    submit(deburr, folder, "live", LIVE_JOB_TOML)
+    log = open(os.path.join(folder, "worker.log"), "w")
+    process = deburr.background(["worker", "--max-jobs", "1", "--threads", "1", "--heartbeat",
+                                 "0.25", "--lease-timeout", "2", "--quiet"], log)
     wait_for(lambda: any(r["name"] == "live" and r["generations"] > 0 for r in deburr.json("runs")),
              "the live run's first generation")
     return process
+
+
+def add_newer_work(deburr, folder):
+    """A finished run and two jobs newer than the live ones, so that live work
+    first differs from newest first: one job stays queued, one is cancelled."""
+    train(deburr, 2, "seed2")
+    submit(deburr, folder, "later", JOB_TOML, "--seeds", "5-6")
+    cancelled = min(j["id"] for j in deburr.json("jobs") if j["name"].startswith("later"))
+    deburr.run("cancel", str(cancelled))
 
 
 def start_server(deburr, folder, token_file):
@@ -169,7 +209,7 @@ def start_browser(folder):
     if os.geteuid() == 0:
         options.add_argument("--no-sandbox")  # Chromium's sandbox refuses root
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    service = Service(CHROMEDRIVER, env=dict(os.environ, TMPDIR=folder))
+    service = Service(CHROMEDRIVER, env=dict(os.environ, TMPDIR=folder, TZ=BROWSER_ZONE))
     return webdriver.Chrome(service=service, options=options)
 
 
@@ -177,8 +217,15 @@ class Dashboard:
     """The page, and what the checks ask of it."""
 
     def __init__(self, driver, url):
-        self.driver = driver
-        driver.get(url)
+        self.driver, self.url = driver, url
+        self.load(url)
+
+    def load(self, address):
+        """Opens `address` as a new page, and waits for its first poll."""
+        self.driver.get("about:blank")  # so that an address differing by its hash loads anew
+        # The tab's history before the page, to tell what its first view adds.
+        self.history_before = self.js("return history.length")
+        self.driver.get(address)
         self.wait(lambda: self.js("return document.body.dataset.loaded === 'true'"),
                   "the first poll")
 
@@ -257,6 +304,43 @@ class Dashboard:
     def job_state(self, job_id):
         return self.attribute(f'#jobs tr[data-job-id="{job_id}"]', "data-state")
 
+    def shown_ids(self, table):
+        """The ids of the table's rows, top to bottom."""
+        key = {"runs": "runId", "jobs": "jobId"}[table]
+        return self.js(f"return [...document.querySelectorAll('#{table} tbody tr')]"
+                       f".map((r) => Number(r.dataset.{key}));")
+
+    def cut_off_cells(self):
+        """The columns (table: header) with a cell that does not fit: past the
+        right edge of its table's box or of the window, or its content wider
+        than itself."""
+        return self.js("""
+            const problems = new Set();
+            for (const table of document.querySelectorAll('#runs, #jobs')) {
+              const box = table.parentElement.getBoundingClientRect();
+              const right = Math.min(box.right, document.documentElement.clientWidth);
+              const headers = [...table.tHead.rows[0].cells]
+                .map((c, i) => c.textContent.replace(/\u00ad/g, '') || `column ${i + 1}`);
+              for (const row of table.rows) {
+                [...row.cells].forEach((cell, i) => {
+                  if (cell.getBoundingClientRect().right > right + 0.5
+                      || cell.scrollWidth > cell.clientWidth) {
+                    problems.add(`${table.id}: ${headers[i]}`);
+                  }
+                });
+              }
+            }
+            return [...problems];""")
+
+    def click_cancel(self, job_id):
+        """Clicks the job's cancel button: the confirmation it asks for."""
+        self.find(f'#jobs tr[data-job-id="{job_id}"] button.cancel').click()
+        try:
+            return WebDriverWait(self.driver, WAIT_SECONDS, poll_frequency=0.1).until(
+                expected_conditions.alert_is_present())
+        except TimeoutException:
+            raise CheckFailed(f"cancelling job {job_id} asks for no confirmation") from None
+
     def screenshot(self, folder, name, selector=None):
         # A window as tall as the page, so that nothing is cut off; twice, since
         # the page's layout (its height too) follows the window's.
@@ -300,6 +384,21 @@ def compare_rules(shown, expected):
     return problems
 
 
+def live_first(items, group_of, live_groups):
+    """The ids in the order the dashboard shows them: the live groups in
+    their order, then the rest; the newest (highest id) first within each."""
+    def rank(item):
+        group = group_of(item)
+        return live_groups.index(group) if group in live_groups else len(live_groups)
+    return [item["id"] for item in sorted(items, key=lambda item: (rank(item), -item["id"]))]
+
+
+def run_status(run):
+    """As the dashboard shows it: a running run whose lease is not held is stale."""
+    lease = run.get("lease")
+    return "stale" if run["status"] == "running" and lease and not lease["held"] else run["status"]
+
+
 def stored_generations(db, run_id):
     with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as connection:
         return connection.execute("SELECT count(*) FROM generations WHERE run_id = ?",
@@ -321,6 +420,83 @@ class Checks:
         except Exception as e:  # the page or the server did not answer as expected
             self.failures += 1
             print(f"FAIL  {name}: {type(e).__name__}: {getattr(e, 'msg', None) or e}")
+
+    def expected_runs(self):
+        return live_first(self.api.get("/api/runs"), run_status, ["running", "stale"])
+
+    def expected_jobs(self):
+        return live_first(self.api.get("/api/jobs"), lambda job: job["state"],
+                          ["running", "queued"])
+
+    def expect_order(self, table, expected):
+        """Waits for the table to show its rows in the order `expected()` says."""
+        try:
+            self.page.wait(lambda: self.page.shown_ids(table) == expected(), f"the {table} order")
+        except CheckFailed:
+            raise CheckFailed(f"the {table} table shows {self.page.shown_ids(table)}, "
+                              f"not {expected()}") from None
+
+    def order(self):
+        live, newest = self.runs["live"], max(self.runs.values())
+        expect(live != newest, f"the live run {live} is the newest: the order is not tested")
+        states = {j["state"] for j in self.api.get("/api/jobs")}
+        expect({"running", "queued", "cancelled"} <= states, f"the jobs are {states} only")
+        self.expect_order("runs", self.expected_runs)
+        self.expect_order("jobs", self.expected_jobs)
+        return (f"runs {self.page.shown_ids('runs')}, jobs {self.page.shown_ids('jobs')}: "
+                "live first, newest first within each group")
+
+    def first_selection(self):
+        live = self.runs["live"]
+        selected = self.page.attribute("#runs tr.selected", "data-run-id")
+        expect(selected == str(live), f"the first view selects run {selected}, not the live {live}")
+        hash_ = self.page.js("return location.hash")
+        expect(hash_ == f"#run={live}", f"the address says '{hash_}', not '#run={live}'")
+        added = self.page.js("return history.length") - self.page.history_before
+        expect(added == 1, f"opening the dashboard added {added} history entries, not 1")
+        self.page.wait(lambda: self.page.attribute("#run-detail", "data-loaded") == str(live),
+                       f"the live run {live} to be shown")
+        named = self.runs["seed1"]
+        self.page.load(f"{self.page.url}#run={named}")
+        selected = self.page.attribute("#runs tr.selected", "data-run-id")
+        expect(selected == str(named), f"#run={named} in the address selects run {selected}")
+        hash_ = self.page.js("return location.hash")
+        expect(hash_ == f"#run={named}", f"the address became '{hash_}'")
+        return (f"run {live} (the newest running) selected and in the address, one history "
+                f"entry; #run={named} selects run {named}")
+
+    def first_selection_none_running(self):
+        newest = max(self.runs.values())
+        statuses = {run_status(r) for r in self.api.get("/api/runs")}
+        expect("running" not in statuses, f"runs are {statuses}: one is still running")
+        self.page.load(self.page.url)
+        selected = self.page.attribute("#runs tr.selected", "data-run-id")
+        expect(selected == str(newest), f"the first view selects run {selected}, not {newest}")
+        hash_ = self.page.js("return location.hash")
+        expect(hash_ == f"#run={newest}", f"the address says '{hash_}', not '#run={newest}'")
+        return f"with none running, the newest run {newest} selected and in the address"
+
+    def nothing_cut_off(self):
+        try:
+            for width in WIDTHS:
+                self.page.driver.set_window_size(width, 1000)
+                cut = self.page.cut_off_cells()
+                expect(not cut, f"at {width} px cut off: {', '.join(cut)}")
+        finally:
+            self.page.driver.set_window_size(WIDTHS[0], 1000)
+        return f"every cell of both tables fits at {' and '.join(map(str, WIDTHS))} px"
+
+    def clock(self):
+        shown, instant, offset = self.page.js(
+            "const t = document.querySelector('#connection time');"
+            "return [document.querySelector('#connection').textContent,"
+            " t && t.dateTime, new Date().getTimezoneOffset()];")
+        expect(offset != 0, f"the browser's zone {BROWSER_ZONE} is UTC: the check cannot tell")
+        match = re.fullmatch(r"updated (\d{2}:\d{2}:\d{2}) UTC", shown)
+        expect(match, f"the clock says '{shown}', not 'updated HH:MM:SS UTC'")
+        utc = datetime.datetime.fromisoformat(instant.replace("Z", "+00:00")).strftime("%H:%M:%S")
+        expect(match[1] == utc, f"the clock says {match[1]} for {instant}, not {utc}")
+        return f"'{shown}' for {instant}, in a browser {-offset} minutes from UTC"
 
     def tables(self):
         listed = {str(r["id"]): r for r in self.api.get("/api/runs")}
@@ -420,16 +596,37 @@ class Checks:
         self.submitted = ids
         return f"jobs {', '.join(ids)} queued in the table and in deburr jobs ('{message}')"
 
+    def confirmation(self, job_id, effect):
+        """Clicks the job's cancel button and checks what it asks."""
+        job = next(j for j in self.api.get("/api/jobs") if str(j["id"]) == str(job_id))
+        alert = self.page.click_cancel(job_id)
+        text = alert.text
+        for part in (f"job {job_id}", job["name"], effect):
+            if part not in text:
+                alert.dismiss()
+                raise CheckFailed(f"cancelling job {job_id} asks '{text}', without '{part}'")
+        return alert
+
     def cancel(self):
         kept, cancelled = self.submitted
-        self.page.find(f'#jobs tr[data-job-id="{cancelled}"] button.cancel').click()
+        running = str(next(j["id"] for j in self.api.get("/api/jobs") if j["state"] == "running"))
+        self.confirmation(running, "next generation boundary").dismiss()
+        self.confirmation(kept, "at once").dismiss()
+        self.confirmation(cancelled, "at once").accept()
         self.page.wait(lambda: self.page.job_state(cancelled) == "cancelled",
                        f"job {cancelled} cancelled")
         listed = {str(j["id"]): j["state"] for j in self.deburr.json("jobs")}
         expect(listed[cancelled] == "cancelled",
                f"deburr jobs lists job {cancelled} as {listed[cancelled]}")
-        expect(listed[kept] == "queued", f"job {kept} became {listed[kept]}")
-        return f"job {cancelled} cancelled, job {kept} still queued"
+        for job, state in [(kept, "queued"), (running, "running")]:
+            expect(listed[job] == state, f"job {job}, its cancel declined, became {listed[job]}")
+            shown = self.page.job_state(job)
+            expect(shown == state, f"job {job}, its cancel declined, shows as {shown}")
+        message = self.page.find("#jobs-message").text
+        expect(message == f"Job {cancelled} cancelled.", f"the jobs table says '{message}'")
+        self.expect_order("jobs", self.expected_jobs)
+        return (f"declined for jobs {running} (running) and {kept} (queued), which kept their "
+                f"state; accepted for job {cancelled}, cancelled and moved among the ended")
 
     def wrong_token(self):
         sentence = self.api.error_of("POST", "/api/jobs", JOB_TOML, "wrong")
@@ -470,7 +667,8 @@ def main():
     failures = 1
     try:
         make_database(deburr, folder)
-        live = start_live_run(deburr, folder)
+        live = start_live_job(deburr, folder)
+        add_newer_work(deburr, folder)
         runs = {run["name"]: run["id"] for run in deburr.json("runs")}
         token_file = os.path.join(folder, "token")
         server, url = start_server(deburr, folder, token_file)
@@ -479,12 +677,18 @@ def main():
         page = Dashboard(driver, url)
         checks = Checks(page, Api(url), deburr, runs, token)
 
+        checks.check("order", checks.order)
+        if args.screenshots:
+            os.makedirs(args.screenshots, exist_ok=True)
+            driver.save_screenshot(os.path.join(args.screenshots, "dashboard-first-view.png"))
+        checks.check("first selection", checks.first_selection)
+        checks.check("nothing cut off", checks.nothing_cut_off)
+        checks.check("clock", checks.clock)
         checks.check("tables", checks.tables)
         checks.check("convergence", checks.convergence)
         checks.check("rules", checks.rules)
         checks.check("surface", checks.surface)
         if args.screenshots:
-            os.makedirs(args.screenshots, exist_ok=True)
             page.screenshot(args.screenshots, "dashboard-run.png", "#run-detail")
             page.screenshot(args.screenshots, "dashboard-pass.png", "#pass")
         checks.check("second case", checks.second_case)
@@ -493,11 +697,12 @@ def main():
         checks.check("submit", checks.submit)
         checks.check("cancel", checks.cancel)
         checks.check("stale", lambda: checks.stale(live))
-        checks.check("console", checks.console)
-        if args.screenshots:
+        if args.screenshots:  # before a new page forgets the ticked runs
             page.select_run(runs["seed1"])
             shot = page.screenshot(args.screenshots, "dashboard-overview.png")
             print(f"screenshots in {os.path.dirname(shot)}")
+        checks.check("first selection, none running", checks.first_selection_none_running)
+        checks.check("console", checks.console)
         failures = checks.failures
     except Exception as e:  # a step the checks rely on failed: report it, and clean up
         print(f"FAIL  setup: {e}")
