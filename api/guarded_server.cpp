@@ -169,6 +169,16 @@ void drain_and_close(socket_t sock, const std::atomic<socket_t>& listening) {
   close(sock);
 }
 
+// Lets an answer be compressed with gzip but not brotli: httplib compresses
+// with brotli's slowest setting, 20 times gzip's time (1.4 s against 0.07 s
+// for 3,000 generations), so a few clients asking for it would take the
+// cores.
+void gzip_at_most(httplib::Request& req) {
+  const bool gzip = req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos;
+  req.headers.erase("Accept-Encoding");
+  if (gzip) req.headers.emplace("Accept-Encoding", "gzip");
+}
+
 }  // namespace
 
 void ConnectionLimits::validate() const {
@@ -235,7 +245,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     return true;
   }
   bool connection_closed = false;
-  process_request(stream, true, connection_closed, nullptr);
+  process_request(stream, true, connection_closed, gzip_at_most);
   if (stream.request_timed_out()) {
     DeadlineStream late(sock, limits_, svr_sock_);
     send_refusal(late, 408, "Request Timeout",

@@ -368,6 +368,26 @@ TEST_F(Serve, ConnectionsFromOneAddressAreCapped) {
   EXPECT_EQ(statuses, (std::multiset<int>{408, 408, 503}));
 }
 
+// httplib compresses with brotli at its slowest setting, 20 times gzip's
+// time: a few clients asking for it would take the cores.
+TEST_F(Serve, AnswersAreCompressedWithGzipAtMost) {
+  start();
+  for (const std::string accepted : {"br", "br, gzip"}) {
+    RawConnection asking(port_);
+    ASSERT_TRUE(
+        asking.send_text("GET /api/runs/1/generations HTTP/1.1\r\nHost: x\r\n"
+                         "Accept-Encoding: " +
+                         accepted + "\r\n\r\n"));
+    const std::string answer = asking.read_all();
+    const std::string head = answer.substr(0, answer.find("\r\n\r\n"));
+    EXPECT_EQ(status_of(answer), 200) << head;
+    EXPECT_EQ(head.find("Content-Encoding: br"), std::string::npos) << head;
+    EXPECT_EQ(head.find("Content-Encoding: gzip") != std::string::npos,
+              accepted.find("gzip") != std::string::npos)
+        << head;
+  }
+}
+
 TEST_F(Serve, AServerThatCannotStartMakesNoFile) {
   const std::string other = dir + "/other.db", other_token = dir + "/other.token";
   // A port another program listens on (without SO_REUSEPORT).
