@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 
 #include "support/run_command.hpp"
 #include "support/test_data.hpp"
@@ -122,7 +123,47 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputs, ::testing::ValuesIn(catalogue()),
                            return "line" + std::to_string(case_info.param.line);
                          });
 
-TEST(BadInputCatalogue, HoldsEveryClass) { EXPECT_GE(catalogue().size(), 80u); }
+// How many cases each class of cases.txt holds (a class is a "# Name" line
+// after the header comment), in the file's order.
+std::vector<int> cases_per_class() {
+  std::ifstream file(test::data_path("bad_inputs/cases.txt"));
+  std::vector<int> counts;
+  bool in_header = true;
+  for (std::string text; std::getline(file, text);) {
+    if (text == "#") in_header = false;  // the header ends with a bare '#'
+    if (text.size() > 2 && text.starts_with("# ") && !in_header) counts.push_back(0);
+    if (!text.empty() && text[0] != '#' && !counts.empty()) ++counts.back();
+  }
+  return counts;
+}
+
+// TESTING.md's catalogue: the total it states and each class's count in
+// its table, in the table's order.
+std::pair<int, std::vector<int>> documented_counts() {
+  std::ifstream file(test::data_path("../../docs/TESTING.md"));
+  const std::regex total(R"(cases\.txt` lists (\d+) command lines)");
+  const std::regex row(R"(^\| [^|]+ \| (\d+) \| )");
+  int stated = -1;
+  std::vector<int> counts;
+  bool in_catalogue = false;
+  for (std::string text; std::getline(file, text);) {
+    std::smatch found;
+    if (text.starts_with("## ")) in_catalogue = text == "## The bad-input catalogue";
+    if (!in_catalogue) continue;
+    if (std::regex_search(text, found, total)) stated = std::stoi(found[1]);
+    if (std::regex_search(text, found, row)) counts.push_back(std::stoi(found[1]));
+  }
+  return {stated, counts};
+}
+
+// TESTING.md once said 156 cases when the file held 161.
+TEST(BadInputCatalogue, TestingMdCountsWhatCasesTxtHolds) {
+  const std::vector<int> held = cases_per_class();
+  const auto [stated, documented] = documented_counts();
+  EXPECT_EQ(stated, static_cast<int>(catalogue().size()));
+  EXPECT_EQ(documented, held);
+  EXPECT_EQ(held.size(), 7u);
+}
 
 }  // namespace
 }  // namespace deburr
