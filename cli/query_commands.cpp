@@ -180,9 +180,8 @@ int run_export(const QueryOptions& o) {
     std::cout << out.dump() << '\n';
     return 0;
   }
-  std::cout << "gen,idx,fitness,carried_from,case,score,score1,score2,position_part,force_part,"
-               "time_term,q,count,fail_reason,max_abs_f1,max_abs_f2,max_gouge,max_burr_left,"
-               "removed_frac";
+  std::cout << "gen,idx,fitness,carried_from,case";
+  for (const char* column : kResultColumns) std::cout << ',' << column;  // the values' order below
   for (int g = 1; g <= kGeneCount; ++g) std::cout << ",g" << g;
   std::cout << '\n';
   for (const StoredIndividual& ind : individuals) {
