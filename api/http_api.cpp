@@ -343,6 +343,7 @@ struct HttpApi::Routes {
           SubmitOverrides overrides;
           if (req.has_param("name")) overrides.name = req.get_param_value("name");
           if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
+          if (req.has_param("optimizer")) overrides.optimizer = req.get_param_value("optimizer");
           overrides.priority =
               static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
           const std::vector<std::int64_t> ids = or_refuse(400, [&] {

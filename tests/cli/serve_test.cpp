@@ -263,6 +263,11 @@ TEST_F(Serve, WritesNeedTheTokenAndBadOnesChangeNothing) {
   EXPECT_EQ(profile.second.dump().find("root:"), std::string::npos) << profile.second;
   expect_error(post("/api/jobs?priority=high", job, bearer(token())), 400, "priority");
   expect_error(post("/api/jobs?seeds=9-1", job, bearer(token())), 400, "--seeds");
+  // A seed near 2^64 once wrapped the seed loop around until memory ran out.
+  expect_error(post("/api/jobs?seeds=18446744073709551615", job, bearer(token())), 400,
+               "out of range");
+  expect_error(post("/api/jobs?seeds=1-3,2,2", job, bearer(token())), 400, "seed 2");
+  expect_error(post("/api/jobs?optimizer=pso", job, bearer(token())), 400, "pso");
   expect_error(post("/api/jobs", std::string(5000, '#'), bearer(token())), 413, "4096 bytes");
   expect_error(post("/api/jobs/1/cancel", "", bearer(token())), 404, "no job 1");
   EXPECT_EQ(test::sql_value(db(), "SELECT count(*) FROM jobs"), "0");
@@ -386,6 +391,20 @@ TEST_F(Serve, AnswersAreCompressedWithGzipAtMost) {
               accepted.find("gzip") != std::string::npos)
         << head;
   }
+}
+
+// One job whose stored JSON is malformed made GET /api/jobs answer 500.
+TEST_F(Serve, AJobWhoseStoredJsonIsMalformedIsListedWithItsReason) {
+  test::write_file(dir + "/job.toml", "[stop]\nmax_generations = 3\n");
+  ASSERT_EQ(run_deburr({"submit", dir + "/job.toml", "--seeds", "1-2", "--db", db()}).status, 0);
+  test::sql_exec(db(), "UPDATE jobs SET job_resolved = '{\"name\": ' WHERE id = 2");
+  start();
+  const auto [status, jobs] = get("/api/jobs");
+  EXPECT_EQ(status, 200) << jobs;
+  EXPECT_EQ(jobs, cli_json({"jobs", "--db", db(), "--json"}));
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[1]["reason"], "the queued job is not valid: it is not JSON");
+  EXPECT_EQ(get("/api/jobs/2").second, jobs[1]);
 }
 
 TEST_F(Serve, AServerThatCannotStartMakesNoFile) {
