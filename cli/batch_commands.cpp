@@ -72,6 +72,14 @@ int run_worker_command(const WorkerCommandOptions& o, const EvaluatorFactory& fa
   const bool on_mpi = factory.resolve(Backend::automatic) == Backend::mpi;
   hooks.drain = &StopSignals::stop_requested();
   if (on_mpi) hooks.interrupt = &StopSignals::stop_requested();
+  // Said at once: a worker on an empty queue is otherwise silent until a job comes.
+  hooks.on_start = [&o] {
+    spdlog::info("worker on {}: taking queued jobs{}", o.db,
+                 o.worker.once ? " until none is left"
+                               : fmt::format(", looking every {} s while none is queued "
+                                             "(SIGTERM or Ctrl-C stops it)",
+                                             o.worker.poll_seconds));
+  };
   StopSignals signals;
   const WorkerSummary summary = run_worker(o.db, o.worker, factory, hooks);
   spdlog::info("worker stops{}: {} job(s) taken", summary.drained ? " (drained)" : "",

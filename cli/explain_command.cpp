@@ -153,6 +153,10 @@ int run_explain(const ExplainOptions& o, const EvaluatorFactory& factory) {
     std::cout << fmt::format("  {:>4}  {:<20} {:>+11.5f} {:>+11.5f}\n", rank++, rule_label(r), r.up,
                              r.down);
   }
+  std::cout << fmt::format(
+      "  A change of {:+.5f}, minus the fitness, means the pass then fails and scores 0.\n"
+      "  X1d and X2d are the tables of the commanded point: xd1 and xd2 below.\n",
+      -report.fitness);
   std::cout << fmt::format("\nThe rules (softness {:g}){}:\n", job.settings.softness,
                            rules.crisp() ? ", crisp" : "");
   for (const Statement& s : statements) std::cout << "  " << s.text << '\n';

@@ -1,5 +1,8 @@
 #include "progress.hpp"
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -30,10 +33,21 @@ std::string pace_text(long evaluations, int done, int total, double elapsed) {
   return fmt::format("{:.0f} evaluations/s  ETA {}", rate, clock_text(eta));
 }
 
+// The columns of the terminal behind standard error; 0 if it does not say.
+std::size_t terminal_columns() {
+  winsize size{};
+  return ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 ? size.ws_col : 0;
+}
+
 }  // namespace
 
 void LiveLine::draw(const std::string& text) {
-  std::fprintf(stderr, "\r%s\033[K", text.c_str());
+  // A line longer than the terminal wraps, and the next draw, which returns
+  // to the start of the last row only, would leave the first rows behind.
+  const std::size_t columns = terminal_columns();
+  const std::string shown =
+      columns > 1 && text.size() >= columns ? text.substr(0, columns - 1) : text;
+  std::fprintf(stderr, "\r%s\033[K", shown.c_str());
   std::fflush(stderr);
   drawn_ = true;
 }

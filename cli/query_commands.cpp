@@ -94,8 +94,8 @@ int run_show(const QueryOptions& o) {
                              run.objective, *o.gen);
     for (const StoredIndividual& ind : individuals) {
       std::cout << fmt::format(
-          "individual {} fitness {:.6f} {}\n", ind.idx, ind.fitness,
-          ind.carried_from ? fmt::format("(elite, from individual {})", *ind.carried_from) : "");
+          "individual {} fitness {:.6f}{}\n", ind.idx, ind.fitness,
+          ind.carried_from ? fmt::format(" (elite, from individual {})", *ind.carried_from) : "");
       std::cout << "  " << result_table_header("case") << '\n';
       for (int c = 0; c < cases; ++c) {
         std::cout << "  " << result_table_row(run.case_names[c], ind.results[c]) << '\n';

@@ -103,7 +103,7 @@ void add_rules_command(CLI::App& app, int& exit_code) {
       "Write a rule base for other fuzzy-logic tools: fuzzylite (FLL), MATLAB (FIS), PLCs "
       "(IEC 61131-7 FCL) or JSON, by fuzzylite's exporters. Inputs in mm and mm/s, outputs in "
       "table units; 'deburr simulate --rules FILE' reads FLL, FIS and FCL back.");
-  cmd->add_option("run", o->run, "The run (id or name) whose best rules to write");
+  cmd->add_option("RUN", o->run, "The run (id or name) whose best rules to write");
   cmd->add_option("--gen", o->gen, "The best of this generation of the run instead")
       ->transform(whole_number(0, 1'000'000'000));
   cmd->add_option("--table1", o->table1, "Rules: chromosome N (1-10) of the paper's Table 1");

@@ -158,7 +158,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
                 "No token: the write endpoints answer 403 (only on a loopback address)");
   cmd->add_option("--max-body", o->max_body, "The largest request body taken, in bytes")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+      ->transform(whole_number(1, std::int64_t{1} << 30));
   cmd->add_option("--request-timeout", o->connections.request_seconds,
                   "Seconds a client has to send its whole request, from when it connects; later: "
                   "408 and closed")

@@ -94,6 +94,7 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
   // (a typo of its name) is an error, not a new, empty queue to wait on.
   Database db(db_path, Database::Access::update);
   JobQueue queue(db);
+  if (hooks.on_start) hooks.on_start();
   WorkerSummary summary;
   while (!options.max_jobs || summary.jobs < *options.max_jobs) {
     if (is_set(hooks.drain) || is_set(hooks.interrupt)) {

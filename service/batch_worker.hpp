@@ -33,6 +33,7 @@ struct JobOutcome {
 };
 
 struct WorkerHooks {
+  std::function<void()> on_start;  // the results file is open, no job taken yet
   std::function<void(const ClaimedJob&, const StartedRun&)> on_job_start;
   std::function<void(const ClaimedJob&, const JobOutcome&)> on_job_end;
   std::vector<GenerationObserver*> observers;  // told of every generation of every job

@@ -547,6 +547,24 @@ TEST_F(Train, AFullDiskStopsWithOneLineAndKeepsWhatWasStored) {
   umount2(mount_point.c_str(), MNT_DETACH);
 }
 
+// The progress line was about 118 characters: on an 80-column terminal it
+// wrapped, and each redraw, which returns to the start of the last row
+// only, left a row behind. It is cut to the terminal's width.
+TEST_F(Train, OnANarrowTerminalTheProgressLineFitsItsWidth) {
+  const test::CommandResult r =
+      test::run_deburr_on_terminal({"train", "--db", db("narrow.db"), "--generations", "20"}, 60);
+  ASSERT_EQ(r.status, 0) << r.err;
+  int drawn = 0;
+  std::size_t from = 0;
+  while ((from = r.err.find("\rgeneration ", from)) != std::string::npos) {
+    ++from;
+    const std::size_t end = r.err.find_first_of("\r\n\033", from);
+    EXPECT_LE(r.err.substr(from, end - from).size(), 59u) << r.err.substr(from, end - from);
+    ++drawn;
+  }
+  EXPECT_GT(drawn, 0) << r.err;
+}
+
 // In a log, training wrote a line per generation (3,000 for a job of
 // 3,000): it writes the first, one every 10 s and the last, the one an
 // interrupt stopped after too; --log-level debug writes every one.

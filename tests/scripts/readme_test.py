@@ -1,9 +1,9 @@
 """The README's commands work in the order it shows them.
 
 Runs every command of the README's sh blocks, in order, in a fresh folder
-that holds the build and the profiles where the README expects them, and
-checks that each succeeds: a name or a run id used before a command made it
-fails here. Left out, as other tests cover them or they do not end: the
+that holds the build and the profiles where the README expects them, after
+the main job's training as scripts/run.sh runs it, and checks that each
+succeeds: a name or a run id used before a command made it fails here. Left out, as other tests cover them or they do not end: the
 install-and-build scripts, the reproduction, the cluster launchers, the
 worker, the server, the plots and the Python examples.
 
@@ -36,10 +36,17 @@ def readme_commands(readme):
     return commands
 
 
+def main_job(source):
+    """The training command scripts/run.sh ends with: the README's commands
+    start from what it leaves."""
+    with open(os.path.join(source, "scripts", "run.sh"), encoding="utf-8") as f:
+        return [line for line in f.read().splitlines() if line.startswith("build/cli/deburr ")]
+
+
 def main():
     build, source = sys.argv[1], sys.argv[2]
     with open(os.path.join(source, "README.md"), encoding="utf-8") as f:
-        commands = readme_commands(f.read())
+        commands = main_job(source) + readme_commands(f.read())
     failures = []
     with tempfile.TemporaryDirectory() as work:
         os.symlink(build, os.path.join(work, "build"))

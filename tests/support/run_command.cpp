@@ -111,9 +111,12 @@ CommandResult run_deburr(const std::vector<std::string>& args) {
   return wait_deburr(process);
 }
 
-CommandResult run_deburr_on_terminal(const std::vector<std::string>& args) {
+CommandResult run_deburr_on_terminal(const std::vector<std::string>& args, unsigned short columns) {
   int terminal = -1, side = -1;
-  if (openpty(&terminal, &side, nullptr, nullptr, nullptr) != 0) {
+  winsize size{};
+  size.ws_row = 24;
+  size.ws_col = columns;
+  if (openpty(&terminal, &side, nullptr, nullptr, columns > 0 ? &size : nullptr) != 0) {
     throw std::runtime_error("openpty failed");
   }
   const std::string dir = temp_dir(), out_path = dir + "/out";

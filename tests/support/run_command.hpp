@@ -16,8 +16,10 @@ struct CommandResult {
 CommandResult run_deburr(const std::vector<std::string>& args);
 
 // Runs deburr with `args` as on a terminal: its standard error is a
-// pseudo-terminal (whose output `err` holds, line ends as "\r\n").
-CommandResult run_deburr_on_terminal(const std::vector<std::string>& args);
+// pseudo-terminal (whose output `err` holds, line ends as "\r\n"), of
+// `columns` columns if given.
+CommandResult run_deburr_on_terminal(const std::vector<std::string>& args,
+                                     unsigned short columns = 0);
 
 // Starts deburr with `args` in the background (no shell); stdout and stderr
 // go to files in a fresh folder. Collect it with wait_deburr().
