@@ -429,6 +429,11 @@ def generalisation():
     return md
 
 
+def step(what):
+    """A line saying which part starts: the whole takes minutes."""
+    print(f"reproduce: {what} ...", flush=True)
+
+
 def main():
     start = time.time()
     os.makedirs(OUT, exist_ok=True)
@@ -444,11 +449,13 @@ def main():
     md = []
     for objective in OBJECTIVES:
         began = time.time()
+        step(f"the paper's experiments under {objective}")
         part, _ = paper_experiments(objective)
         md += part
         timings.append((f"the paper's experiments under {objective}", time.time() - began))
 
     began = time.time()
+    step("every optimizer at equal budgets (the longest part)")
     rows = comparison()
     write_bests(rows)
     compared = comparison_tables(rows)
@@ -475,6 +482,7 @@ def main():
     timings.append(("the comparison at equal budgets", time.time() - began))
 
     began = time.time()
+    step("rules on burrs they never saw")
     robust = generalisation()
     timings.append(("the unseen burrs", time.time() - began))
 
