@@ -169,14 +169,18 @@ void drain_and_close(socket_t sock, const std::atomic<socket_t>& listening) {
   close(sock);
 }
 
-// Lets an answer be compressed with gzip but not brotli: httplib compresses
-// with brotli's slowest setting, 20 times gzip's time (1.4 s against 0.07 s
-// for 3,000 generations), so a few clients asking for it would take the
-// cores.
-void gzip_at_most(httplib::Request& req) {
+// What a request may ask of its answer, cut down to what costs little:
+//   - compression with gzip, not brotli, which httplib runs at its slowest
+//     setting, 20 times gzip's time (1.4 s against 0.07 s for 3,000
+//     generations), so that a few clients asking for it took the cores;
+//   - the whole answer, not byte ranges: httplib builds a part for each range
+//     asked, and 16 clients asking for a thousand each took 2 GB.
+void cheap_answers_only(httplib::Request& req) {
   const bool gzip = req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos;
   req.headers.erase("Accept-Encoding");
   if (gzip) req.headers.emplace("Accept-Encoding", "gzip");
+  req.headers.erase("Range");
+  req.ranges.clear();
 }
 
 }  // namespace
@@ -245,7 +249,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     return true;
   }
   bool connection_closed = false;
-  process_request(stream, true, connection_closed, gzip_at_most);
+  process_request(stream, true, connection_closed, cheap_answers_only);
   if (stream.request_timed_out()) {
     DeadlineStream late(sock, limits_, svr_sock_);
     send_refusal(late, 408, "Request Timeout",

@@ -14,7 +14,8 @@
 //     beyond), and a pool of `max_connections` threads, so that one address
 //     can hold at most part of the pool;
 //   - answers are compressed with gzip at most, never with brotli, which
-//     httplib runs at its slowest setting;
+//     httplib runs at its slowest setting, and always sent whole: a request
+//     for byte ranges gets the whole answer;
 //   - a burst of new connections waits in a full-size listen backlog;
 //   - the port is bound with SO_REUSEADDR only, so that a second server on
 //     the same port fails to start instead of sharing it;

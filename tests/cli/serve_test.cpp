@@ -407,6 +407,19 @@ TEST_F(Serve, AJobWhoseStoredJsonIsMalformedIsListedWithItsReason) {
   EXPECT_EQ(get("/api/jobs/2").second, jobs[1]);
 }
 
+// httplib built a part for each byte range a request asked for: 16 clients
+// asking for a thousand ranges each took 2 GB. An answer is always whole.
+TEST_F(Serve, ARequestForByteRangesGetsTheWholeAnswer) {
+  start();
+  std::string ranges = "bytes=0-0";
+  for (int i = 1; i < 1000; ++i) ranges += ",0-" + std::to_string(i);
+  httplib::Result whole = client().Get("/api/runs");
+  httplib::Result ranged = client().Get("/api/runs", {{"Range", ranges}});
+  ASSERT_TRUE(whole && ranged);
+  EXPECT_EQ(ranged->status, 200);
+  EXPECT_EQ(ranged->body, whole->body);
+}
+
 TEST_F(Serve, AServerThatCannotStartMakesNoFile) {
   const std::string other = dir + "/other.db", other_token = dir + "/other.token";
   // A port another program listens on (without SO_REUSEPORT).
