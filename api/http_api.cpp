@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <strings.h>
+
 #include <charconv>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -99,6 +101,8 @@ std::string error_sentence(const httplib::Request& req, const httplib::Response&
       return no_such_endpoint(req);
     case 400:
       return "the request is not well-formed HTTP";
+    case 416:
+      return "the API sends whole answers only: leave out the Range header";
     default:
       return fmt::format("the request failed with status {}", res.status);
   }
@@ -130,6 +134,40 @@ std::optional<std::uint64_t> stated_length(const httplib::Request& req) {
   return length;
 }
 
+using Params = std::initializer_list<std::string_view>;
+
+// Refuses a query parameter the endpoint does not take (a misspelt
+// `seed=7` would otherwise queue seed 1 without a word), and one given
+// twice (which of the two would count?).
+void take_only(const httplib::Request& req, const std::vector<std::string>& names) {
+  for (const auto& [name, value] : req.params) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      throw HttpError{
+          400, fmt::format("{} {} takes no parameter '{}' ({})", req.method, req.path, name,
+                           names.empty() ? "it takes none"
+                                         : fmt::format("it takes {}", fmt::join(names, ", ")))};
+    }
+    if (req.params.count(name) > 1) {
+      throw HttpError{400, fmt::format("the parameter '{}' is given more than once", name)};
+    }
+  }
+}
+
+// Whether a job file's text sets anything: a body of blank lines and
+// comments (or a byte order mark alone) would queue the default job.
+bool sets_something(std::string_view toml) {
+  if (toml.starts_with("\xEF\xBB\xBF")) toml.remove_prefix(3);
+  std::size_t start = 0;
+  while (start < toml.size()) {
+    const std::size_t end = std::min(toml.find('\n', start), toml.size());
+    const std::string_view line = toml.substr(start, end - start);
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first != std::string_view::npos && line[first] != '#') return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 }  // namespace
 
 struct HttpApi::Routes {
@@ -158,21 +196,30 @@ struct HttpApi::Routes {
     mount_dashboard();
   }
 
-  // `body` as a handler (see answer()).
+  // `body` as a handler of an endpoint that takes the query parameters
+  // `params` (see answer() and take_only()).
   template <typename Body>
-  static httplib::Server::Handler handler(Body body) {
-    return [body](const httplib::Request& req, httplib::Response& res) {
-      answer(res, [&] { body(req, res); });
+  static httplib::Server::Handler handler(Params params, Body body) {
+    return [names = std::vector<std::string>(params.begin(), params.end()), body](
+               const httplib::Request& req, httplib::Response& res) {
+      answer(res, [&] {
+        take_only(req, names);
+        body(req, res);
+      });
     };
   }
 
-  // `body` as a handler of a request with a body, which `body` reads
-  // through the reader (see read_body()) or leaves unread.
+  // The same for a request with a body, which `body` reads through the
+  // reader (see read_body()) or leaves unread.
   template <typename Body>
-  static httplib::Server::HandlerWithContentReader reading_handler(Body body) {
-    return [body](const httplib::Request& req, httplib::Response& res,
-                  const httplib::ContentReader& reader) {
-      answer(res, [&] { body(req, res, reader); });
+  static httplib::Server::HandlerWithContentReader reading_handler(Params params, Body body) {
+    return [names = std::vector<std::string>(params.begin(), params.end()), body](
+               const httplib::Request& req, httplib::Response& res,
+               const httplib::ContentReader& reader) {
+      answer(res, [&] {
+        take_only(req, names);
+        body(req, res, reader);
+      });
     };
   }
 
@@ -181,6 +228,9 @@ struct HttpApi::Routes {
   // which needs the token, a stated length (Content-Length, or a chunked
   // body) and no more than the largest body taken.
   void check_head(const httplib::Request& req, httplib::Response& res) const {
+    if (req.version == "HTTP/1.1" && !req.has_header("Host")) {
+      throw HttpError{400, "an HTTP/1.1 request needs a Host header (RFC 9112, section 3.2)"};
+    }
     if (req.method == "GET" || req.method == "HEAD") return;
     if (req.method != "POST") {
       throw HttpError{405, fmt::format("there is no {} {}: the API takes GET and POST only",
@@ -229,15 +279,22 @@ struct HttpApi::Routes {
       throw HttpError{403, "this server takes no writes: it was started with --no-token"};
     }
     const std::string header = req.get_header_value("Authorization");
-    constexpr std::string_view kScheme = "Bearer ";
     if (header.empty()) {
       res.set_header("WWW-Authenticate", "Bearer");
       throw HttpError{401, fmt::format("this endpoint needs the API token: send the header "
                                        "'Authorization: Bearer TOKEN' (the token is in '{}')",
                                        settings.token_file)};
     }
-    if (!header.starts_with(kScheme) ||
-        !token_matches(header.substr(kScheme.size()), *settings.token)) {
+    // The scheme's name is case-insensitive (RFC 9110, section 11.1).
+    const std::size_t space = header.find(' ');
+    const std::string scheme = header.substr(0, space);
+    if (space == std::string::npos || strcasecmp(scheme.c_str(), "Bearer") != 0) {
+      res.set_header("WWW-Authenticate", "Bearer");
+      throw HttpError{401, fmt::format("this endpoint takes a bearer token ('Authorization: "
+                                       "Bearer TOKEN'), not {} credentials",
+                                       scheme)};
+    }
+    if (!token_matches(header.substr(space + 1), *settings.token)) {
       res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
       throw HttpError{401, "the bearer token is wrong"};
     }
@@ -245,39 +302,40 @@ struct HttpApi::Routes {
 
   void mount_reads() {
     const std::string db_path = settings.db_path;
-    server.Get("/api/runs", handler([db_path](const httplib::Request&, httplib::Response& res) {
+    server.Get("/api/runs", handler({}, [db_path](const httplib::Request&, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
                  nlohmann::json out = nlohmann::json::array();
                  for (const RunInfo& run : RunStore(db).runs()) out.push_back(run_json(run));
                  send_json(res, out);
                }));
     server.Get(R"(/api/runs/([^/]+))",
-               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+               handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
                  send_json(res, run_json(find_run(store, req.matches[1])));
                }));
     server.Get(R"(/api/runs/([^/]+)/generations)",
-               handler([db_path](const httplib::Request& req, httplib::Response& res) {
-                 const long offset = query_number(req, "offset", 0, 0, 1L << 40);
-                 const long limit = query_number(req, "limit", kDefaultPage, 1, kMaxPage);
-                 Database db(db_path, Database::Access::read);
-                 RunStore store(db);
-                 const RunInfo run = find_run(store, req.matches[1]);
-                 const std::vector<GenerationSummary> all = store.generations(run.id);
-                 nlohmann::json page = nlohmann::json::array();
-                 for (long g = offset; g < static_cast<long>(all.size()) && g < offset + limit;
-                      ++g) {
-                   page.push_back(generation_json(all[static_cast<std::size_t>(g)]));
-                 }
-                 send_json(res, {{"run", run_json(run)},
-                                 {"offset", offset},
-                                 {"limit", limit},
-                                 {"total", all.size()},
-                                 {"generations", page}});
-               }));
+               handler({"offset", "limit"},
+                       [db_path](const httplib::Request& req, httplib::Response& res) {
+                         const long offset = query_number(req, "offset", 0, 0, 1L << 40);
+                         const long limit = query_number(req, "limit", kDefaultPage, 1, kMaxPage);
+                         Database db(db_path, Database::Access::read);
+                         RunStore store(db);
+                         const RunInfo run = find_run(store, req.matches[1]);
+                         const std::vector<GenerationSummary> all = store.generations(run.id);
+                         nlohmann::json page = nlohmann::json::array();
+                         for (long g = offset;
+                              g < static_cast<long>(all.size()) && g < offset + limit; ++g) {
+                           page.push_back(generation_json(all[static_cast<std::size_t>(g)]));
+                         }
+                         send_json(res, {{"run", run_json(run)},
+                                         {"offset", offset},
+                                         {"limit", limit},
+                                         {"total", all.size()},
+                                         {"generations", page}});
+                       }));
     server.Get(R"(/api/runs/([^/]+)/generations/([^/]+))",
-               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+               handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  const long gen = whole_number(req.matches[2], "generation", 0, 1000000);
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
@@ -295,7 +353,7 @@ struct HttpApi::Routes {
                  send_json(res, out);
                }));
     server.Get(R"(/api/runs/([^/]+)/best)",
-               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+               handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
                  const RunInfo run = find_run(store, req.matches[1]);
@@ -305,7 +363,7 @@ struct HttpApi::Routes {
                  send_json(res, best_json(best, run, &job.settings));
                }));
     server.Get(R"(/api/runs/([^/]+)/best/pass)",
-               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+               handler({"case"}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  RunInfo run;
                  {
                    Database db(db_path, Database::Access::read);
@@ -321,47 +379,58 @@ struct HttpApi::Routes {
                                                     static_cast<int>(case_index));
                            })));
                }));
-    server.Get("/api/jobs", handler([db_path](const httplib::Request&, httplib::Response& res) {
+    server.Get("/api/jobs", handler({}, [db_path](const httplib::Request&, httplib::Response& res) {
                  nlohmann::json out = nlohmann::json::array();
                  for (const JobInfo& job : list_jobs(db_path)) out.push_back(job_json(job));
                  send_json(res, out);
                }));
     server.Get(R"(/api/jobs/([^/]+))",
-               handler([db_path](const httplib::Request& req, httplib::Response& res) {
+               handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  send_json(res, job_json(job_named(db_path, req.matches[1])));
                }));
   }
 
   void mount_writes() {
     server.Post(
-        "/api/jobs", reading_handler([this](const httplib::Request& req, httplib::Response& res,
-                                            const httplib::ContentReader& reader) {
-          const std::string body = read_body(reader);
-          if (body.empty()) {
-            throw HttpError{400, "the body is empty: send a job file (TOML)"};
-          }
-          SubmitOverrides overrides;
-          if (req.has_param("name")) overrides.name = req.get_param_value("name");
-          if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
-          if (req.has_param("optimizer")) overrides.optimizer = req.get_param_value("optimizer");
-          overrides.priority =
-              static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
-          const std::vector<std::int64_t> ids = or_refuse(400, [&] {
-            return submit_jobs(settings.db_path, job_requests(body, "the job file", {}, overrides,
-                                                              ProfileFiles::refused));
-          });
-          nlohmann::json jobs = nlohmann::json::array();
-          for (const JobInfo& job : list_jobs(settings.db_path)) {
-            if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
-              jobs.push_back(job_json(job));
-            }
-          }
-          send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
-        }));
+        "/api/jobs",
+        reading_handler({"name", "priority", "seeds", "optimizer"},
+                        [this](const httplib::Request& req, httplib::Response& res,
+                               const httplib::ContentReader& reader) {
+                          const std::string body = read_body(reader);
+                          if (body.empty()) {
+                            throw HttpError{400, "the body is empty: send a job file (TOML)"};
+                          }
+                          if (!sets_something(body)) {
+                            throw HttpError{
+                                400,
+                                "the job file sets nothing (only blank lines and comments): "
+                                "send the keys of the job to queue"};
+                          }
+                          SubmitOverrides overrides;
+                          if (req.has_param("name")) overrides.name = req.get_param_value("name");
+                          if (req.has_param("seeds"))
+                            overrides.seeds = req.get_param_value("seeds");
+                          if (req.has_param("optimizer"))
+                            overrides.optimizer = req.get_param_value("optimizer");
+                          overrides.priority =
+                              static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
+                          const std::vector<std::int64_t> ids = or_refuse(400, [&] {
+                            return submit_jobs(settings.db_path,
+                                               job_requests(body, "the job file", {}, overrides,
+                                                            ProfileFiles::refused));
+                          });
+                          nlohmann::json jobs = nlohmann::json::array();
+                          for (const JobInfo& job : list_jobs(settings.db_path)) {
+                            if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
+                              jobs.push_back(job_json(job));
+                            }
+                          }
+                          send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
+                        }));
     // A cancellation's body, if any, means nothing and is not read.
     server.Post(R"(/api/jobs/([^/]+)/cancel)",
-                reading_handler([this](const httplib::Request& req, httplib::Response& res,
-                                       const httplib::ContentReader&) {
+                reading_handler({}, [this](const httplib::Request& req, httplib::Response& res,
+                                           const httplib::ContentReader&) {
                   const JobInfo job = job_named(settings.db_path, req.matches[1]);
                   const bool at_once =
                       or_refuse(409, [&] { return cancel_job(settings.db_path, job.id); });
@@ -371,8 +440,8 @@ struct HttpApi::Routes {
                 }));
     // Any other POST: refused before its body is read (httplib would read
     // it whole to answer 404).
-    server.Post(".*", reading_handler([](const httplib::Request& req, httplib::Response& res,
-                                         const httplib::ContentReader&) {
+    server.Post(".*", reading_handler({}, [](const httplib::Request& req, httplib::Response& res,
+                                             const httplib::ContentReader&) {
                   send_error(res, 404, no_such_endpoint(req));
                 }));
   }
@@ -390,7 +459,7 @@ struct HttpApi::Routes {
     for (const char* name : {"dygraph.min.js", "dygraph.css"}) {
       const std::string path = settings.dygraphs_dir + "/" + name;
       server.Get(std::string("/lib/") + name,
-                 handler([path](const httplib::Request&, httplib::Response& res) {
+                 handler({}, [path](const httplib::Request&, httplib::Response& res) {
                    if (!std::filesystem::exists(path)) {
                      throw HttpError{404, fmt::format("'{}' is missing: install Debian's "
                                                       "libjs-dygraphs (scripts/install-deps.sh)",

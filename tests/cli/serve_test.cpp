@@ -420,6 +420,53 @@ TEST_F(Serve, ARequestForByteRangesGetsTheWholeAnswer) {
   EXPECT_EQ(ranged->body, whole->body);
 }
 
+// A misspelt parameter (seed=7 for seeds=7) queued seed 1 without a word,
+// and of a parameter given twice the first counted.
+TEST_F(Serve, AParameterAnEndpointDoesNotTakeOrTakesOnceIsRefused) {
+  start();
+  const std::string job = "[stop]\nmax_generations = 1\n";
+  expect_error(post("/api/jobs?seed=7", job, bearer(token())), 400,
+               "takes no parameter 'seed' (it takes name, priority, seeds, optimizer)");
+  expect_error(post("/api/jobs?seeds=1&seeds=2", job, bearer(token())), 400,
+               "'seeds' is given more than once");
+  expect_error(get("/api/runs?limit=5"), 400, "takes no parameter 'limit' (it takes none)");
+  expect_error(get("/api/runs/1/best/pass?case=0&case=5"), 400, "'case' is given more than once");
+  EXPECT_EQ(test::sql_value(db(), "SELECT count(*) FROM jobs"), "0");
+  EXPECT_EQ(get("/api/runs/1/generations?offset=1&limit=2").first, 200);
+}
+
+// A body of comments and blank lines (or a byte order mark alone) queued
+// the default job of 100 generations.
+TEST_F(Serve, AJobFileThatSetsNothingIsRefused) {
+  start();
+  for (const std::string body : {"# nothing yet\n\n", "\xEF\xBB\xBF", "  \n\t\n"}) {
+    expect_error(post("/api/jobs", body, bearer(token())), 400, "the job file sets nothing");
+  }
+  EXPECT_EQ(test::sql_value(db(), "SELECT count(*) FROM jobs"), "0");
+  EXPECT_EQ(post("/api/jobs", "# a comment\nseed = 2\n", bearer(token())).first, 201);
+}
+
+// "bearer" was refused as a wrong token, though an authentication scheme's
+// name is case-insensitive; Basic credentials were called a wrong token.
+TEST_F(Serve, TheBearerSchemeIsCaseInsensitiveAndOthersAreNamed) {
+  start();
+  const std::string job = "seed = 3\n";
+  EXPECT_EQ(post("/api/jobs", job, {{"Authorization", "bearer " + token()}}).first, 201);
+  expect_error(post("/api/jobs", job, {{"Authorization", "Basic dXNlcjpwYXNz"}}), 401,
+               "takes a bearer token ('Authorization: Bearer TOKEN'), not Basic credentials");
+}
+
+// HTTP/1.1 requires a Host header, and a server must refuse a request
+// without one (RFC 9112, section 3.2).
+TEST_F(Serve, ARequestWithoutAHostIsRefused) {
+  start();
+  RawConnection bare(port_);
+  ASSERT_TRUE(bare.send_text("GET /api/runs HTTP/1.1\r\n\r\n"));
+  const std::string answer = bare.read_all();
+  EXPECT_EQ(status_of(answer), 400) << answer;
+  EXPECT_NE(answer.find("needs a Host header"), std::string::npos) << answer;
+}
+
 TEST_F(Serve, AServerThatCannotStartMakesNoFile) {
   const std::string other = dir + "/other.db", other_token = dir + "/other.token";
   // A port another program listens on (without SO_REUSEPORT).
