@@ -138,7 +138,8 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
       "Queues a job file's job (as train runs it) and prints its id; a [sweep] table in the job "
       "file, or --seeds, queues one job per combination.");
   cmd->add_option("JOB", submit->config, "Job file (TOML); see 'deburr train --print-default-job'")
-      ->required();
+      ->required()
+      ->check(file_path());
   add_db_option(cmd, submit->db, "Results database (SQLite), created if missing");
   cmd->add_option("--name", submit->overrides.name,
                   "Name of the job and its run (default: the job's)");

@@ -64,10 +64,22 @@ inline CLI::Validator finite_number(std::optional<double> min = std::nullopt,
       range.empty() ? "finite" : "in " + range);
 }
 
+// Checks that an option naming a file names one: CLI11 takes --genes '' as
+// given, and a command would read the empty path as the option left out (or
+// as a file of its own choosing). Use with ->check() on every option that
+// names a file.
+inline CLI::Validator file_path() {
+  return CLI::Validator(
+      [](const std::string& input) -> std::string {
+        return input.empty() ? "the path is empty: name a file" : "";
+      },
+      "FILE");
+}
+
 // --db FILE (default deburr.db).
 inline void add_db_option(CLI::App* cmd, std::string& db,
                           const std::string& help = "Results database") {
-  cmd->add_option("--db", db, help)->capture_default_str();
+  cmd->add_option("--db", db, help)->capture_default_str()->check(file_path());
 }
 
 // --threads N: 0 for OpenMP's default.

@@ -179,7 +179,8 @@ void add_evaluate_command(CLI::App& app, const EvaluatorFactory& factory, int& e
       "score, the burr removed and the max burr left (a failed pass shows its reason).");
   cmd->add_option("--run", o->runs,
                   "The best rules of a run, with the run's settings and objective (repeatable)");
-  cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)");
+  cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)")
+      ->check(file_path());
   cmd->add_option("--table1", o->table1, "Table-1 chromosome N (1-10) or 'all' (repeatable)");
   cmd->add_option("--cases", o->cases, "Comma-separated cases: built-in names or profile CSV paths")
       ->capture_default_str();

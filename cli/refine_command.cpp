@@ -199,7 +199,8 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& ex
   refine_cmd
       ->add_option("--from", o->from,
                    "Start: best (of the run), initial (best of generation 0) or a genes file")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(file_path());
   refine_cmd->add_option("--algorithm", o->config.algorithm, "One of " + algorithms)
       ->capture_default_str();
   refine_cmd->add_option("--max-evals", o->config.max_evals, "Evaluation budget")

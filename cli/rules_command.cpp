@@ -108,7 +108,8 @@ void add_rules_command(CLI::App& app, int& exit_code) {
       ->transform(whole_number(0, 1'000'000'000));
   cmd->add_option("--table1", o->table1, "Rules: chromosome N (1-10) of the paper's Table 1");
   cmd->add_option("--genes", o->genes_file,
-                  "Rules: a file of 34 numbers (whitespace or comma separated, gene order)");
+                  "Rules: a file of 34 numbers (whitespace or comma separated, gene order)")
+      ->check(file_path());
   auto* format =
       cmd->add_option("--format", o->format, "fll, fis, fcl or json")->capture_default_str();
   cmd->add_option("--set", o->assignments,
@@ -119,6 +120,7 @@ void add_rules_command(CLI::App& app, int& exit_code) {
                   "Instead of the file, print deburr's own outputs at the inputs of FILE (rows "
                   "of e1 mm, v2 mm/s, e2 mm), laid out as 'fuzzylite -of fld -dheader true "
                   "-dinputs true' prints the engine's")
+      ->check(file_path())
       ->excludes(format);
   cmd->callback([o, &exit_code] { exit_code = run_rules(*o); });
 }

@@ -153,7 +153,8 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--token-file", o->token_file,
                   "The bearer token's file (mode 0600), made with a new token if missing "
-                  "(default: the database's path + .token)");
+                  "(default: the database's path + .token)")
+      ->check(file_path());
   cmd->add_flag("--no-token", o->no_token,
                 "No token: the write endpoints answer 403 (only on a loopback address)");
   cmd->add_option("--max-body", o->max_body, "The largest request body taken, in bytes")

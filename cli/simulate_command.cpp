@@ -8,6 +8,7 @@
 #include "api/result_views.hpp"
 #include "api/rule_files.hpp"
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "cli/settings_options.hpp"
 #include "cli/table1_option.hpp"
@@ -162,6 +163,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
                           ->capture_default_str();
   cmd->add_option("--profile", options->profile,
                   "Measured burr profile: CSV of x2,h pairs in metres, x2 increasing")
+      ->check(file_path())
       ->excludes(case_option);
   auto* table1_option =
       cmd->add_option("--table1", options->table1,
@@ -170,10 +172,12 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   auto* genes_option =
       cmd->add_option("--genes", options->genes_file,
                       "Rules: a file of 34 numbers (whitespace or comma separated, gene order)")
+          ->check(file_path())
           ->excludes(table1_option);
   cmd->add_option("--rules", options->rules_file,
                   "Rules: an FLL, FIS or FCL file as 'deburr rules' writes it (its softness "
                   "applies)")
+      ->check(file_path())
       ->excludes(table1_option)
       ->excludes(genes_option);
   cmd->add_option(
@@ -181,9 +185,11 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
       "Override a setting, e.g. --set kb=2e-4 or --set objective=paper (the default objective "
       "is line; repeatable; 'deburr settings' lists them)");
   cmd->add_option("--trace", options->trace_file,
-                  "Write one CSV row per control instant (t, x, v, xd, M, B, K, F, surface)");
+                  "Write one CSV row per control instant (t, x, v, xd, M, B, K, F, surface)")
+      ->check(file_path());
   cmd->add_option("--surface", options->surface_file,
-                  "Write the surface (x2, initial and final height) as CSV");
+                  "Write the surface (x2, initial and final height) as CSV")
+      ->check(file_path());
   cmd->add_flag("--json", options->json, "Print the result as one JSON object");
   cmd->callback([options, &exit_code] { exit_code = run_simulate(*options); });
 }

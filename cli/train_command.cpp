@@ -187,7 +187,8 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
           "continues. Under mpirun or srun every rank evaluates and rank 0 stores and prints "
           "(docs/SCALING.md).",
           ProgressLine::kLogInterval.count()));
-  cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job");
+  cmd->add_option("--config", o->config, "Job file (TOML); see --print-default-job")
+      ->check(file_path());
   add_db_option(cmd, o->db, "Results database (SQLite), created if missing");
   cmd->add_option("--threads", o->threads,
                   "Worker threads, per rank under MPI (0: OMP_NUM_THREADS, else one per core the "

@@ -152,12 +152,17 @@ std::string run_argument(py::handle run) {
 }
 
 std::string path_argument(py::handle path, std::string_view name) {
-  if (py::isinstance<py::str>(path)) return path.cast<std::string>();
-  if (py::hasattr(path, "__fspath__")) {
-    return py::module_::import("os").attr("fsdecode")(path).cast<std::string>();
+  std::string text;
+  if (py::isinstance<py::str>(path)) {
+    text = path.cast<std::string>();
+  } else if (py::hasattr(path, "__fspath__")) {
+    text = py::module_::import("os").attr("fsdecode")(path).cast<std::string>();
+  } else {
+    throw InputError(fmt::format("{}: {} is not a path (a str or an os.PathLike)", name,
+                                 py::repr(path).cast<std::string>()));
   }
-  throw InputError(fmt::format("{}: {} is not a path (a str or an os.PathLike)", name,
-                               py::repr(path).cast<std::string>()));
+  if (text.empty()) throw InputError(fmt::format("{}: the path is empty: name a file", name));
+  return text;
 }
 
 }  // namespace deburr::python

@@ -42,7 +42,9 @@ int threads_argument(int threads);
 // A run's id (an int) or name (a str), as the query commands take RUN.
 std::string run_argument(pybind11::handle run);
 
-// A path, a str or an os.PathLike (`name` names the argument in errors).
+// A path, a str or an os.PathLike (`name` names the argument in errors); an
+// empty one is refused, as the CLI refuses it, since a call would read it as
+// the argument left out.
 std::string path_argument(pybind11::handle path, std::string_view name);
 
 }  // namespace deburr::python

@@ -144,6 +144,15 @@ def test_other_bad_arguments():
         deburr.evaluate_batch([GENES], threads="2")
 
 
+def test_an_empty_path_is_refused_as_the_cli_refuses_it():
+    """profile="" simulated the built-in case1, as --profile '' did."""
+    assert input_error(deburr.simulate, GENES, profile="") == (
+        "profile: the path is empty: name a file")
+    assert input_error(deburr.evaluate_batch, [GENES], cases=[""]) == (
+        "cases: the path is empty: name a file")
+    assert input_error(deburr.open_results, "") == "path: the path is empty: name a file"
+
+
 def test_unknown_runs_and_generations_say_what_the_cli_says(results_file):
     with deburr.open_results(results_file) as db:
         for run in (99, "nobody"):
