@@ -1,8 +1,11 @@
 #include "output.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "core/input_error.hpp"
@@ -11,20 +14,63 @@ namespace deburr::cli {
 
 namespace {
 
-std::ofstream open_for_writing(const std::string& path) {
-  std::ofstream file(path);
-  if (!file)
-    throw InputError("cannot write '" + path + "': check the folder exists and is writable");
-  file.precision(17);
-  return file;
-}
-
-void finish_writing(std::ofstream& file, const std::string& path) {
-  file.close();
-  if (!file) throw InputError("writing '" + path + "' failed (disk full?)");
+// Whether the file at `path` starts with the header of every SQLite file,
+// and so of every results file.
+bool is_sqlite_file(const std::string& path) {
+  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
+  char start[kHeader.size()] = {};
+  std::ifstream file(path, std::ios::binary);
+  file.read(start, sizeof start);
+  return std::string_view(start, static_cast<std::size_t>(file.gcount())) == kHeader;
 }
 
 }  // namespace
+
+OutputFile::OutputFile(std::string path, std::string option)
+    : path_(std::move(path)), option_(std::move(option)) {
+  namespace fs = std::filesystem;
+  std::error_code error;  // a path too long, or a loop of links, is no file
+  const fs::file_status status = fs::status(path_, error);
+  if (fs::is_directory(status)) {
+    throw InputError(fmt::format("{} '{}' is a folder: name a file", option_, path_));
+  }
+  if (fs::is_regular_file(status) && is_sqlite_file(path_)) {
+    throw InputError(fmt::format(
+        "{} '{}' is an SQLite file (a results database): writing would destroy it; name another "
+        "file",
+        option_, path_));
+  }
+  const std::string folder = fs::path(path_).parent_path().string();
+  const bool writable = fs::exists(status)
+                            ? access(path_.c_str(), W_OK) == 0
+                            : access(folder.empty() ? "." : folder.c_str(), W_OK | X_OK) == 0;
+  if (!writable) throw InputError(cannot_write());
+}
+
+OutputFile::~OutputFile() {
+  if (!buffer_ && fd_ >= 0) close(fd_);
+}
+
+std::ostream& OutputFile::stream() {
+  if (!buffer_) {
+    if (fd_ < 0) fd_ = open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd_ < 0) throw InputError(cannot_write());
+    buffer_ = std::make_unique<__gnu_cxx::stdio_filebuf<char>>(fd_, std::ios::out);
+    stream_.rdbuf(buffer_.get());
+  }
+  return stream_;
+}
+
+void OutputFile::finish() {
+  stream_.flush();
+  const bool written = stream_.good() && buffer_->close() != nullptr;
+  if (!written) throw InputError(fmt::format("writing '{}' failed (disk full?)", path_));
+}
+
+std::string OutputFile::cannot_write() const {
+  return fmt::format("{}: cannot write '{}': check the folder exists and is writable", option_,
+                     path_);
+}
 
 std::string csv_field(std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
@@ -82,8 +128,9 @@ std::string result_table_legend() {
          "(docs/MODEL.md)\n";
 }
 
-void write_trace_csv(const std::string& path, const Trace& trace) {
-  std::ofstream file = open_for_writing(path);
+void write_trace_csv(OutputFile& output, const Trace& trace) {
+  std::ostream& file = output.stream();
+  file.precision(17);
   file << "t,x1,x2,v1,v2,xd1,xd2,M1,M2,B1,B2,K1,K2,F1,F2,surface\n";
   for (const TraceRow& r : trace) {
     for (double value : {r.t, r.x1, r.x2, r.v1, r.v2, r.xd1, r.xd2, r.M1, r.M2, r.B1, r.B2, r.K1,
@@ -92,17 +139,18 @@ void write_trace_csv(const std::string& path, const Trace& trace) {
     }
     file << r.surface << '\n';
   }
-  finish_writing(file, path);
+  output.finish();
 }
 
-void write_surface_csv(const std::string& path, const Grid& grid, std::span<const double> initial,
+void write_surface_csv(OutputFile& output, const Grid& grid, std::span<const double> initial,
                        std::span<const double> final_surface) {
-  std::ofstream file = open_for_writing(path);
+  std::ostream& file = output.stream();
+  file.precision(17);
   file << "x2,initial,final\n";
   for (int i = 0; i < grid.cells; ++i) {
     file << grid.centre(i) << ',' << initial[i] << ',' << final_surface[i] << '\n';
   }
-  finish_writing(file, path);
+  output.finish();
 }
 
 }  // namespace deburr::cli

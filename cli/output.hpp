@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <ext/stdio_filebuf.h>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -42,12 +44,42 @@ std::string result_table_header(std::string_view first_column);
 std::string result_table_row(std::string_view first_column, const EvaluationResult& result);
 std::string result_table_legend();
 
+// A file the user named for a command to write (simulate --trace and
+// --surface). A command makes each of its outputs before it writes any, so
+// that a refusal leaves every file as it was and creates none.
+class OutputFile {
+ public:
+  // Checks `path`, which `option` names in errors, and creates nothing.
+  // Throws InputError for a folder, a file or folder that cannot be written,
+  // and a results file (any SQLite file: writing would destroy its runs).
+  OutputFile(std::string path, std::string option);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  // The stream to write to; the first call creates or empties the file.
+  std::ostream& stream();
+
+  // Writes out what the stream holds and closes the file. Throws InputError
+  // if writing failed (a full disk).
+  void finish();
+
+ private:
+  std::string cannot_write() const;
+
+  std::string path_;
+  std::string option_;
+  int fd_ = -1;
+  std::unique_ptr<__gnu_cxx::stdio_filebuf<char>> buffer_;  // owns fd_ once made
+  std::ostream stream_{nullptr};
+};
+
 // CSV of a trace (one row per control instant). Throws InputError if the
 // file cannot be written.
-void write_trace_csv(const std::string& path, const Trace& trace);
+void write_trace_csv(OutputFile& file, const Trace& trace);
 
 // CSV of the surface: cell centre, initial and final height.
-void write_surface_csv(const std::string& path, const Grid& grid, std::span<const double> initial,
+void write_surface_csv(OutputFile& file, const Grid& grid, std::span<const double> initial,
                        std::span<const double> final_surface);
 
 }  // namespace deburr::cli

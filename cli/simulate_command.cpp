@@ -108,6 +108,10 @@ int run_simulate(const SimulateOptions& options) {
   if (candidates.size() > 1 && (want_trace || !options.surface_file.empty())) {
     throw InputError("--trace and --surface write one pass: choose one chromosome with --table1 N");
   }
+  // Both checked before the pass, and before either is written.
+  std::optional<OutputFile> trace_file, surface_file;
+  if (want_trace) trace_file.emplace(options.trace_file, "--trace");
+  if (!options.surface_file.empty()) surface_file.emplace(options.surface_file, "--surface");
 
   Workspace workspace;
   Trace trace;
@@ -116,10 +120,8 @@ int run_simulate(const SimulateOptions& options) {
     results.push_back(
         evaluate(model, candidate.genes, c, workspace, want_trace ? &trace : nullptr));
   }
-  if (want_trace) write_trace_csv(options.trace_file, trace);
-  if (!options.surface_file.empty()) {
-    write_surface_csv(options.surface_file, model.grid(), c.surface, workspace.surface());
-  }
+  if (trace_file) write_trace_csv(*trace_file, trace);
+  if (surface_file) write_surface_csv(*surface_file, model.grid(), c.surface, workspace.surface());
 
   if (options.json) {
     nlohmann::json out;
