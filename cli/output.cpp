@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -34,17 +35,22 @@ OutputFile::OutputFile(std::string path, std::string option)
   if (fs::is_directory(status)) {
     throw InputError(fmt::format("{} '{}' is a folder: name a file", option_, path_));
   }
-  if (fs::is_regular_file(status) && is_sqlite_file(path_)) {
-    throw InputError(fmt::format(
-        "{} '{}' is an SQLite file (a results database): writing would destroy it; name another "
-        "file",
-        option_, path_));
+  if (fs::is_regular_file(status)) {
+    if (is_sqlite_file(path_)) {
+      throw InputError(fmt::format(
+          "{} '{}' is an SQLite file (a results database): writing would destroy it; name "
+          "another file",
+          option_, path_));
+    }
+    if (access(path_.c_str(), W_OK) != 0) throw InputError(cannot_write());
+  } else if (fs::exists(status)) {
+    open_pipe_or_device();
+  } else {
+    const std::string folder = fs::path(path_).parent_path().string();
+    if (access(folder.empty() ? "." : folder.c_str(), W_OK | X_OK) != 0) {
+      throw InputError(cannot_write());
+    }
   }
-  const std::string folder = fs::path(path_).parent_path().string();
-  const bool writable = fs::exists(status)
-                            ? access(path_.c_str(), W_OK) == 0
-                            : access(folder.empty() ? "." : folder.c_str(), W_OK | X_OK) == 0;
-  if (!writable) throw InputError(cannot_write());
 }
 
 OutputFile::~OutputFile() {
@@ -65,6 +71,24 @@ void OutputFile::finish() {
   stream_.flush();
   const bool written = stream_.good() && buffer_->close() != nullptr;
   if (!written) throw InputError(fmt::format("writing '{}' failed (disk full?)", path_));
+}
+
+void OutputFile::open_pipe_or_device() {
+  // Opening a named pipe for writing waits for a process to open it for
+  // reading, for ever if none does: it is opened without waiting, which fails
+  // at once (ENXIO) when no process reads it.
+  fd_ = open(path_.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0 && errno == ENXIO) {
+    throw InputError(fmt::format(
+        "{} '{}' is a pipe that no process reads: start its reader first, or name a file", option_,
+        path_));
+  }
+  // Writes then wait for the reader, as to any pipe.
+  const int flags = fd_ < 0 ? -1 : fcntl(fd_, F_GETFL);
+  if (flags < 0 || fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+    if (fd_ >= 0) close(fd_);
+    throw InputError(cannot_write());
+  }
 }
 
 std::string OutputFile::cannot_write() const {

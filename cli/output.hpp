@@ -51,7 +51,10 @@ class OutputFile {
  public:
   // Checks `path`, which `option` names in errors, and creates nothing.
   // Throws InputError for a folder, a file or folder that cannot be written,
-  // and a results file (any SQLite file: writing would destroy its runs).
+  // a results file (any SQLite file: writing would destroy its runs), and a
+  // named pipe that no process reads (writing would wait for ever). A pipe
+  // with a reader (a process substitution, >(gzip > t.gz)) or a device is
+  // opened here.
   OutputFile(std::string path, std::string option);
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
@@ -65,6 +68,7 @@ class OutputFile {
   void finish();
 
  private:
+  void open_pipe_or_device();
   std::string cannot_write() const;
 
   std::string path_;

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -38,10 +39,9 @@ struct TrainOptions {
   bool print_default_job = false;
 };
 
-// The job as the user gave it: the job file's text and the flags that
-// override it.
-std::string job_as_given(const TrainOptions& o) {
-  std::string given = o.config.empty() ? "" : read_text_file(o.config, "job file");
+// The job as the user gave it: the job file's text `given` and the flags
+// that override it.
+std::string job_as_given(const TrainOptions& o, std::string given) {
   std::string flags;
   if (o.threads) flags += fmt::format(" --threads {}", *o.threads);
   if (o.backend) flags += fmt::format(" --backend {}", *o.backend);
@@ -138,7 +138,11 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
     return 0;
   }
   configure_logging(o.log_level, o.quiet);
-  Job job = o.config.empty() ? Job{} : load_job_file(o.config);
+  // Read once: a pipe (--config <(...)) gives its text only once.
+  const std::string given = o.config.empty() ? "" : read_text_file(o.config, "job file");
+  Job job = o.config.empty()
+                ? Job{}
+                : parse_job_toml(given, o.config, std::filesystem::path(o.config).parent_path());
   if (o.threads) job.threads = *o.threads;
   if (o.backend) job.backend = *parse_backend(*o.backend);
   if (o.name) job.name = *o.name;
@@ -148,8 +152,8 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
   if (o.population)
     (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
-  return train_and_report(NewTraining{job, job_as_given(o), o.lease}, o.db, o.commit_interval,
-                          o.quiet, factory);
+  return train_and_report(NewTraining{job, job_as_given(o, given), o.lease}, o.db,
+                          o.commit_interval, o.quiet, factory);
 }
 
 struct ResumeOptions {

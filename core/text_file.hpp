@@ -12,8 +12,11 @@ namespace deburr {
 inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
 
 // The file's text. Throws InputError "cannot read <what> '<path>': check the
-// path" for a missing, unreadable or folder path, and one naming the limit
-// for a file larger than kMaxTextFileBytes.
+// path" for a missing, unreadable or folder path, one naming the limit for a
+// file larger than kMaxTextFileBytes, and one for a pipe that has nothing to
+// read and no process writing to it (a named pipe nobody opened), which would
+// otherwise be waited for for ever. A pipe with a writer (a process
+// substitution, <(gunzip -c f.gz)) is read to its end.
 std::string read_text_file(const std::filesystem::path& path, std::string_view what);
 
 // `text` without the UTF-8 byte order mark some editors write at its start

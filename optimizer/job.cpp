@@ -345,11 +345,6 @@ Job parse_job_toml(std::string_view text, const std::string& source,
   return job;
 }
 
-Job load_job_file(const std::string& path) {
-  std::string text = read_text_file(path, "job file");
-  return parse_job_toml(text, path, std::filesystem::path(path).parent_path());
-}
-
 std::string job_toml(const Job& job) {
   std::string out;
   out += "# deburr training job. Every key is optional: a key left out takes its default.\n";

@@ -81,9 +81,6 @@ Job parse_job_toml(std::string_view text, const std::string& source,
                    const std::filesystem::path& base_dir,
                    ProfileFiles profiles = ProfileFiles::read);
 
-// Reads and parses a job file.
-Job load_job_file(const std::string& path);
-
 // A complete job file for `job` (by default the default job: the paper's
 // job under the line objective), every key commented.
 std::string job_toml(const Job& job = Job{});

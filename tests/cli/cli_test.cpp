@@ -1,5 +1,6 @@
 // deburr as a user runs it: exit status, output and one-line errors.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -211,6 +212,63 @@ TEST_F(Cli, TraceAndSurfaceFiles) {
   EXPECT_EQ(trace_text.rfind("t,x1,x2,", 0), 0u);
   EXPECT_EQ(count_lines(surface_text), 510 + 1);
   EXPECT_EQ(surface_text.rfind("x2,initial,final", 0), 0u);
+}
+
+// A named pipe that no process opened for writing (reading) made every
+// command that reads (writes) it wait for ever.
+TEST_F(Cli, ANamedPipeNobodyWritesToIsRefusedAsAnInput) {
+  const std::string pipe = dir + "/pipe", fll = dir + "/pipe.fll", job = dir + "/job.toml";
+  ASSERT_EQ(mkfifo(pipe.c_str(), 0600), 0);
+  ASSERT_EQ(mkfifo(fll.c_str(), 0600), 0);
+  test::write_file(job, "cases = [\"pipe\"]\n");  // a profile, relative to the job file
+  const std::string db = dir + "/new.db";
+  const std::string refusal = "it is a pipe with nothing to read and no process writing to it";
+  expect_one_line_error({"simulate", "--genes", pipe}, "genes file '" + pipe + "': " + refusal);
+  expect_one_line_error({"simulate", "--profile", pipe}, refusal);
+  expect_one_line_error({"simulate", "--rules", fll}, refusal);
+  expect_one_line_error({"rules", "--table1", "1", "--outputs-at", pipe}, refusal);
+  expect_one_line_error({"evaluate", "--table1", "1", "--cases", pipe}, refusal);
+  expect_one_line_error({"train", "--config", pipe, "--db", db}, refusal);
+  expect_one_line_error({"train", "--config", job, "--db", db}, refusal);
+  expect_one_line_error({"submit", pipe, "--db", db}, refusal);
+  EXPECT_FALSE(std::filesystem::exists(db));
+}
+
+TEST_F(Cli, ANamedPipeNobodyReadsIsRefusedAsAnOutput) {
+  const std::string pipe = dir + "/pipe";
+  ASSERT_EQ(mkfifo(pipe.c_str(), 0600), 0);
+  expect_one_line_error({"simulate", "--trace", pipe}, "--trace '" + pipe +
+                                                           "' is a pipe that no "
+                                                           "process reads: start its reader first");
+  expect_one_line_error({"simulate", "--surface", pipe, "--trace", dir + "/trace.csv"},
+                        "--surface '" + pipe + "' is a pipe that no process reads");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/trace.csv"));
+}
+
+// Pipes that a process writes or reads, as bash's process substitution makes
+// them, are read and written whole; a job file from one is stored as given
+// (it was read twice, the second time empty).
+TEST_F(Cli, PipesWithAWriterOrAReaderAreReadAndWrittenWhole) {
+  const std::string genes = dir + "/g.genes", job = dir + "/job.toml", db = dir + "/t.db";
+  test::write_file(genes,
+                   "-3 -2 -1 0 1 2 3 -3 -2 -1 0 1 2 3 -3 -2 -1 0 1 2 3 -3 -2 -1 0 1 2 3 1 2 3 "
+                   "4 5 6\n");
+  test::write_file(job, "name = \"piped\"\n[stop]\nmax_generations = 1\n");
+  const std::string deburr = DEBURR_BINARY;
+  const std::string script = deburr + " simulate --genes <(cat " + genes + ") --trace >(cat > " +
+                             dir + "/piped.csv) --json > " + dir + "/piped.json && wait $! && " +
+                             deburr + " simulate --genes " + genes + " --trace " + dir +
+                             "/file.csv --json > " + dir + "/file.json && " + deburr +
+                             " train --config <(cat " + job + ") --db " + db + " -q";
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  nlohmann::json piped = nlohmann::json::parse(test::read_file(dir + "/piped.json"));
+  nlohmann::json file = nlohmann::json::parse(test::read_file(dir + "/file.json"));
+  piped.erase("rules");  // the file's name
+  file.erase("rules");
+  EXPECT_EQ(piped, file);
+  EXPECT_EQ(test::read_file(dir + "/piped.csv"), test::read_file(dir + "/file.csv"));
+  EXPECT_EQ(test::sql_value(db, "SELECT name FROM runs"), "piped");
+  EXPECT_EQ(test::sql_value(db, "SELECT job_given FROM runs"), test::read_file(job));
 }
 
 TEST_F(Cli, ProfileCase) {

@@ -286,7 +286,6 @@ TEST(JobFile, BadFilesNameTheKeyAndLine) {
   EXPECT_EQ(error_of("name = \n").rfind("job.toml:1: ", 0), 0u);  // TOML syntax
   EXPECT_NE(error_of("[es]\npopulation = 4\nelite = 5\n").find("es.elite = 5 must not exceed"),
             std::string::npos);
-  EXPECT_THROW(load_job_file("/nonexistent/job.toml"), InputError);
 }
 
 }  // namespace
