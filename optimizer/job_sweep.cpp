@@ -78,6 +78,16 @@ JobSweep parse_job_sweep(std::string_view text, const std::string& source,
                       "{} = [1, 2]",
                       source, path, path));
     }
+    // A table (or a list) as a value would replace the job's own, every key
+    // the file gives it falling back to its default.
+    for (const toml::node& value : *values) {
+      if (value.is_table() || value.is_array()) {
+        throw InputError(
+            fmt::format("{}: sweep.{} holds a {}: a sweep lists single values of one key, e.g. "
+                        "\"stop.max_generations\" = [50, 100]",
+                        source, path, value.is_table() ? "table" : "list"));
+      }
+    }
     SweptKey& swept = keys.emplace_back();
     swept.path = path;
     swept.values = *values;

@@ -32,8 +32,8 @@ struct JobSweep {
 // per combination, the keys taken in alphabetical order, the last varying
 // fastest. Throws
 // InputError naming the file for a bad sweep (not a list, an empty list, a
-// key of no job table, too many combinations) and for a combination that is
-// not a valid job. Profile paths are read relative to `base_dir` (or refused).
+// list holding a table or a list, a key of no job table, too many
+// combinations) and for a combination that is not a valid job. Profile paths are read relative to `base_dir` (or refused).
 JobSweep parse_job_sweep(std::string_view text, const std::string& source,
                          const std::filesystem::path& base_dir,
                          ProfileFiles profiles = ProfileFiles::read);

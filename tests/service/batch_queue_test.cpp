@@ -89,6 +89,22 @@ TEST(JobRequests, ASweepOfSeedsBesideSeedsIsRefused) {
   EXPECT_EQ(requests(kJob + "[sweep]\nseed = [1, 2]\n").size(), 2u);
 }
 
+// A sweep over a whole table replaced it: `stop = [{target_score = 1}]`
+// queued max_generations 100 beside the file's [stop] max_generations = 1.
+TEST(JobRequests, ASweepOfTablesOrListsIsRefusedNamingTheKey) {
+  EXPECT_EQ(error_of(kJob + "[sweep]\nstop = [{target_score = 1}]\n"),
+            "job.toml: sweep.stop holds a table: a sweep lists single values of one key, e.g. "
+            "\"stop.max_generations\" = [50, 100]");
+  EXPECT_NE(error_of(kJob + "[sweep]\nes = [{population = 5}]\n").find("sweep.es holds a table"),
+            std::string::npos);
+  EXPECT_NE(error_of(kJob + "[sweep]\ncases = [[\"case1\"], [\"case2\"]]\n")
+                .find("sweep.cases holds a list"),
+            std::string::npos);
+  EXPECT_NE(error_of(kJob + "[sweep]\nseed = [1, [2]]\n").find("sweep.seed holds a list"),
+            std::string::npos);
+  EXPECT_EQ(requests(kJob + "[sweep]\n\"stop.max_generations\" = [1, 2]\n").size(), 2u);
+}
+
 // Jobs that differ only where the job does not look train alike: one of
 // them is refused, naming both.
 TEST(JobRequests, JobsThatWouldTrainAlikeAreRefused) {
