@@ -8,8 +8,9 @@
 
 namespace deburr {
 
-// The finite double that `text` spells exactly (surrounding blanks allowed),
-// or nothing: "1e-3" and " 2 " parse, "1e-3x", "", "nan" and "inf" do not.
+// The finite double that `text` spells exactly, or nothing: "1e-3" and "+2"
+// parse; "1e-3x", "", "nan", "inf" and " 2", "2\n" (a blank or any other
+// character around the number) do not, as no whole-number option takes them.
 std::optional<double> parse_finite(std::string_view text);
 
 // Splits `text` at blanks and commas, dropping empty pieces.

@@ -92,6 +92,38 @@ TEST_F(Cli, WholeNumbersWithALeadingZeroAreDecimal) {
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"), "12");
 }
 
+// Floating-point options and --set took " 1", "1 " and "1\n", which the
+// whole-number options refused: every number is now read strictly alike.
+TEST_F(Cli, NumbersWithBlanksOrControlCharactersAreRefusedByEveryOption) {
+  const std::string db = dir + "/new.db";
+  // `serve` on an address it cannot listen on ends at once, had it started.
+  const std::vector<std::vector<std::string>> commands = {
+      {"train", "--db", db, "--heartbeat"},
+      {"train", "--db", db, "--lease-timeout"},
+      {"train", "--db", db, "--commit-interval"},
+      {"worker", "--db", db, "--once", "--poll"},
+      {"refine", "1", "--db", db, "--step"},
+      {"explain", "1", "--db", db, "--shift"},
+      {"serve", "--db", db, "--listen", "nowhere", "--request-timeout"},
+      {"serve", "--db", db, "--listen", "nowhere", "--response-timeout"},
+      {"train", "--db", db, "--seed"},
+  };
+  for (const std::string value : {" 1", "1 ", "1\n", "\t1", "1\x01"}) {
+    for (std::vector<std::string> args : commands) {
+      const std::string option = args.back();
+      args.push_back(value);
+      const std::string number = option == "--seed" ? "a whole number" : "a finite number";
+      expect_one_line_error(args, option + ": '");
+      expect_one_line_error(args, "' is not " + number);
+    }
+  }
+  for (const std::string value : {" 1e-4", "1e-4 ", "1e-4\n", "\t1e-4", "1e-4\x01"}) {
+    expect_one_line_error({"simulate", "--set", "kb=" + value}, "setting kb: '");
+    expect_one_line_error({"simulate", "--set", "kb=" + value}, "' is not a finite number");
+  }
+  EXPECT_FALSE(std::filesystem::exists(db));
+}
+
 TEST_F(Cli, RunNamesWithControlCharactersAreRefused) {
   for (const char* name : {"a\nb", "a\tb", "\x1b[31mred"}) {
     const test::CommandResult r =
