@@ -33,6 +33,10 @@ nlohmann::json sessions_json(const std::vector<RunSession>& sessions) {
 
 }  // namespace
 
+std::string json_text(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 nlohmann::json result_json(const EvaluationResult& r) {
   return {
       {"score", r.score},

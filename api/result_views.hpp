@@ -4,12 +4,20 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/evaluation_result.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr {
+
+// `value` as the text of one line of JSON: every JSON text deburr writes (the
+// commands' --json output, the HTTP API's bodies) is made here. A string
+// that is not valid UTF-8 (text a damaged row holds, or a BLOB read as text)
+// has each invalid byte replaced by U+FFFD, so that one damaged row shows as
+// such instead of failing the whole answer.
+std::string json_text(const nlohmann::json& value);
 
 // Every field of an evaluation result; fail_reason as its name. The object's
 // keys come out in alphabetical order, as nlohmann::json keeps them.

@@ -102,7 +102,7 @@ int run_jobs(const JobsOptions& o) {
   if (o.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const JobInfo& j : jobs) out.push_back(job_json(j));
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   // Names and workers as wide as the longest, so that columns line up.

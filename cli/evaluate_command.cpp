@@ -156,7 +156,7 @@ int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
     }
   }
   if (o.json) {
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   std::cout << table.legend();

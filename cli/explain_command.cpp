@@ -138,7 +138,7 @@ int run_explain(const ExplainOptions& o, const EvaluatorFactory& factory) {
            {"down", r.down}});
     }
     for (const Statement& s : statements) out["rules"].push_back(s.json);
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   std::cout << fmt::format(

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "api/result_views.hpp"
 #include "core/input_error.hpp"
 
 namespace deburr::cli {
@@ -25,6 +26,8 @@ void finish_writing(std::ofstream& file, const std::string& path) {
 }
 
 }  // namespace
+
+void print_json(const nlohmann::json& value) { std::cout << json_text(value) << '\n'; }
 
 std::string csv_field(std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);

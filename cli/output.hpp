@@ -22,6 +22,10 @@ void print_row(std::string_view row, const Columns&... columns) {
   std::cout << fmt::vformat(row, fmt::make_format_args(columns...));
 }
 
+// Prints `value` as one line of JSON on standard output (json_text(): a
+// stored text that is not UTF-8 shows its invalid bytes as U+FFFD).
+void print_json(const nlohmann::json& value);
+
 // `text` as one CSV field (RFC 4180): quoted, with quotes doubled, when it
 // holds a comma, a quote or a line break.
 std::string csv_field(std::string_view text);

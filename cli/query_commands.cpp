@@ -36,7 +36,7 @@ int run_runs(const QueryOptions& o) {
   if (o.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const RunInfo& r : runs) out.push_back(run_json(r));
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   std::size_t name_width = 16;  // as wide as the longest name, so that columns line up
@@ -87,7 +87,7 @@ int run_show(const QueryOptions& o) {
       nlohmann::json out = {{"run", run_json(run)}, {"gen", *o.gen}};
       for (const StoredIndividual& ind : individuals)
         out["individuals"].push_back(individual_json(ind, run));
-      std::cout << out.dump() << '\n';
+      print_json(out);
       return 0;
     }
     std::cout << fmt::format("run {} ({}, {} objective), generation {}:\n", run.id, run.name,
@@ -108,7 +108,7 @@ int run_show(const QueryOptions& o) {
   if (o.json) {
     nlohmann::json out = {{"run", run_json(run)}, {"generations", nlohmann::json::array()}};
     for (const GenerationSummary& g : generations) out["generations"].push_back(generation_json(g));
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   std::cout << fmt::format(
@@ -140,7 +140,7 @@ int run_best(const QueryOptions& o) {
   const StoredIndividual best = best_of_run(store, run);
   const Job job = stored_job(run);
   if (o.json) {
-    std::cout << best_json(best, run, o.rules ? &job.settings : nullptr).dump() << '\n';
+    print_json(best_json(best, run, o.rules ? &job.settings : nullptr));
     return 0;
   }
   std::cout << fmt::format(
@@ -177,7 +177,7 @@ int run_export(const QueryOptions& o) {
     nlohmann::json out = {{"run", run_json(run)}, {"individuals", nlohmann::json::array()}};
     for (const StoredIndividual& ind : individuals)
       out["individuals"].push_back(individual_json(ind, run));
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   std::cout << "gen,idx,fitness,carried_from,case";

@@ -77,7 +77,7 @@ int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
       entry["case"] = summary.run.case_names[c];
       out["results"].push_back(entry);
     }
-    std::cout << out.dump() << '\n';
+    print_json(out);
   } else {
     std::cout << fmt::format(
         "refinement {} {}: fitness {:.6f} -> {:.6f} ({:+.6f}) in {} evaluations; {}\n", summary.id,
@@ -148,7 +148,7 @@ int run_compare(const CompareOptions& o) {
         {"run", run.id}, {"objective", run.objective}, {"series", nlohmann::json::array()}};
     for (const Series& s : series)
       out["series"].push_back({{"name", s.name}, {"points", s.points}});
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   long longest = 0;

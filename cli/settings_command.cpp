@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/output.hpp"
 #include "core/numbers.hpp"
 #include "core/settings.hpp"
 
@@ -30,7 +31,7 @@ int run_settings(bool json) {
       }
       out.push_back(entry);
     }
-    std::cout << out.dump() << '\n';
+    print_json(out);
     return 0;
   }
   std::cout << fmt::format("{:<11} {:>10}  {:<20} {}\n", "name", "default", "range", "meaning");

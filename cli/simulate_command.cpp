@@ -134,7 +134,7 @@ int run_simulate(const SimulateOptions& options) {
     }
     out["objective"] = objective_name(settings.objective);
     out["case"] = c.name;
-    std::cout << out.dump() << '\n';
+    print_json(out);
   } else if (candidates.size() == 1) {
     std::cout << fmt::format("{} on {} (softness {}):\n", candidates.front().label, c.name,
                              settings.softness)

@@ -18,8 +18,14 @@ py::object to_python(const nlohmann::json& value) {
       const double number = value.get<double>();
       return std::isfinite(number) ? py::object(py::float_(number)) : py::object(py::none());
     }
-    case nlohmann::json::value_t::string:
-      return py::str(value.get_ref<const std::string&>());
+    case nlohmann::json::value_t::string: {
+      // As json_text() writes it: an invalid byte (a damaged stored row) as U+FFFD.
+      const std::string& text = value.get_ref<const std::string&>();
+      PyObject* decoded =
+          PyUnicode_DecodeUTF8(text.data(), static_cast<Py_ssize_t>(text.size()), "replace");
+      if (decoded == nullptr) throw py::error_already_set();
+      return py::reinterpret_steal<py::str>(decoded);
+    }
     case nlohmann::json::value_t::array: {
       py::list list;
       for (const nlohmann::json& item : value) list.append(to_python(item));

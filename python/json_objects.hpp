@@ -9,7 +9,8 @@
 namespace deburr::python {
 
 // null -> None, booleans, integers, numbers (NaN and infinities -> None, as
-// the JSON text prints them null), strings, arrays -> list, objects -> dict
+// the JSON text prints them null), strings (an invalid UTF-8 byte as U+FFFD,
+// as json_text() writes it), arrays -> list, objects -> dict
 // (keys in the JSON's order).
 pybind11::object to_python(const nlohmann::json& value);
 

@@ -1,6 +1,7 @@
 """deburr.open_results: the same runs, generations, individuals and bests as
 the query commands' --json, read-only, also as pandas DataFrames."""
 import hashlib
+import sqlite3
 import sys
 
 import numpy as np
@@ -123,3 +124,15 @@ def test_close_and_context_manager(results_file):
     with deburr.open_results(results_file) as db:
         pass
     assert db.closed
+
+
+def test_a_name_that_is_not_utf8_is_listed_as_the_cli_lists_it(results_file, tmp_path):
+    damaged = tmp_path / "damaged.db"
+    damaged.write_bytes(results_file.read_bytes())
+    with sqlite3.connect(damaged) as connection:
+        connection.execute("UPDATE runs SET name = CAST(x'61ff62' AS TEXT) WHERE id = 1")
+    connection.close()
+    with deburr.open_results(damaged) as db:
+        runs = db.runs()
+    assert runs[0]["name"] == "a\ufffdb"
+    assert runs == cli_json("runs", "--db", damaged, "--json")
