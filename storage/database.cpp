@@ -82,23 +82,41 @@ Database::Database(const std::string& path, Access access) : path_(path) {
       migration_pending_ = version == 0 ? !create_schema() : version < deburr::kSchemaVersion;
     }
   } catch (...) {
-    sqlite3_close(db_);
-    db_ = nullptr;
+    close();
     throw;
   }
 }
 
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() { close(); }
 
 void Database::open(const std::string& name, int flags) {
   int code = sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (code != SQLITE_OK) {
     std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
+    close();
     throw StorageError("cannot open results database '" + path_ + "': " + message);
   }
   sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  sqlite3_commit_hook(
+      db_,
+      [](void* committed) {
+        *static_cast<bool*>(committed) = true;
+        return 0;  // let the commit go on
+      },
+      &committed_);
+}
+
+void Database::close() {
+  // The last connection to close folds the log into the file (a
+  // checkpoint). One that committed nothing (a refused command, a read)
+  // must leave both as they were: a log that is not the file's own (a file
+  // restored from a copy beside another's log) would be written into the
+  // file by the very command that refused it as damaged.
+  if (db_ != nullptr && !committed_) {
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+  }
+  sqlite3_close(db_);
+  db_ = nullptr;
 }
 
 bool Database::readable_in_place() {
@@ -130,8 +148,7 @@ void Database::open_immutable() {
       uri += fmt_percent(c);
     }
   }
-  sqlite3_close(db_);
-  db_ = nullptr;
+  close();
   open(uri + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
 }
 

@@ -100,6 +100,8 @@ class Database {
   [[noreturn]] void fail(int code, std::string_view doing) const;
   // Opens `name` (a path, or a URI with SQLITE_OPEN_URI) as db_.
   void open(const std::string& name, int flags);
+  // Closes db_; without SQLite's checkpoint unless this connection committed.
+  void close();
   // Whether a read works where the file is; false when SQLite cannot open
   // what reading needs (the -shm file of a WAL-mode file in a read-only folder).
   bool readable_in_place();
@@ -139,6 +141,8 @@ class Database {
   // Whether the next transaction must migrate first: set when a writer
   // opens a file of an older schema, cleared once a transaction commits.
   bool migration_pending_ = false;
+  // Whether a write transaction of this connection has committed.
+  bool committed_ = false;
 };
 
 // A prepared statement; bind() by 1-based index, step() until it returns false.

@@ -30,6 +30,7 @@ add_executable(deburr_tests
   cli/old_database_test.cpp
   cli/output_test.cpp
   cli/refine_test.cpp
+  cli/results_files_test.cpp
   cli/rules_test.cpp
   cli/serve_test.cpp
   cli/train_test.cpp
