@@ -25,6 +25,21 @@ std::string fmt_percent(unsigned char c) {
   return {'%', kHex[c >> 4], kHex[c & 15]};
 }
 
+// What a file that is neither a folder nor a regular file is, for a message.
+std::string kind_of_file(const std::filesystem::file_status& status) {
+  switch (status.type()) {
+    case std::filesystem::file_type::fifo:
+      return "a named pipe";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    case std::filesystem::file_type::block:
+    case std::filesystem::file_type::character:
+      return "a device";
+    default:
+      return "a special file";
+  }
+}
+
 }  // namespace
 
 std::string with_now(std::string sql) {
@@ -44,10 +59,16 @@ Database::Database(const std::string& path, Access access) : path_(path) {
                        "temporary and URI names are refused, since nothing would be kept)");
   }
   std::error_code error;  // a name too long for a path, or a loop of links, is no file either
-  if (fs::is_directory(path, error) || path.back() == '/') {
+  const fs::file_status status = fs::status(path, error);
+  if (fs::is_directory(status) || path.back() == '/') {
     throw StorageError("'" + path + "' is a folder, not a results database");
   }
-  if (access != Access::write && !fs::exists(path, error)) {
+  // SQLite would wait for ever on a named pipe, and write beside a device.
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw StorageError("'" + path + "' is " + kind_of_file(status) +
+                       ", not a results database: name a regular file with --db");
+  }
+  if (access != Access::write && !fs::exists(status)) {
     throw StorageError(
         "no results database '" + path +
         "': run 'deburr train' or 'deburr submit' first, or name the file with --db");

@@ -3,6 +3,7 @@
 // the file, and the log beside it, byte for byte as they were.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -82,6 +83,34 @@ TEST_F(ResultsFiles, AWriteRefusedAtTheOpenLeavesTheFileAndItsLogAsTheyWere) {
     EXPECT_TRUE(test::read_file(db) == file) << command[0] << " changed the file";
     EXPECT_TRUE(test::read_file(db + "-wal") == log) << command[0] << " changed the log";
   }
+}
+
+// A named pipe as --db: SQLite's open of it waited for a writer for ever
+// (runs, show, serve). A results file must be a regular file; anything else
+// is refused before SQLite opens it. Run under timeout(1), so that a hang
+// fails the test (status 124) instead of stopping the suite.
+TEST_F(ResultsFiles, ANamedPipeIsRefusedInOneLineNotWaitedOn) {
+  const std::string pipe = dir + "/pipe.db";
+  ASSERT_EQ(mkfifo(pipe.c_str(), 0644), 0);
+  for (const std::vector<std::string>& command :
+       {std::vector<std::string>{"runs"},
+        {"show", "1"},
+        {"train", "--generations", "1", "--population", "4", "-q"},
+        {"serve", "--listen", "127.0.0.1:0", "--no-token"}}) {
+    std::vector<std::string> args = {"20", DEBURR_BINARY};
+    args.insert(args.end(), command.begin(), command.end());
+    args.insert(args.end(), {"--db", pipe});
+    test::Background process = test::start_program("/usr/bin/timeout", args);
+    const test::CommandResult r = test::wait_deburr(process);
+    EXPECT_EQ(r.status, 2) << command[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("'" + pipe + "' is a named pipe, not a results database"),
+              std::string::npos)
+        << command[0] << ": " << r.err;
+  }
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);  // nothing made beside it
 }
 
 }  // namespace
