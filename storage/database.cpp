@@ -4,6 +4,7 @@
 #include <cctype>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -23,6 +24,22 @@ constexpr int kBeginAttempts = 5;
 std::string fmt_percent(unsigned char c) {
   constexpr char kHex[] = "0123456789ABCDEF";
   return {'%', kHex[c >> 4], kHex[c & 15]};
+}
+
+// Whether the file at `path` is empty or starts with SQLite's header (what
+// cannot be read is left for SQLite to report).
+bool starts_as_sqlite(const std::string& path) {
+  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return true;
+  char start[kHeader.size()];
+  file.read(start, kHeader.size());
+  const std::string_view first(start, static_cast<std::size_t>(file.gcount()));
+  return first.empty() || first == kHeader;
+}
+
+StorageError not_sqlite(const std::string& path) {
+  return StorageError("'" + path + "' is not a deburr results database (not an SQLite file)");
 }
 
 // What a file that is neither a folder nor a regular file is, for a message.
@@ -73,6 +90,9 @@ Database::Database(const std::string& path, Access access) : path_(path) {
         "no results database '" + path +
         "': run 'deburr train' or 'deburr submit' first, or name the file with --db");
   }
+  // SQLite takes a file shorter than its header for an empty one and would
+  // make it a results file; its first bytes tell an SQLite file.
+  if (fs::exists(status) && !starts_as_sqlite(path)) throw not_sqlite(path);
   int flags = access == Access::read    ? SQLITE_OPEN_READONLY
               : access == Access::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                                         : SQLITE_OPEN_READWRITE;
@@ -185,7 +205,7 @@ void Database::fail(int code, std::string_view doing) const {
     case SQLITE_LOCKED:
       throw StorageError(file + " is locked by another process; try again when it is free");
     case SQLITE_NOTADB:
-      throw StorageError("'" + path_ + "' is not a deburr results database (not an SQLite file)");
+      throw not_sqlite(path_);
     case SQLITE_CORRUPT:
       throw_damaged(sqlite3_errmsg(db_), "");
     default:
