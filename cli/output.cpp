@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "api/result_views.hpp"
 #include "core/input_error.hpp"
 
 namespace deburr::cli {
@@ -95,6 +96,8 @@ std::string OutputFile::cannot_write() const {
   return fmt::format("{}: cannot write '{}': check the folder exists and is writable", option_,
                      path_);
 }
+
+void print_json(const nlohmann::json& value) { std::cout << json_text(value) << '\n'; }
 
 std::string csv_field(std::string_view text) {
   if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);

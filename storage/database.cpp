@@ -4,6 +4,7 @@
 #include <cctype>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -25,6 +26,37 @@ std::string fmt_percent(unsigned char c) {
   return {'%', kHex[c >> 4], kHex[c & 15]};
 }
 
+// Whether the file at `path` is empty or starts with SQLite's header (what
+// cannot be read is left for SQLite to report).
+bool starts_as_sqlite(const std::string& path) {
+  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return true;
+  char start[kHeader.size()];
+  file.read(start, kHeader.size());
+  const std::string_view first(start, static_cast<std::size_t>(file.gcount()));
+  return first.empty() || first == kHeader;
+}
+
+StorageError not_sqlite(const std::string& path) {
+  return StorageError("'" + path + "' is not a deburr results database (not an SQLite file)");
+}
+
+// What a file that is neither a folder nor a regular file is, for a message.
+std::string kind_of_file(const std::filesystem::file_status& status) {
+  switch (status.type()) {
+    case std::filesystem::file_type::fifo:
+      return "a named pipe";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    case std::filesystem::file_type::block:
+    case std::filesystem::file_type::character:
+      return "a device";
+    default:
+      return "a special file";
+  }
+}
+
 }  // namespace
 
 std::string with_now(std::string sql) {
@@ -44,14 +76,23 @@ Database::Database(const std::string& path, Access access) : path_(path) {
                        "temporary and URI names are refused, since nothing would be kept)");
   }
   std::error_code error;  // a name too long for a path, or a loop of links, is no file either
-  if (fs::is_directory(path, error) || path.back() == '/') {
+  const fs::file_status status = fs::status(path, error);
+  if (fs::is_directory(status) || path.back() == '/') {
     throw StorageError("'" + path + "' is a folder, not a results database");
   }
-  if (access != Access::write && !fs::exists(path, error)) {
+  // SQLite would wait for ever on a named pipe, and write beside a device.
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw StorageError("'" + path + "' is " + kind_of_file(status) +
+                       ", not a results database: name a regular file with --db");
+  }
+  if (access != Access::write && !fs::exists(status)) {
     throw StorageError(
         "no results database '" + path +
         "': run 'deburr train' or 'deburr submit' first, or name the file with --db");
   }
+  // SQLite takes a file shorter than its header for an empty one and would
+  // make it a results file; its first bytes tell an SQLite file.
+  if (fs::exists(status) && !starts_as_sqlite(path)) throw not_sqlite(path);
   int flags = access == Access::read    ? SQLITE_OPEN_READONLY
               : access == Access::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                                         : SQLITE_OPEN_READWRITE;
@@ -82,23 +123,41 @@ Database::Database(const std::string& path, Access access) : path_(path) {
       migration_pending_ = version == 0 ? !create_schema() : version < deburr::kSchemaVersion;
     }
   } catch (...) {
-    sqlite3_close(db_);
-    db_ = nullptr;
+    close();
     throw;
   }
 }
 
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() { close(); }
 
 void Database::open(const std::string& name, int flags) {
   int code = sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (code != SQLITE_OK) {
     std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
+    close();
     throw StorageError("cannot open results database '" + path_ + "': " + message);
   }
   sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  sqlite3_commit_hook(
+      db_,
+      [](void* committed) {
+        *static_cast<bool*>(committed) = true;
+        return 0;  // let the commit go on
+      },
+      &committed_);
+}
+
+void Database::close() {
+  // The last connection to close folds the log into the file (a
+  // checkpoint). One that committed nothing (a refused command, a read)
+  // must leave both as they were: a log that is not the file's own (a file
+  // restored from a copy beside another's log) would be written into the
+  // file by the very command that refused it as damaged.
+  if (db_ != nullptr && !committed_) {
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+  }
+  sqlite3_close(db_);
+  db_ = nullptr;
 }
 
 bool Database::readable_in_place() {
@@ -130,8 +189,7 @@ void Database::open_immutable() {
       uri += fmt_percent(c);
     }
   }
-  sqlite3_close(db_);
-  db_ = nullptr;
+  close();
   open(uri + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
 }
 
@@ -147,7 +205,7 @@ void Database::fail(int code, std::string_view doing) const {
     case SQLITE_LOCKED:
       throw StorageError(file + " is locked by another process; try again when it is free");
     case SQLITE_NOTADB:
-      throw StorageError("'" + path_ + "' is not a deburr results database (not an SQLite file)");
+      throw not_sqlite(path_);
     case SQLITE_CORRUPT:
       throw_damaged(sqlite3_errmsg(db_), "");
     default:
