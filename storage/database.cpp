@@ -4,7 +4,6 @@
 #include <cctype>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -24,18 +23,6 @@ constexpr int kBeginAttempts = 5;
 std::string fmt_percent(unsigned char c) {
   constexpr char kHex[] = "0123456789ABCDEF";
   return {'%', kHex[c >> 4], kHex[c & 15]};
-}
-
-// Whether the file at `path` is empty or starts with SQLite's header (what
-// cannot be read is left for SQLite to report).
-bool starts_as_sqlite(const std::string& path) {
-  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return true;
-  char start[kHeader.size()];
-  file.read(start, kHeader.size());
-  const std::string_view first(start, static_cast<std::size_t>(file.gcount()));
-  return first.empty() || first == kHeader;
 }
 
 StorageError not_sqlite(const std::string& path) {
@@ -90,14 +77,14 @@ Database::Database(const std::string& path, Access access) : path_(path) {
         "no results database '" + path +
         "': run 'deburr train' or 'deburr submit' first, or name the file with --db");
   }
-  // SQLite takes a file shorter than its header for an empty one and would
-  // make it a results file; its first bytes tell an SQLite file.
-  if (fs::exists(status) && !starts_as_sqlite(path)) throw not_sqlite(path);
   int flags = access == Access::read    ? SQLITE_OPEN_READONLY
               : access == Access::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                                         : SQLITE_OPEN_READWRITE;
   open(path, flags);
   try {
+    // SQLite takes a file shorter than its header for an empty one and would
+    // make it a results file; its first bytes tell an SQLite file.
+    if (!empty_or_sqlite()) throw not_sqlite(path);
     if (access == Access::read && !readable_in_place()) open_immutable();
     if (access != Access::read && sqlite3_db_readonly(db_, "main") == 1) {
       throw StorageError("results database '" + path +
@@ -145,6 +132,29 @@ void Database::open(const std::string& name, int flags) {
         return 0;  // let the commit go on
       },
       &committed_);
+}
+
+bool Database::empty_or_sqlite() {
+  // Read through SQLite's own descriptor: a second one, opened and closed
+  // here, would drop every lock this process holds on the file (POSIX locks
+  // belong to the process, and closing any descriptor of the file releases
+  // them all), and another process, taking itself for the last, would
+  // checkpoint and delete the log this one goes on writing to: two trainings
+  // creating one file lost one's commits in 1 trial of 15.
+  // The size comes from the file's status (SQLite reports a 1-byte file
+  // as empty), which opens nothing.
+  std::error_code error;
+  if (std::filesystem::file_size(path_, error) == 0 || error) return true;
+  sqlite3_file* file = nullptr;
+  if (sqlite3_file_control(db_, "main", SQLITE_FCNTL_FILE_POINTER, &file) != SQLITE_OK ||
+      file == nullptr || file->pMethods == nullptr) {
+    return true;  // what cannot be read is left for SQLite to report
+  }
+  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
+  char start[kHeader.size()] = {};  // a short read leaves the rest zero
+  const int code = file->pMethods->xRead(file, start, sizeof start, 0);
+  if (code != SQLITE_OK && code != SQLITE_IOERR_SHORT_READ) return true;
+  return std::string_view(start, sizeof start) == kHeader;
 }
 
 void Database::close() {

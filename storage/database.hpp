@@ -102,6 +102,8 @@ class Database {
   void open(const std::string& name, int flags);
   // Closes db_; without SQLite's checkpoint unless this connection committed.
   void close();
+  // Whether the file db_ opened is empty or starts with SQLite's header.
+  bool empty_or_sqlite();
   // Whether a read works where the file is; false when SQLite cannot open
   // what reading needs (the -shm file of a WAL-mode file in a read-only folder).
   bool readable_in_place();

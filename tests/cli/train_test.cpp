@@ -167,8 +167,10 @@ TEST_F(Train, OneAndTwoThreadsStoreIdenticalResults) {
 
 // Two processes that create one new results file at the same moment both
 // get a working file: the schema is read and created under one write lock.
+// Thirty trials: a process that dropped its own locks on the file (by
+// closing a second descriptor of it) lost its commits in about 1 of 15.
 TEST_F(Train, TwoTrainingsCreatingOneFileAtOnceBothSucceed) {
-  for (int trial = 0; trial < 10; ++trial) {
+  for (int trial = 0; trial < 30; ++trial) {
     const std::string path = db("race-" + std::to_string(trial) + ".db");
     const std::vector<std::string> job = {"train", "--db", path, "--generations", "1", "--quiet"};
     test::Background a = test::start_deburr(job), b = test::start_deburr(job);
