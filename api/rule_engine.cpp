@@ -326,10 +326,6 @@ void check_rules(const fl::Engine& engine, const std::string& source) {
 
 }  // namespace
 
-std::string_view engine_input_unit(RuleInput input) {
-  return input == RuleInput::v2 ? "mm/s" : "mm";
-}
-
 std::string region_term_name(int table, int region) {
   return fmt::format("{}_r{}", rule_tables()[table].name, region + 1);
 }

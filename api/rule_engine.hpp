@@ -31,9 +31,6 @@ namespace deburr {
 // engine is this many times deburr's SI value.
 inline constexpr double kEngineUnitsPerSi = 1000;
 
-// The unit of an engine input: "mm" or "mm/s".
-std::string_view engine_input_unit(RuleInput input);
-
 // The name of the term for region `region` (0-based) of table `table` on its
 // input variable, e.g. "K1_r3", and of its consequent on the table's output
 // variable, e.g. "p3".

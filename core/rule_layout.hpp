@@ -21,9 +21,6 @@ using Genes = std::array<double, kGeneCount>;
 // The variable a table reads: e1 = xd1 - x1, v2 = dx2/dt, e2 = xd2 - x2.
 enum class RuleInput { e1, v2, e2 };
 
-// The adjusted parameters, in chromosome order.
-enum class Adjusted { M1, M2, B1, B2, K1, K2, X1d, X2d };
-
 struct RuleTableLayout {
   std::string_view name;  // "M1" ... "X2d"
   RuleInput input;

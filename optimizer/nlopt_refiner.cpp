@@ -28,9 +28,12 @@ constexpr std::array<Algorithm, 8> kAlgorithms = {{
     {"GN_ISRES", nlopt::GN_ISRES},
 }};
 
-constexpr std::array<std::string_view, 8> kAlgorithmNames = {
-    "LN_BOBYQA", "LN_NELDERMEAD", "LN_SBPLX",   "LN_COBYLA",
-    "LN_PRAXIS", "GN_ESCH",       "GN_CRS2_LM", "GN_ISRES"};
+// The names alone, for refine_algorithms()'s span.
+constexpr auto kAlgorithmNames = [] {
+  std::array<std::string_view, kAlgorithms.size()> names;
+  for (std::size_t i = 0; i < kAlgorithms.size(); ++i) names[i] = kAlgorithms[i].name;
+  return names;
+}();
 
 std::string result_name(nlopt::result result) {
   switch (result) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/simulator.hpp"
 
 namespace deburr {
@@ -90,7 +92,14 @@ TEST(Success, AllTenTableOneChromosomesFinishCaseOneWithAPositiveScore) {
     EvaluationResult r = evaluate(model, table1_chromosome(n), c, ws);
     EXPECT_EQ(r.fail_reason, FailReason::none) << "chromosome " << n + 1;
     EXPECT_GT(r.score, 0) << "chromosome " << n + 1;
-    EXPECT_EQ(r.score, r.position_part + r.force_part + r.time_term);
+    // The parts from what the result reports, by SPEC 6b: a part weighted
+    // wrongly, or missing its q, fails these; the position part is at most
+    // W1 / 2 (every cell of the line clean).
+    EXPECT_DOUBLE_EQ(r.time_term,
+                     (100 - settings.W1 - settings.W2) * std::exp(-settings.p2 * r.count) * r.q);
+    EXPECT_DOUBLE_EQ(r.force_part, settings.W2 * r.score2 / (2 * r.count) * r.q);
+    EXPECT_GT(r.position_part, 0);
+    EXPECT_LE(r.position_part, settings.W1 / 2);
   }
 }
 

@@ -106,11 +106,22 @@ TEST(RuleBase, DeltasAreTableOutputsTimesScalesInChromosomeOrder) {
   Settings settings;
   RuleBase rules(settings);
   const Genes& genes = table1_chromosome(4);
-  const double e1 = 1.7e-3, v2 = 0.021, e2 = 0.02;
+  const double e1 = 1.7e-3, v2 = 0.04, e2 = 0.02;
   std::array<double, kTableCount> d = rules.deltas(genes, e1, v2, e2);
   std::array<double, kTableCount> inputs = {e1, v2, e1, v2, e1, v2, e1, e2};
   for (int t = 0; t < kTableCount; ++t) {
-    EXPECT_EQ(d[t], rules.table_output(t, genes, inputs[t]) * settings.scales()[t]);
+    // Away from every ramp a table's output is its region's consequent, the
+    // region found here from the layout alone: a table read with another
+    // table's input, genes or scale fails this.
+    const RuleTableLayout& table = rule_tables()[t];
+    int region = 0;
+    while (region + 1 < table.regions && inputs[t] >= table.upper(region)) ++region;
+    for (int b = 0; b + 1 < table.regions; ++b) {
+      const RuleBase::Ramp& ramp = rules.ramp(t, b);
+      ASSERT_TRUE(inputs[t] < ramp.lo || inputs[t] > ramp.lo + ramp.span)
+          << table.name << ": the input lies on a ramp; choose another";
+    }
+    EXPECT_DOUBLE_EQ(d[t], genes[table.first_gene + region] * settings.scales()[t]) << table.name;
   }
   // Spot check by hand: e1 = 1.7e-3 lies in M1 region 4 [1e-3, 2e-3), outside
   // the ramps (hw 2.5e-4), so dM1 = 9 * 5e-4.
