@@ -1,10 +1,21 @@
 #include "run_lookup.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/input_error.hpp"
 
 namespace deburr {
+
+Job stored_job(const RunInfo& run) {
+  const nlohmann::json json = nlohmann::json::parse(run.job_resolved, nullptr, false);
+  try {
+    if (json.is_discarded()) throw InputError("the stored job is not valid: it is not JSON");
+    return job_from_json(json);
+  } catch (const InputError& e) {
+    throw InputError("run " + std::to_string(run.id) + ": " + e.what());
+  }
+}
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run) {
   std::optional<StoredIndividual> best =

@@ -7,6 +7,7 @@
 
 #include "core/input_error.hpp"
 #include "service/lease_keeper.hpp"
+#include "service/run_lookup.hpp"
 #include "storage/run_recorder.hpp"
 
 namespace deburr {

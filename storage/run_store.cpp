@@ -127,16 +127,6 @@ auto all_rows(Statement& select, const Read& read) {
 
 }  // namespace
 
-Job stored_job(const RunInfo& run) {
-  const nlohmann::json json = nlohmann::json::parse(run.job_resolved, nullptr, false);
-  try {
-    if (json.is_discarded()) throw InputError("the stored job is not valid: it is not JSON");
-    return job_from_json(json);
-  } catch (const InputError& e) {
-    throw InputError("run " + std::to_string(run.id) + ": " + e.what());
-  }
-}
-
 std::string_view run_status_name(RunStatus status) {
   switch (status) {
     case RunStatus::running:

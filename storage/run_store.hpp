@@ -132,10 +132,6 @@ struct RefinementPoint {
   double best_so_far = 0;
 };
 
-// The job a run was stored with, read back and validated; InputError, one
-// line naming the run, when the stored text is not a valid job.
-Job stored_job(const RunInfo& run);
-
 class RunStore {
  public:
   explicit RunStore(Database& db) : db_(db) {}
