@@ -14,7 +14,7 @@ class RecordAndReport : public RefinementObserver {
   RecordAndReport(RefinementRecorder& recorder, RefinementObserver* progress)
       : recorder_(recorder), progress_(progress) {}
   void on_evaluation(int n, const Genes& genes, double fitness, double best_so_far) override {
-    recorder_.on_evaluation(n, genes, fitness, best_so_far);
+    recorder_.add({n, fitness, best_so_far});
     if (progress_) progress_->on_evaluation(n, genes, fitness, best_so_far);
   }
 

@@ -2,8 +2,8 @@
 
 namespace deburr {
 
-void RefinementRecorder::on_evaluation(int n, const Genes&, double fitness, double best_so_far) {
-  pending_.push_back({n, fitness, best_so_far});
+void RefinementRecorder::add(const RefinementPoint& point) {
+  pending_.push_back(point);
   if (static_cast<int>(pending_.size()) >= kBatch) flush();
 }
 

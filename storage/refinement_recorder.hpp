@@ -6,19 +6,19 @@
 #include <cstdint>
 #include <vector>
 
-#include "optimizer/nlopt_refiner.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr {
 
-class RefinementRecorder : public RefinementObserver {
+class RefinementRecorder {
  public:
   static constexpr int kBatch = 20;
 
   RefinementRecorder(RunStore& store, std::int64_t refinement)
       : store_(store), refinement_(refinement) {}
 
-  void on_evaluation(int n, const Genes& genes, double fitness, double best_so_far) override;
+  // Buffers one evaluation, in order, storing the buffer once it holds kBatch.
+  void add(const RefinementPoint& point);
 
   // Stores what is still buffered.
   void flush();
