@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/evaluation_result.hpp"
+#include "core/settings.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/run_store.hpp"
 

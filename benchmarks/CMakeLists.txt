@@ -11,7 +11,7 @@ add_executable(deburr_benchmarks
   storage_benchmark.cpp
   training_benchmark.cpp
 )
-target_link_libraries(deburr_benchmarks PRIVATE deburr_benchmark_support deburr_storage benchmark::benchmark_main)
+target_link_libraries(deburr_benchmarks PRIVATE deburr_benchmark_support deburr_service benchmark::benchmark_main)
 target_compile_options(deburr_benchmarks PRIVATE ${DEBURR_WARNINGS})
 
 # One generation on the evaluator of this world: threads alone, or every MPI

@@ -3,7 +3,6 @@
 // run's writer does, and what a run costs besides its generations.
 #include <benchmark/benchmark.h>
 
-#include "optimizer/generation_record.hpp"
 #include "storage/run_recorder.hpp"
 #include "storage/run_store.hpp"
 #include "temporary_database.hpp"
@@ -11,23 +10,26 @@
 namespace deburr {
 namespace {
 
-GenerationRecord synthetic_generation(int population) {
-  GenerationRecord record;
+StoredGeneration synthetic_generation(int population) {
+  StoredGeneration generation;
   for (int i = 0; i < population; ++i) {
-    Genes genes = table1_chromosome(i % kTable1Count);
-    for (double& g : genes) g += 0.123456789 * i;
-    record.population.push_back(genes);
-    record.carried_from.push_back(i == 0 ? 0 : -1);
+    StoredIndividual& individual = generation.individuals.emplace_back();
+    individual.idx = i;
+    individual.genes = table1_chromosome(i % kTable1Count);
+    for (double& g : individual.genes) g += 0.123456789 * i;
+    if (i == 0) individual.carried_from = 0;
     EvaluationResult r;
     r.score = 20 + 0.01 * i;
     r.count = 550;
-    record.results.push_back(r);
-    record.fitness.push_back(r.score);
+    individual.results.push_back(r);
+    individual.fitness = r.score;
   }
-  record.evaluated = population - 1;
-  summarise_fitness(record);
-  record.optimizer_state = nlohmann::json::object();
-  return record;
+  generation.evaluated = population - 1;
+  generation.best = 20 + 0.01 * (population - 1);
+  generation.best_index = population - 1;
+  generation.mean = 20 + 0.005 * (population - 1);
+  generation.optimizer_state = nlohmann::json::object();
+  return generation;
 }
 
 void BM_StoreGeneration(benchmark::State& state) {
@@ -38,12 +40,12 @@ void BM_StoreGeneration(benchmark::State& state) {
   const Lease lease = new_lease({});
   const std::int64_t run =
       store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
-  GenerationRecord record = synthetic_generation(static_cast<int>(state.range(0)));
+  StoredGeneration generation = synthetic_generation(static_cast<int>(state.range(0)));
   std::optional<CommitTime> previous;
   for (auto _ : state) {
-    store.write_generations(run, {&record, 1}, previous, lease);
-    previous = CommitTime{record.generation, record.generation, 1e-3};
-    ++record.generation;
+    store.write_generations(run, {&generation, 1}, previous, lease);
+    previous = CommitTime{generation.gen, generation.gen, 1e-3};
+    ++generation.gen;
   }
   state.counters["individuals_per_s"] = benchmark::Counter(
       static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
@@ -58,14 +60,14 @@ void BM_StoreGroup(benchmark::State& state) {
   const Lease lease = new_lease({});
   const std::int64_t run =
       store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
-  std::vector<GenerationRecord> group(static_cast<std::size_t>(state.range(0)),
+  std::vector<StoredGeneration> group(static_cast<std::size_t>(state.range(0)),
                                       synthetic_generation(static_cast<int>(state.range(1))));
   int next = 0;
   std::optional<CommitTime> previous;
   for (auto _ : state) {
-    for (GenerationRecord& record : group) record.generation = next++;
+    for (StoredGeneration& generation : group) generation.gen = next++;
     store.write_generations(run, group, previous, lease);
-    previous = CommitTime{group.front().generation, group.back().generation, 1e-3};
+    previous = CommitTime{group.front().gen, group.back().gen, 1e-3};
   }
   state.counters["generations_per_s"] = benchmark::Counter(
       static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
@@ -106,9 +108,9 @@ void BM_OpenRunForResume(benchmark::State& state) {
     const Lease lease = new_lease({});
     const std::int64_t run =
         store.create_run({"bench", "es", "line", 1, "", "{}", {"case1"}, "bench", 1}, lease);
-    std::vector<GenerationRecord> records(101, synthetic_generation(10));
-    for (int g = 0; g <= 100; ++g) records[g].generation = g;
-    store.write_generations(run, records, std::nullopt, lease);
+    std::vector<StoredGeneration> generations(101, synthetic_generation(10));
+    for (int g = 0; g <= 100; ++g) generations[g].gen = g;
+    store.write_generations(run, generations, std::nullopt, lease);
   }
   for (auto _ : state) {
     Database db(path, Database::Access::write);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "optimizer/training.hpp"
-#include "storage/run_recorder.hpp"
+#include "service/stored_generations.hpp"
 #include "temporary_database.hpp"
 
 namespace deburr {
@@ -60,8 +60,9 @@ TrainingRun train_once(const Job& job, const Problem& problem, const TemporaryDa
         file->path(),
         runs.create_run({"bench", "es", "line", job.seed, "", "{}", {"case1"}, "bench", 2}, lease),
         lease);
+    RecordingObserver recording(recorder);
     run.before = lap(mark);
-    GenerationObserver* observers[] = {&recorder};
+    GenerationObserver* observers[] = {&recording};
     trainer.run(observers, interrupt);
     run.training = lap(mark);
     recorder.finish();

@@ -8,7 +8,7 @@
 #include "core/input_error.hpp"
 #include "service/lease_keeper.hpp"
 #include "service/run_lookup.hpp"
-#include "storage/run_recorder.hpp"
+#include "service/stored_generations.hpp"
 
 namespace deburr {
 
@@ -75,7 +75,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   std::vector<double> history;
   if (!stored.empty()) {
     for (const GenerationSummary& g : stored) history.push_back(g.best);
-    last = store.load_generation(session.run, stored.back().gen, problem.case_count());
+    last = generation_record(
+        store.load_generation(session.run, stored.back().gen, problem.case_count()));
   }
   Evaluator evaluator = factory.make(job, problem, session.backend, session.threads, &interrupt);
   Trainer trainer(*optimizer, *evaluator.evaluator, problem, job.stop);
@@ -112,7 +113,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   if (hooks.on_start) hooks.on_start(started);
 
   RunRecorder recorder(store.path(), session.run, session.lease, hooks.commit_interval);
-  std::vector<GenerationObserver*> observers = {&recorder};
+  RecordingObserver recording(recorder);
+  std::vector<GenerationObserver*> observers = {&recording};
   observers.insert(observers.end(), hooks.observers.begin(), hooks.observers.end());
   auto stop_before_next = [&keeper, drain = hooks.drain] {
     return keeper.lost() || keeper.cancel_requested() || (drain && drain->load());

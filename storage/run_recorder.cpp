@@ -34,8 +34,7 @@ RunRecorder::~RunRecorder() { stop_writer(); }
 
 bool RunRecorder::full() const { return waiting_individuals_ >= kMaxGroupIndividuals; }
 
-void RunRecorder::on_generation(const GenerationRecord& record) {
-  GenerationRecord copy = record;  // outside the lock: the writer may want it meanwhile
+void RunRecorder::add(StoredGeneration generation) {
   const auto start = Clock::now();
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return !full() || error_; });
@@ -44,8 +43,8 @@ void RunRecorder::on_generation(const GenerationRecord& record) {
   // The writer sleeps until the interval is over; it is woken only when the
   // first generation of a group arrives or a group fills up.
   const bool wake = waiting_.empty();
-  waiting_individuals_ += copy.population.size();
-  waiting_.push_back(std::move(copy));
+  waiting_individuals_ += generation.individuals.size();
+  waiting_.push_back(std::move(generation));
   if (wake || full()) changed_.notify_all();
 }
 
@@ -60,7 +59,7 @@ void RunRecorder::write_loop() {
     changed_.notify_all();
     return;
   }
-  std::vector<GenerationRecord> group;
+  std::vector<StoredGeneration> group;
   Clock::time_point next_commit = Clock::now() + interval_;
   std::unique_lock lock(mutex_);
   for (;;) {
@@ -80,8 +79,7 @@ void RunRecorder::write_loop() {
     } catch (...) {
       error = std::current_exception();
     }
-    const CommitTime committed{group.front().generation, group.back().generation,
-                               seconds_since(start)};
+    const CommitTime committed{group.front().gen, group.back().gen, seconds_since(start)};
     group.clear();
     lock.lock();
     if (error) {

@@ -1,9 +1,9 @@
-// RunRecorder: the observer that stores each generation of a run. Training
-// hands it generations without waiting; a writer thread of its own commits
-// them in groups: every generation waiting, in one transaction, at most once
-// per commit interval (from the start of one commit to the next, and from
-// the recorder's start to the first), so that a run of short generations
-// pays for a transaction a few times a second instead of once a generation.
+// RunRecorder: stores each generation of a run. Training hands it
+// generations without waiting; a writer thread of its own commits them in
+// groups: every generation waiting, in one transaction, at most once per
+// commit interval (from the start of one commit to the next, and from the
+// recorder's start to the first), so that a run of short generations pays
+// for a transaction a few times a second instead of once a generation.
 // A generation longer than the interval is committed as soon as it is
 // handed over. Stopping (finish(), or the destructor) commits what waits at
 // once. A storage error stops training at the next generation; nothing is
@@ -27,7 +27,6 @@
 #include <thread>
 #include <vector>
 
-#include "optimizer/generation_record.hpp"
 #include "storage/commit_interval.hpp"
 #include "storage/run_store.hpp"
 
@@ -39,7 +38,7 @@ namespace deburr {
 // long the interval.
 inline constexpr std::size_t kMaxGroupIndividuals = 100000;
 
-class RunRecorder : public GenerationObserver {
+class RunRecorder {
  public:
   // Stores generations of `run`, which `lease` holds, in the results database
   // at `path` (which this process has opened and checked), committing at most
@@ -48,11 +47,11 @@ class RunRecorder : public GenerationObserver {
   // a storage error like a failed commit's.
   RunRecorder(const std::string& path, std::int64_t run, Lease lease,
               double commit_interval = kDefaultCommitInterval);
-  ~RunRecorder() override;  // commits what waits, and waits for it
+  ~RunRecorder();  // commits what waits, and waits for it
 
-  // Queues the generation for the writer; rethrows the storage error of an
-  // earlier commit.
-  void on_generation(const GenerationRecord& record) override;
+  // Queues the generation (the next of the run) for the writer; rethrows
+  // the storage error of an earlier commit.
+  void add(StoredGeneration generation);
 
   // Commits every generation still waiting, records the last commit's time,
   // and rethrows any storage error.
@@ -74,7 +73,7 @@ class RunRecorder : public GenerationObserver {
   std::chrono::steady_clock::duration interval_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::vector<GenerationRecord> waiting_;
+  std::vector<StoredGeneration> waiting_;
   std::size_t waiting_individuals_ = 0;
   bool stopping_ = false;
   std::exception_ptr error_;

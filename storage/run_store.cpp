@@ -295,7 +295,7 @@ Statement& RunStore::cached(std::optional<Statement>& slot, std::string_view sql
   return *slot;
 }
 
-void RunStore::write_generations(std::int64_t run, std::span<const GenerationRecord> records,
+void RunStore::write_generations(std::int64_t run, std::span<const StoredGeneration> generations,
                                  const std::optional<CommitTime>& previous, const Lease& lease) {
   db_.transaction([&] {
     check_held(run, lease);
@@ -308,40 +308,39 @@ void RunStore::write_generations(std::int64_t run, std::span<const GenerationRec
     const std::string committed_at = now.column_text(0);
     now.reset();
     std::vector<std::string> states;
-    states.reserve(records.size());
-    BatchInsert& generations = generations_batch();
-    for (const GenerationRecord& record : records) {
-      states.push_back(record.optimizer_state.dump());
-      generations.add(run).add(record.generation).add(record.best).add(record.mean);
-      generations.add(record.stddev).add(record.best_index).add(record.evaluated);
-      generations.add(static_cast<std::int64_t>(record.evaluations)).add(record.seconds);
-      generations.add(std::string_view(states.back())).add(std::string_view(committed_at));
-      generations.end_row();
+    states.reserve(generations.size());
+    BatchInsert& generation_rows = generations_batch();
+    for (const StoredGeneration& g : generations) {
+      states.push_back(g.optimizer_state.dump());
+      generation_rows.add(run).add(g.gen).add(g.best).add(g.mean);
+      generation_rows.add(g.stddev).add(g.best_index).add(g.evaluated);
+      generation_rows.add(static_cast<std::int64_t>(g.evaluations)).add(g.wall_seconds);
+      generation_rows.add(std::string_view(states.back())).add(std::string_view(committed_at));
+      generation_rows.end_row();
     }
-    generations.flush();
+    generation_rows.flush();
     BatchInsert& individuals = individuals_batch();
-    for (const GenerationRecord& record : records) {
-      for (std::size_t i = 0; i < record.population.size(); ++i) {
-        individuals.add(run).add(record.generation).add(static_cast<int>(i));
-        individuals.add(record.fitness[i]);
-        if (record.carried_from[i] < 0) {
-          individuals.add(std::nullopt);
+    for (const StoredGeneration& g : generations) {
+      for (std::size_t i = 0; i < g.individuals.size(); ++i) {
+        const StoredIndividual& individual = g.individuals[i];
+        individuals.add(run).add(g.gen).add(static_cast<int>(i)).add(individual.fitness);
+        if (individual.carried_from) {
+          individuals.add(*individual.carried_from);
         } else {
-          individuals.add(record.carried_from[i]);
+          individuals.add(std::nullopt);
         }
-        for (double gene : record.population[i]) individuals.add(gene);
+        for (double gene : individual.genes) individuals.add(gene);
         individuals.end_row();
       }
     }
     individuals.flush();
     BatchInsert& results = results_batch();
-    for (const GenerationRecord& record : records) {
-      const std::size_t n = record.population.size();
-      const std::size_t cases = n > 0 ? record.results.size() / n : 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t c = 0; c < cases; ++c) {
-          const EvaluationResult& r = record.results[i * cases + c];
-          results.add(run).add(record.generation).add(static_cast<int>(i));
+    for (const StoredGeneration& g : generations) {
+      for (std::size_t i = 0; i < g.individuals.size(); ++i) {
+        const std::vector<EvaluationResult>& of_individual = g.individuals[i].results;
+        for (std::size_t c = 0; c < of_individual.size(); ++c) {
+          const EvaluationResult& r = of_individual[c];
+          results.add(run).add(g.gen).add(static_cast<int>(i));
           results.add(static_cast<int>(c));
           results.add(r.score).add(r.score1).add(r.score2);
           results.add(r.position_part).add(r.force_part).add(r.time_term);
@@ -654,7 +653,7 @@ std::optional<StoredIndividual> RunStore::best_of_generation(std::int64_t run, i
                            [](const auto& a, const auto& b) { return a.fitness < b.fitness; });
 }
 
-GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_count) {
+StoredGeneration RunStore::load_generation(std::int64_t run, int gen, int case_count) {
   Statement select =
       db_.prepare("SELECT " + generation_select(version()) +
                   ", g.optimizer_state FROM generations g WHERE g.run_id = ? AND g.gen = ?");
@@ -663,28 +662,23 @@ GenerationRecord RunStore::load_generation(std::int64_t run, int gen, int case_c
     throw StorageError("run " + std::to_string(run) + " has no generation " + std::to_string(gen));
   }
   const GenerationSummary summary = read_generation(select);
-  GenerationRecord record;
-  record.generation = gen;
-  record.best = summary.best;
-  record.mean = summary.mean;
-  record.stddev = summary.stddev;
-  record.best_index = summary.best_index;
-  record.evaluated = summary.evaluated;
-  record.evaluations = summary.evaluations;
-  record.seconds = summary.wall_seconds;
-  record.optimizer_state = nlohmann::json::parse(select.column_text(11), nullptr, false);
-  if (record.optimizer_state.is_discarded()) {
+  StoredGeneration stored;
+  stored.gen = gen;
+  stored.best = summary.best;
+  stored.mean = summary.mean;
+  stored.stddev = summary.stddev;
+  stored.best_index = summary.best_index;
+  stored.evaluated = summary.evaluated;
+  stored.evaluations = summary.evaluations;
+  stored.wall_seconds = summary.wall_seconds;
+  stored.optimizer_state = nlohmann::json::parse(select.column_text(11), nullptr, false);
+  if (stored.optimizer_state.is_discarded()) {
     throw StorageError("results database '" + db_.path() + "' is damaged: generation " +
                        std::to_string(gen) + " of run " + std::to_string(run) +
                        " has an optimizer_state that is not JSON");
   }
-  for (StoredIndividual& ind : individuals(run, gen, case_count)) {
-    record.population.push_back(ind.genes);
-    record.carried_from.push_back(ind.carried_from.value_or(-1));
-    record.fitness.push_back(ind.fitness);
-    record.results.insert(record.results.end(), ind.results.begin(), ind.results.end());
-  }
-  return record;
+  stored.individuals = individuals(run, gen, case_count);
+  return stored;
 }
 
 }  // namespace deburr

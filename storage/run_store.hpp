@@ -6,13 +6,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "optimizer/generation_record.hpp"
-#include "optimizer/job.hpp"
+#include "core/evaluation_result.hpp"
+#include "core/rule_layout.hpp"
 #include "storage/batch_insert.hpp"
 #include "storage/database.hpp"
 #include "storage/lease.hpp"
@@ -90,9 +91,25 @@ struct StoredIndividual {
   int gen = 0;
   int idx = 0;
   double fitness = 0;
-  std::optional<int> carried_from;
+  std::optional<int> carried_from;  // the individual of the generation before it was copied from
   Genes genes{};
   std::vector<EvaluationResult> results;  // one per case
+};
+
+// A generation in full, as a run's writer stores it and a resume reads it
+// back: its summary, every individual and the optimizer's state after it.
+struct StoredGeneration {
+  int gen = 0;
+  double best = 0, mean = 0, stddev = 0;  // of fitness over the individuals
+  int best_index = 0;                     // the first individual with the best fitness
+  int evaluated = 0;                      // chromosomes evaluated in this generation
+  long evaluations = 0;                   // chromosomes evaluated so far in the run
+  double wall_seconds = 0;                // to make and evaluate it
+  // In order, each with its results on every case of the run: the i-th is
+  // stored as individual i of generation `gen` (the gen and idx of each are
+  // what a read fills in).
+  std::vector<StoredIndividual> individuals;
+  nlohmann::json optimizer_state;  // to resume from
 };
 
 // How long one commit of generations `first` .. `last` of a run took; each of
@@ -175,7 +192,7 @@ class RunStore {
   // Stores generations of a run `lease` holds, in order, in one transaction,
   // together with how long the commit before took (`previous`). Throws
   // LeaseLost, storing nothing, when the lease is not held any more.
-  void write_generations(std::int64_t run, std::span<const GenerationRecord> records,
+  void write_generations(std::int64_t run, std::span<const StoredGeneration> generations,
                          const std::optional<CommitTime>& previous, const Lease& lease);
 
   // Records how long the commit of `time`'s generations of a run `lease`
@@ -216,8 +233,8 @@ class RunStore {
 
   std::vector<RefinementPoint> refinement_points(std::int64_t refinement);
 
-  // Generation `gen` in full, as the training loop made it.
-  GenerationRecord load_generation(std::int64_t run, int gen, int case_count);
+  // Generation `gen` in full.
+  StoredGeneration load_generation(std::int64_t run, int gen, int case_count);
 
  private:
   RunInfo read_run(Statement& row);

@@ -43,6 +43,7 @@ add_executable(deburr_tests
   optimizer/training_test.cpp
   service/batch_queue_test.cpp
   service/mpi_parts_test.cpp
+  service/stored_generations_test.cpp
   service/training_service_test.cpp
   storage/database_test.cpp
   storage/run_recorder_test.cpp

@@ -41,7 +41,7 @@ TEST_F(Recorder, WhatWaitsIsCommittedInOneGroupWhenTheRecorderFinishes) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
   RunRecorder recorder(path, run, lease, kMaxCommitInterval);
-  for (int gen = 0; gen < 5; ++gen) recorder.on_generation(test::synthetic_generation(gen, 3));
+  for (int gen = 0; gen < 5; ++gen) recorder.add(test::synthetic_generation(gen, 3));
   EXPECT_EQ(stored(), "0");  // the interval is not over
   recorder.finish();
   EXPECT_EQ(stored(), "5");
@@ -57,7 +57,7 @@ TEST_F(Recorder, WithoutAnIntervalEveryGenerationIsStoredAndTimed) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
   RunRecorder recorder(path, run, lease, 0);
-  for (int gen = 0; gen < 20; ++gen) recorder.on_generation(test::synthetic_generation(gen, 2));
+  for (int gen = 0; gen < 20; ++gen) recorder.add(test::synthetic_generation(gen, 2));
   recorder.finish();
   EXPECT_EQ(stored(), "20");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations WHERE store_seconds > 0"),
@@ -70,14 +70,14 @@ TEST_F(Recorder, AFullGroupIsCommittedWithoutWaitingForTheInterval) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
   RunRecorder recorder(path, run, lease, kMaxCommitInterval);
-  recorder.on_generation(test::synthetic_generation(0, static_cast<int>(kMaxGroupIndividuals)));
+  recorder.add(test::synthetic_generation(0, static_cast<int>(kMaxGroupIndividuals)));
   // A generation this large takes a second or more to commit: waited for
   // generously, the wait being no measure of anything.
   for (int i = 0; i < 600 && stored() == "0"; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   EXPECT_EQ(stored(), "1");
-  recorder.on_generation(test::synthetic_generation(1, 1));
+  recorder.add(test::synthetic_generation(1, 1));
   recorder.finish();
   EXPECT_EQ(stored(), "2");
 }
@@ -88,12 +88,12 @@ TEST_F(Recorder, AStorageErrorStopsStoringAndIsRethrown) {
   const Lease lease = new_lease({0.05, 0.2});
   const std::int64_t run = new_run(lease);
   RunRecorder recorder(path, run, lease, 0);
-  recorder.on_generation(test::synthetic_generation(0, 2));
+  recorder.add(test::synthetic_generation(0, 2));
   EXPECT_TRUE(test::wait_for_count(path, "SELECT count(*) FROM generations", 1));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the lease expires
-  recorder.on_generation(test::synthetic_generation(1, 2));
+  recorder.add(test::synthetic_generation(1, 2));
   EXPECT_THROW(recorder.finish(), LeaseLost);
-  EXPECT_THROW(recorder.on_generation(test::synthetic_generation(2, 2)), LeaseLost);
+  EXPECT_THROW(recorder.add(test::synthetic_generation(2, 2)), LeaseLost);
   EXPECT_EQ(stored(), "1");
 }
 

@@ -25,15 +25,12 @@ std::int64_t new_run(RunStore& store, const Lease& lease) {
 }
 
 // A generation of one individual with `result` on the one case.
-GenerationRecord one_individual(const EvaluationResult& result) {
-  GenerationRecord record;
-  record.population = {Genes{}};
-  record.carried_from = {-1};
-  record.results = {result};
-  record.fitness = {0};
-  record.evaluated = record.evaluations = 1;
-  record.optimizer_state = nlohmann::json::object();
-  return record;
+StoredGeneration one_individual(const EvaluationResult& result) {
+  StoredGeneration generation;
+  generation.individuals.emplace_back().results = {result};
+  generation.evaluated = generation.evaluations = 1;
+  generation.optimizer_state = nlohmann::json::object();
+  return generation;
 }
 
 // Lease terms other processes can outlive in a test: 0.2 s without a renewal.
@@ -98,11 +95,11 @@ TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
   RunStore store(db);
   const Lease lease = new_lease(kShortLease);
   const std::int64_t id = new_run(store, lease);
-  GenerationRecord record = one_individual(EvaluationResult{});
-  store.write_generations(id, {&record, 1}, std::nullopt, lease);
+  StoredGeneration generation = one_individual(EvaluationResult{});
+  store.write_generations(id, {&generation, 1}, std::nullopt, lease);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ++record.generation;
-  EXPECT_THROW(store.write_generations(id, {&record, 1}, std::nullopt, lease), LeaseLost);
+  ++generation.gen;
+  EXPECT_THROW(store.write_generations(id, {&generation, 1}, std::nullopt, lease), LeaseLost);
   EXPECT_THROW(store.set_store_seconds(id, {0, 0, 1.0}, lease), LeaseLost);
   EXPECT_THROW(store.set_status(id, RunStatus::finished, "max_generations", lease), LeaseLost);
   EXPECT_EQ(store.generations(id).size(), 1u);
@@ -116,16 +113,16 @@ TEST_F(Store, AGroupStoresWhatOneCommitPerGenerationStores) {
   const std::string path = dir + "/group.db";
   Database db(path, Database::Access::write);
   RunStore store(db);
-  const std::vector<GenerationRecord> records = {test::synthetic_generation(0, 1, 2),
-                                                 test::synthetic_generation(1, 37, 2),
-                                                 test::synthetic_generation(2, 150, 2)};
+  const std::vector<StoredGeneration> generations = {test::synthetic_generation(0, 1, 2),
+                                                     test::synthetic_generation(1, 37, 2),
+                                                     test::synthetic_generation(2, 150, 2)};
   const Lease lease = new_lease({});
   const std::int64_t one_each = new_run(store, lease);
-  for (const GenerationRecord& record : records) {
-    store.write_generations(one_each, {&record, 1}, std::nullopt, lease);
+  for (const StoredGeneration& generation : generations) {
+    store.write_generations(one_each, {&generation, 1}, std::nullopt, lease);
   }
   const std::int64_t grouped = new_run(store, lease);
-  store.write_generations(grouped, records, std::nullopt, lease);
+  store.write_generations(grouped, generations, std::nullopt, lease);
   EXPECT_EQ(test::run_content(path, static_cast<int>(grouped)),
             test::run_content(path, static_cast<int>(one_each)));
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM results WHERE run_id = 2"), "376");
@@ -146,13 +143,15 @@ TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
   failed.fail_reason = FailReason::non_finite;
   failed.count = 7;
   failed.max_gouge = 1e-3;
-  const GenerationRecord record = one_individual(failed);
-  store.write_generations(id, {&record, 1}, std::nullopt, lease);
-  const GenerationRecord back = store.load_generation(id, 0, 1);
-  ASSERT_EQ(back.results.size(), 1u);
-  EXPECT_EQ(back.results[0].fail_reason, FailReason::non_finite);
-  EXPECT_EQ(back.results[0].count, 7);
-  EXPECT_EQ(back.results[0].max_gouge, 1e-3);
+  const StoredGeneration generation = one_individual(failed);
+  store.write_generations(id, {&generation, 1}, std::nullopt, lease);
+  const StoredGeneration back = store.load_generation(id, 0, 1);
+  ASSERT_EQ(back.individuals.size(), 1u);
+  ASSERT_EQ(back.individuals[0].results.size(), 1u);
+  const EvaluationResult& result = back.individuals[0].results[0];
+  EXPECT_EQ(result.fail_reason, FailReason::non_finite);
+  EXPECT_EQ(result.count, 7);
+  EXPECT_EQ(result.max_gouge, 1e-3);
 }
 
 }  // namespace
