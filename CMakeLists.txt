@@ -53,11 +53,13 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# The layers point one way: cli (and python) -> api -> service -> storage -> optimizer -> core.
+# The layers point one way: cli (and python) -> api -> service -> storage and
+# optimizer, each of which -> core alone.
 # A library's headers are reachable only through its own include root (a
 # folder in the build tree holding one link, to the library's folder), and a
 # target sees the roots of itself and of what it links: core cannot include
-# optimizer/..., storage cannot include service/..., and so on.
+# optimizer/..., storage cannot include optimizer/... or service/..., and so
+# on (tests/scripts/layers_test.py checks it).
 function(deburr_include_root target folder)
   set(root "${PROJECT_BINARY_DIR}/include-roots/${folder}")
   file(MAKE_DIRECTORY "${root}")

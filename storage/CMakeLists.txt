@@ -1,7 +1,10 @@
-# deburr_storage: the SQLite results database.
+# deburr_storage: the SQLite results database. Depends on core alone (with
+# SQLite, nlohmann_json and fmt): it stores records of its own and of core,
+# which service converts the optimizer's to.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # A new file's schema in one step, taken from the migrations (fresh_schema.hpp).
 add_executable(deburr_fresh_schema_generator fresh_schema_generator.cpp)
@@ -26,6 +29,8 @@ add_library(deburr_storage
   run_store.cpp
   ${FRESH_SCHEMA_SOURCE}
 )
-target_link_libraries(deburr_storage PUBLIC deburr_optimizer PkgConfig::SQLITE3 PRIVATE fmt::fmt)
+target_link_libraries(deburr_storage
+  PUBLIC deburr_core nlohmann_json::nlohmann_json PkgConfig::SQLITE3
+  PRIVATE fmt::fmt)
 deburr_include_root(deburr_storage storage)
 target_compile_options(deburr_storage PRIVATE ${DEBURR_WARNINGS})

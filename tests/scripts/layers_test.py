@@ -4,11 +4,12 @@
 From the build's compile_commands.json: every source of a library is
 compiled with the include roots of that library and the ones below it, and no
 other (a program the build runs may see fewer); each root holds one link, to
-its library's folder. The Python module (python/) is a
-front end beside cli/: it sees core/ to api/ and itself, not cli/. From the
-sources of the front ends, api/, cli/ and python/: no run lifecycle (no
-evaluator, trainer, recorder, run creation or claim), only calls into
-service/.
+its library's folder. The optimizer (optimizer/) and storage (storage/) stand
+side by side on core/ alone, and service/ on both. The Python module
+(python/) is a front end beside cli/: it sees core/ to api/ and itself, not
+cli/. From the sources of the front ends, api/, cli/ and python/: no run
+lifecycle (no evaluator, trainer, recorder, run creation or claim), only
+calls into service/.
 
 Usage: layers_test.py BUILD_DIR SOURCE_DIR
 """
@@ -17,11 +18,20 @@ import os
 import re
 import sys
 
-LAYERS = ["core", "optimizer", "storage", "service", "api", "cli"]
+# Each layer and the layers directly below it, which it links: it sees
+# those, all below them, and itself. README.md's Layout states this order.
+LAYERS = {
+    "core": [],
+    "optimizer": ["core"],
+    "storage": ["core"],
+    "service": ["optimizer", "storage"],
+    "api": ["service"],
+    "cli": ["api"],
+    "python": ["api"],  # the Python module, a front end beside cli/
+}
 
-# Folders beside the stack, each on a layer of it: they see that layer, those
-# below it and themselves.
-SIDE_LAYERS = {"python": "api"}
+# Layers a build may leave out: the sanitized builds have no Python module.
+OPTIONAL_LAYERS = {"python"}
 
 # Programs the build runs, in a layer's folder but no part of its library:
 # they may see fewer roots (their own layer's, and none above it).
@@ -50,19 +60,20 @@ LIFECYCLE_NAMES = [
 
 def allowed_roots(layer):
     """The include roots a layer's sources are compiled with."""
-    base = SIDE_LAYERS.get(layer)
-    if base is None:
-        return set(LAYERS[: LAYERS.index(layer) + 1])
-    return set(LAYERS[: LAYERS.index(base) + 1]) | {layer}
+    roots = {layer}
+    for below in LAYERS[layer]:
+        roots |= allowed_roots(below)
+    return roots
 
 
 def main():
     build, source = sys.argv[1], sys.argv[2]
     problems = []
     roots = os.path.join(build, "include-roots")
-    # A side layer a build leaves out (the sanitized builds have no Python
-    # module) has no include root there.
-    layers = LAYERS + [s for s in SIDE_LAYERS if os.path.isdir(os.path.join(roots, s))]
+    layers = [
+        layer for layer in LAYERS
+        if layer not in OPTIONAL_LAYERS or os.path.isdir(os.path.join(roots, layer))
+    ]
     for layer in layers:
         entries = os.listdir(os.path.join(roots, layer))
         if entries != [layer]:
