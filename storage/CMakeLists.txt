@@ -6,19 +6,6 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# A new file's schema in one step, taken from the migrations (fresh_schema.hpp).
-add_executable(deburr_fresh_schema_generator fresh_schema_generator.cpp)
-deburr_include_root(deburr_fresh_schema_generator storage)
-target_link_libraries(deburr_fresh_schema_generator PRIVATE PkgConfig::SQLITE3)
-target_compile_options(deburr_fresh_schema_generator PRIVATE ${DEBURR_WARNINGS})
-set(FRESH_SCHEMA_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/fresh_schema.cpp)
-add_custom_command(
-  OUTPUT ${FRESH_SCHEMA_SOURCE}
-  COMMAND deburr_fresh_schema_generator ${FRESH_SCHEMA_SOURCE}
-  DEPENDS deburr_fresh_schema_generator
-  COMMENT "Making a new results file's schema from the migrations"
-  VERBATIM)
-
 add_library(deburr_storage
   batch_insert.cpp
   refinement_recorder.cpp
@@ -27,7 +14,6 @@ add_library(deburr_storage
   job_queue.cpp
   run_recorder.cpp
   run_store.cpp
-  ${FRESH_SCHEMA_SOURCE}
 )
 target_link_libraries(deburr_storage
   PUBLIC deburr_core nlohmann_json::nlohmann_json PkgConfig::SQLITE3

@@ -7,7 +7,6 @@
 #include <thread>
 #include <vector>
 
-#include "storage/fresh_schema.hpp"
 #include "storage/schema.hpp"
 
 namespace deburr {
@@ -107,7 +106,11 @@ Database::Database(const std::string& path, Access access) : path_(path) {
       if (version > 0 && access != Access::update_checked) refuse_damaged();
       // Migrating waits for the first transaction, which is the command's
       // first write: a command refused before it leaves the file as it was.
-      migration_pending_ = version == 0 ? !create_schema() : version < deburr::kSchemaVersion;
+      if (version == 0) {
+        create_schema();
+      } else {
+        migration_pending_ = version < deburr::kSchemaVersion;
+      }
     }
   } catch (...) {
     close();
@@ -354,16 +357,37 @@ void Database::refuse_damaged_reading() {
   }
 }
 
-bool Database::create_schema() {
+void Database::create_schema() {
   // Tables in a file of version 0 are another application's (refused
   // unchanged), unless another process has just given the file deburr's
   // schema: the version, read again after the tables, tells which.
   if (table_count() > 0) {
     const int version = schema_version();
     refuse_unusable(version);
-    return version == deburr::kSchemaVersion;
+    migration_pending_ = version < deburr::kSchemaVersion;
+    return;
   }
-  return create_unsynced();
+  // WAL first, so that the schema commits to the log like every later write
+  // and no file ever holds it in another mode; then every migration, in
+  // order, under the write lock (a second process making the file at the
+  // same moment finds it made, and has nothing to do). Neither is synced
+  // (the switch would take three syncs, the log's first commit two: 3 to 6 ms
+  // of a new file's 10, 1-2% of the README's main job; docs/BENCHMARKS.md):
+  // SQLite's first checkpoint syncs the log, and the folder that holds it,
+  // before it writes into the file, and a power cut before then can lose
+  // the file, as it can lose a file's last commits (docs/SCHEMA.md). The
+  // setting can change only outside a transaction, so it is NORMAL again
+  // however this ends.
+  struct SyncedAgain {
+    sqlite3* db;
+    // Fails only inside a transaction, and transaction() has ended its own.
+    ~SyncedAgain() { sqlite3_exec(db, "PRAGMA synchronous = NORMAL", nullptr, nullptr, nullptr); }
+  };
+  exec("PRAGMA synchronous = OFF");
+  const SyncedAgain synced_again{db_};
+  use_wal();
+  migration_pending_ = true;
+  transaction([] {});
 }
 
 void Database::migrate() {
@@ -376,36 +400,6 @@ void Database::migrate() {
     exec(kMigrations[next - 1]);
   }
   exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
-}
-
-bool Database::create_unsynced() {
-  // A new file is put in WAL mode before its schema is written, so that the
-  // schema commits to the log like every later write and no file ever holds
-  // the schema in another mode. Neither is synced (the switch would take
-  // three syncs, the log's first commit two: 1.2 ms of a new file's 4.0):
-  // SQLite's first checkpoint syncs the log, and the folder that holds it,
-  // before it writes into the file, and a power cut before then can lose
-  // the file, as it can lose a file's last commits (docs/SCHEMA.md). The
-  // setting can change only outside a transaction, so it is NORMAL again
-  // however this ends, and a file that another process made meanwhile gets
-  // no more than the switch under it (nothing, if that process was deburr):
-  // its log may hold commits already.
-  struct SyncedAgain {
-    sqlite3* db;
-    // Fails only inside a transaction, and transaction() has ended its own.
-    ~SyncedAgain() { sqlite3_exec(db, "PRAGMA synchronous = NORMAL", nullptr, nullptr, nullptr); }
-  };
-  exec("PRAGMA synchronous = OFF");
-  const SyncedAgain synced_again{db_};
-  use_wal();
-  bool created = false;
-  transaction([&] {
-    if (schema_version() != 0 || table_count() != 0) return;  // made meanwhile
-    exec(kFreshSchema);  // what the migrations make, in one step
-    exec("PRAGMA user_version = " + std::to_string(deburr::kSchemaVersion));
-    created = true;
-  });
-  return created;
 }
 
 void Database::use_wal() {

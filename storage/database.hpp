@@ -123,15 +123,12 @@ class Database {
   void refuse_damaged();
   // Throws for a file whose damage a read finds in the time it can afford.
   void refuse_damaged_reading();
-  // Gives a new, empty file its schema; false where the file holds an
-  // older one (another process made it meanwhile), for the first
-  // transaction to migrate. Another application's file is refused.
-  bool create_schema();
+  // Gives a file of version 0 its schema by every migration in turn, unless
+  // another process has just made it (then an older schema it holds is left
+  // to the first transaction). Another application's file is refused.
+  void create_schema();
   // Brings the schema to kSchemaVersion, within the transaction begun.
   void migrate();
-  // Gives a new, empty file its schema without syncs; false (and no schema
-  // written) if another process made the file meanwhile.
-  bool create_unsynced();
   // Throws for a schema newer than this program's, or another application's file.
   void refuse_unusable(int version);
   // Puts a new, empty file in WAL mode.

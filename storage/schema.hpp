@@ -1,8 +1,7 @@
 // The schema of a deburr results file, one entry per version: migration N
 // takes a file from version N - 1 to N. docs/SCHEMA.md describes every column.
-// A new file gets what they make in one step (fresh_schema.hpp), so a
-// migration may change the schema and existing rows, but rows it inserts
-// would never reach a new file: the build refuses them.
+// A new file is made by replaying every one of them, as an older file is
+// brought up to date.
 #pragma once
 
 #include <array>

@@ -41,10 +41,6 @@ LAYERS = {
 # Layers a build may leave out: the sanitized builds have no Python module.
 OPTIONAL_LAYERS = {"python"}
 
-# Programs the build runs, in a layer's folder but no part of its library:
-# they may see fewer roots (their own layer's, and none above it).
-BUILD_TOOLS = {"storage/fresh_schema_generator.cpp"}
-
 # The front ends, which must leave the run lifecycle to service/: its headers
 # and names.
 FRONT_ENDS = ["api", "cli", "python"]
@@ -150,7 +146,7 @@ def check_roots(build, source, problems):
             continue
         seen = set(re.findall(r"-I\S*include-roots/(\w+)", entry["command"]))
         allowed = allowed_roots(layer)
-        if seen != allowed and not (path in BUILD_TOOLS and layer in seen and seen <= allowed):
+        if seen != allowed:
             problems.append(f"{path} sees the roots {sorted(seen)}, not {sorted(allowed)}")
         checked[layer] += 1
     for layer, count in checked.items():

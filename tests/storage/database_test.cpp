@@ -130,9 +130,8 @@ TEST_F(DatabaseFiles, ANewFilesConnectionSyncsAfterItsSchema) {
   }
 }
 
-// A new file is made in one step (storage/fresh_schema.hpp); a file of an
-// older version is migrated. Both must end with what replaying every
-// migration makes.
+// A new file and a file of an older version, migrated, both end with what
+// replaying every migration on an empty database makes.
 TEST_F(DatabaseFiles, ANewFileAndAMigratedOneHoldTheSchemaTheMigrationsMake) {
   const std::string replayed = dir + "/replayed.db";
   std::string all;
