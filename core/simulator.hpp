@@ -66,11 +66,13 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
                           Trace* trace = nullptr);
 
 // One evaluation for evaluate_lanes(): the chromosome, the case (made with the
-// model's settings) and where its result goes.
+// model's settings), where its result goes, and the task source's own number
+// for it (evaluate_lanes() only hands it back with the finished pass).
 struct PassTask {
   const Genes* genes = nullptr;
   const Case* c = nullptr;
   EvaluationResult* result = nullptr;
+  long id = 0;
 };
 
 // Fills `task` with the next evaluation to run; false when there is none

@@ -17,6 +17,7 @@ add_library(deburr_optimizer
   population_evaluator.cpp
   random.cpp
   rule_influence.cpp
+  task_queue.cpp
   training.cpp
 )
 target_link_libraries(deburr_optimizer

@@ -62,9 +62,9 @@ int resolved_threads(int threads);
 inline constexpr int kLanes = 4;
 
 // Evaluates on this machine's cores with OpenMP: each thread steps `lanes`
-// passes at once (evaluate_lanes()) and a lane takes the next task whenever
-// its pass ends (passes differ in length, so a static split would leave a
-// thread idle). The results do not depend on threads or lanes.
+// passes at once (evaluate_lanes()), taking them from a TaskQueue
+// (optimizer/task_queue.hpp) that holds the batch. The results do not
+// depend on threads or lanes.
 class ThreadPoolEvaluator : public PopulationEvaluator {
  public:
   // threads = 0: resolved_threads(0). Once `cancel` (if given) is set, no further
@@ -74,11 +74,11 @@ class ThreadPoolEvaluator : public PopulationEvaluator {
                       const std::atomic<bool>* cancel = nullptr, int lanes = kLanes);
 
   void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) override;
-  int threads() const { return threads_; }
+  int threads() const { return static_cast<int>(workspaces_.size()); }
 
  private:
   const Problem& problem_;
-  int threads_;
+  std::vector<Workspace> workspaces_;  // one per thread, for every batch
   const std::atomic<bool>* cancel_;
   int lanes_;
 };

@@ -40,6 +40,7 @@ add_executable(deburr_tests
   optimizer/es_operators_test.cpp
   optimizer/job_test.cpp
   optimizer/nlopt_refiner_test.cpp
+  optimizer/task_queue_test.cpp
   optimizer/training_test.cpp
   service/batch_queue_test.cpp
   service/mpi_parts_test.cpp

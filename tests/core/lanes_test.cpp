@@ -120,9 +120,10 @@ TEST_F(Lanes, FewerTasksThanLanesAndNoneAtAll) {
   EXPECT_EQ(asked, 1);
 }
 
-// The MPI workers rely on it: next() is called with the lane's last task,
+// The task queue relies on it: next() is called with the lane's last task,
 // none for the lane's first call, else the pass just ended with its result
-// written, so that a caller can tell when a group of tasks is complete.
+// written and its id as handed out, so that the queue can tell when a group
+// of tasks is complete.
 TEST_F(Lanes, EachCallCarriesThePassThatJustEndedWithItsResult) {
   std::vector<LaneTask> tasks;
   for (int n = 0; n < kTable1Count; ++n) tasks.push_back(task(0, table1_chromosome(n), n % 3));
@@ -141,11 +142,12 @@ TEST_F(Lanes, EachCallCarriesThePassThatJustEndedWithItsResult) {
       const std::size_t i = static_cast<std::size_t>(pass.result - results.data());
       EXPECT_LT(i, next) << "a task not handed out yet";
       EXPECT_EQ(pass.genes, &tasks[i].genes);
+      EXPECT_EQ(pass.id, 100 + static_cast<long>(i));
       EXPECT_TRUE(same_result(*pass.result, single[i])) << "task " << i << " not written yet";
       ++reported[i];
     }
     if (next == tasks.size()) return false;
-    pass = {&tasks[next].genes, tasks[next].c, &results[next]};
+    pass = {&tasks[next].genes, tasks[next].c, &results[next], 100 + static_cast<long>(next)};
     ++next;
     return true;
   });
