@@ -2,16 +2,14 @@
 
 #include <fmt/format.h>
 
-#include <omp.h>
 #include <algorithm>
 #include <chrono>
 #include <deque>
-#include <exception>
 #include <stdexcept>
 
 #include <string_view>
 
-#include "core/simulator.hpp"
+#include "optimizer/task_queue.hpp"
 #include "service/chunk_messages.hpp"
 #include "service/mpi_link.hpp"
 
@@ -34,11 +32,6 @@ std::string rank_name(const Cluster& cluster, int rank) {
   return fmt::format("rank {} (process {} on {})", rank, owner.pid, owner.host);
 }
 
-struct Chunk {
-  long first = 0;
-  long count = 0;
-};
-
 }  // namespace
 
 MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& problem, int threads,
@@ -46,6 +39,7 @@ MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& prob
     : cluster_(cluster), problem_(problem), cancel_(cancel) {
   for (const RankIdentity& rank : cluster.ranks())
     threads_.push_back(threads > 0 ? threads : rank.cores);
+  workspaces_.resize(static_cast<std::size_t>(threads_[0]));
   const std::vector<char> message = pack(JobMessage{threads, job_to_json(job).dump()});
   mpi::PendingSends sends;  // a large job needs the worker's progress: never wait on one
   for (int r = 1; r < cluster.size(); ++r) sends.send(r, mpi::Tag::job, message);
@@ -83,17 +77,17 @@ void MpiEvaluator::check_alive(int rank) const {
 }
 
 // One batch's traffic with the workers, driven by rank 0's first thread:
-// step() hands out chunks from the shared queue and takes in what came back,
-// without waiting.
+// step() hands out chunks taken from the front of the batch's queue, which
+// rank 0's lanes take tasks from too, and takes in what came back, without
+// waiting.
 class MpiEvaluator::Exchange {
  public:
   Exchange(MpiEvaluator& evaluator, std::span<const Genes> batch,
-           std::span<EvaluationResult> results, std::atomic<long>& next)
+           std::span<EvaluationResult> results, TaskQueue& queue)
       : e_(evaluator),
         batch_(batch),
         results_(results),
-        next_(next),
-        tasks_(static_cast<long>(results.size())),
+        queue_(queue),
         in_flight_(evaluator.cluster_.size()) {
     for (int t : e_.threads_) all_threads_ += t;
   }
@@ -135,7 +129,7 @@ class MpiEvaluator::Exchange {
   // Whether every chunk handed out has come back.
   bool drained() const {
     return std::all_of(in_flight_.begin(), in_flight_.end(),
-                       [](const std::deque<Chunk>& d) { return d.empty(); });
+                       [](const std::deque<TaskQueue::Tasks>& d) { return d.empty(); });
   }
 
  private:
@@ -145,7 +139,7 @@ class MpiEvaluator::Exchange {
     // kLanes passes per thread (fewer would leave a worker's lanes empty and
     // its passes at one-lane speed) to twice that, so that chunks shrink
     // towards the end and the last ones to come back are short.
-    const long left = tasks_ - next_.load();
+    const long left = queue_.left();
     const long size =
         e_.threads_[r] * std::clamp(left / (4 * all_threads_), long{kLanes}, 2L * kLanes);
     // Beyond its first chunk, a worker holds no more than its threads' share
@@ -154,18 +148,18 @@ class MpiEvaluator::Exchange {
     // last chunks would come back long after rank 0's lanes ran dry.
     const long share = (left + held_all_) * e_.threads_[r] / all_threads_;
     long held = 0;
-    for (const Chunk& chunk : in_flight_[r]) held += chunk.count;
+    for (const TaskQueue::Tasks& chunk : in_flight_[r]) held += chunk.count;
     if (held > 0 && held + std::min(size, left) > share) return false;
-    const long first = next_.fetch_add(size);
-    if (first >= tasks_) return false;
-    const long count = std::min(size, tasks_ - first);
-    const long first_individual = first / cases, last_individual = (first + count - 1) / cases;
+    const TaskQueue::Tasks chunk = queue_.take(size);
+    if (chunk.count == 0) return false;
+    const long first_individual = chunk.first_task / cases,
+               last_individual = (chunk.first_task + chunk.count - 1) / cases;
     sends_.send(r, mpi::Tag::work,
-                pack(WorkChunk{e_.batch_, first, count, first_individual,
+                pack(WorkChunk{e_.batch_, chunk.first_task, chunk.count, first_individual,
                                std::vector<Genes>(batch_.begin() + first_individual,
                                                   batch_.begin() + last_individual + 1)}));
-    in_flight_[r].push_back({first, count});
-    held_all_ += count;
+    in_flight_[r].push_back(chunk);
+    held_all_ += chunk.count;
     ++e_.chunks_;
     return true;
   }
@@ -174,8 +168,8 @@ class MpiEvaluator::Exchange {
     const int r = message.source;
     if (message.tag != mpi::Tag::result || in_flight_[r].empty()) out_of_step(r);
     const ResultChunk chunk = unpack_result(message.bytes);
-    const Chunk expected = in_flight_[r].front();
-    if (chunk.batch != e_.batch_ || chunk.first_task != expected.first ||
+    const TaskQueue::Tasks expected = in_flight_[r].front();
+    if (chunk.batch != e_.batch_ || chunk.first_task != expected.first_task ||
         static_cast<long>(chunk.results.size()) != expected.count) {
       out_of_step(r);
     }
@@ -185,7 +179,7 @@ class MpiEvaluator::Exchange {
       if (!worker_stopped_) worker_stopped_ = {r, Clock::now()};
       return;
     }
-    std::copy(chunk.results.begin(), chunk.results.end(), results_.begin() + expected.first);
+    std::copy(chunk.results.begin(), chunk.results.end(), results_.begin() + expected.first_task);
   }
 
   // A worker with chunks in flight must exist; one on another host, which
@@ -212,10 +206,9 @@ class MpiEvaluator::Exchange {
   MpiEvaluator& e_;
   std::span<const Genes> batch_;
   std::span<EvaluationResult> results_;
-  std::atomic<long>& next_;
-  long tasks_;
+  TaskQueue& queue_;
   long all_threads_ = 0;
-  std::vector<std::deque<Chunk>> in_flight_;
+  std::vector<std::deque<TaskQueue::Tasks>> in_flight_;
   long held_all_ = 0;  // the passes of every worker's chunks in flight
   mpi::PendingSends sends_;
   Clock::time_point checked_ = Clock::now();
@@ -224,55 +217,30 @@ class MpiEvaluator::Exchange {
 };
 
 void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) {
-  const int cases = problem_.case_count();
-  const long tasks = static_cast<long>(batch.size()) * cases;
-  if (static_cast<long>(results.size()) != tasks) {
+  if (results.size() != batch.size() * problem_.cases.size()) {
     throw std::invalid_argument("results must hold one entry per chromosome and case");
   }
   batch_ = cluster_.next_batch();
-  std::atomic<long> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  Exchange exchange(*this, batch, results, next);
-  // Rank 0's share: tasks from the front of the same queue, kLanes passes
-  // side by side per thread. The first thread (the one MPI was initialised
-  // on) trades messages whenever one of its lanes takes a task, and once the
-  // queue is empty until every chunk is back.
-#pragma omp parallel num_threads(threads_[0])
-  {
-    Workspace workspace;
-    const bool trades = omp_get_thread_num() == 0;
-    try {
-      evaluate_lanes(problem_.model, kLanes, workspace, [&](PassTask& pass) {
-        if (trades) {
-          const auto start = Clock::now();
-          exchange.step();
-          trading_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
-        }
-        if (failed.load(std::memory_order_relaxed) ||
-            (cancel_ && cancel_->load(std::memory_order_relaxed))) {
-          return false;
-        }
-        const long task = next.fetch_add(1);
-        if (task >= tasks) return false;
-        pass = problem_.pass_task(batch, 0, task, &results[task]);
-        return true;
-      });
-      mpi::Backoff backoff;
-      while (trades && !failed.load() && !exchange.finished()) {
-        exchange.step() ? backoff.reset() : backoff.wait();
-      }
-    } catch (...) {
-#pragma omp critical(deburr_mpi_error)
-      if (!error) error = std::current_exception();
-      failed.store(true);
-    }
-  }
-  if (error) {
+  TaskQueue queue(problem_, cancel_);
+  queue.add(batch, 0, 0, results);
+  Exchange exchange(*this, batch, results, queue);
+  try {
+    // Rank 0's share: tasks from the front of the queue the chunks come
+    // from, kLanes passes side by side per thread. The first thread (the one
+    // MPI was initialised on) trades messages whenever one of its lanes takes
+    // a task, and once every lane has ended, until every chunk is back.
+    queue.run(kLanes, workspaces_, [&] {
+      const auto start = Clock::now();
+      exchange.step();
+      trading_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
+    });
+    mpi::Backoff backoff;
+    while (!exchange.finished()) exchange.step() ? backoff.reset() : backoff.wait();
+  } catch (...) {
     // Chunks still in flight hold workers (and MPI buffers): the job cannot
     // end in order.
     if (!exchange.drained()) cluster_.mark_lost();
-    std::rethrow_exception(error);
+    throw;
   }
 }
 

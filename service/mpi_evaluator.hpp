@@ -2,17 +2,18 @@
 // interface: rank 0 hands out chunks of tasks on demand (passes differ up to
 // 50x in length, so a static split would idle the ranks that finish first),
 // keeping three chunks in flight per worker, and evaluates tasks of the same
-// queue itself meanwhile, kLanes passes side by side per thread. Its first
-// thread trades messages whenever one of its lanes takes a task: no thread
-// of rank 0 waits for a wake-up while a worker waits for work. Each result
-// is computed by the same deterministic pass wherever it runs, so results
-// do not depend on ranks or threads.
+// queue (optimizer/task_queue.hpp) itself meanwhile, kLanes passes side by
+// side per thread. Its first thread trades messages whenever one of its
+// lanes takes a task: no thread of rank 0 waits for a wake-up while a worker
+// waits for work. Each result is computed by the same deterministic pass
+// wherever it runs, so results do not depend on ranks or threads.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <vector>
 
+#include "core/simulator.hpp"
 #include "optimizer/job.hpp"
 #include "optimizer/population_evaluator.hpp"
 #include "service/cluster.hpp"
@@ -49,7 +50,8 @@ class MpiEvaluator : public PopulationEvaluator {
 
   Cluster& cluster_;
   const Problem& problem_;
-  std::vector<int> threads_;  // per rank, resolved
+  std::vector<int> threads_;           // per rank, resolved
+  std::vector<Workspace> workspaces_;  // one per thread of rank 0, for every batch
   const std::atomic<bool>* cancel_;
   std::uint64_t batch_ = 0;
   double trading_seconds_ = 0;
