@@ -1,13 +1,8 @@
 #include "chunk_stream.hpp"
 
-#include <omp.h>
-
 #include <deque>
-#include <exception>
-#include <functional>
-#include <mutex>
 
-#include "core/simulator.hpp"
+#include "optimizer/task_queue.hpp"
 
 namespace deburr {
 
@@ -17,26 +12,29 @@ namespace {
 struct TakenChunk {
   WorkChunk work;
   ResultChunk result;
-  long handed = 0;  // tasks given to a lane, from the front
-  long done = 0;    // tasks whose result is written
 };
 
 }  // namespace
 
-std::optional<mpi::Message> evaluate_chunks(const Problem& problem, int threads, WorkChunk first,
-                                            mpi::Inbox& inbox, mpi::PendingSends& results,
+std::optional<mpi::Message> evaluate_chunks(const Problem& problem, std::span<Workspace> workspaces,
+                                            WorkChunk first, mpi::Inbox& inbox,
+                                            mpi::PendingSends& results,
                                             const std::atomic<bool>& stop) {
-  std::deque<TakenChunk> chunks;  // in the order they came, which is the order rank 0 expects
+  // In the order the chunks came, which is the order rank 0 expects and the
+  // order of the queue's groups; the first thread's alone.
+  std::deque<TakenChunk> chunks;
+  TaskQueue queue(problem, &stop);
   std::optional<mpi::Message> other;
   auto take = [&](WorkChunk work) {
     ResultChunk result{work.batch, work.first_task, false,
                        std::vector<EvaluationResult>(static_cast<std::size_t>(work.count))};
-    chunks.push_back({std::move(work), std::move(result)});
+    TakenChunk& chunk = chunks.emplace_back(TakenChunk{std::move(work), std::move(result)});
+    queue.add(chunk.work.chromosomes, chunk.work.first_individual, chunk.work.first_task,
+              chunk.result.results);
   };
-  auto send_front = [&] {
-    TakenChunk& chunk = chunks.front();
-    chunk.result.cancelled = chunk.done < chunk.work.count;
-    results.send(0, mpi::Tag::result, pack(chunk.result));
+  auto send_front = [&](bool complete) {
+    chunks.front().result.cancelled = !complete;
+    results.send(0, mpi::Tag::result, pack(chunks.front().result));
     chunks.pop_front();
   };
   // On the first thread only: take in what arrived, send back what is done.
@@ -50,60 +48,16 @@ std::optional<mpi::Message> evaluate_chunks(const Problem& problem, int threads,
         other = std::move(message);  // for the caller; nothing follows it in this stream
       }
     }
-    while (!chunks.empty() && chunks.front().done == chunks.front().work.count) send_front();
+    for (int finished = queue.pop_finished(); finished > 0; --finished) send_front(true);
     results.progress();
   };
   take(std::move(first));
-  std::mutex mutex;  // guards everything above, and `error`
-  std::exception_ptr error;
-  // A lane's finished task, whose result is written, counts towards its
-  // chunk: that is how a chunk is known to be complete. (std::less orders
-  // pointers into different chunks' results, which < does not.)
-  auto count_finished = [&](const EvaluationResult* result) {
-    for (TakenChunk& chunk : chunks) {
-      const EvaluationResult* begin = chunk.result.results.data();
-      if (!std::less<>()(result, begin) && std::less<>()(result, begin + chunk.work.count)) {
-        ++chunk.done;
-        return;
-      }
-    }
-  };
-  auto hand_out = [&](PassTask& pass) {
-    for (TakenChunk& chunk : chunks) {
-      if (chunk.handed == chunk.work.count) continue;
-      const long task = chunk.work.first_task + chunk.handed;
-      pass = problem.pass_task(chunk.work.chromosomes, chunk.work.first_individual, task,
-                               &chunk.result.results[chunk.handed]);
-      ++chunk.handed;
-      return true;
-    }
-    return false;  // the lane ends: rank 0 keeps enough in flight that this is rare mid-batch
-  };
-  auto next = [&](PassTask& pass) {
-    const std::lock_guard lock(mutex);
-    if (pass.result) count_finished(pass.result);
-    if (omp_get_thread_num() == 0 && !error) {
-      try {
-        trade();
-      } catch (...) {
-        error = std::current_exception();
-      }
-    }
-    return !error && !stop.load(std::memory_order_relaxed) && hand_out(pass);
-  };
-#pragma omp parallel num_threads(threads)
-  {
-    try {
-      Workspace workspace;
-      evaluate_lanes(problem.model, kLanes, workspace, next);
-    } catch (...) {  // an exception must not leave the parallel region
-      const std::lock_guard lock(mutex);
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
-  // Every lane has ended: each chunk left is complete, or cut short by a stop.
-  while (!chunks.empty()) send_front();
+  queue.run(kLanes, workspaces, trade);
+  // Every lane has ended: the chunks at the front are complete, those after
+  // them cut short by a stop (a lane takes tasks in order, and finishes its
+  // pass).
+  for (int finished = queue.pop_finished(); finished > 0; --finished) send_front(true);
+  while (!chunks.empty()) send_front(false);
   return other;
 }
 

@@ -1,6 +1,7 @@
 // A worker rank's evaluation of the chunks rank 0 sends it: kLanes passes
 // side by side per thread, in lanes that run on from one chunk into the
-// next. Evaluating chunk by chunk would empty every lane at the end of each
+// next, each chunk a group of one TaskQueue (optimizer/task_queue.hpp) as it
+// arrives. Evaluating chunk by chunk would empty every lane at the end of each
 // chunk (passes differ in length, and the last of a chunk would run alone,
 // at half a lane's speed), while rank 0 keeps the next chunk waiting in the
 // inbox. Results go back chunk by chunk, in the order the chunks came, as
@@ -16,7 +17,9 @@
 
 #include <atomic>
 #include <optional>
+#include <span>
 
+#include "core/simulator.hpp"
 #include "optimizer/population_evaluator.hpp"
 #include "service/chunk_messages.hpp"
 #include "service/mpi_link.hpp"
@@ -24,15 +27,16 @@
 namespace deburr {
 
 // Evaluates `first` and every chunk that arrives in `inbox` while lanes are
-// busy, on `threads` threads (MPI is called from the first only), sending
-// each chunk's results through `results`. Returns once no lane has a task
-// left to take: with the message that arrived meanwhile and is not a chunk
-// (the next job, or the stop), if there was one. A stop signal (`stop`)
-// lets every lane finish its pass and take no other; the chunks left
-// incomplete go back marked cancelled. std::runtime_error for a chunk that
-// does not unpack.
-std::optional<mpi::Message> evaluate_chunks(const Problem& problem, int threads, WorkChunk first,
-                                            mpi::Inbox& inbox, mpi::PendingSends& results,
+// busy, on one thread per workspace (the job's, kept from stream to stream;
+// MPI is called from the first thread only), sending each chunk's results
+// through `results`. Returns once no lane has a task left to take: with the
+// message that arrived meanwhile and is not a chunk (the next job, or the
+// stop), if there was one. A stop signal (`stop`) lets every lane finish its
+// pass and take no other; the chunks left incomplete go back marked
+// cancelled. std::runtime_error for a chunk that does not unpack.
+std::optional<mpi::Message> evaluate_chunks(const Problem& problem, std::span<Workspace> workspaces,
+                                            WorkChunk first, mpi::Inbox& inbox,
+                                            mpi::PendingSends& results,
                                             const std::atomic<bool>& stop);
 
 }  // namespace deburr

@@ -24,16 +24,18 @@ namespace deburr {
 
 namespace {
 
-// What a worker evaluates for: the problem of the job rank 0 sent last.
+// What a worker evaluates for: the problem of the job rank 0 sent last, and
+// its threads' workspaces, one per thread, for every chunk of the job.
 struct WorkerJob {
   Problem problem;
-  int threads;
+  std::vector<Workspace> workspaces;
 };
 
 std::unique_ptr<WorkerJob> build_job(const JobMessage& message) {
   const int threads = resolved_threads(message.threads);
   return std::make_unique<WorkerJob>(
-      WorkerJob{make_problem(job_from_json(nlohmann::json::parse(message.job_json))), threads});
+      WorkerJob{make_problem(job_from_json(nlohmann::json::parse(message.job_json))),
+                std::vector<Workspace>(static_cast<std::size_t>(threads))});
 }
 
 }  // namespace
@@ -133,7 +135,7 @@ int Cluster::serve() {
       } else if (message->tag == mpi::Tag::work && job) {
         // Every chunk that arrives while lanes are busy joins this one; a
         // message that is not a chunk ends it and is handled next.
-        held = evaluate_chunks(job->problem, job->threads, unpack_work(message->bytes), inbox,
+        held = evaluate_chunks(job->problem, job->workspaces, unpack_work(message->bytes), inbox,
                                results, StopSignals::stop_requested());
       } else {
         throw std::runtime_error("a message out of step from rank 0");
