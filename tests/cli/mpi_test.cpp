@@ -90,18 +90,23 @@ struct Layout {
   std::string optimizer;
   int ranks;
   int threads;
+  int population = 0;  // 0: 10 for the ES, 14 for CMA-ES
 };
 
 void PrintTo(const Layout& layout, std::ostream* out) {
   *out << layout.optimizer << " on " << layout.ranks << " rank(s) x " << layout.threads
        << " thread(s)";
+  if (layout.population > 0) *out << ", population " << layout.population;
 }
 
 class MpiLayouts : public MpiTest, public ::testing::WithParamInterface<Layout> {};
 
 TEST_P(MpiLayouts, StoreWhatTheThreadBackendStores) {
   const Layout layout = GetParam();
-  const std::string job = job_file(layout.optimizer, layout.optimizer == "es" ? 10 : 14, 3);
+  const int population = layout.population > 0      ? layout.population
+                         : layout.optimizer == "es" ? 10
+                                                    : 14;
+  const std::string job = job_file(layout.optimizer, population, 3);
   const std::string db = path("mpi.db");
   const test::CommandResult r = test::run_mpirun(
       layout.ranks,
@@ -115,17 +120,21 @@ TEST_P(MpiLayouts, StoreWhatTheThreadBackendStores) {
   EXPECT_EQ(test::run_content(db, 1), reference(job));
 }
 
-INSTANTIATE_TEST_SUITE_P(Mpi, MpiLayouts,
-                         ::testing::Values(Layout{"es", 1, 1}, Layout{"es", 1, 2},
-                                           Layout{"es", 2, 1}, Layout{"es", 2, 2},
-                                           Layout{"es", 3, 1}, Layout{"es", 3, 2},
-                                           Layout{"cmaes", 1, 1}, Layout{"cmaes", 1, 2},
-                                           Layout{"cmaes", 2, 1}, Layout{"cmaes", 2, 2},
-                                           Layout{"cmaes", 3, 1}, Layout{"cmaes", 3, 2}),
-                         [](const ::testing::TestParamInfo<Layout>& param) {
-                           return param.param.optimizer + "_" + std::to_string(param.param.ranks) +
-                                  "ranks_" + std::to_string(param.param.threads) + "threads";
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Mpi, MpiLayouts,
+    ::testing::Values(Layout{"es", 1, 1}, Layout{"es", 1, 2}, Layout{"es", 2, 1},
+                      Layout{"es", 2, 2}, Layout{"es", 3, 1}, Layout{"es", 3, 2},
+                      Layout{"cmaes", 1, 1}, Layout{"cmaes", 1, 2}, Layout{"cmaes", 2, 1},
+                      Layout{"cmaes", 2, 2}, Layout{"cmaes", 3, 1}, Layout{"cmaes", 3, 2},
+                      // Each worker holds several chunks at once,
+                      // its lanes running on from one to the next.
+                      Layout{"es", 3, 2, 100}),
+    [](const ::testing::TestParamInfo<Layout>& param) {
+      const Layout& layout = param.param;
+      return layout.optimizer + "_" + std::to_string(layout.ranks) + "ranks_" +
+             std::to_string(layout.threads) + "threads" +
+             (layout.population > 0 ? "_population" + std::to_string(layout.population) : "");
+    });
 
 using MpiFaults = MpiTest;
 
