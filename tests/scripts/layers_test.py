@@ -33,6 +33,7 @@ FRONT_ENDS = ["api", "cli", "python"]
 LIFECYCLE_HEADERS = [
     "optimizer/training.hpp",
     "optimizer/population_evaluator.hpp",
+    "optimizer/task_queue.hpp",
     "optimizer/nlopt_refiner.hpp",
     "optimizer/rule_influence.hpp",
     "storage/run_recorder.hpp",
@@ -42,7 +43,7 @@ LIFECYCLE_HEADERS = [
     "service/chunk_messages.hpp",
 ]
 LIFECYCLE_NAMES = [
-    "ThreadPoolEvaluator", "MpiEvaluator", "Trainer", "RunRecorder", "RefinementRecorder",
+    "ThreadPoolEvaluator", "MpiEvaluator", "TaskQueue", "Trainer", "RunRecorder", "RefinementRecorder",
     "make_optimizer", "create_run", "create_refinement", "claim(", "set_status(",
     "write_generation(", "resume_after(",
 ]
