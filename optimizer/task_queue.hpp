@@ -15,7 +15,8 @@
 //   queue.add(batch, 0, 0, results);
 //   queue.run(kLanes, workspaces);
 //
-// Every member may be called from any thread at any time.
+// add(), left(), take() and pop_finished() may be called from any thread,
+// also while run() runs (from its `trade`, say).
 #pragma once
 
 #include <atomic>
