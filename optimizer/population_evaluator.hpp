@@ -63,8 +63,9 @@ inline constexpr int kLanes = 4;
 
 // Evaluates on this machine's cores with OpenMP: each thread steps `lanes`
 // passes at once (evaluate_lanes()), taking them from a TaskQueue
-// (optimizer/task_queue.hpp) that holds the batch. The results do not
-// depend on threads or lanes.
+// (optimizer/task_queue.hpp) that holds the batch, in workspaces of its own
+// kept from batch to batch: one batch at a time. The results do not depend
+// on threads or lanes.
 class ThreadPoolEvaluator : public PopulationEvaluator {
  public:
   // threads = 0: resolved_threads(0). Once `cancel` (if given) is set, no further
