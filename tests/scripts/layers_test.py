@@ -47,6 +47,7 @@ FRONT_ENDS = ["api", "cli", "python"]
 LIFECYCLE_HEADERS = [
     "optimizer/training.hpp",
     "optimizer/population_evaluator.hpp",
+    "optimizer/task_queue.hpp",
     "optimizer/nlopt_refiner.hpp",
     "optimizer/rule_influence.hpp",
     "storage/run_recorder.hpp",
@@ -57,9 +58,9 @@ LIFECYCLE_HEADERS = [
     "service/stored_generations.hpp",
 ]
 LIFECYCLE_NAMES = [
-    "ThreadPoolEvaluator", "MpiEvaluator", "Trainer", "RunRecorder", "RefinementRecorder",
-    "RecordingObserver", "make_optimizer", "create_run", "create_refinement", "claim(",
-    "set_status(", "write_generation(", "resume_after(",
+    "ThreadPoolEvaluator", "MpiEvaluator", "TaskQueue", "Trainer", "RunRecorder",
+    "RefinementRecorder", "RecordingObserver", "make_optimizer", "create_run",
+    "create_refinement", "claim(", "set_status(", "write_generation(", "resume_after(",
 ]
 
 # The headers a front end may include of the layers further down than the
