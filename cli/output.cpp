@@ -11,6 +11,7 @@
 
 #include "api/result_views.hpp"
 #include "core/input_error.hpp"
+#include "storage/database.hpp"
 
 namespace deburr::cli {
 
@@ -19,11 +20,10 @@ namespace {
 // Whether the file at `path` starts with the header of every SQLite file,
 // and so of every results file.
 bool is_sqlite_file(const std::string& path) {
-  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
-  char start[kHeader.size()] = {};
+  char start[kSqliteHeader.size()] = {};
   std::ifstream file(path, std::ios::binary);
   file.read(start, sizeof start);
-  return std::string_view(start, static_cast<std::size_t>(file.gcount())) == kHeader;
+  return std::string_view(start, static_cast<std::size_t>(file.gcount())) == kSqliteHeader;
 }
 
 }  // namespace

@@ -153,11 +153,10 @@ bool Database::empty_or_sqlite() {
       file == nullptr || file->pMethods == nullptr) {
     return true;  // what cannot be read is left for SQLite to report
   }
-  constexpr std::string_view kHeader{"SQLite format 3\0", 16};
-  char start[kHeader.size()] = {};  // a short read leaves the rest zero
+  char start[kSqliteHeader.size()] = {};  // a short read leaves the rest zero
   const int code = file->pMethods->xRead(file, start, sizeof start, 0);
   if (code != SQLITE_OK && code != SQLITE_IOERR_SHORT_READ) return true;
-  return std::string_view(start, sizeof start) == kHeader;
+  return std::string_view(start, sizeof start) == kSqliteHeader;
 }
 
 void Database::close() {

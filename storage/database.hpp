@@ -15,6 +15,9 @@
 
 namespace deburr {
 
+// The first 16 bytes of every SQLite file, and so of every results file.
+inline constexpr std::string_view kSqliteHeader{"SQLite format 3\0", 16};
+
 // A storage problem the user can act on (not SQLite, newer schema, read-only,
 // locked, disk full); its message is one line naming the file.
 class StorageError : public InputError {
