@@ -22,6 +22,17 @@ option(DEBURR_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 # the same file: the rule inference took 72 ns a control step instead of 41.
 # Nothing here is ever replaced that way; inlining leaves results unchanged.
 add_compile_options(-ffp-contract=off -fno-semantic-interposition)
+
+# Each library, the program and the tests compile as a few "unity" units of
+# up to 8 source files each, unless -DCMAKE_UNITY_BUILD=OFF: the headers of
+# CLI11, gtest, nlohmann-json and fmt are parsed and their inline code
+# compiled once per unit, not once per file. A fresh build with the tests
+# took 685 s of CPU and takes 300 s (docs/TESTING.md, "What CI costs").
+# Results are unchanged: no flag that could change a floating-point result
+# differs, and the tests compare them bit for bit.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 set(DEBURR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 # Sanitized builds (scripts/sanitize.sh): "address" is AddressSanitizer with

@@ -24,8 +24,9 @@ std::string bound_text(double value) {
   return std::isinf(value) ? (value < 0 ? "-inf" : "inf") : fmt::format("{:g}", value);
 }
 
+// Not "si_value": <signal.h> defines that name as a macro.
 struct Region {
-  double lower, upper, table_value, si_value;
+  double lower, upper, table_value, value_in_si;
 };
 
 std::vector<Region> regions(const RuleTableLayout& table, const Genes& genes, double scale) {
@@ -51,7 +52,7 @@ std::string rule_tables_text(const Genes& genes, const Settings& settings) {
     for (const Region& r : regions(table, genes, scale)) {
       std::string range = fmt::format("[{}, {})", bound_text(r.lower), bound_text(r.upper));
       text += fmt::format("  {:<6} {:<26} {:>12.6g} {:>12.6g} {}\n", number++, range, r.table_value,
-                          r.si_value, table.si_unit);
+                          r.value_in_si, table.si_unit);
     }
   }
   return text;
@@ -74,7 +75,7 @@ nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings) {
       entry["regions"].push_back({{"lower", bound_json(r.lower)},
                                   {"upper", bound_json(r.upper)},
                                   {"table_units", r.table_value},
-                                  {"si", r.si_value}});
+                                  {"si", r.value_in_si}});
     }
     out.push_back(entry);
   }

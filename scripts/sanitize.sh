@@ -18,11 +18,13 @@ jobs="$(nproc)"
 # full disk) and of tests/cli/batch_test.cpp (workers killed, paused and
 # drained against leases of half a second), 10 to 50 s each when sanitized;
 # the plain build's suite runs them, and the thread mode below trains,
-# interrupts, resumes and works a queue sanitized.
+# interrupts, resumes and works a queue sanitized. So do the README's
+# commands in order (tests/scripts/readme_test.py, 106 s sanitized: its
+# trainings) and the readers beside a training worker (63 s).
 # The tests under mpirun (tests/cli/mpi_test.cpp) are left out too: Open MPI
 # keeps allocations to its exit, which LeakSanitizer reports; the thread mode
 # trains under mpirun instead.
-long_tests='^Train\.|^Batch\.|^Mpi'
+long_tests='^Train\.|^Batch\.|^Mpi|^Readme\.|^Serve\.ManyReadersBesideAWorker'
 
 # -O1 with line tables: reports name the file and line, and the build stays
 # within a few minutes on 2 cores. "Sanitized" is no CMake build type, so

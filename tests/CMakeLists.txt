@@ -60,6 +60,8 @@ add_executable(deburr_tests
 if(EXISTS "${DEBURR_SHARED_DIR}/golden/reference-results.json")
   target_sources(deburr_tests PRIVATE core/test_data_test.cpp)
 endif()
+# It includes httplib.h: see api/CMakeLists.txt.
+set_source_files_properties(cli/serve_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deburr_tests PRIVATE deburr_api deburr_service GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})
@@ -69,6 +71,19 @@ target_compile_definitions(deburr_tests PRIVATE
   DEBURR_BINARY="$<TARGET_FILE:deburr>"
   DEBURR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(deburr_tests deburr)
+# The catalogue's fixture folder holds a results file with one finished run,
+# trained once here whenever deburr changes rather than by each case: CTest
+# runs every case in a process of its own, and a sanitized training took a
+# second of each case's 1.1 s.
+set(DEBURR_GOOD_DB "${CMAKE_CURRENT_BINARY_DIR}/bad-inputs-good.db")
+add_custom_command(OUTPUT "${DEBURR_GOOD_DB}"
+  COMMAND ${CMAKE_COMMAND} -E rm -f "${DEBURR_GOOD_DB}" "${DEBURR_GOOD_DB}-wal" "${DEBURR_GOOD_DB}-shm"
+  COMMAND deburr train --db "${DEBURR_GOOD_DB}" --name good --generations 1 --quiet
+  DEPENDS deburr
+  COMMENT "Training the bad-input catalogue's results file")
+add_custom_target(bad_inputs_good_db DEPENDS "${DEBURR_GOOD_DB}")
+add_dependencies(deburr_tests bad_inputs_good_db)
+target_compile_definitions(deburr_tests PRIVATE DEBURR_GOOD_DB="${DEBURR_GOOD_DB}")
 # The catalogue's cases are test names, found when the tests are listed after
 # linking: a changed catalogue relinks, so that its cases are listed again.
 set_property(TARGET deburr_tests APPEND PROPERTY

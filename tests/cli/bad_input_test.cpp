@@ -75,9 +75,8 @@ class BadInputs : public ::testing::TestWithParam<BadInput> {
   static void SetUpTestSuite() {
     dir_ = new std::string(test::temp_dir());
     std::filesystem::copy(test::data_path("bad_inputs"), *dir_);
-    const test::CommandResult good = test::run_deburr(
-        {"train", "--db", *dir_ + "/good.db", "--name", "good", "--generations", "1", "--quiet"});
-    ASSERT_EQ(good.status, 0) << good.err;
+    // Trained by the build (tests/CMakeLists.txt): `train --name good --generations 1`.
+    std::filesystem::copy_file(DEBURR_GOOD_DB, *dir_ + "/good.db");
   }
   static void TearDownTestSuite() {
     std::filesystem::remove_all(*dir_);

@@ -87,16 +87,12 @@ class Batch : public test::TempDirTest {
   }
 };
 
-int count_lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
 TEST_F(Batch, ThreeWorkersRunTwelveJobsEachOnceAsPlainTrainingsWould) {
   const std::string job = job_file(12);
   const test::CommandResult submitted =
       run_deburr({"submit", job, "--seeds", "1-12", "--db", db()});
   ASSERT_EQ(submitted.status, 0) << submitted.err;
-  EXPECT_EQ(count_lines(submitted.out), 12) << submitted.out;
+  EXPECT_EQ(test::count_lines(submitted.out), 12) << submitted.out;
   EXPECT_NE(submitted.out.find("queued job 12 (default [seed=12])"), std::string::npos)
       << submitted.out;
   std::vector<test::Background> workers;
@@ -152,7 +148,7 @@ TEST_F(Batch, AWorkerPausedPastItsLeaseNeverWritesAgain) {
   const test::CommandResult woke = test::wait_deburr(paused);
   EXPECT_EQ(woke.status, 2) << woke.err;
   ASSERT_NE(woke.err.find("deburr: error:"), std::string::npos) << woke.err;
-  EXPECT_EQ(count_lines(woke.err.substr(woke.err.find("deburr: error:"))), 1) << woke.err;
+  EXPECT_EQ(test::count_lines(woke.err.substr(woke.err.find("deburr: error:"))), 1) << woke.err;
   EXPECT_NE(woke.err.find("lost its lease"), std::string::npos) << woke.err;
   const test::CommandResult r = test::wait_deburr(second);
   EXPECT_EQ(r.status, 0) << r.err;
@@ -211,7 +207,7 @@ TEST_F(Batch, CancelStopsAQueuedJobAtOnceAndARunningOneAtAGenerationBoundary) {
   for (const char* id : {"1", "9"}) {
     const test::CommandResult refused = run_deburr({"cancel", id, "--db", db()});
     EXPECT_EQ(refused.status, 2);
-    EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
+    EXPECT_EQ(test::count_lines(refused.err), 1) << refused.err;
   }
   EXPECT_NE(run_deburr({"cancel", "1", "--db", db()}).err.find("job 1 is cancelled"),
             std::string::npos);
@@ -294,7 +290,7 @@ TEST_F(Batch, ASweepFileQueuesEveryCombination) {
                    "\"settings.kb\" = [1e-4, 2e-4]\n");
   const test::CommandResult r = run_deburr({"submit", sweep, "--seeds", "1,2", "--db", db()});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(count_lines(r.out), 8);
+  EXPECT_EQ(test::count_lines(r.out), 8);
   EXPECT_NE(r.out.find("(default [optimizer=cmaes settings.kb=2e-04 seed=2])"), std::string::npos)
       << r.out;
   const nlohmann::json listed = jobs();
@@ -316,7 +312,7 @@ TEST_F(Batch, BadSubmissionsQueueNothing) {
   for (const std::vector<std::string>& args : cases) {
     const test::CommandResult r = run_deburr(args);
     EXPECT_EQ(r.status, 2) << args[1];
-    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(db()));
 }
@@ -339,7 +335,7 @@ TEST_F(Batch, SubmissionsOfJobsThatWouldTrainAlikeQueueNothing) {
   for (const auto& [args, mention] : cases) {
     const test::CommandResult r = run_deburr(args);
     EXPECT_EQ(r.status, 2) << args[1] << ": " << r.out;
-    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(db()));

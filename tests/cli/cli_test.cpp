@@ -18,10 +18,6 @@ namespace {
 
 using test::run_deburr;
 
-int count_lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
 // A bad-input run: status 2, nothing on stdout, one line on stderr that
 // contains `mention`.
 void expect_one_line_error(const std::vector<std::string>& args, const std::string& mention) {
@@ -29,7 +25,7 @@ void expect_one_line_error(const std::vector<std::string>& args, const std::stri
   std::string call;
   for (const std::string& a : args) call += a + " ";
   EXPECT_EQ(r.status, 2) << call << "\n" << r.err;
-  EXPECT_EQ(count_lines(r.err), 1) << call << "\n" << r.err;
+  EXPECT_EQ(test::count_lines(r.err), 1) << call << "\n" << r.err;
   EXPECT_NE(r.err.find(mention), std::string::npos) << call << "\n" << r.err;
   EXPECT_TRUE(r.out.empty()) << call;
 }
@@ -39,7 +35,7 @@ class Cli : public test::TempDirTest {};
 TEST_F(Cli, SimulateJsonHasEveryField) {
   test::CommandResult r = run_deburr({"simulate", "--case", "case2", "--table1", "1", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(count_lines(r.out), 1);
+  EXPECT_EQ(test::count_lines(r.out), 1);
   nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* key :
        {"score", "score1", "score2", "time_term", "count", "fail_reason", "max_abs_f1",
@@ -137,7 +133,7 @@ TEST_F(Cli, RunNamesWithControlCharactersAreRefused) {
 TEST_F(Cli, ControlCharactersInErrorsAreEscaped) {
   test::CommandResult r = run_deburr({"simulate", "--case", "case\r\x1b[2Jx"});
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("case\\x0d\\x1b[2Jx"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos);
   EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
@@ -240,9 +236,9 @@ TEST_F(Cli, TraceAndSurfaceFiles) {
   std::ifstream t(trace), s(surface);
   std::string trace_text((std::istreambuf_iterator<char>(t)), {});
   std::string surface_text((std::istreambuf_iterator<char>(s)), {});
-  EXPECT_EQ(count_lines(trace_text), count + 1);  // a header and a row per control instant
+  EXPECT_EQ(test::count_lines(trace_text), count + 1);  // a header and a row per control instant
   EXPECT_EQ(trace_text.rfind("t,x1,x2,", 0), 0u);
-  EXPECT_EQ(count_lines(surface_text), 510 + 1);
+  EXPECT_EQ(test::count_lines(surface_text), 510 + 1);
   EXPECT_EQ(surface_text.rfind("x2,initial,final", 0), 0u);
 }
 
@@ -328,7 +324,7 @@ TEST_F(Cli, CsvExportQuotesACaseNameWithACommaOrQuote) {
 TEST_F(Cli, AllTableOneChromosomesPrintATable) {
   test::CommandResult r = run_deburr({"simulate", "--table1", "all"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(count_lines(r.out), 15);  // title, header, ten rows, the columns' legend
+  EXPECT_EQ(test::count_lines(r.out), 15);  // title, header, ten rows, the columns' legend
   EXPECT_NE(r.out.find("table1 10"), std::string::npos);
 }
 
@@ -403,7 +399,7 @@ TEST(Evaluate, RulesTimesCasesAgreeWithSimulate) {
     EXPECT_EQ(rows[row]["min"].get<double>(), min);
   }
   test::CommandResult table = test::run_deburr({"evaluate", "--table1", "all", "--cases", "case1"});
-  EXPECT_EQ(count_lines(table.out), 11);
+  EXPECT_EQ(test::count_lines(table.out), 11);
 }
 
 TEST(Evaluate, BadInput) {

@@ -26,10 +26,6 @@ using test::run_deburr;
 // storage; at info, the first, the last and one every 10 s.
 const std::string kGenerationLogged = " debug generation ";
 
-int count_lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
 class Train : public test::TempDirTest {
  protected:
   std::string db(const std::string& name) { return dir + "/" + name; }
@@ -132,7 +128,7 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
 
   test::CommandResult csv = run_deburr({"export", "1", "--db", path, "--format", "csv"});
   ASSERT_EQ(csv.status, 0) << csv.err;
-  EXPECT_EQ(count_lines(csv.out), 221);
+  EXPECT_EQ(test::count_lines(csv.out), 221);
   EXPECT_NE(csv.out.find(",time_term,q,count,"), std::string::npos);
   EXPECT_NE(csv.out.find(",max_burr_left,removed_frac,g1,"), std::string::npos);
   test::CommandResult one_gen =
@@ -149,7 +145,7 @@ TEST_F(Train, TrainsStoresEveryIndividualAndAnswersQueries) {
                                        {"train", "--db", ":memory:", "--generations", "1"}}) {
     test::CommandResult e = run_deburr(bad);
     EXPECT_EQ(e.status, 2) << bad[0] << " " << e.err;
-    EXPECT_EQ(count_lines(e.err), 1) << e.err;
+    EXPECT_EQ(test::count_lines(e.err), 1) << e.err;
   }
 }
 
@@ -209,7 +205,7 @@ TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
   EXPECT_EQ((ra.status == 0) + (rb.status == 0), 1) << ra.err << rb.err;
   const test::CommandResult& refused = ra.status == 0 ? rb : ra;
   EXPECT_EQ(refused.status, 2) << refused.err;
-  EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
+  EXPECT_EQ(test::count_lines(refused.err), 1) << refused.err;
   EXPECT_NE(refused.err.find("is being trained by"), std::string::npos) << refused.err;
   EXPECT_EQ(test::run_content(db("r.db"), 1), test::run_content(db("reference.db"), 1));
 }
@@ -226,7 +222,7 @@ TEST_F(Train, AKilledRunIsRefusedUntilItsLeaseExpires) {
   test::wait_deburr(first);
   const test::CommandResult early = run_deburr({"resume", "1", "--db", db("r.db"), "--quiet"});
   EXPECT_EQ(early.status, 2);
-  EXPECT_EQ(count_lines(early.err), 1) << early.err;
+  EXPECT_EQ(test::count_lines(early.err), 1) << early.err;
   EXPECT_NE(early.err.find("run 1 is being trained by"), std::string::npos) << early.err;
   EXPECT_NE(early.err.find(":" + std::to_string(pid) + ":"), std::string::npos) << early.err;
   // As if the 30 s had passed.
@@ -512,7 +508,7 @@ TEST_F(Train, AResultsFileInAReadOnlyFolderCanBeQueried) {
   for (const test::CommandResult& r : results) EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(results[2].out.find("\"fitness\""), std::string::npos);
   EXPECT_EQ(train.status, 2);
-  EXPECT_EQ(count_lines(train.err), 1) << train.err;
+  EXPECT_EQ(test::count_lines(train.err), 1) << train.err;
   EXPECT_NE(train.err.find("read-only"), std::string::npos) << train.err;
   EXPECT_EQ(test::read_file(path), before);
   EXPECT_EQ(files, std::vector<std::string>{"runs.db"});
@@ -532,7 +528,7 @@ TEST_F(Train, AFullDiskStopsWithOneLineAndKeepsWhatWasStored) {
   test::CommandResult full =
       run_deburr({"train", "--config", job, "--db", path, "--quiet", "--commit-interval", "0"});
   EXPECT_EQ(full.status, 2);
-  EXPECT_EQ(count_lines(full.err), 1) << full.err;
+  EXPECT_EQ(test::count_lines(full.err), 1) << full.err;
   EXPECT_NE(full.err.find("disk full"), std::string::npos) << full.err;
   EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
   const int stored = std::stoi(test::sql_value(path, "SELECT count(*) FROM generations"));
@@ -653,7 +649,7 @@ TEST_F(Train, JobFilesFromTheCommandLine) {
   test::write_file(job, "name = \"x\"\n[es]\npopulation = 0\n");
   test::CommandResult bad = run_deburr({"train", "--config", job, "--db", db("bad.db")});
   EXPECT_EQ(bad.status, 2);
-  EXPECT_EQ(count_lines(bad.err), 1);
+  EXPECT_EQ(test::count_lines(bad.err), 1);
   EXPECT_NE(bad.err.find("job.toml:3: es.population = 0 is out of range"), std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(db("bad.db")));  // nothing was created

@@ -5,16 +5,14 @@
 
 #include "optimizer/job.hpp"
 #include "optimizer/training.hpp"
+#include "support/collector.hpp"
 #include "support/golden.hpp"
 #include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
 
-struct Collector : GenerationObserver {
-  std::vector<GenerationRecord> records;
-  void on_generation(const GenerationRecord& r) override { records.push_back(r); }
-};
+using test::Collector;
 
 // The job of a reference run: its cases and seed, and its "name=value" list,
 // which holds job keys (population, elite, max_generations, aggregate) as

@@ -2,15 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/collector.hpp"
 #include "support/same_result.hpp"
 
 namespace deburr {
 namespace {
 
-struct Collector : GenerationObserver {
-  std::vector<GenerationRecord> records;
-  void on_generation(const GenerationRecord& r) override { records.push_back(r); }
-};
+using test::Collector;
 
 Job small_job(const std::string& optimizer = "es") {
   Job job;

@@ -142,7 +142,10 @@ def check_roots(build, source, problems):
     checked = {layer: 0 for layer in layers}
     for entry in commands:
         path = os.path.relpath(entry["file"], source)
-        layer = path.split(os.sep)[0]
+        # A unity unit of several sources lies in the build tree, in its
+        # library's folder there (build/core/CMakeFiles/...).
+        in_build = os.path.relpath(entry["file"], build)
+        layer = (in_build if not in_build.startswith("..") else path).split(os.sep)[0]
         if layer not in layers:
             continue
         seen = set(re.findall(r"-I\S*include-roots/(\w+)", entry["command"]))

@@ -16,7 +16,7 @@
 namespace deburr {
 namespace {
 
-Job small_job() {
+Job service_job() {
   Job job;
   job.name = "service";
   job.seed = 3;
@@ -53,7 +53,7 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
     EXPECT_EQ(run.evaluator.backend, Backend::threads);
     EXPECT_EQ(run.evaluator.threads, 2);
   };
-  const TrainingSummary s = train(db, NewTraining{small_job(), "seed = 3\n", {}}, factory, hooks);
+  const TrainingSummary s = train(db, NewTraining{service_job(), "seed = 3\n", {}}, factory, hooks);
   EXPECT_EQ(started, 1);
   EXPECT_EQ(s.run, 1);
   EXPECT_EQ(s.stop_reason, StopReason::max_generations);
@@ -79,7 +79,7 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
 TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {
   // 60 individuals on 2 cases: 120 results, several insert statements' worth
   // and more than the individuals'.
-  Job job = small_job();
+  Job job = service_job();
   job.cases = {{"case1", ""}, {"case2", ""}};
   job.es.population = 60;
   job.stop.max_generations = 1;
@@ -92,14 +92,14 @@ TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {
 
 TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   const std::string whole = path("whole.db"), cut = path("cut.db");
-  train(whole, NewTraining{small_job(), "", {}}, factory);
+  train(whole, NewTraining{service_job(), "", {}}, factory);
 
   InterruptAt interrupt(1);
   TrainingHooks hooks;
   hooks.observers = {&interrupt};
   hooks.interrupt = &interrupt.flag;
   hooks.commit_interval = kMaxCommitInterval;  // nothing is committed before the stop
-  const TrainingSummary first = train(cut, NewTraining{small_job(), "", {}}, factory, hooks);
+  const TrainingSummary first = train(cut, NewTraining{service_job(), "", {}}, factory, hooks);
   EXPECT_TRUE(first.interrupted());
   EXPECT_EQ(first.last_generation, 1);       // both generations, stored by the stop's commit
   EXPECT_FALSE(first.discarded_generation);  // set between generations: none was cut short
@@ -121,7 +121,7 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
 
 TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
   const std::string db = path("runs.db");
-  train(db, NewTraining{small_job(), "", {}}, factory);
+  train(db, NewTraining{service_job(), "", {}}, factory);
   const std::vector<std::string> before = test::run_content(db, 1);
   try {
     train(db, ResumeTraining{"1", std::nullopt, std::nullopt, {}, std::nullopt}, factory);
@@ -131,12 +131,12 @@ TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
   }
   EXPECT_EQ(test::run_content(db, 1), before);
 
-  Job bad = small_job();
+  Job bad = service_job();
   bad.name = "123";
   EXPECT_THROW(train(path("new.db"), NewTraining{bad, "", {}}, factory), InputError);
   TrainingHooks bad_interval;
   bad_interval.commit_interval = -1;
-  EXPECT_THROW(train(path("new.db"), NewTraining{small_job(), "", {}}, factory, bad_interval),
+  EXPECT_THROW(train(path("new.db"), NewTraining{service_job(), "", {}}, factory, bad_interval),
                InputError);
   EXPECT_FALSE(std::filesystem::exists(path("new.db")));
 }
@@ -145,7 +145,7 @@ TEST_F(Service, WithoutAnMpiWorldEveryBackendIsThreads) {
   EXPECT_EQ(factory.resolve(Backend::automatic), Backend::threads);
   EXPECT_EQ(factory.resolve(Backend::mpi), Backend::threads);
   EXPECT_EQ(factory.resolve(Backend::threads), Backend::threads);
-  const Job job = small_job();
+  const Job job = service_job();
   const Problem problem = make_problem(job);
   const Evaluator made = factory.make(job, problem, Backend::mpi, 3);
   EXPECT_EQ(made.info.backend, Backend::threads);
@@ -154,7 +154,7 @@ TEST_F(Service, WithoutAnMpiWorldEveryBackendIsThreads) {
 
 TEST_F(Service, RefinesScoresAndExplainsAStoredRun) {
   const std::string db = path("runs.db");
-  const TrainingSummary trained = train(db, NewTraining{small_job(), "", {}}, factory);
+  const TrainingSummary trained = train(db, NewTraining{service_job(), "", {}}, factory);
 
   const std::atomic<bool> never{false};
   RefineRequest request{"1", "best", {}, 1, Backend::automatic};
@@ -170,7 +170,7 @@ TEST_F(Service, RefinesScoresAndExplainsAStoredRun) {
   ASSERT_EQ(rules.size(), 1u);
   EXPECT_EQ(rules[0].genes, trained.best->genes);
   const RuleScores scores =
-      score_rules(rules[0], small_job().cases, factory, Backend::automatic, 1);
+      score_rules(rules[0], service_job().cases, factory, Backend::automatic, 1);
   EXPECT_EQ(scores.mean, trained.best->fitness);
   EXPECT_EQ(scores.min, trained.best->fitness);
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -96,6 +97,10 @@ int count_of(const std::string& output, const std::string& text) {
     ++count;
   }
   return count;
+}
+
+int count_lines(const std::string& output) {
+  return static_cast<int>(std::count(output.begin(), output.end(), '\n'));
 }
 
 bool wait_for_output(const Background& process, const std::string& text, int times) {

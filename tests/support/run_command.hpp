@@ -48,6 +48,9 @@ CommandResult wait_deburr(Background& process);
 // How often `text` occurs in `output`.
 int count_of(const std::string& output, const std::string& text);
 
+// How many lines `output` holds (its line ends).
+int count_lines(const std::string& output);
+
 // Waits (up to 20 s) until the standard error of a background deburr holds
 // `text` at least `times` times; false if it never does.
 bool wait_for_output(const Background& process, const std::string& text, int times);
