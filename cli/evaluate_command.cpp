@@ -14,6 +14,7 @@
 #include "cli/table1_option.hpp"
 #include "core/genes_file.hpp"
 #include "core/input_error.hpp"
+#include "core/numbers.hpp"
 #include "optimizer/job.hpp"
 #include "service/rule_analysis.hpp"
 
@@ -33,18 +34,13 @@ struct EvaluateOptions {
   bool json = false;
 };
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t comma = text.find(',', start);
-    std::string item =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!item.empty()) items.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+// The cases a --cases list names, its empty pieces ("case1,,case2") left out.
+std::vector<std::string> case_names_of(const std::string& list) {
+  std::vector<std::string> names;
+  for (std::string_view name : split_list(list)) {
+    if (!name.empty()) names.emplace_back(name);
   }
-  return items;
+  return names;
 }
 
 std::vector<RuleSet> rule_rows(const EvaluateOptions& o) {
@@ -136,7 +132,7 @@ nlohmann::json scores_json(const RuleSet& rules, const RuleScores& scores,
 }
 
 int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
-  const std::vector<std::string> case_names = split_list(o.cases);
+  const std::vector<std::string> case_names = case_names_of(o.cases);
   if (case_names.empty())
     throw InputError("--cases needs at least one case, e.g. --cases case1,case2");
   std::vector<CaseSpec> cases;

@@ -1,16 +1,11 @@
 #include "numbers.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
 
 namespace deburr {
-
-namespace {
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
-}  // namespace
 
 std::optional<double> parse_finite(std::string_view text) {
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
@@ -21,15 +16,20 @@ std::optional<double> parse_finite(std::string_view text) {
   return value;
 }
 
-std::vector<std::string_view> split_numbers(std::string_view text) {
+std::vector<std::string_view> split_list(std::string_view text, std::string_view separators) {
   std::vector<std::string_view> pieces;
   std::size_t start = 0;
-  for (std::size_t i = 0; i <= text.size(); ++i) {
-    if (i == text.size() || is_blank(text[i]) || text[i] == ',') {
-      if (i > start) pieces.push_back(text.substr(start, i - start));
-      start = i + 1;
-    }
+  while (true) {
+    const std::size_t end = std::min(text.find_first_of(separators, start), text.size());
+    pieces.push_back(text.substr(start, end - start));
+    if (end == text.size()) return pieces;
+    start = end + 1;
   }
+}
+
+std::vector<std::string_view> split_numbers(std::string_view text) {
+  std::vector<std::string_view> pieces = split_list(text, " \t\r\n,");
+  std::erase(pieces, std::string_view());
   return pieces;
 }
 

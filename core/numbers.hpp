@@ -1,4 +1,5 @@
-// Strict text-to-number parsing shared by settings, profiles and gene files.
+// Strict text-to-number parsing shared by settings, profiles and gene files,
+// and the splitting of the lists they and the options are written in.
 #pragma once
 
 #include <optional>
@@ -12,6 +13,12 @@ namespace deburr {
 // parse; "1e-3x", "", "nan", "inf" and " 2", "2\n" (a blank or any other
 // character around the number) do not, as no whole-number option takes them.
 std::optional<double> parse_finite(std::string_view text);
+
+// The pieces of `text` between any two of the characters `separators`, in
+// order, empty ones too: "a,,b" is "a", "", "b", and "" is one empty piece.
+// Every list deburr reads is split here (a comma list such as --cases or
+// --seeds by default); the caller decides what an empty piece means.
+std::vector<std::string_view> split_list(std::string_view text, std::string_view separators = ",");
 
 // Splits `text` at blanks and commas, dropping empty pieces.
 std::vector<std::string_view> split_numbers(std::string_view text);

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <map>
 
+#include "core/numbers.hpp"
 #include "optimizer/job_sweep.hpp"
 #include "service/training_service.hpp"
 
@@ -31,10 +32,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     return value;
   };
   std::vector<std::uint64_t> seeds;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string part = text.substr(start, comma - start);
+  for (const std::string_view piece : split_list(text)) {
+    const std::string part(piece);
     const std::size_t dash = part.find('-');
     const std::uint64_t first = number(part.substr(0, dash));
     const std::uint64_t last = dash == std::string::npos ? first : number(part.substr(dash + 1));
@@ -44,7 +43,6 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
       throw InputError(fmt::format("--seeds '{}' names more than {} seeds", text, kMaxSweepJobs));
     }
     for (std::uint64_t k = 0; k < count; ++k) seeds.push_back(first + k);
-    start = comma + 1;
   }
   std::vector<std::uint64_t> sorted = seeds;
   std::sort(sorted.begin(), sorted.end());

@@ -16,6 +16,7 @@ add_executable(deburr_tests
   core/failure_test.cpp
   core/golden_test.cpp
   core/lanes_test.cpp
+  core/numbers_test.cpp
   core/physics_step_test.cpp
   core/rule_base_test.cpp
   core/score_test.cpp

@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 
 #include "core/numbers.hpp"
 #include "core/rule_layout.hpp"
@@ -11,15 +10,7 @@
 namespace deburr {
 namespace {
 
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream stream(line);
-  std::string field;
-  while (std::getline(stream, field, ',')) fields.push_back(field);
-  return fields;
-}
-
-double bound(const std::string& text) {
+double bound(std::string_view text) {
   if (text == "-inf") return -INFINITY;
   if (text == "inf") return INFINITY;
   return parse_finite(text).value();
@@ -37,7 +28,7 @@ TEST(Table1, EmbeddedTableEqualsThePapersCsv) {
       header = false;
       continue;
     }
-    std::vector<std::string> f = split_commas(line);
+    const std::vector<std::string_view> f = split_list(line);
     ASSERT_GE(f.size(), 15u) << line;
     ASSERT_LT(gene, kGeneCount);
     // Which table and region this gene is.
@@ -46,7 +37,7 @@ TEST(Table1, EmbeddedTableEqualsThePapersCsv) {
     const RuleTableLayout& layout = rule_tables()[table];
     int region = gene - layout.first_gene;
     EXPECT_EQ(f[0], layout.name) << line;
-    EXPECT_EQ(std::stoi(f[1]), region + 1) << line;
+    EXPECT_EQ(f[1], std::to_string(region + 1)) << line;
     EXPECT_EQ(f[2], input_name(layout.input)) << line;
     EXPECT_EQ(bound(f[3]), layout.lower(region)) << line;
     EXPECT_EQ(bound(f[4]), layout.upper(region)) << line;
