@@ -1,6 +1,6 @@
-# deburr_api: what deburr answers about stored results (JSON views shared by
-# the query commands and the HTTP API), the HTTP API itself and the dashboard
-# it serves, and rule bases in fuzzylite's formats.
+# deburr_api: what deburr answers about stored results (the views shared by
+# the query commands, the HTTP API and the Python module), the HTTP API
+# itself and the dashboard it serves, and rule bases in fuzzylite's formats.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
@@ -25,12 +25,15 @@ add_custom_command(
 
 add_library(deburr_api
   access_token.cpp
+  comparison.cpp
   guarded_server.cpp
   http_api.cpp
   result_views.cpp
   rule_engine.cpp
   rule_files.cpp
+  rule_statements.cpp
   rule_tables.cpp
+  run_views.cpp
   ${DASHBOARD_SOURCE}
 )
 deburr_include_root(deburr_api api)

@@ -7,10 +7,12 @@
 #include <charconv>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <span>
 
 #include "api/access_token.hpp"
 #include "api/dashboard_assets.hpp"
 #include "api/result_views.hpp"
+#include "api/run_views.hpp"
 #include "core/burr_case.hpp"
 #include "core/input_error.hpp"
 #include "core/text_file.hpp"
@@ -304,9 +306,7 @@ struct HttpApi::Routes {
     const std::string db_path = settings.db_path;
     server.Get("/api/runs", handler({}, [db_path](const httplib::Request&, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
-                 nlohmann::json out = nlohmann::json::array();
-                 for (const RunInfo& run : RunStore(db).runs()) out.push_back(run_json(run));
-                 send_json(res, out);
+                 send_json(res, runs_json(RunStore(db).runs()));
                }));
     server.Get(R"(/api/runs/([^/]+))",
                handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
@@ -314,53 +314,45 @@ struct HttpApi::Routes {
                  RunStore store(db);
                  send_json(res, run_json(find_run(store, req.matches[1])));
                }));
-    server.Get(R"(/api/runs/([^/]+)/generations)",
-               handler({"offset", "limit"},
-                       [db_path](const httplib::Request& req, httplib::Response& res) {
-                         const long offset = query_number(req, "offset", 0, 0, 1L << 40);
-                         const long limit = query_number(req, "limit", kDefaultPage, 1, kMaxPage);
-                         Database db(db_path, Database::Access::read);
-                         RunStore store(db);
-                         const RunInfo run = find_run(store, req.matches[1]);
-                         const std::vector<GenerationSummary> all = store.generations(run.id);
-                         nlohmann::json page = nlohmann::json::array();
-                         for (long g = offset;
-                              g < static_cast<long>(all.size()) && g < offset + limit; ++g) {
-                           page.push_back(generation_json(all[static_cast<std::size_t>(g)]));
-                         }
-                         send_json(res, {{"run", run_json(run)},
-                                         {"offset", offset},
-                                         {"limit", limit},
-                                         {"total", all.size()},
-                                         {"generations", page}});
-                       }));
+    server.Get(
+        R"(/api/runs/([^/]+)/generations)",
+        handler(
+            {"offset", "limit"}, [db_path](const httplib::Request& req, httplib::Response& res) {
+              const long offset = query_number(req, "offset", 0, 0, 1L << 40);
+              const long limit = query_number(req, "limit", kDefaultPage, 1, kMaxPage);
+              Database db(db_path, Database::Access::read);
+              RunStore store(db);
+              const RunInfo run = find_run(store, req.matches[1]);
+              const std::vector<GenerationSummary> all = store.generations(run.id);
+              const std::size_t first = std::min(static_cast<std::size_t>(offset), all.size());
+              const std::span<const GenerationSummary> page = std::span(all).subspan(first).first(
+                  std::min(static_cast<std::size_t>(limit), all.size() - first));
+              send_json(res, {{"run", run_json(run)},
+                              {"offset", offset},
+                              {"limit", limit},
+                              {"total", all.size()},
+                              {"generations", generations_json(page)}});
+            }));
     server.Get(R"(/api/runs/([^/]+)/generations/([^/]+))",
                handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  const long gen = whole_number(req.matches[2], "generation", 0, 1000000);
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
                  const RunInfo run = find_run(store, req.matches[1]);
-                 const std::vector<StoredIndividual> individuals = store.individuals(
-                     run.id, static_cast<int>(gen), static_cast<int>(run.case_names.size()));
-                 if (individuals.empty()) {
-                   throw HttpError{404, fmt::format("run {} has no generation {} ({} stored)",
-                                                    run.id, gen, run.generations)};
-                 }
-                 nlohmann::json out = {{"run", run_json(run)}, {"gen", gen}};
-                 for (const StoredIndividual& individual : individuals) {
-                   out["individuals"].push_back(individual_json(individual, run));
-                 }
-                 send_json(res, out);
+                 send_json(res, generation_view_json(or_refuse(404, [&] {
+                             return generation_view(store, run, static_cast<int>(gen));
+                           })));
                }));
     server.Get(R"(/api/runs/([^/]+)/best)",
                handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
                  const RunInfo run = find_run(store, req.matches[1]);
-                 const StoredIndividual best =
-                     or_refuse(404, [&] { return best_of_run(store, run); });
-                 const Job job = stored_job(run);
-                 send_json(res, best_json(best, run, &job.settings));
+                 // No stored generation is the request's fault (404); a
+                 // stored job that is not valid the database's (500).
+                 BestView best = or_refuse(404, [&] { return best_view(store, run, false); });
+                 best.rules_settings = stored_job(run).settings;
+                 send_json(res, best_view_json(best));
                }));
     server.Get(R"(/api/runs/([^/]+)/best/pass)",
                handler({"case"}, [db_path](const httplib::Request& req, httplib::Response& res) {
@@ -380,9 +372,7 @@ struct HttpApi::Routes {
                            })));
                }));
     server.Get("/api/jobs", handler({}, [db_path](const httplib::Request&, httplib::Response& res) {
-                 nlohmann::json out = nlohmann::json::array();
-                 for (const JobInfo& job : list_jobs(db_path)) out.push_back(job_json(job));
-                 send_json(res, out);
+                 send_json(res, jobs_json(list_jobs(db_path)));
                }));
     server.Get(R"(/api/jobs/([^/]+))",
                handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {

@@ -1,13 +1,19 @@
 #include "result_views.hpp"
 
-#include "api/rule_tables.hpp"
-
 namespace deburr {
 
 namespace {
 
 nlohmann::json optional_json(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+// The JSON array of `view` of each of `items`.
+template <typename Item, typename View>
+nlohmann::json array_of(std::span<const Item> items, View view) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Item& item : items) out.push_back(view(item));
+  return out;
 }
 
 // A running run's lease: its holder, whether it holds, and the seconds until
@@ -57,6 +63,19 @@ nlohmann::json result_json(const EvaluationResult& r) {
   };
 }
 
+nlohmann::json case_results_json(std::span<const EvaluationResult> results,
+                                 std::span<const std::string> case_names) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t c = 0; c < results.size(); ++c) {
+    nlohmann::json result = result_json(results[c]);
+    result["case"] = case_names[c];
+    out.push_back(result);
+  }
+  return out;
+}
+
+bool is_stale(const RunInfo& run) { return run.status == "running" && !run.lease_held(); }
+
 nlohmann::json run_json(const RunInfo& r) {
   return {{"id", r.id},
           {"name", r.name},
@@ -64,6 +83,7 @@ nlohmann::json run_json(const RunInfo& r) {
           {"objective", r.objective},
           {"status", r.status},
           {"lease", r.status == "running" ? lease_json(r) : nlohmann::json(nullptr)},
+          {"stale", is_stale(r)},
           {"stop_reason", r.stop_reason},
           {"seed", r.seed},
           {"cases", r.case_names},
@@ -80,6 +100,8 @@ nlohmann::json run_json(const RunInfo& r) {
           {"best_max_burr_left", optional_json(r.best_max_burr_left)}};
 }
 
+nlohmann::json runs_json(std::span<const RunInfo> runs) { return array_of(runs, run_json); }
+
 nlohmann::json generation_json(const GenerationSummary& g) {
   return {{"gen", g.gen},
           {"best", g.best},
@@ -94,6 +116,10 @@ nlohmann::json generation_json(const GenerationSummary& g) {
           {"store_seconds", optional_json(g.store_seconds)}};
 }
 
+nlohmann::json generations_json(std::span<const GenerationSummary> generations) {
+  return array_of(generations, generation_json);
+}
+
 nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) {
   nlohmann::json out = {{"gen", ind.gen},
                         {"idx", ind.idx},
@@ -101,24 +127,14 @@ nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) 
                         {"carried_from", ind.carried_from ? nlohmann::json(*ind.carried_from)
                                                           : nlohmann::json(nullptr)},
                         {"genes", ind.genes}};
-  for (std::size_t c = 0; c < ind.results.size(); ++c) {
-    nlohmann::json result = result_json(ind.results[c]);
-    result["case"] = run.case_names[c];
-    out["results"].push_back(result);
-  }
+  out["results"] = case_results_json(ind.results, run.case_names);
   return out;
 }
 
-nlohmann::json best_json(const StoredIndividual& best, const RunInfo& run,
-                         const Settings* settings) {
-  nlohmann::json out = individual_json(best, run);
-  const BurrRemoval removal = burr_removal(best.results);
-  out["run"] = run.id;
-  out["objective"] = run.objective;
-  out["removed_frac"] = removal.removed_frac;
-  out["max_burr_left"] = removal.max_burr_left;
-  if (settings) out["rules"] = rule_tables_json(best.genes, *settings);
-  return out;
+nlohmann::json individuals_json(std::span<const StoredIndividual> individuals, const RunInfo& run) {
+  return array_of(individuals, [&](const StoredIndividual& individual) {
+    return individual_json(individual, run);
+  });
 }
 
 nlohmann::json job_json(const JobInfo& j) {
@@ -140,5 +156,7 @@ nlohmann::json job_json(const JobInfo& j) {
           {"started_at", j.started_at},
           {"ended_at", j.ended_at}};
 }
+
+nlohmann::json jobs_json(std::span<const JobInfo> jobs) { return array_of(jobs, job_json); }
 
 }  // namespace deburr

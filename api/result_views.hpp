@@ -1,13 +1,16 @@
 // What deburr answers about stored results, as JSON: the query commands'
-// --json output and the HTTP API's bodies are these, so the two never differ.
+// --json output, the HTTP API's bodies and the Python module's records are
+// these, so that they never differ. The parts of a run looked up and
+// assembled for them are in api/run_views.hpp, api/comparison.hpp and
+// api/rule_statements.hpp.
 #pragma once
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 
 #include "core/evaluation_result.hpp"
-#include "core/settings.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/run_store.hpp"
 
@@ -32,23 +35,41 @@ inline constexpr std::array<const char*, 14> kResultColumns = {
     "time_term",  "q",         "count",         "fail_reason",   "max_abs_f1",
     "max_abs_f2", "max_gouge", "max_burr_left", "removed_frac"};
 
-// A run as `deburr runs --json` lists it, with its lease while running and
-// its sessions (the ranks and threads of each train, resume or worker's
-// turn; none recorded before schema 6).
+// Whether a run is stale: stored as running, but no live lease holds it, so
+// the process that trained it is gone ('deburr resume' continues it).
+// `deburr runs` shows such a run's status as stale, and so does the dashboard.
+bool is_stale(const RunInfo& run);
+
+// A result on each case, as every command's --json lists them: result_json()
+// of results[c] with its "case", case_names[c].
+nlohmann::json case_results_json(std::span<const EvaluationResult> results,
+                                 std::span<const std::string> case_names);
+
+// A run as `deburr runs --json` lists it, with its lease while running,
+// whether it is stale (is_stale()) and its sessions (the ranks and threads
+// of each train, resume or worker's turn; none recorded before schema 6).
 nlohmann::json run_json(const RunInfo& run);
+
+// Every run of `runs`, as `deburr runs --json` lists them.
+nlohmann::json runs_json(std::span<const RunInfo> runs);
 
 // A generation's summary, as `deburr show RUN --json` lists them.
 nlohmann::json generation_json(const GenerationSummary& generation);
 
+// Every generation of `generations`, as "generations" of `deburr show RUN --json`.
+nlohmann::json generations_json(std::span<const GenerationSummary> generations);
+
 // An individual with its genes and its result on each of the run's cases.
 nlohmann::json individual_json(const StoredIndividual& individual, const RunInfo& run);
 
-// The best individual of a run, as `deburr best RUN --json` prints it; with
-// its rule base laid out like Table 1 (`--rules`) when `settings` is given.
-nlohmann::json best_json(const StoredIndividual& best, const RunInfo& run,
-                         const Settings* settings);
+// Every individual of `individuals` (of `run`), as "individuals" of
+// `deburr export RUN --json`.
+nlohmann::json individuals_json(std::span<const StoredIndividual> individuals, const RunInfo& run);
 
 // A job as `deburr jobs --json` lists it.
 nlohmann::json job_json(const JobInfo& job);
+
+// Every job of `jobs`, as `deburr jobs --json` lists them.
+nlohmann::json jobs_json(std::span<const JobInfo> jobs);
 
 }  // namespace deburr

@@ -100,9 +100,7 @@ struct JobsOptions {
 int run_jobs(const JobsOptions& o) {
   const std::vector<JobInfo> jobs = list_jobs(o.db);
   if (o.json) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const JobInfo& j : jobs) out.push_back(job_json(j));
-    print_json(out);
+    print_json(jobs_json(jobs));
     return 0;
   }
   // Names and workers as wide as the longest, so that columns line up.

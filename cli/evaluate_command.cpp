@@ -119,16 +119,11 @@ class ScoreTable {
 
 nlohmann::json scores_json(const RuleSet& rules, const RuleScores& scores,
                            const std::vector<std::string>& case_names) {
-  nlohmann::json entry = {{"rules", rules.label},
-                          {"objective", objective_name(rules.settings.objective)},
-                          {"mean", scores.mean},
-                          {"min", scores.min}};
-  for (std::size_t c = 0; c < scores.results.size(); ++c) {
-    nlohmann::json r = result_json(scores.results[c]);
-    r["case"] = case_names[c];
-    entry["results"].push_back(r);
-  }
-  return entry;
+  return {{"rules", rules.label},
+          {"objective", objective_name(rules.settings.objective)},
+          {"mean", scores.mean},
+          {"min", scores.min},
+          {"results", case_results_json(scores.results, case_names)}};
 }
 
 int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {

@@ -8,12 +8,11 @@
 
 #include "api/result_views.hpp"
 #include "api/rule_tables.hpp"
+#include "api/run_views.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "core/input_error.hpp"
-#include "optimizer/job.hpp"
-#include "service/run_lookup.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr::cli {
@@ -34,9 +33,7 @@ int run_runs(const QueryOptions& o) {
   RunStore store(db);
   std::vector<RunInfo> runs = store.runs();
   if (o.json) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const RunInfo& r : runs) out.push_back(run_json(r));
-    print_json(out);
+    print_json(runs_json(runs));
     return 0;
   }
   std::size_t name_width = 16;  // as wide as the longest name, so that columns line up
@@ -50,9 +47,9 @@ int run_runs(const QueryOptions& o) {
   for (const RunInfo& r : runs) {
     // gens: the generations after the initial population (generation 0),
     // so 100 for a run of max_generations = 100, which stores 101.
-    print_row(row, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
-              r.optimizer, r.objective, r.generations > 0 ? std::to_string(r.generations - 1) : "-",
-              r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
+    print_row(row, r.id, r.name, is_stale(r) ? "stale" : r.status, r.optimizer, r.objective,
+              r.generations > 0 ? std::to_string(r.generations - 1) : "-", r.evaluations,
+              r.best ? fmt::format("{:.6f}", *r.best) : "-",
               r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
               r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
               r.started_at, fmt::format("{}", fmt::join(r.case_names, ",")));
@@ -78,21 +75,14 @@ int run_show(const QueryOptions& o) {
   const RunInfo run = store.find_run(o.run);
   const int cases = static_cast<int>(run.case_names.size());
   if (o.gen) {
-    std::vector<StoredIndividual> individuals = store.individuals(run.id, *o.gen, cases);
-    if (individuals.empty()) {
-      throw InputError(
-          fmt::format("run {} has no generation {} ({} stored)", run.id, *o.gen, run.generations));
-    }
+    const GenerationView generation = generation_view(store, run, *o.gen);
     if (o.json) {
-      nlohmann::json out = {{"run", run_json(run)}, {"gen", *o.gen}};
-      for (const StoredIndividual& ind : individuals)
-        out["individuals"].push_back(individual_json(ind, run));
-      print_json(out);
+      print_json(generation_view_json(generation));
       return 0;
     }
     std::cout << fmt::format("run {} ({}, {} objective), generation {}:\n", run.id, run.name,
                              run.objective, *o.gen);
-    for (const StoredIndividual& ind : individuals) {
+    for (const StoredIndividual& ind : generation.individuals) {
       std::cout << fmt::format(
           "individual {} fitness {:.6f}{}\n", ind.idx, ind.fitness,
           ind.carried_from ? fmt::format(" (elite, from individual {})", *ind.carried_from) : "");
@@ -106,9 +96,7 @@ int run_show(const QueryOptions& o) {
   }
   std::vector<GenerationSummary> generations = store.generations(run.id);
   if (o.json) {
-    nlohmann::json out = {{"run", run_json(run)}, {"generations", nlohmann::json::array()}};
-    for (const GenerationSummary& g : generations) out["generations"].push_back(generation_json(g));
-    print_json(out);
+    print_json({{"run", run_json(run)}, {"generations", generations_json(generations)}});
     return 0;
   }
   std::cout << fmt::format(
@@ -136,13 +124,13 @@ int run_show(const QueryOptions& o) {
 int run_best(const QueryOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
-  const RunInfo run = store.find_run(o.run);
-  const StoredIndividual best = best_of_run(store, run);
-  const Job job = stored_job(run);
+  const BestView view = best_view(store, store.find_run(o.run), o.rules);
   if (o.json) {
-    print_json(best_json(best, run, o.rules ? &job.settings : nullptr));
+    print_json(best_view_json(view));
     return 0;
   }
+  const RunInfo& run = view.run;
+  const StoredIndividual& best = view.best;
   std::cout << fmt::format(
       "run {} ({}): best fitness {:.6f} ({} objective; {}), generation {}, individual {}\n", run.id,
       run.name, best.fitness, run.objective, removal_text(burr_removal(best.results)), best.gen,
@@ -153,7 +141,7 @@ int run_best(const QueryOptions& o) {
   }
   std::cout << result_table_legend();
   std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best.genes, " ")) << '\n';
-  if (o.rules) std::cout << '\n' << rule_tables_text(best.genes, job.settings);
+  if (view.rules_settings) std::cout << '\n' << rule_tables_text(best.genes, *view.rules_settings);
   return 0;
 }
 
@@ -174,10 +162,7 @@ int run_export(const QueryOptions& o) {
     throw InputError(fmt::format("run {} has no generation {}", run.id, *o.gen));
   }
   if (format == "json") {
-    nlohmann::json out = {{"run", run_json(run)}, {"individuals", nlohmann::json::array()}};
-    for (const StoredIndividual& ind : individuals)
-      out["individuals"].push_back(individual_json(ind, run));
-    print_json(out);
+    print_json({{"run", run_json(run)}, {"individuals", individuals_json(individuals, run)}});
     return 0;
   }
   std::cout << "gen,idx,fitness,carried_from,case";

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "api/comparison.hpp"
 #include "api/result_views.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
@@ -63,20 +64,17 @@ int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
   if (progress) progress->end_line();
   const RefineResult& result = summary.result;
   if (o.json) {
-    nlohmann::json out = {{"refinement", summary.id},
-                          {"run", summary.run.id},
-                          {"objective", summary.run.objective},
-                          {"algorithm", summary.config.algorithm},
-                          {"return_code", result.return_code},
-                          {"evaluations", result.evaluations},
-                          {"start_fitness", result.start_fitness},
-                          {"best_fitness", result.best_fitness},
-                          {"genes", summary.best}};
-    for (std::size_t c = 0; c < summary.best_results.size(); ++c) {
-      nlohmann::json entry = result_json(summary.best_results[c]);
-      entry["case"] = summary.run.case_names[c];
-      out["results"].push_back(entry);
-    }
+    const nlohmann::json out = {
+        {"refinement", summary.id},
+        {"run", summary.run.id},
+        {"objective", summary.run.objective},
+        {"algorithm", summary.config.algorithm},
+        {"return_code", result.return_code},
+        {"evaluations", result.evaluations},
+        {"start_fitness", result.start_fitness},
+        {"best_fitness", result.best_fitness},
+        {"genes", summary.best},
+        {"results", case_results_json(summary.best_results, summary.run.case_names)}};
     print_json(out);
   } else {
     std::cout << fmt::format(
@@ -86,40 +84,6 @@ int run_refine(const RefineOptions& o, const EvaluatorFactory& factory) {
         removal_text(burr_removal(summary.best_results)));
   }
   return result.return_code == "FORCED_STOP" ? 130 : 0;
-}
-
-struct Series {
-  std::string name;
-  std::vector<std::pair<long, double>> points;  // evaluations spent -> best so far
-};
-
-std::vector<Series> comparison(RunStore& store, const RunInfo& run) {
-  std::vector<Series> all;
-  Series es{run.optimizer, {}};
-  double best = 0;
-  for (const GenerationSummary& g : store.generations(run.id)) {
-    best = es.points.empty() ? g.best : std::max(best, g.best);
-    es.points.emplace_back(g.evaluations, best);
-  }
-  all.push_back(es);
-  for (const RefinementInfo& r : store.refinements(run.id)) {
-    Series s{fmt::format("refinement {} {} from {}", r.id, r.algorithm, r.start), {}};
-    for (const RefinementPoint& p : store.refinement_points(r.id)) {
-      s.points.emplace_back(p.evaluation, p.best_so_far);
-    }
-    all.push_back(s);
-  }
-  return all;
-}
-
-// Best so far of `s` after `evaluations`, if it had started by then.
-std::optional<double> best_at(const Series& s, long evaluations) {
-  std::optional<double> best;
-  for (const auto& [spent, value] : s.points) {
-    if (spent > evaluations) break;
-    best = value;
-  }
-  return best;
 }
 
 struct CompareOptions {
@@ -134,25 +98,21 @@ int run_compare(const CompareOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
   const RunInfo run = store.find_run(o.run);
-  const std::vector<Series> series = comparison(store, run);
+  const std::vector<ComparedSeries> series = compared_series(store, run);
   if (o.csv) {
     std::cout << "series,evaluations,best_so_far\n";
-    for (const Series& s : series) {
+    for (const ComparedSeries& s : series) {
       for (const auto& [spent, best] : s.points)
         std::cout << fmt::format("{},{},{}\n", csv_field(s.name), spent, best);
     }
     return 0;
   }
   if (o.json) {
-    nlohmann::json out = {
-        {"run", run.id}, {"objective", run.objective}, {"series", nlohmann::json::array()}};
-    for (const Series& s : series)
-      out["series"].push_back({{"name", s.name}, {"points", s.points}});
-    print_json(out);
+    print_json(comparison_json(run, series));
     return 0;
   }
   long longest = 0;
-  for (const Series& s : series) {
+  for (const ComparedSeries& s : series) {
     if (!s.points.empty()) longest = std::max(longest, s.points.back().first);
   }
   std::cout << fmt::format(
@@ -171,7 +131,7 @@ int run_compare(const CompareOptions& o) {
   marks.push_back(longest);
   for (long m : marks) {
     std::cout << fmt::format("{:>11}", m);
-    for (const Series& s : series) {
+    for (const ComparedSeries& s : series) {
       std::optional<double> b = best_at(s, m);
       std::cout << fmt::format(" {:>12}", b ? fmt::format("{:.6f}", *b) : "-");
     }

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "api/result_views.hpp"
+#include "api/run_views.hpp"
 #include "core/input_error.hpp"
 #include "python/arguments.hpp"
 #include "python/json_objects.hpp"
-#include "service/run_lookup.hpp"
 #include "storage/database.hpp"
 #include "storage/run_store.hpp"
 
@@ -88,11 +88,8 @@ class ResultsView {
   py::object individuals(const py::object& run, std::optional<int> gen, bool as_frame) {
     const RunInfo info = find(run);
     const std::vector<StoredIndividual> stored =
-        store().individuals(info.id, gen, static_cast<int>(info.case_names.size()));
-    if (gen && stored.empty()) {
-      throw InputError(
-          fmt::format("run {} has no generation {} ({} stored)", info.id, *gen, info.generations));
-    }
+        gen ? generation_view(store(), info, *gen).individuals
+            : store().individuals(info.id, std::nullopt, static_cast<int>(info.case_names.size()));
     py::list out;
     for (const StoredIndividual& individual : stored) {
       const nlohmann::json json = individual_json(individual, info);
@@ -106,11 +103,7 @@ class ResultsView {
   }
 
   py::dict best(const py::object& run, bool rules) {
-    const RunInfo info = find(run);
-    const StoredIndividual chosen = best_of_run(store(), info);
-    std::optional<Job> job;
-    if (rules) job = stored_job(info);
-    return record(best_json(chosen, info, job ? &job->settings : nullptr),
+    return record(best_view_json(best_view(store(), find(run), rules)),
                   {"run", "objective", "gen", "idx", "fitness", "removed_frac", "max_burr_left"});
   }
 

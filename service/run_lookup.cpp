@@ -7,6 +7,15 @@
 
 namespace deburr {
 
+namespace {
+
+InputError no_such_generation(const RunInfo& run, int gen) {
+  return InputError(
+      fmt::format("run {} has no generation {} ({} stored)", run.id, gen, run.generations));
+}
+
+}  // namespace
+
 Job stored_job(const RunInfo& run) {
   const nlohmann::json json = nlohmann::json::parse(run.job_resolved, nullptr, false);
   try {
@@ -27,11 +36,16 @@ StoredIndividual best_of_run(RunStore& store, const RunInfo& run) {
 StoredIndividual best_of_generation(RunStore& store, const RunInfo& run, int gen) {
   std::optional<StoredIndividual> best =
       store.best_of_generation(run.id, gen, static_cast<int>(run.case_names.size()));
-  if (!best) {
-    throw InputError(
-        fmt::format("run {} has no generation {} ({} stored)", run.id, gen, run.generations));
-  }
+  if (!best) throw no_such_generation(run, gen);
   return *best;
+}
+
+std::vector<StoredIndividual> individuals_of_generation(RunStore& store, const RunInfo& run,
+                                                        int gen) {
+  std::vector<StoredIndividual> individuals =
+      store.individuals(run.id, gen, static_cast<int>(run.case_names.size()));
+  if (individuals.empty()) throw no_such_generation(run, gen);
+  return individuals;
 }
 
 }  // namespace deburr

@@ -16,4 +16,9 @@ StoredIndividual best_of_run(RunStore& store, const RunInfo& run);
 
 StoredIndividual best_of_generation(RunStore& store, const RunInfo& run, int gen);
 
+// Every individual of generation `gen`; InputError "run 3 has no generation
+// 50 (41 stored)" for one not stored, as best_of_generation() says it.
+std::vector<StoredIndividual> individuals_of_generation(RunStore& store, const RunInfo& run,
+                                                        int gen);
+
 }  // namespace deburr

@@ -90,5 +90,22 @@ TEST_F(DamagedRows, TextThatIsNotUtf8IsListedWithItsInvalidBytesReplaced) {
   EXPECT_EQ(queued[0]["reason"], replaced);
 }
 
+// A run whose stored job is malformed still has its best individual: `best`
+// prints it, and only its rules, laid out by the job's settings, are refused.
+TEST_F(DamagedRows, ARunsBestIsShownWithoutItsRulesWhenItsStoredJobIsMalformed) {
+  const std::vector<std::string> train = {"train", "--db",         db(), "--generations",
+                                          "1",     "--population", "4",  "-q"};
+  ASSERT_EQ(run_deburr(train).status, 0);
+  test::sql_exec(db(), "UPDATE runs SET job_resolved = '{\"name\": ' WHERE id = 1");
+
+  const test::CommandResult text = run_deburr({"best", "1", "--db", db()});
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("best fitness"), std::string::npos) << text.out;
+  EXPECT_EQ(json_of({"best", "1"})["run"], 1);
+  const test::CommandResult rules = run_deburr({"best", "1", "--rules", "--db", db()});
+  EXPECT_EQ(rules.status, 2);
+  EXPECT_EQ(rules.err, "deburr: error: run 1: the stored job is not valid: it is not JSON\n");
+}
+
 }  // namespace
 }  // namespace deburr
