@@ -318,9 +318,10 @@ function clearBest(note) {
 
 // ---------------------------------------------------------------- runs
 
-// A running run whose lease is not held has lost its process.
+// The status to show: a run the API calls stale (running, but its lease not
+// held: its process is gone) shows as such.
 function runStatus(run) {
-  return run.status === "running" && run.lease && !run.lease.held ? "stale" : run.status;
+  return run.stale ? "stale" : run.status;
 }
 
 function makeRunRow(run) {

@@ -207,6 +207,7 @@ TEST_F(Serve, ReadEndpointsAnswerAsTheQueryCommandsPrint) {
   start();
   EXPECT_EQ(get("/api/runs").second, cli_json({"runs", "--db", db(), "--json"}));
   EXPECT_EQ(get("/api/runs/second").second, cli_json({"runs", "--db", db(), "--json"})[1]);
+  EXPECT_EQ(get("/api/runs/1").second["stale"], false);  // finished: the dashboard shows it so
   const nlohmann::json shown = cli_json({"show", "1", "--db", db(), "--json"});
   auto [status, page] = get("/api/runs/1/generations");
   EXPECT_EQ(status, 200);

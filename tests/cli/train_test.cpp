@@ -200,6 +200,7 @@ TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
       nlohmann::json::parse(run_deburr({"runs", "--db", db("r.db"), "--json"}).out);
   EXPECT_EQ(listed[0]["status"], "running");
   EXPECT_EQ(listed[0]["lease"]["held"], false);
+  EXPECT_EQ(listed[0].value("stale", false), true);  // the dashboard shows it so, as runs does
   EXPECT_LT(listed[0]["lease"]["expires_in"].get<double>(), 0);
   EXPECT_NE(run_deburr({"runs", "--db", db("r.db")}).out.find(" stale "), std::string::npos);
 

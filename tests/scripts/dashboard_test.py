@@ -394,9 +394,8 @@ def live_first(items, group_of, live_groups):
 
 
 def run_status(run):
-    """As the dashboard shows it: a running run whose lease is not held is stale."""
-    lease = run.get("lease")
-    return "stale" if run["status"] == "running" and lease and not lease["held"] else run["status"]
+    """As the dashboard shows it: stale where the API says so."""
+    return "stale" if run["stale"] else run["status"]
 
 
 def stored_generations(db, run_id):
@@ -642,8 +641,10 @@ class Checks:
         row = f'#runs tr[data-run-id="{run}"]'
         self.page.wait(lambda: self.page.attribute(row, "data-status") == "stale",
                        f"the killed run {run} to show as stale")
-        lease = next(r["lease"] for r in self.deburr.json("runs") if r["id"] == run)
+        listed = next(r for r in self.deburr.json("runs") if r["id"] == run)
+        lease = listed["lease"]
         expect(lease and not lease["held"], f"deburr runs gives the killed run the lease {lease}")
+        expect(listed["stale"], f"deburr runs gives the killed run stale {listed['stale']}")
         return f"run {run}, killed, shows as stale once its lease expired"
 
     def console(self):
