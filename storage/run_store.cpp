@@ -1,7 +1,6 @@
 #include "run_store.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -12,7 +11,7 @@ namespace {
 
 // The columns of a run that stops: its lease released, its end time set.
 constexpr std::string_view kEnded =
-    "pid = NULL, owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
+    "owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
     "ended_at = NOW";
 
 // The gene columns g1 .. g34 of the individuals table, comma separated.
@@ -95,7 +94,7 @@ GenerationSummary read_generation(const Statement& row) {
 constexpr std::string_view kRunColumns =
     "r.id, r.name, r.optimizer, r.status, coalesce(r.stop_reason, ''), r.program_version, "
     "r.started_at, r.updated_at, coalesce(r.ended_at, ''), r.job_given, r.job_resolved, "
-    "r.case_names, r.seed, r.threads, r.pid, "
+    "r.case_names, r.seed, r.threads, "
     "(SELECT count(*) FROM generations g WHERE g.run_id = r.id), "
     "(SELECT max(best) FROM generations g WHERE g.run_id = r.id), "
     "(SELECT coalesce(max(evaluations), 0) FROM generations g WHERE g.run_id = r.id)";
@@ -146,9 +145,9 @@ std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
   db_.transaction([&] {
     Statement insert = db_.prepare(with_now(fmt::format(
         "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, status, "
-        "program_version, threads, pid, owner, objective, started_at, updated_at, "
+        "program_version, threads, owner, objective, started_at, updated_at, "
         "lease_expires, heartbeat_at) "
-        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, ?, NOW, NOW, {0} + ?, {0}) RETURNING id",
+        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, NOW, NOW, {0} + ?, {0}) RETURNING id",
         kEpochNow)));
     insert.bind(1, run.name)
         .bind(2, run.optimizer)
@@ -158,10 +157,9 @@ std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
         .bind(6, nlohmann::json(run.case_names).dump())
         .bind(7, run.program_version)
         .bind(8, run.threads)
-        .bind(9, static_cast<std::int64_t>(getpid()))
-        .bind(10, lease.owner)
-        .bind(11, run.objective)
-        .bind(12, lease.terms.timeout_seconds);
+        .bind(9, lease.owner)
+        .bind(10, run.objective)
+        .bind(11, lease.terms.timeout_seconds);
     insert.step();
     id = insert.column_int(0);
     insert.step();
@@ -198,14 +196,13 @@ void RunStore::claim(std::int64_t run, std::optional<int> threads, const Lease& 
     check(info);
     db_.prepare(with_now(fmt::format(
                     "UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
-                    "threads = ?, pid = ?, owner = ?, lease_expires = {0} + ?, "
+                    "threads = ?, owner = ?, lease_expires = {0} + ?, "
                     "heartbeat_at = {0}, updated_at = NOW WHERE id = ?",
                     kEpochNow)))
         .bind(1, threads.value_or(info.threads))
-        .bind(2, static_cast<std::int64_t>(getpid()))
-        .bind(3, lease.owner)
-        .bind(4, lease.terms.timeout_seconds)
-        .bind(5, run)
+        .bind(2, lease.owner)
+        .bind(3, lease.terms.timeout_seconds)
+        .bind(4, run)
         .run();
   });
 }
@@ -425,18 +422,17 @@ RunInfo RunStore::read_run(Statement& row) {
   info.case_names = names.get<std::vector<std::string>>();
   info.seed = static_cast<std::uint64_t>(row.column_int(12));
   info.threads = static_cast<int>(row.column_int(13));
-  if (!row.column_is_null(14)) info.pid = row.column_int(14);
-  info.generations = static_cast<int>(row.column_int(15));
-  if (!row.column_is_null(16)) info.best = row.column_double(16);
-  info.evaluations = static_cast<long>(row.column_int(17));
-  info.objective = row.column_text(18);
-  if (!row.column_is_null(20)) {
-    info.best_removed_frac = row.column_is_null(19) ? std::nan("") : row.column_double(19);
-    info.best_max_burr_left = row.column_double(20);
+  info.generations = static_cast<int>(row.column_int(14));
+  if (!row.column_is_null(15)) info.best = row.column_double(15);
+  info.evaluations = static_cast<long>(row.column_int(16));
+  info.objective = row.column_text(17);
+  if (!row.column_is_null(19)) {
+    info.best_removed_frac = row.column_is_null(18) ? std::nan("") : row.column_double(18);
+    info.best_max_burr_left = row.column_double(19);
   }
-  if (!row.column_is_null(21)) info.lease_owner = row.column_text(21);
-  if (!row.column_is_null(22)) info.lease_left = row.column_double(22);
-  if (!row.column_is_null(23)) info.heartbeat_age = row.column_double(23);
+  if (!row.column_is_null(20)) info.lease_owner = row.column_text(20);
+  if (!row.column_is_null(21)) info.lease_left = row.column_double(21);
+  if (!row.column_is_null(22)) info.heartbeat_age = row.column_double(22);
   if (version() >= 6) info.sessions = sessions_of(info.id);
   return info;
 }

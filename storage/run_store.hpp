@@ -55,7 +55,6 @@ struct RunInfo {
   std::vector<std::string> case_names;
   std::uint64_t seed = 0;
   int threads = 0;
-  std::optional<std::int64_t> pid;  // the process writing the run, while running
   // The lease on a running run: its holder's token, the seconds until it
   // expires (negative once expired; none when no lease was ever given, as in
   // files of schema < 5) and since the holder's last heartbeat.

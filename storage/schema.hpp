@@ -9,7 +9,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 6> kMigrations = {
+inline constexpr std::array<std::string_view, 7> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -260,6 +260,11 @@ CREATE TABLE sessions (
   started_at TEXT    NOT NULL
 );
 CREATE INDEX sessions_by_run ON sessions (run_id);
+)sql",
+    // Version 7: no process ID of a running run: its lease's owner token
+    // names the holder, and nothing read the PID.
+    R"sql(
+ALTER TABLE runs DROP COLUMN pid;
 )sql",
 };
 

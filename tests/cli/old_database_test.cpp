@@ -86,6 +86,10 @@ TEST_F(OldDatabase, TheNextWriteMigratesItAndKeepsTheOldRun) {
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
   EXPECT_EQ(test::sql_value(path, "SELECT group_concat(objective) FROM runs ORDER BY id"),
             "paper,line");
+  // Schema 7 has no runs.pid: nothing read it.
+  EXPECT_EQ(
+      test::sql_value(path, "SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'pid'"),
+      "0");
   EXPECT_EQ(test::sql_value(path,
                             "SELECT count(*) FROM results WHERE run_id = 1 AND "
                             "q = (fail_reason = 'none') AND removed_frac IS NULL"),

@@ -50,7 +50,6 @@ TEST_F(Store, ARunIsHeldByItsLeaseUntilItEnds) {
   run = store.find_run(std::to_string(id));
   EXPECT_EQ(run.lease_owner, "");
   EXPECT_FALSE(run.lease_held());
-  EXPECT_FALSE(run.pid);
   const Lease next = new_lease({});
   EXPECT_NE(next.owner, lease.owner);
   store.claim(id, 2, next, [](const RunInfo&) {});
