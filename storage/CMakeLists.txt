@@ -8,6 +8,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(deburr_storage
   batch_insert.cpp
+  clock.cpp
   refinement_recorder.cpp
   database.cpp
   lease.cpp

@@ -45,13 +45,6 @@ std::string kind_of_file(const std::filesystem::file_status& status) {
 
 }  // namespace
 
-std::string with_now(std::string sql) {
-  for (std::size_t at = sql.find("NOW"); at != std::string::npos; at = sql.find("NOW", at)) {
-    sql.replace(at, 3, kSqlNow);
-  }
-  return sql;
-}
-
 Database::Database(const std::string& path, Access access) : path_(path) {
   namespace fs = std::filesystem;
   // SQLite takes "" and ":memory:" as temporary databases, and "file:..." as

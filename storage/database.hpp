@@ -27,12 +27,6 @@ class StorageError : public InputError {
 
 class Statement;
 
-// SQL for the current time as stored in the text columns: ISO 8601, UTC, ms.
-inline constexpr std::string_view kSqlNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
-
-// `sql` with every NOW written as kSqlNow.
-std::string with_now(std::string sql);
-
 class Database {
  public:
   enum class Access {

@@ -7,10 +7,10 @@ namespace deburr {
 namespace {
 
 // The condition of a running job whose worker is gone: its run's lease
-// expired, was released, or was never given (a file of an earlier schema).
-const std::string kWorkerGone = fmt::format(
-    "(r.id IS NULL OR r.status <> 'running' OR r.lease_expires IS NULL OR r.lease_expires <= {})",
-    kEpochNow);
+// expired (by ?1, the time now in seconds), was released, or was never given
+// (a file of an earlier schema).
+const std::string kWorkerGone =
+    "(r.id IS NULL OR r.status <> 'running' OR r.lease_expires IS NULL OR r.lease_expires <= ?1)";
 
 // The condition of a job whose run another process holds (a `deburr resume`
 // of a handed-back job's run): not to be claimed until it lets go.
@@ -38,13 +38,15 @@ std::vector<std::int64_t> JobQueue::submit(std::span<const NewJob> jobs) {
   std::vector<std::int64_t> ids;
   db_.transaction([&] {
     Statement insert = db_.prepare(
-        with_now("INSERT INTO jobs (name, priority, job_given, job_resolved, state, submitted_at) "
-                 "VALUES (?, ?, ?, ?, 'queued', NOW) RETURNING id"));
+        "INSERT INTO jobs (name, priority, job_given, job_resolved, state, submitted_at) "
+        "VALUES (?, ?, ?, ?, 'queued', ?) RETURNING id");
+    const std::string now = stored_time(clock_.now());
     for (const NewJob& job : jobs) {
       insert.bind(1, job.name)
           .bind(2, job.priority)
           .bind(3, job.job_given)
-          .bind(4, job.job_resolved);
+          .bind(4, job.job_resolved)
+          .bind(5, now);
       insert.step();
       ids.push_back(insert.column_int(0));
       insert.reset();
@@ -55,15 +57,15 @@ std::vector<std::int64_t> JobQueue::submit(std::span<const NewJob> jobs) {
 
 void JobQueue::set_state(std::int64_t job, JobState state, std::string_view reason) {
   const bool ended = state != JobState::queued && state != JobState::running;
-  Statement update = db_.prepare(with_now(std::string("UPDATE jobs SET state = ?, reason = ?") +
-                                          (ended ? ", ended_at = NOW" : "") + " WHERE id = ?"));
+  Statement update = db_.prepare(std::string("UPDATE jobs SET state = ?1, reason = ?2") +
+                                 (ended ? ", ended_at = ?3" : "") + " WHERE id = ?4");
   update.bind(1, job_state_name(state));
   if (reason.empty()) {
     update.bind(2, std::nullopt);
   } else {
     update.bind(2, reason);
   }
-  update.bind(3, job).run();
+  update.bind(3, stored_time(clock_.now())).bind(4, job).run();
 }
 
 std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional<int> threads,
@@ -76,6 +78,7 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
         "WHERE (j.state = 'queued' AND NOT " +
         kHeld + ") OR (j.state = 'running' AND " + kWorkerGone +
         ") ORDER BY j.priority DESC, j.id LIMIT 1");
+    next.bind(1, epoch_seconds(clock_.now()));
     while (!claimed && next.step()) {
       const std::int64_t id = next.column_int(0);
       const std::string name = next.column_text(1);
@@ -108,11 +111,13 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
         set_state(id, JobState::failed, e.what());
         continue;
       }
-      db_.prepare(with_now("UPDATE jobs SET state = 'running', reason = NULL, run_id = ?, "
-                           "attempts = ?, started_at = coalesce(started_at, NOW) WHERE id = ?"))
+      db_.prepare(
+             "UPDATE jobs SET state = 'running', reason = NULL, run_id = ?, "
+             "attempts = ?, started_at = coalesce(started_at, ?) WHERE id = ?")
           .bind(1, run_id)
           .bind(2, attempts)
-          .bind(3, id)
+          .bind(3, stored_time(clock_.now()))
+          .bind(4, id)
           .run();
       claimed = ClaimedJob{id, name, run_id, attempts, std::nullopt};
       if (was_running && run_status == "running") claimed->taken_from = previous;
@@ -169,16 +174,17 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
       "j.run_id, j.attempts, j.submitted_at, coalesce(j.started_at, ''), "
       "coalesce(j.ended_at, ''), "
       "CASE WHEN r.status = 'running' THEN coalesce(r.owner, '') ELSE '' END, "
-      "CASE WHEN r.status = 'running' THEN {0} - r.heartbeat_at END, "
-      "CASE WHEN r.status = 'running' THEN r.lease_expires - {0} END, "
+      "CASE WHEN r.status = 'running' THEN ?1 - r.heartbeat_at END, "
+      "CASE WHEN r.status = 'running' THEN r.lease_expires - ?1 END, "
       "(SELECT count(*) FROM generations g WHERE g.run_id = j.run_id), "
       "CASE WHEN json_valid(j.job_resolved) "
       "THEN coalesce(json_extract(j.job_resolved, '$.stop.max_generations'), 0) END, "
       "(SELECT max(best) FROM generations g WHERE g.run_id = j.run_id), "
       "json_valid(j.job_resolved) "
-      "FROM jobs j LEFT JOIN runs r ON r.id = j.run_id {1} ORDER BY j.id",
-      kEpochNow, where));
-  if (id) rows.bind(1, *id);
+      "FROM jobs j LEFT JOIN runs r ON r.id = j.run_id {} ORDER BY j.id",
+      where));
+  rows.bind(1, epoch_seconds(clock_.now()));
+  if (id) rows.bind(2, *id);
   std::vector<JobInfo> jobs;
   while (rows.step()) {
     JobInfo& j = jobs.emplace_back();
@@ -211,7 +217,7 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
 std::vector<JobInfo> JobQueue::jobs() { return select("", std::nullopt); }
 
 JobInfo JobQueue::find(std::int64_t job) {
-  std::vector<JobInfo> found = select("WHERE j.id = ?", job);
+  std::vector<JobInfo> found = select("WHERE j.id = ?2", job);
   if (found.empty()) {
     throw InputError(fmt::format("no job {} in '{}': 'deburr jobs --db {}' lists them", job,
                                  db_.path(), db_.path()));

@@ -69,7 +69,9 @@ using RunMaker = std::function<NewRun(const std::string& name, const std::string
 
 class JobQueue {
  public:
-  explicit JobQueue(Database& db) : db_(db), runs_(db) {}
+  // The times it stores and the leases it checks are by `clock`.
+  explicit JobQueue(Database& db, const Clock& clock = system_clock())
+      : db_(db), clock_(clock), runs_(db, clock) {}
 
   // Queues `jobs` in one transaction, all or none; returns their ids.
   std::vector<std::int64_t> submit(std::span<const NewJob> jobs);
@@ -104,10 +106,12 @@ class JobQueue {
   JobInfo find(std::int64_t job);
 
  private:
+  // The jobs `where` selects (a condition on j, its parameter ?2 the `id`).
   std::vector<JobInfo> select(std::string_view where, std::optional<std::int64_t> id);
   void set_state(std::int64_t job, JobState state, std::string_view reason);
 
   Database& db_;
+  const Clock& clock_;
   RunStore runs_;
 };
 

@@ -36,8 +36,4 @@ class LeaseLost : public StorageError {
   using StorageError::StorageError;
 };
 
-// SQL for the current time in seconds since 1970 (UTC), which lease expiries
-// and heartbeats are stored in: one clock, the database host's.
-inline constexpr std::string_view kEpochNow = "((julianday('now') - 2440587.5) * 86400.0)";
-
 }  // namespace deburr

@@ -4,10 +4,11 @@ namespace deburr {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// Commit intervals and store times are measured, not stored: by the steady clock.
+using Steady = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+double seconds_since(Steady::time_point start) {
+  return std::chrono::duration<double>(Steady::now() - start).count();
 }
 
 // `db` without SQLite's per-row checks of what the writer inserts (see the
@@ -22,11 +23,12 @@ Database& without_row_checks(Database& db) {
 }  // namespace
 
 RunRecorder::RunRecorder(const std::string& path, std::int64_t run, Lease lease,
-                         double commit_interval)
+                         double commit_interval, const Clock& clock)
     : path_(path),
+      clock_(clock),
       run_(run),
       lease_(std::move(lease)),
-      interval_(std::chrono::duration_cast<Clock::duration>(
+      interval_(std::chrono::duration_cast<Steady::duration>(
           std::chrono::duration<double>(commit_interval))),
       writer_(&RunRecorder::write_loop, this) {}
 
@@ -35,7 +37,7 @@ RunRecorder::~RunRecorder() { stop_writer(); }
 bool RunRecorder::full() const { return waiting_individuals_ >= kMaxGroupIndividuals; }
 
 void RunRecorder::add(StoredGeneration generation) {
-  const auto start = Clock::now();
+  const auto start = Steady::now();
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return !full() || error_; });
   blocked_seconds_ += seconds_since(start);
@@ -52,7 +54,7 @@ void RunRecorder::write_loop() {
   // Opened here, beside the first generation's evaluation, not before it.
   try {
     db_.emplace(path_, Database::Access::update_checked);
-    store_.emplace(without_row_checks(*db_));
+    store_.emplace(without_row_checks(*db_), clock_);
   } catch (...) {
     const std::lock_guard lock(mutex_);
     error_ = std::current_exception();
@@ -60,7 +62,7 @@ void RunRecorder::write_loop() {
     return;
   }
   std::vector<StoredGeneration> group;
-  Clock::time_point next_commit = Clock::now() + interval_;
+  Steady::time_point next_commit = Steady::now() + interval_;
   std::unique_lock lock(mutex_);
   for (;;) {
     changed_.wait_until(lock, next_commit, [&] { return stopping_ || full(); });
@@ -71,7 +73,7 @@ void RunRecorder::write_loop() {
     const std::optional<CommitTime> previous = last_commit_;
     changed_.notify_all();  // training may wait for room
     lock.unlock();
-    const auto start = Clock::now();
+    const auto start = Steady::now();
     next_commit = start + interval_;
     std::exception_ptr error;
     try {
@@ -105,7 +107,7 @@ void RunRecorder::stop_writer() {
 }
 
 void RunRecorder::finish() {
-  const auto start = Clock::now();
+  const auto start = Steady::now();
   stop_writer();
   blocked_seconds_ += seconds_since(start);
   if (error_) std::rethrow_exception(error_);

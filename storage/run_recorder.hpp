@@ -42,11 +42,12 @@ class RunRecorder {
  public:
   // Stores generations of `run`, which `lease` holds, in the results database
   // at `path` (which this process has opened and checked), committing at most
-  // once every `commit_interval` seconds (0: whenever the writer is free).
+  // once every `commit_interval` seconds (0: whenever the writer is free),
+  // the lease checked and the commit times stored by `clock`.
   // The writer opens the file again for itself; if it cannot, the error is
   // a storage error like a failed commit's.
   RunRecorder(const std::string& path, std::int64_t run, Lease lease,
-              double commit_interval = kDefaultCommitInterval);
+              double commit_interval = kDefaultCommitInterval, const Clock& clock = system_clock());
   ~RunRecorder();  // commits what waits, and waits for it
 
   // Queues the generation (the next of the run) for the writer; rethrows
@@ -66,6 +67,7 @@ class RunRecorder {
   bool full() const;  // under the lock
 
   std::string path_;
+  const Clock& clock_;
   std::optional<Database> db_;  // the writer's, opened by the writer thread
   std::optional<RunStore> store_;
   std::int64_t run_;

@@ -9,10 +9,13 @@ namespace deburr {
 
 namespace {
 
-// The columns of a run that stops: its lease released, its end time set.
-constexpr std::string_view kEnded =
-    "owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = NOW, "
-    "ended_at = NOW";
+// The columns of a run that stops: its lease released, its end time set to
+// the parameter `now`.
+std::string ended_columns(std::string_view now) {
+  return fmt::format(
+      "owner = NULL, lease_expires = NULL, heartbeat_at = NULL, updated_at = {0}, ended_at = {0}",
+      now);
+}
 
 // The gene columns g1 .. g34 of the individuals table, comma separated.
 std::string gene_columns() {
@@ -102,8 +105,9 @@ constexpr std::string_view kRunColumns =
 // The kRunColumns, the objective (every run of a file of schema < 3 is a
 // paper run), the burr removed (mean over cases; unknown before schema 3)
 // and max burr left (max over cases) of the run's best individual (the first
-// best of the generation with the highest best), and the owner (unknown
-// before schema 4).
+// best of the generation with the highest best), and the lease: its owner
+// and the seconds until it expires and since its heartbeat, from ?1, the
+// time now (none before schema 5).
 std::string run_select(int version) {
   const std::string of_best =
       " FROM results x WHERE x.run_id = r.id AND (x.gen, x.idx) = (SELECT g.gen, g.best_index "
@@ -111,9 +115,8 @@ std::string run_select(int version) {
   return std::string(kRunColumns) + (version >= 3 ? ", r.objective" : ", 'paper'") +
          (version >= 3 ? ", (SELECT avg(x.removed_frac)" + of_best : std::string(", NULL")) +
          ", (SELECT max(x.max_burr_left)" + of_best +
-         (version >= 5
-              ? fmt::format(", r.owner, r.lease_expires - {0}, {0} - r.heartbeat_at", kEpochNow)
-              : std::string(", NULL, NULL, NULL"));
+         (version >= 5 ? std::string(", r.owner, r.lease_expires - ?1, ?1 - r.heartbeat_at")
+                       : std::string(", NULL, NULL, NULL"));
 }
 
 // Every row of `select`, each as `read` makes it.
@@ -143,12 +146,12 @@ std::string_view run_status_name(RunStatus status) {
 std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
   std::int64_t id = 0;
   db_.transaction([&] {
-    Statement insert = db_.prepare(with_now(fmt::format(
+    const Clock::TimePoint now = clock_.now();
+    Statement insert = db_.prepare(
         "INSERT INTO runs (name, optimizer, seed, job_given, job_resolved, case_names, status, "
         "program_version, threads, owner, objective, started_at, updated_at, "
         "lease_expires, heartbeat_at) "
-        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, NOW, NOW, {0} + ?, {0}) RETURNING id",
-        kEpochNow)));
+        "VALUES (?, ?, ?, ?, ?, ?, 'running', ?, ?, ?, ?, ?11, ?11, ?12, ?13) RETURNING id");
     insert.bind(1, run.name)
         .bind(2, run.optimizer)
         .bind(3, static_cast<std::int64_t>(run.seed))
@@ -159,7 +162,9 @@ std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
         .bind(8, run.threads)
         .bind(9, lease.owner)
         .bind(10, run.objective)
-        .bind(11, lease.terms.timeout_seconds);
+        .bind(11, stored_time(now))
+        .bind(12, epoch_seconds(now) + lease.terms.timeout_seconds)
+        .bind(13, epoch_seconds(now));
     insert.step();
     id = insert.column_int(0);
     insert.step();
@@ -194,15 +199,17 @@ void RunStore::claim(std::int64_t run, std::optional<int> threads, const Lease& 
           run, info.lease_owner, info.heartbeat_age.value_or(0), *info.lease_left));
     }
     check(info);
-    db_.prepare(with_now(fmt::format(
-                    "UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
-                    "threads = ?, owner = ?, lease_expires = {0} + ?, "
-                    "heartbeat_at = {0}, updated_at = NOW WHERE id = ?",
-                    kEpochNow)))
+    const Clock::TimePoint now = clock_.now();
+    db_.prepare(
+           "UPDATE runs SET status = 'running', stop_reason = NULL, ended_at = NULL, "
+           "threads = ?, owner = ?, lease_expires = ?, heartbeat_at = ?, updated_at = ? "
+           "WHERE id = ?")
         .bind(1, threads.value_or(info.threads))
         .bind(2, lease.owner)
-        .bind(3, lease.terms.timeout_seconds)
-        .bind(4, run)
+        .bind(3, epoch_seconds(now) + lease.terms.timeout_seconds)
+        .bind(4, epoch_seconds(now))
+        .bind(5, stored_time(now))
+        .bind(6, run)
         .run();
   });
 }
@@ -210,13 +217,16 @@ void RunStore::claim(std::int64_t run, std::optional<int> threads, const Lease& 
 RunStore::Renewal RunStore::renew(std::int64_t run, const Lease& lease) {
   Renewal renewal;
   db_.transaction([&] {
+    const double now = epoch_seconds(clock_.now());
     Statement update = db_.prepare(
-        fmt::format("UPDATE runs SET lease_expires = {0} + ?, heartbeat_at = {0} "
-                    "WHERE id = ? AND owner = ? AND status = 'running' AND lease_expires > {0} "
-                    "RETURNING (SELECT coalesce(max(cancel_requested), 0) FROM jobs "
-                    "WHERE run_id = runs.id AND state = 'running')",
-                    kEpochNow));
-    update.bind(1, lease.terms.timeout_seconds).bind(2, run).bind(3, lease.owner);
+        "UPDATE runs SET lease_expires = ?1, heartbeat_at = ?2 "
+        "WHERE id = ?3 AND owner = ?4 AND status = 'running' AND lease_expires > ?2 "
+        "RETURNING (SELECT coalesce(max(cancel_requested), 0) FROM jobs "
+        "WHERE run_id = runs.id AND state = 'running')");
+    update.bind(1, now + lease.terms.timeout_seconds)
+        .bind(2, now)
+        .bind(3, run)
+        .bind(4, lease.owner);
     if (update.step()) renewal = {true, update.column_int(0) != 0};
     while (update.step()) {
     }
@@ -225,11 +235,10 @@ RunStore::Renewal RunStore::renew(std::int64_t run, const Lease& lease) {
 }
 
 void RunStore::check_held(std::int64_t run, const Lease& lease) {
-  Statement& held =
-      cached(check_held_, fmt::format("SELECT count(*) FROM runs WHERE id = ? AND owner = ? AND "
-                                      "status = 'running' AND lease_expires > {}",
-                                      kEpochNow));
-  held.bind(1, run).bind(2, lease.owner);
+  Statement& held = cached(check_held_,
+                           "SELECT count(*) FROM runs WHERE id = ? AND owner = ? AND "
+                           "status = 'running' AND lease_expires > ?");
+  held.bind(1, run).bind(2, lease.owner).bind(3, epoch_seconds(clock_.now()));
   held.step();
   const bool holds = held.column_int(0) > 0;
   held.reset();
@@ -247,42 +256,45 @@ void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view s
   db_.transaction([&] {
     check_held(run, lease);
     Statement update = db_.prepare(
-        with_now(status == RunStatus::running
-                     ? "UPDATE runs SET status = ?, stop_reason = ?, updated_at = NOW WHERE id = ?"
-                     : "UPDATE runs SET status = ?, stop_reason = ?, " + std::string(kEnded) +
-                           " WHERE id = ?"));
+        "UPDATE runs SET status = ?1, stop_reason = ?2, " +
+        (status == RunStatus::running ? std::string("updated_at = ?3") : ended_columns("?3")) +
+        " WHERE id = ?4");
     update.bind(1, run_status_name(status));
     if (stop_reason.empty()) {
       update.bind(2, std::nullopt);
     } else {
       update.bind(2, stop_reason);
     }
-    update.bind(3, run).run();
+    update.bind(3, stored_time(clock_.now())).bind(4, run).run();
   });
 }
 
 void RunStore::add_session(std::int64_t run, const RunSession& session, const Lease& lease) {
   db_.transaction([&] {
     check_held(run, lease);
-    db_.prepare(with_now("INSERT INTO sessions (run_id, first_gen, backend, ranks, threads, "
-                         "started_at) VALUES (?, ?, ?, ?, ?, NOW)"))
+    db_.prepare(
+           "INSERT INTO sessions (run_id, first_gen, backend, ranks, threads, started_at) "
+           "VALUES (?, ?, ?, ?, ?, ?)")
         .bind(1, run)
         .bind(2, session.first_gen)
         .bind(3, session.backend)
         .bind(4, session.ranks)
         .bind(5, session.threads)
+        .bind(6, stored_time(clock_.now()))
         .run();
   });
 }
 
 void RunStore::stop_abandoned(std::int64_t run, std::string_view stop_reason) {
   db_.transaction([&] {
-    db_.prepare(with_now(fmt::format("UPDATE runs SET status = 'interrupted', stop_reason = ?, {} "
-                                     "WHERE id = ? AND status = 'running' AND "
-                                     "(lease_expires IS NULL OR lease_expires <= {})",
-                                     kEnded, kEpochNow)))
+    const Clock::TimePoint now = clock_.now();
+    db_.prepare("UPDATE runs SET status = 'interrupted', stop_reason = ?1, " + ended_columns("?3") +
+                " WHERE id = ?2 AND status = 'running' AND "
+                "(lease_expires IS NULL OR lease_expires <= ?4)")
         .bind(1, stop_reason)
         .bind(2, run)
+        .bind(3, stored_time(now))
+        .bind(4, epoch_seconds(now))
         .run();
   });
 }
@@ -300,10 +312,7 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
     // Parents before their children, which refer to them: every generation,
     // then every individual, then every result, each batch flushed before
     // the next begins (a full batch is inserted as soon as it fills).
-    Statement& now = cached(now_, with_now("SELECT NOW"));
-    now.step();
-    const std::string committed_at = now.column_text(0);
-    now.reset();
+    const std::string committed_at = stored_time(clock_.now());
     std::vector<std::string> states;
     states.reserve(generations.size());
     BatchInsert& generation_rows = generations_batch();
@@ -449,8 +458,16 @@ std::vector<RunSession> RunStore::sessions_of(std::int64_t run) {
   });
 }
 
+Statement RunStore::select_runs(std::string_view where) {
+  const int schema = version();
+  Statement select =
+      db_.prepare("SELECT " + run_select(schema) + " FROM runs r " + std::string(where));
+  if (schema >= 5) select.bind(1, epoch_seconds(clock_.now()));
+  return select;
+}
+
 std::vector<RunInfo> RunStore::runs() {
-  Statement select = db_.prepare("SELECT " + run_select(version()) + " FROM runs r ORDER BY r.id");
+  Statement select = select_runs("ORDER BY r.id");
   std::vector<RunInfo> all;
   while (select.step()) all.push_back(read_run(select));
   return all;
@@ -460,11 +477,10 @@ RunInfo RunStore::find_run(const std::string& id_or_name) {
   const bool numeric = !id_or_name.empty() &&
                        std::all_of(id_or_name.begin(), id_or_name.end(), ::isdigit) &&
                        id_or_name.size() < 19;
-  Statement select = db_.prepare(
-      "SELECT " + run_select(version()) +
-      " FROM runs r WHERE r.id = ? OR r.name = ? ORDER BY (r.id = ?) DESC, r.id DESC LIMIT 1");
-  std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
-  select.bind(1, id).bind(2, id_or_name).bind(3, id);
+  Statement select =
+      select_runs("WHERE r.id = ?2 OR r.name = ?3 ORDER BY (r.id = ?2) DESC, r.id DESC LIMIT 1");
+  const std::int64_t id = numeric ? std::stoll(id_or_name) : -1;
+  select.bind(2, id).bind(3, id_or_name);
   if (!select.step()) {
     throw InputError("no run '" + id_or_name + "' in '" + db_.path() +
                      "': 'deburr runs' lists the runs");
@@ -531,12 +547,13 @@ std::optional<StoredIndividual> RunStore::best_individual(std::int64_t run, int 
 std::int64_t RunStore::create_refinement(const NewRefinement& r) {
   std::int64_t id = 0;
   db_.transaction([&] {
-    Statement insert = db_.prepare(with_now(
+    Statement insert = db_.prepare(
         "INSERT INTO refinements (run_id, algorithm, start, start_genes, max_evals, step, seed, "
-        "status, started_at) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', NOW) RETURNING id"));
+        "status, started_at) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', ?) RETURNING id");
     insert.bind(1, r.run).bind(2, r.algorithm).bind(3, r.start);
     insert.bind(4, nlohmann::json(r.start_genes).dump()).bind(5, r.max_evals);
     insert.bind(6, r.step).bind(7, static_cast<std::int64_t>(r.seed));
+    insert.bind(8, stored_time(clock_.now()));
     insert.step();
     id = insert.column_int(0);
     insert.step();
@@ -570,9 +587,9 @@ void RunStore::finish_refinement(std::int64_t refinement, bool failed,
   db_.transaction([&] {
     std::string sql =
         "UPDATE refinements SET status = ?, return_code = ?, start_fitness = ?, best_fitness = ?, "
-        "evaluations = ?, ended_at = NOW";
+        "evaluations = ?, ended_at = ?";
     for (int g = 1; g <= kGeneCount; ++g) sql += ", g" + std::to_string(g) + " = ?";
-    Statement update = db_.prepare(with_now(sql + " WHERE id = ?"));
+    Statement update = db_.prepare(sql + " WHERE id = ?");
     update.bind(1, failed ? "failed" : "finished").bind(2, return_code);
     auto bind_optional = [&](int index, std::optional<double> value) {
       if (value) {
@@ -583,11 +600,11 @@ void RunStore::finish_refinement(std::int64_t refinement, bool failed,
     };
     bind_optional(3, start_fitness);
     bind_optional(4, best_fitness);
-    update.bind(5, evaluations);
+    update.bind(5, evaluations).bind(6, stored_time(clock_.now()));
     for (int g = 0; g < kGeneCount; ++g) {
-      bind_optional(6 + g, best ? std::optional<double>((*best)[g]) : std::nullopt);
+      bind_optional(7 + g, best ? std::optional<double>((*best)[g]) : std::nullopt);
     }
-    update.bind(6 + kGeneCount, refinement).run();
+    update.bind(7 + kGeneCount, refinement).run();
   });
 }
 

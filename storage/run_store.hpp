@@ -15,6 +15,7 @@
 #include "core/evaluation_result.hpp"
 #include "core/rule_layout.hpp"
 #include "storage/batch_insert.hpp"
+#include "storage/clock.hpp"
 #include "storage/database.hpp"
 #include "storage/lease.hpp"
 
@@ -150,7 +151,8 @@ struct RefinementPoint {
 
 class RunStore {
  public:
-  explicit RunStore(Database& db) : db_(db) {}
+  // The times it stores and the leases it checks are by `clock`.
+  explicit RunStore(Database& db, const Clock& clock = system_clock()) : db_(db), clock_(clock) {}
 
   const std::string& path() const { return db_.path(); }
 
@@ -236,6 +238,8 @@ class RunStore {
   StoredGeneration load_generation(std::int64_t run, int gen, int case_count);
 
  private:
+  // The runs `where` selects, a condition on r with parameters from ?2 on.
+  Statement select_runs(std::string_view where);
   RunInfo read_run(Statement& row);
   std::vector<RunSession> sessions_of(std::int64_t run);
   // Throws LeaseLost unless `lease` holds `run`; called first in a transaction.
@@ -250,11 +254,12 @@ class RunStore {
   int version() { return db_.schema_version(); }
 
   Database& db_;
+  const Clock& clock_;
   BatchInsert& generations_batch();
   BatchInsert& individuals_batch();
   BatchInsert& results_batch();
 
-  std::optional<Statement> now_, update_store_seconds_, check_held_;
+  std::optional<Statement> update_store_seconds_, check_held_;
   std::optional<BatchInsert> generations_batch_, individuals_batch_, results_batch_;
 };
 

@@ -47,12 +47,14 @@ add_executable(deburr_tests
   service/stored_generations_test.cpp
   service/training_service_test.cpp
   storage/database_test.cpp
+  storage/job_queue_test.cpp
   storage/run_recorder_test.cpp
   storage/run_store_test.cpp
   support/generations.cpp
   support/test_data.cpp
   support/run_command.cpp
   support/sql.cpp
+  support/test_clock.cpp
 )
 # Where ../shared sits beside the checkout, a test checks that the copies in
 # tests/data equal it; elsewhere there is nothing to compare it with, and the

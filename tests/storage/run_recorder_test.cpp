@@ -4,12 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <thread>
-
 #include "support/generations.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
+#include "support/test_clock.hpp"
 
 namespace deburr {
 namespace {
@@ -20,7 +18,7 @@ class Recorder : public test::TempDirTest {
     TempDirTest::SetUp();
     path = dir + "/runs.db";
     db.emplace(path, Database::Access::write);
-    store.emplace(*db);
+    store.emplace(*db, clock);
   }
   void TearDown() override {
     store.reset();
@@ -32,6 +30,7 @@ class Recorder : public test::TempDirTest {
   }
   std::string stored() { return test::sql_value(path, "SELECT count(*) FROM generations"); }
 
+  test::TestClock clock;
   std::string path;
   std::optional<Database> db;
   std::optional<RunStore> store;
@@ -40,7 +39,7 @@ class Recorder : public test::TempDirTest {
 TEST_F(Recorder, WhatWaitsIsCommittedInOneGroupWhenTheRecorderFinishes) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(path, run, lease, kMaxCommitInterval);
+  RunRecorder recorder(path, run, lease, kMaxCommitInterval, clock);
   for (int gen = 0; gen < 5; ++gen) recorder.add(test::synthetic_generation(gen, 3));
   EXPECT_EQ(stored(), "0");  // the interval is not over
   recorder.finish();
@@ -56,7 +55,7 @@ TEST_F(Recorder, WhatWaitsIsCommittedInOneGroupWhenTheRecorderFinishes) {
 TEST_F(Recorder, WithoutAnIntervalEveryGenerationIsStoredAndTimed) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(path, run, lease, 0);
+  RunRecorder recorder(path, run, lease, 0, clock);
   for (int gen = 0; gen < 20; ++gen) recorder.add(test::synthetic_generation(gen, 2));
   recorder.finish();
   EXPECT_EQ(stored(), "20");
@@ -69,14 +68,12 @@ TEST_F(Recorder, WithoutAnIntervalEveryGenerationIsStoredAndTimed) {
 TEST_F(Recorder, AFullGroupIsCommittedWithoutWaitingForTheInterval) {
   const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(path, run, lease, kMaxCommitInterval);
+  RunRecorder recorder(path, run, lease, kMaxCommitInterval, clock);
   recorder.add(test::synthetic_generation(0, static_cast<int>(kMaxGroupIndividuals)));
   // A generation this large takes a second or more to commit: waited for
   // generously, the wait being no measure of anything.
-  for (int i = 0; i < 600 && stored() == "0"; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  EXPECT_EQ(stored(), "1");
+  EXPECT_TRUE(
+      test::wait_for_count(path, "SELECT count(*) FROM generations", 1, std::chrono::seconds(60)));
   recorder.add(test::synthetic_generation(1, 1));
   recorder.finish();
   EXPECT_EQ(stored(), "2");
@@ -85,16 +82,28 @@ TEST_F(Recorder, AFullGroupIsCommittedWithoutWaitingForTheInterval) {
 // A storage error (here the lease lost) ends the writer: finish() reports
 // it, and neither the generation refused nor a later one is stored.
 TEST_F(Recorder, AStorageErrorStopsStoringAndIsRethrown) {
-  const Lease lease = new_lease({0.05, 0.2});
+  const Lease lease = new_lease({});
   const std::int64_t run = new_run(lease);
-  RunRecorder recorder(path, run, lease, 0);
+  RunRecorder recorder(path, run, lease, 0, clock);
   recorder.add(test::synthetic_generation(0, 2));
   EXPECT_TRUE(test::wait_for_count(path, "SELECT count(*) FROM generations", 1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the lease expires
+  clock.advance(lease.terms.timeout_seconds);  // the lease expires
   recorder.add(test::synthetic_generation(1, 2));
   EXPECT_THROW(recorder.finish(), LeaseLost);
   EXPECT_THROW(recorder.add(test::synthetic_generation(2, 2)), LeaseLost);
   EXPECT_EQ(stored(), "1");
+}
+
+// Each commit's time is the recorder's clock's at the commit.
+TEST_F(Recorder, CommitTimesAreByTheRecordersClock) {
+  const Lease lease = new_lease({});
+  const std::int64_t run = new_run(lease);
+  clock.advance(5);
+  RunRecorder recorder(path, run, lease, kMaxCommitInterval, clock);
+  recorder.add(test::synthetic_generation(0, 1));
+  recorder.finish();
+  EXPECT_EQ(test::sql_value(path, "SELECT committed_at FROM generations"),
+            "2024-01-01T00:00:05.000Z");
 }
 
 }  // namespace

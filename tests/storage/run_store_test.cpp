@@ -1,23 +1,25 @@
-// RunStore: the lease on a run, results that round-trip, and generations
-// stored in groups.
+// RunStore: the lease on a run, on a clock the test moves on; results that
+// round-trip, and generations stored in groups.
 #include "storage/run_store.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
-#include <thread>
 
 #include "support/generations.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
+#include "support/test_clock.hpp"
 
 namespace deburr {
 namespace {
 
-class Store : public test::TempDirTest {};
+class Store : public test::TempDirTest {
+ protected:
+  test::TestClock clock;
+};
 
 // A run of one case in `store`, held by `lease`.
 std::int64_t new_run(RunStore& store, const Lease& lease) {
@@ -33,19 +35,20 @@ StoredGeneration one_individual(const EvaluationResult& result) {
   return generation;
 }
 
-// Lease terms other processes can outlive in a test: 0.2 s without a renewal.
-const LeaseTerms kShortLease{0.05, 0.2};
-
 TEST_F(Store, ARunIsHeldByItsLeaseUntilItEnds) {
   Database db(dir + "/owner.db", Database::Access::write);
-  RunStore store(db);
+  RunStore store(db, clock);
   const Lease lease = new_lease({});
   const std::int64_t id = new_run(store, lease);
   RunInfo run = store.find_run(std::to_string(id));
   EXPECT_EQ(run.lease_owner, lease.owner);
   EXPECT_TRUE(run.lease_held());
-  EXPECT_NEAR(*run.lease_left, 30, 1);
-  EXPECT_NEAR(*run.heartbeat_age, 0, 1);
+  EXPECT_DOUBLE_EQ(*run.lease_left, 30);
+  EXPECT_DOUBLE_EQ(*run.heartbeat_age, 0);
+  clock.advance(4);
+  run = store.find_run(std::to_string(id));
+  EXPECT_DOUBLE_EQ(*run.lease_left, 26);
+  EXPECT_DOUBLE_EQ(*run.heartbeat_age, 4);
   store.set_status(id, RunStatus::interrupted, "interrupted", lease);
   run = store.find_run(std::to_string(id));
   EXPECT_EQ(run.lease_owner, "");
@@ -67,12 +70,32 @@ TEST_F(Store, AnOwnerTokenNamesTheHostThePidAndARandomPart) {
   EXPECT_EQ(lease.owner.size() - lease.owner.rfind(':') - 1, 16u) << lease.owner;
 }
 
+// A renewal holds the run for another timeout from the time of the renewal,
+// and the heartbeat is that time.
+TEST_F(Store, ARenewalMovesTheExpiryOnFromItsOwnTime) {
+  Database db(dir + "/renew.db", Database::Access::write);
+  RunStore store(db, clock);
+  const Lease lease = new_lease({});
+  const std::int64_t id = new_run(store, lease);
+  clock.advance(29.999);
+  ASSERT_TRUE(store.renew(id, lease).held);
+  const RunInfo run = store.find_run(std::to_string(id));
+  EXPECT_DOUBLE_EQ(*run.lease_left, 30);
+  EXPECT_DOUBLE_EQ(*run.heartbeat_age, 0);
+  EXPECT_EQ(
+      test::sql_value(db.path(), "SELECT printf('%.3f', heartbeat_at - 1704067200) FROM runs"),
+      "29.999");
+  clock.advance(29.999);
+  EXPECT_TRUE(store.find_run(std::to_string(id)).lease_held());
+}
+
 TEST_F(Store, ALiveLeaseRefusesAClaimAndAnExpiredOneIsTakenOver) {
   Database db(dir + "/lease.db", Database::Access::write);
-  RunStore store(db);
-  const Lease first = new_lease(kShortLease);
+  RunStore store(db, clock);
+  const Lease first = new_lease({});
   const std::int64_t id = new_run(store, first);
-  const Lease second = new_lease(kShortLease);
+  const Lease second = new_lease({});
+  clock.advance(29.999);  // the last millisecond of the lease
   try {
     store.claim(id, 1, second, [](const RunInfo&) {});
     ADD_FAILURE() << "a claim of a held run passed";
@@ -80,7 +103,7 @@ TEST_F(Store, ALiveLeaseRefusesAClaimAndAnExpiredOneIsTakenOver) {
     EXPECT_NE(std::string(e.what()).find("is being trained by " + first.owner), std::string::npos)
         << e.what();
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  clock.advance(0.001);  // the lease expires
   EXPECT_FALSE(store.find_run(std::to_string(id)).lease_held());
   EXPECT_FALSE(store.renew(id, first).held);  // an expired lease is never renewed
   store.claim(id, 1, second, [](const RunInfo&) {});
@@ -91,12 +114,13 @@ TEST_F(Store, ALiveLeaseRefusesAClaimAndAnExpiredOneIsTakenOver) {
 // takes the run over, and its status change is refused too.
 TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
   Database db(dir + "/fence.db", Database::Access::write);
-  RunStore store(db);
-  const Lease lease = new_lease(kShortLease);
+  RunStore store(db, clock);
+  const Lease lease = new_lease({});
   const std::int64_t id = new_run(store, lease);
   StoredGeneration generation = one_individual(EvaluationResult{});
+  clock.advance(29.999);
   store.write_generations(id, {&generation, 1}, std::nullopt, lease);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  clock.advance(0.001);
   ++generation.gen;
   EXPECT_THROW(store.write_generations(id, {&generation, 1}, std::nullopt, lease), LeaseLost);
   EXPECT_THROW(store.set_store_seconds(id, {0, 0, 1.0}, lease), LeaseLost);
@@ -104,6 +128,51 @@ TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
   EXPECT_EQ(store.generations(id).size(), 1u);
   EXPECT_EQ(store.find_run(std::to_string(id)).status, "running");
   EXPECT_FALSE(store.generations(id)[0].store_seconds);
+}
+
+// Fencing after a takeover: the old holder's commit is refused, the new
+// holder's stored.
+TEST_F(Store, AStaleHolderCannotWriteOnceAnotherTookTheRunOver) {
+  Database db(dir + "/takeover.db", Database::Access::write);
+  RunStore store(db, clock);
+  const Lease stale = new_lease({});
+  const std::int64_t id = new_run(store, stale);
+  clock.advance(30);
+  const Lease next = new_lease({});
+  store.claim(id, 1, next, [](const RunInfo&) {});
+  StoredGeneration generation = one_individual(EvaluationResult{});
+  EXPECT_THROW(store.write_generations(id, {&generation, 1}, std::nullopt, stale), LeaseLost);
+  EXPECT_FALSE(store.renew(id, stale).held);
+  EXPECT_EQ(store.generations(id).size(), 0u);
+  store.write_generations(id, {&generation, 1}, std::nullopt, next);
+  EXPECT_EQ(store.generations(id).size(), 1u);
+  EXPECT_EQ(store.find_run(std::to_string(id)).lease_owner, next.owner);
+}
+
+// The text columns hold the store's clock's time as SQLite's
+// strftime('%Y-%m-%dT%H:%M:%fZ') writes it: UTC, to the millisecond.
+TEST_F(Store, TimesAreStoredAsTheStoresClockReadsThem) {
+  Database db(dir + "/times.db", Database::Access::write);
+  EXPECT_EQ(stored_time(test::TestClock::kStart + std::chrono::microseconds(61250999)),
+            test::sql_value(db.path(),
+                            "SELECT strftime('%Y-%m-%dT%H:%M:%fZ', 1704067261.25, 'unixepoch')"));
+  RunStore store(db, clock);
+  const Lease lease = new_lease({});
+  clock.advance(1.5);
+  const std::int64_t id = new_run(store, lease);
+  store.add_session(id, {0, "threads", 1, 1, ""}, lease);
+  clock.advance(0.25);
+  const StoredGeneration generation = one_individual(EvaluationResult{});
+  store.write_generations(id, {&generation, 1}, std::nullopt, lease);
+  clock.advance(20);
+  store.set_status(id, RunStatus::finished, "max_generations", lease);
+  const RunInfo run = store.find_run(std::to_string(id));
+  EXPECT_EQ(run.started_at, "2024-01-01T00:00:01.500Z");
+  EXPECT_EQ(run.sessions.at(0).started_at, "2024-01-01T00:00:01.500Z");
+  EXPECT_EQ(test::sql_value(db.path(), "SELECT committed_at FROM generations"),
+            "2024-01-01T00:00:01.750Z");
+  EXPECT_EQ(run.updated_at, "2024-01-01T00:00:21.750Z");
+  EXPECT_EQ(run.ended_at, "2024-01-01T00:00:21.750Z");
 }
 
 // Generations of 1, 37 and 150 individuals on 2 cases, stored one commit

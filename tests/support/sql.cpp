@@ -90,8 +90,10 @@ std::vector<std::string> run_content(const std::string& path, int run) {
   return content;
 }
 
-bool wait_for_count(const std::string& path, const std::string& query, int at_least) {
-  for (int i = 0; i < 20000; ++i) {
+bool wait_for_count(const std::string& path, const std::string& query, int at_least,
+                    std::chrono::seconds within) {
+  const auto deadline = std::chrono::steady_clock::now() + within;
+  while (std::chrono::steady_clock::now() < deadline) {
     try {
       if (std::filesystem::exists(path)) {
         const std::string value = sql_value(path, query);

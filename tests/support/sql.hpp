@@ -2,6 +2,7 @@
 // tests, as a user would with sqlite3.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,9 @@ bool write_lock_free(const std::string& path);
 // and without the run's id.
 std::vector<std::string> run_content(const std::string& path, int run);
 
-// Waits (up to 4 s) until `query` on the database at `path`, which may not
-// exist yet, returns a number >= `at_least`; false if it never does.
-bool wait_for_count(const std::string& path, const std::string& query, int at_least);
+// Waits (up to `within`) until `query` on the database at `path`, which may
+// not exist yet, returns a number >= `at_least`; false if it never does.
+bool wait_for_count(const std::string& path, const std::string& query, int at_least,
+                    std::chrono::seconds within = std::chrono::seconds(10));
 
 }  // namespace deburr::test
