@@ -379,14 +379,16 @@ struct HttpApi::Routes {
                                                     static_cast<int>(case_index));
                            })));
                }));
-    server.Get("/api/jobs", handler({}, [db_path](const httplib::Request&, httplib::Response& res) {
+    server.Get("/api/jobs", handler({}, [this](const httplib::Request&, httplib::Response& res) {
                  nlohmann::json out = nlohmann::json::array();
-                 for (const JobInfo& job : list_jobs(db_path)) out.push_back(job_json(job));
+                 for (const JobInfo& job : list_jobs(settings.db_path, *settings.clock)) {
+                   out.push_back(job_json(job));
+                 }
                  send_json(res, out);
                }));
     server.Get(R"(/api/jobs/([^/]+))",
-               handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
-                 send_json(res, job_json(job_named(db_path, req.matches[1])));
+               handler({}, [this](const httplib::Request& req, httplib::Response& res) {
+                 send_json(res, job_json(job_named(req.matches[1])));
                }));
   }
 
@@ -417,10 +419,11 @@ struct HttpApi::Routes {
                           const std::vector<std::int64_t> ids = or_refuse(400, [&] {
                             return submit_jobs(settings.db_path,
                                                job_requests(body, "the job file", {}, overrides,
-                                                            ProfileFiles::refused));
+                                                            ProfileFiles::refused),
+                                               *settings.clock);
                           });
                           nlohmann::json jobs = nlohmann::json::array();
-                          for (const JobInfo& job : list_jobs(settings.db_path)) {
+                          for (const JobInfo& job : list_jobs(settings.db_path, *settings.clock)) {
                             if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
                               jobs.push_back(job_json(job));
                             }
@@ -428,16 +431,17 @@ struct HttpApi::Routes {
                           send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
                         }));
     // A cancellation's body, if any, means nothing and is not read.
-    server.Post(R"(/api/jobs/([^/]+)/cancel)",
-                reading_handler({}, [this](const httplib::Request& req, httplib::Response& res,
-                                           const httplib::ContentReader&) {
-                  const JobInfo job = job_named(settings.db_path, req.matches[1]);
-                  const bool at_once =
-                      or_refuse(409, [&] { return cancel_job(settings.db_path, job.id); });
-                  send_json(res, {{"job", job.id},
-                                  {"cancelled", at_once},
-                                  {"state", find_job(settings.db_path, job.id).state}});
-                }));
+    server.Post(
+        R"(/api/jobs/([^/]+)/cancel)",
+        reading_handler({}, [this](const httplib::Request& req, httplib::Response& res,
+                                   const httplib::ContentReader&) {
+          const JobInfo job = job_named(req.matches[1]);
+          const bool at_once =
+              or_refuse(409, [&] { return cancel_job(settings.db_path, job.id, *settings.clock); });
+          send_json(res, {{"job", job.id},
+                          {"cancelled", at_once},
+                          {"state", find_job(settings.db_path, job.id, *settings.clock).state}});
+        }));
     // Any other POST: refused before its body is read (httplib would read
     // it whole to answer 404).
     server.Post(".*", reading_handler({}, [](const httplib::Request& req, httplib::Response& res,
@@ -472,9 +476,9 @@ struct HttpApi::Routes {
   }
 
   // The job a path names; 404 for none.
-  static JobInfo job_named(const std::string& db_path, const std::string& id) {
+  JobInfo job_named(const std::string& id) const {
     const long job = whole_number(id, "job", 1, 9007199254740991L);
-    return or_refuse(404, [&] { return find_job(db_path, job); });
+    return or_refuse(404, [&] { return find_job(settings.db_path, job, *settings.clock); });
   }
 
   static nlohmann::json pass_json(const TracedPass& pass) {

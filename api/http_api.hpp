@@ -9,6 +9,7 @@
 #include <string>
 
 #include "api/connection_limits.hpp"
+#include "storage/clock.hpp"
 
 namespace deburr {
 
@@ -22,6 +23,8 @@ struct ApiSettings {
   ConnectionLimits connections;
   // Where Debian's libjs-dygraphs installed the charting library.
   std::string dygraphs_dir = "/usr/share/javascript/dygraphs";
+  // What the job endpoints' times and leases go by (never null).
+  const Clock* clock = &system_clock();
 };
 
 class HttpApi {

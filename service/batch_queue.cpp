@@ -141,7 +141,7 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
 }
 
 std::vector<std::int64_t> submit_jobs(const std::string& db_path,
-                                      std::span<const JobRequest> requests) {
+                                      std::span<const JobRequest> requests, const Clock& clock) {
   std::vector<NewJob> jobs;
   for (const JobRequest& request : requests) {
     try {
@@ -157,26 +157,26 @@ std::vector<std::int64_t> submit_jobs(const std::string& db_path,
                     job_to_json(request.job).dump()});
   }
   Database db(db_path, Database::Access::write);
-  return JobQueue(db).submit(jobs);
+  return JobQueue(db, clock).submit(jobs);
 }
 
-std::vector<JobInfo> list_jobs(const std::string& db_path) {
+std::vector<JobInfo> list_jobs(const std::string& db_path, const Clock& clock) {
   Database db(db_path, Database::Access::read);
   if (db.schema_version() < 5) return {};
-  return JobQueue(db).jobs();
+  return JobQueue(db, clock).jobs();
 }
 
-JobInfo find_job(const std::string& db_path, std::int64_t job) {
+JobInfo find_job(const std::string& db_path, std::int64_t job, const Clock& clock) {
   Database db(db_path, Database::Access::read);
   if (db.schema_version() < 5) {
     throw InputError(fmt::format("no job {} in '{}': it holds no jobs", job, db_path));
   }
-  return JobQueue(db).find(job);
+  return JobQueue(db, clock).find(job);
 }
 
-bool cancel_job(const std::string& db_path, std::int64_t job) {
+bool cancel_job(const std::string& db_path, std::int64_t job, const Clock& clock) {
   Database db(db_path, Database::Access::update);
-  return JobQueue(db).cancel(job);
+  return JobQueue(db, clock).cancel(job);
 }
 
 }  // namespace deburr

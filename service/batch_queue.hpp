@@ -1,6 +1,7 @@
 // The batch queue as front ends use it: submitting jobs, listing them and
 // cancelling one, each in one transaction on the results database at
-// `db_path`. Workers take the jobs (service/batch_worker.hpp).
+// `db_path`, its times and leases by `clock`. Workers take the jobs
+// (service/batch_worker.hpp).
 #pragma once
 
 #include <cstdint>
@@ -43,17 +44,18 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
 // and the first that cannot run is refused (InputError naming it) before the
 // database is touched. Creates the database if missing. Returns the ids.
 std::vector<std::int64_t> submit_jobs(const std::string& db_path,
-                                      std::span<const JobRequest> requests);
+                                      std::span<const JobRequest> requests,
+                                      const Clock& clock = system_clock());
 
 // Every job, oldest first (none in a file of schema < 5).
-std::vector<JobInfo> list_jobs(const std::string& db_path);
+std::vector<JobInfo> list_jobs(const std::string& db_path, const Clock& clock = system_clock());
 
 // One job; InputError when there is no such job.
-JobInfo find_job(const std::string& db_path, std::int64_t job);
+JobInfo find_job(const std::string& db_path, std::int64_t job, const Clock& clock = system_clock());
 
 // Cancels a queued job, or asks a running one to stop at its next generation
 // boundary; true when cancelled at once. InputError for an unknown job and
 // one that has ended.
-bool cancel_job(const std::string& db_path, std::int64_t job);
+bool cancel_job(const std::string& db_path, std::int64_t job, const Clock& clock = system_clock());
 
 }  // namespace deburr

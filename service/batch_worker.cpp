@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <thread>
 
 #include "service/cluster.hpp"
 
@@ -14,13 +13,12 @@ namespace {
 
 bool is_set(const std::atomic<bool>* flag) { return flag && flag->load(); }
 
-// Waits up to `seconds`, returning early once a stop is asked for.
+// Waits `seconds` by the hooks' clock, returning early once a stop is asked for.
 void pause(double seconds, const WorkerHooks& hooks) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < until && !is_set(hooks.drain) &&
-         !is_set(hooks.interrupt)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  const Clock& clock = *hooks.clock;
+  clock.sleep_until(clock.now() + std::chrono::duration_cast<Clock::TimePoint::duration>(
+                                      std::chrono::duration<double>(seconds)),
+                    [&hooks] { return is_set(hooks.drain) || is_set(hooks.interrupt); });
 }
 
 // The run of a job claimed for the first time, on `threads` if given.
@@ -40,10 +38,10 @@ NewRun run_of_job(const std::string& name, const std::string& resolved, const st
 // not show as running until its lease expires. A run that training released
 // is not held any more, and stays as it is.
 void release_run(const std::string& db_path, std::int64_t run, const Lease& lease, RunStatus status,
-                 const std::string& reason) {
+                 const std::string& reason, const Clock& clock) {
   try {
     Database db(db_path, Database::Access::update);
-    RunStore(db).set_status(run, status, reason, lease);
+    RunStore(db, clock).set_status(run, status, reason, lease);
   } catch (const std::exception&) {
     // not held any more, or the database refuses writes
   }
@@ -61,6 +59,7 @@ JobOutcome work_on(const std::string& db_path, const ClaimedJob& claimed, const 
   training.drain = hooks.drain;
   training.interrupt = hooks.interrupt;
   training.commit_interval = options.commit_interval;
+  training.clock = hooks.clock;
   const ResumeTraining request{std::to_string(claimed.run), options.threads, std::nullopt,
                                options.lease, lease};
   JobOutcome outcome;
@@ -71,7 +70,8 @@ JobOutcome work_on(const std::string& db_path, const ClaimedJob& claimed, const 
   } catch (const RankLost&) {
     throw;
   } catch (const std::exception& e) {
-    release_run(db_path, claimed.run, lease, RunStatus::failed, std::string("error: ") + e.what());
+    release_run(db_path, claimed.run, lease, RunStatus::failed, std::string("error: ") + e.what(),
+                *hooks.clock);
     outcome.state = JobState::failed;
     outcome.reason = e.what();
     return outcome;
@@ -93,7 +93,7 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
   // A worker takes jobs that were submitted: a file nobody submitted to
   // (a typo of its name) is an error, not a new, empty queue to wait on.
   Database db(db_path, Database::Access::update);
-  JobQueue queue(db);
+  JobQueue queue(db, *hooks.clock);
   if (hooks.on_start) hooks.on_start();
   WorkerSummary summary;
   while (!options.max_jobs || summary.jobs < *options.max_jobs) {
@@ -127,7 +127,7 @@ WorkerSummary run_worker(const std::string& db_path, const WorkerOptions& option
       outcome = work_on(db_path, *claimed, lease, options, factory, hooks);
     } catch (const RankLost& e) {
       const std::string reason = fmt::format("handed back: {}", e.what());
-      release_run(db_path, claimed->run, lease, RunStatus::interrupted, reason);
+      release_run(db_path, claimed->run, lease, RunStatus::interrupted, reason, *hooks.clock);
       queue.end(*claimed, JobState::queued, reason);
       throw;
     }

@@ -43,6 +43,9 @@ struct WorkerHooks {
   // Set to stop within the passes in flight (the generation in flight is
   // discarded); the job is handed back too.
   const std::atomic<bool>* interrupt = nullptr;
+  // What the leases, the stored times and the wait between two looks at an
+  // empty queue go by (never null).
+  const Clock* clock = &system_clock();
 };
 
 struct WorkerSummary {

@@ -9,10 +9,11 @@
 
 namespace deburr {
 
-LeaseKeeper::LeaseKeeper(std::string db_path, std::int64_t run, Lease lease)
+LeaseKeeper::LeaseKeeper(std::string db_path, std::int64_t run, Lease lease, const Clock& clock)
     : db_path_(std::move(db_path)),
       run_(run),
       lease_(std::move(lease)),
+      clock_(clock),
       thread_(&LeaseKeeper::beat, this) {}
 
 LeaseKeeper::~LeaseKeeper() {
@@ -25,20 +26,21 @@ LeaseKeeper::~LeaseKeeper() {
 }
 
 void LeaseKeeper::beat() {
-  const auto period = std::chrono::duration<double>(lease_.terms.heartbeat_seconds);
+  const auto period = std::chrono::duration_cast<Clock::TimePoint::duration>(
+      std::chrono::duration<double>(lease_.terms.heartbeat_seconds));
   std::optional<Database> db;
   std::optional<RunStore> store;
   std::unique_lock lock(mutex_);
   // The first renewal at once: the lease was given at the claim, and setting
   // up training may have taken part of it.
-  bool first = true;
-  while (first || !stop_changed_.wait_for(lock, period, [&] { return stopping_; })) {
-    first = false;
+  Clock::TimePoint next = clock_.now();
+  while (!clock_.wait_until(next, lock, stop_changed_, [&] { return stopping_; })) {
+    next = clock_.now() + period;
     lock.unlock();
     try {
       if (!db) {
         db.emplace(db_path_, Database::Access::update_checked);
-        store.emplace(*db);
+        store.emplace(*db, clock_);
       }
       const RunStore::Renewal renewal = store->renew(run_, lease_);
       if (renewal.cancel_requested) cancel_requested_.store(true);

@@ -99,7 +99,7 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   evaluated_on.ranks = info.ranks;
   evaluated_on.threads = info.threads;
   store.add_session(session.run, evaluated_on, session.lease);
-  LeaseKeeper keeper(store.path(), session.run, session.lease);
+  LeaseKeeper keeper(store.path(), session.run, session.lease, *hooks.clock);
   StartedRun started{session.run, session.name, &job, std::nullopt, evaluator.info};
   if (!stored.empty()) {
     started.continues_after = stored.back().gen;
@@ -112,7 +112,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
                evaluator.info.text());
   if (hooks.on_start) hooks.on_start(started);
 
-  RunRecorder recorder(store.path(), session.run, session.lease, hooks.commit_interval);
+  RunRecorder recorder(store.path(), session.run, session.lease, hooks.commit_interval,
+                       *hooks.clock);
   RecordingObserver recording(recorder);
   std::vector<GenerationObserver*> observers = {&recording};
   observers.insert(observers.end(), hooks.observers.begin(), hooks.observers.end());
@@ -200,12 +201,12 @@ TrainingSummary train(const std::string& db_path, const TrainingRequest& request
     check_new_job(fresh->job);
     fresh->lease.validate();
     Database db(db_path, Database::Access::write);
-    RunStore store(db);
+    RunStore store(db, *hooks.clock);
     return train_session(store, new_session(store, *fresh), factory, hooks);
   }
   std::get<ResumeTraining>(request).lease.validate();
   Database db(db_path, Database::Access::update);
-  RunStore store(db);
+  RunStore store(db, *hooks.clock);
   return train_session(store, resume_session(store, std::get<ResumeTraining>(request)), factory,
                        hooks);
 }

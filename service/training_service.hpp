@@ -72,6 +72,8 @@ struct TrainingHooks {
   // (RunRecorder): a kill -9 loses at most about this much training, a stop
   // by the interrupt or the drain nothing.
   double commit_interval = kDefaultCommitInterval;
+  // What the lease, its heartbeat and the stored times go by (never null).
+  const Clock* clock = &system_clock();
 };
 
 struct TrainingSummary {

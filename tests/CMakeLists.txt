@@ -9,6 +9,7 @@ include(GoogleTest)
 set(DEBURR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 
 add_executable(deburr_tests
+  api/http_api_test.cpp
   api/rule_engine_test.cpp
   core/burr_case_test.cpp
   core/contact_test.cpp
@@ -43,6 +44,7 @@ add_executable(deburr_tests
   optimizer/task_queue_test.cpp
   optimizer/training_test.cpp
   service/batch_queue_test.cpp
+  service/batch_worker_test.cpp
   service/mpi_parts_test.cpp
   service/stored_generations_test.cpp
   service/training_service_test.cpp

@@ -85,7 +85,8 @@ PUBLIC_HEADERS = {
     "optimizer/generation_record.hpp",
     "optimizer/job.hpp",
     # storage/: a results file opened and read, a lease's terms, the commit
-    # interval.
+    # interval, the clock that times and leases go by.
+    "storage/clock.hpp",
     "storage/commit_interval.hpp",
     "storage/database.hpp",
     "storage/job_queue.hpp",
