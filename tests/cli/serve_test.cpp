@@ -127,9 +127,8 @@ class Serve : public test::TempDirTest {
       std::smatch found;
       if (std::regex_search(out, found, url) &&
           out.find('\n', found.position()) != std::string::npos) {
-        port_ = std::stoi(found[1]);
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        return test::read_file(server_.dir + "/out");
+        port_ = std::stoi(found[1]);  // printed once it listens, with the lines before it
+        return out;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

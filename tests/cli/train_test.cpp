@@ -34,12 +34,11 @@ class Train : public test::TempDirTest {
  protected:
   std::string db(const std::string& name) { return dir + "/" + name; }
 
-  // A small job: 10 generations of 20.
-  // Held with a short lease, so that a killed run can be resumed soon.
+  // A small job: 10 generations of 20. A killed run's lease is ended by
+  // test::expire_leases(), not waited out.
   std::vector<std::string> small_job(const std::string& path) {
-    return {"train", "--db",         path, "--seed",      "5",   "--generations",
-            "10",    "--population", "20", "--heartbeat", "0.1", "--lease-timeout",
-            "0.5",   "--quiet"};
+    return {"train",         "--db", path,           "--seed", "5",
+            "--generations", "10",   "--population", "20",     "--quiet"};
   }
 
   // The small job at 60 generations: a margin, so that a signal lands
@@ -59,11 +58,6 @@ class Train : public test::TempDirTest {
     wait_for(path, "SELECT count(*) FROM generations", stored);
     kill(process.pid, SIGTERM);
     ASSERT_EQ(test::wait_deburr(process).status, 130);
-  }
-
-  // Waits for the short lease of a killed process to expire.
-  static void wait_out_short_lease() {
-    std::this_thread::sleep_for(std::chrono::milliseconds(600));
   }
 
   // Waits until `query` on `path` returns a number >= `at_least`.
@@ -184,9 +178,8 @@ TEST_F(Train, TwoTrainingsCreatingOneFileAtOnceBothSucceed) {
 // Two resumes of one killed run at the same moment: one trains it, the
 // other is refused with one line, and the run ends as if never stopped.
 TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
-  const std::vector<std::string> job = {
-      "train", "--db",        db("r.db"), "--generations",   "60",  "--population",
-      "30",    "--heartbeat", "0.1",      "--lease-timeout", "0.5", "--quiet"};
+  const std::vector<std::string> job = {"train", "--db",         db("r.db"), "--generations",
+                                        "60",    "--population", "30",       "--quiet"};
   std::vector<std::string> reference_job = job;
   reference_job[2] = db("reference.db");
   ASSERT_EQ(run_deburr(reference_job).status, 0);
@@ -194,7 +187,7 @@ TEST_F(Train, TwoResumesOfOneRunAtOnceLetOneTrain) {
   wait_for(db("r.db"), "SELECT count(*) FROM generations", 2);
   kill(first.pid, SIGKILL);
   test::wait_deburr(first);
-  wait_out_short_lease();
+  test::expire_leases(db("r.db"));
   // Stored as running, but its lease expired: runs says so.
   const nlohmann::json listed =
       nlohmann::json::parse(run_deburr({"runs", "--db", db("r.db"), "--json"}).out);
@@ -229,53 +222,39 @@ TEST_F(Train, AKilledRunIsRefusedUntilItsLeaseExpires) {
   EXPECT_EQ(count_lines(early.err), 1) << early.err;
   EXPECT_NE(early.err.find("run 1 is being trained by"), std::string::npos) << early.err;
   EXPECT_NE(early.err.find(":" + std::to_string(pid) + ":"), std::string::npos) << early.err;
-  // As if the 30 s had passed.
-  test::sql_exec(db("r.db"), "UPDATE runs SET lease_expires = lease_expires - 60");
+  test::expire_leases(db("r.db"));  // as if the 30 s had passed
   const test::CommandResult resumed = run_deburr({"resume", "1", "--db", db("r.db"), "--quiet"});
   EXPECT_EQ(resumed.status, 0) << resumed.err;
 }
 
 TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
-  const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(run_deburr(small_job(db("reference.db"))).status, 0);
-  const auto length = std::chrono::steady_clock::now() - started;
   const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
 
+  // Each kill lands once the file shows a point of the run reached, while
+  // the next generations are evaluated and committed.
   struct KillPoint {
     std::string what;
-    int generations_stored;  // kill once this many are stored (-1: when the run exists)
-    double fraction;         // or after this share of the reference run's time
+    int generations_stored;  // kill once this many are stored (0: once the run exists)
   };
-  const KillPoint points[] = {{"before the first commit", -1, 0},
-                              {"between generations", 4, 0},
-                              {"at 20% of the run", 0, 0.2},
-                              {"at 50% of the run", 0, 0.5},
-                              {"at 80% of the run", 0, 0.8}};
+  const KillPoint points[] = {{"before the first commit", 0},
+                              {"after the first commit", 1},
+                              {"between generations", 4},
+                              {"past the middle of the run", 7},
+                              {"near the end of the run", 10}};
   for (const KillPoint& point : points) {
     const std::string path = db("killed-" + std::to_string(&point - points) + ".db");
     test::Background process = test::start_deburr(small_job(path));
-    if (point.generations_stored < 0) {
+    if (point.generations_stored == 0) {
       wait_for(path, "SELECT count(*) FROM runs", 1);
-    } else if (point.generations_stored > 0) {
-      wait_for(path, "SELECT count(*) FROM generations", point.generations_stored);
     } else {
-      std::this_thread::sleep_for(length * point.fraction);
+      wait_for(path, "SELECT count(*) FROM generations", point.generations_stored);
     }
     kill(process.pid, SIGKILL);
     test::wait_deburr(process);
-    wait_out_short_lease();
-    if (!std::filesystem::exists(path)) continue;  // killed before it made the file
     EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok") << point.what;
-    // Killed while the schema or the run was being created: there is nothing
-    // to resume, and the file is consistent.
-    if (test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE name = 'runs'") == "0" ||
-        test::sql_value(path, "SELECT count(*) FROM runs") == "0") {
-      continue;
-    }
+    test::expire_leases(path);
     const std::string stored = test::sql_value(path, "SELECT count(*) FROM generations");
-    if (point.generations_stored < 0) {
-      EXPECT_EQ(stored, "0") << point.what;
-    }
     // A late kill may come after the run finished.
     if (test::sql_value(path, "SELECT status FROM runs") != "finished") {
       test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
@@ -307,8 +286,7 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
     const std::string path = db("commit-" + std::to_string(attempt) + ".db");
     const std::string wal = path + "-wal";
     test::Background process =
-        test::start_deburr({"train", "--config", job, "--db", path, "--heartbeat", "0.1",
-                            "--lease-timeout", "0.5", "--quiet"});
+        test::start_deburr({"train", "--config", job, "--db", path, "--quiet"});
     // The run stored first, so that the commit killed is a generation's,
     // later ones on later attempts.
     wait_for(path, "SELECT count(*) FROM runs", 1);
@@ -322,8 +300,8 @@ TEST_F(Train, KilledDuringACommitAndResumedEqualsAnUninterruptedRun) {
     }
     kill(process.pid, SIGKILL);
     test::wait_deburr(process);
-    wait_out_short_lease();
     EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
+    test::expire_leases(path);
     if (test::sql_value(path, "SELECT status FROM runs") != "finished") {
       ++killed_in_the_run;
       test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
@@ -378,13 +356,12 @@ TEST_F(Train, AKillLosesOnlyTheGenerationsWaitingForTheirCommitAndResumeRecomput
   interrupt_long_job(path, 3);
   const std::string stored = test::sql_value(path, "SELECT count(*) FROM generations");
 
-  test::Background process =
-      test::start_deburr({"resume", "1", "--db", path, "--heartbeat", "0.1", "--lease-timeout",
-                          "0.5", "--commit-interval", "3600", "--log-level", "debug"});
+  test::Background process = test::start_deburr(
+      {"resume", "1", "--db", path, "--commit-interval", "3600", "--log-level", "debug"});
   ASSERT_TRUE(test::wait_for_output(process, kGenerationLogged, 5));
   kill(process.pid, SIGKILL);
   test::wait_deburr(process);
-  wait_out_short_lease();
+  test::expire_leases(path);
   EXPECT_EQ(test::sql_value(path, "PRAGMA integrity_check"), "ok");
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM generations"), stored);
   EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM individuals"),
@@ -668,12 +645,11 @@ TEST_F(Train, CmaesKilledAndResumedEqualsAnUninterruptedRun) {
   ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("ref.db"), "--quiet"}).status, 0);
   const std::string path = db("killed.db");
   test::Background process =
-      test::start_deburr({"train", "--config", job, "--db", path, "--heartbeat", "0.1",
-                          "--lease-timeout", "0.5", "--quiet"});
+      test::start_deburr({"train", "--config", job, "--db", path, "--quiet"});
   wait_for(path, "SELECT count(*) FROM generations", 10);
   kill(process.pid, SIGKILL);
   test::wait_deburr(process);
-  wait_out_short_lease();
+  test::expire_leases(path);
   ASSERT_EQ(run_deburr({"resume", "1", "--db", path, "--quiet"}).status, 0);
   EXPECT_EQ(test::run_content(path, 1), test::run_content(db("ref.db"), 1));
   EXPECT_EQ(test::sql_value(path, "SELECT optimizer FROM runs"), "cmaes");

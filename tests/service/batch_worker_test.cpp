@@ -149,5 +149,26 @@ TEST_F(Worker, AJobOfAWorkerPausedPastItsLeaseIsTakenOverAndEndsAsIfUninterrupte
   EXPECT_EQ(test::run_content(path, 1), test::run_content(plain, 1));
 }
 
+TEST_F(Worker, MaxJobsStopsAWorkerAndAJobThatCannotRunFailsWithItsReason) {
+  std::vector<JobRequest> requests;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Job job = small_job(1);
+    job.seed = seed;
+    requests.push_back({job, "", 0});
+  }
+  submit_jobs(path, requests, clock);
+  // A job whose stored form no longer reads as a job.
+  test::sql_exec(path,
+                 "UPDATE jobs SET job_resolved = '{\"es\": {\"population\": 0}}' "
+                 "WHERE id = 1");
+  options.max_jobs = 1;  // the job that fails is not one of them: it is never trained
+  EXPECT_EQ(run_worker(path, options, factory, hooks).jobs, 1);
+  const std::vector<JobInfo> jobs = list_jobs(path, clock);
+  EXPECT_EQ(jobs[0].state, "failed");
+  EXPECT_NE(jobs[0].reason.find("es.population"), std::string::npos) << jobs[0].reason;
+  EXPECT_EQ(jobs[1].state, "finished");
+  EXPECT_EQ(jobs[2].state, "queued");
+}
+
 }  // namespace
 }  // namespace deburr

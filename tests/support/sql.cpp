@@ -23,6 +23,10 @@ void sql_exec(const std::string& path, const std::string& sql) {
   if (code != SQLITE_OK) throw std::runtime_error(path + ": " + message);
 }
 
+void expire_leases(const std::string& path) {
+  sql_exec(path, "UPDATE runs SET lease_expires = heartbeat_at WHERE lease_expires IS NOT NULL");
+}
+
 bool write_lock_free(const std::string& path) {
   sqlite3* db = nullptr;
   sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);

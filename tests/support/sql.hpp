@@ -23,6 +23,11 @@ void sql_exec(const std::string& path, const std::string& sql);
 // no wait: no other connection holds SQLite's write lock.
 bool write_lock_free(const std::string& path);
 
+// Ends every lease in the database at `path` at its holder's last
+// heartbeat: what the timeout of a killed or paused holder does once it
+// passes, without waiting for it.
+void expire_leases(const std::string& path);
+
 // The stored content of a run that must not depend on threads, timing or
 // interruptions: its generations, individuals and results, without timings
 // and without the run's id.
