@@ -9,6 +9,7 @@ include(GoogleTest)
 set(DEBURR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 
 add_executable(deburr_tests
+  api/http_api_test.cpp
   api/rule_engine_test.cpp
   core/burr_case_test.cpp
   core/contact_test.cpp
@@ -44,16 +45,19 @@ add_executable(deburr_tests
   optimizer/task_queue_test.cpp
   optimizer/training_test.cpp
   service/batch_queue_test.cpp
+  service/batch_worker_test.cpp
   service/mpi_parts_test.cpp
   service/stored_generations_test.cpp
   service/training_service_test.cpp
   storage/database_test.cpp
+  storage/job_queue_test.cpp
   storage/run_recorder_test.cpp
   storage/run_store_test.cpp
   support/generations.cpp
   support/test_data.cpp
   support/run_command.cpp
   support/sql.cpp
+  support/test_clock.cpp
 )
 # Where ../shared sits beside the checkout, a test checks that the copies in
 # tests/data equal it; elsewhere there is nothing to compare it with, and the

@@ -23,6 +23,10 @@ void sql_exec(const std::string& path, const std::string& sql) {
   if (code != SQLITE_OK) throw std::runtime_error(path + ": " + message);
 }
 
+void expire_leases(const std::string& path) {
+  sql_exec(path, "UPDATE runs SET lease_expires = heartbeat_at WHERE lease_expires IS NOT NULL");
+}
+
 bool write_lock_free(const std::string& path) {
   sqlite3* db = nullptr;
   sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
@@ -90,8 +94,10 @@ std::vector<std::string> run_content(const std::string& path, int run) {
   return content;
 }
 
-bool wait_for_count(const std::string& path, const std::string& query, int at_least) {
-  for (int i = 0; i < 20000; ++i) {
+bool wait_for_count(const std::string& path, const std::string& query, int at_least,
+                    std::chrono::seconds within) {
+  const auto deadline = std::chrono::steady_clock::now() + within;
+  while (std::chrono::steady_clock::now() < deadline) {
     try {
       if (std::filesystem::exists(path)) {
         const std::string value = sql_value(path, query);
