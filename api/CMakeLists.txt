@@ -37,10 +37,6 @@ add_library(deburr_api
   ${DASHBOARD_SOURCE}
 )
 deburr_include_root(deburr_api api)
-# httplib.h includes <resolv.h>, whose macro _res breaks Eigen's headers
-# wherever they come after it: the files that include it compile alone.
-set_source_files_properties(guarded_server.cpp http_api.cpp
-                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(deburr_api
   PUBLIC deburr_service nlohmann_json::nlohmann_json PkgConfig::FUZZYLITE
   PRIVATE fmt::fmt spdlog::spdlog PkgConfig::HTTPLIB)

@@ -19,24 +19,24 @@ namespace deburr {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 // How long a wait lasts at most before it looks whether the server stops,
 // and how long a closing connection is drained at most.
 constexpr auto kWaitSlice = std::chrono::milliseconds(100);
 constexpr auto kDrainTime = std::chrono::seconds(1);
 
-Clock::time_point after(double seconds) {
-  return Clock::now() +
-         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+SteadyClock::time_point after(double seconds) {
+  return SteadyClock::now() +
+         std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(seconds));
 }
 
 // Waits until `sock` is ready for `events` (POLLIN or POLLOUT) or `deadline`
 // passes or `stopping` turns true; whether it is ready.
-bool wait_for(socket_t sock, short events, Clock::time_point deadline,
+bool wait_for(socket_t sock, short events, SteadyClock::time_point deadline,
               const std::atomic<socket_t>& listening) {
   while (listening != INVALID_SOCKET) {
-    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - SteadyClock::now());
     if (left.count() <= 0) return false;
     pollfd entry{sock, events, 0};
     const int ready = poll(&entry, 1, static_cast<int>(std::min(left, kWaitSlice).count()));
@@ -95,7 +95,7 @@ class DeadlineStream : public httplib::Stream {
   ssize_t read(char* ptr, size_t size) override {
     if (buffered_ == filled_) {
       if (!wait_for(sock_, POLLIN, read_deadline_, listening_)) {
-        read_timed_out_ = Clock::now() >= read_deadline_;
+        read_timed_out_ = SteadyClock::now() >= read_deadline_;
         return -1;
       }
       const ssize_t got = recv(sock_, buffer_, sizeof buffer_, MSG_DONTWAIT);
@@ -123,15 +123,15 @@ class DeadlineStream : public httplib::Stream {
   socket_t socket() const override { return sock_; }
 
  private:
-  Clock::time_point write_deadline() const {
+  SteadyClock::time_point write_deadline() const {
     if (!writing_since_) writing_since_ = after(response_seconds_);
     return *writing_since_;
   }
 
   socket_t sock_;
-  Clock::time_point read_deadline_;
+  SteadyClock::time_point read_deadline_;
   double response_seconds_;
-  mutable std::optional<Clock::time_point> writing_since_;
+  mutable std::optional<SteadyClock::time_point> writing_since_;
   const std::atomic<socket_t>& listening_;
   bool read_timed_out_ = false;
   char buffer_[4096];
@@ -161,7 +161,7 @@ void send_refusal(httplib::Stream& stream, int status, std::string_view reason,
 // the answer.
 void drain_and_close(socket_t sock, const std::atomic<socket_t>& listening) {
   shutdown(sock, SHUT_WR);
-  const Clock::time_point deadline = Clock::now() + kDrainTime;
+  const SteadyClock::time_point deadline = SteadyClock::now() + kDrainTime;
   char dropped[4096];
   while (wait_for(sock, POLLIN, deadline, listening) &&
          recv(sock, dropped, sizeof dropped, MSG_DONTWAIT) > 0) {

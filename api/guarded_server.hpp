@@ -30,10 +30,7 @@
 #include <string>
 
 #include "api/connection_limits.hpp"
-
-// Last among the includes of a file that includes this header: httplib.h
-// includes <resolv.h>, whose macro _res breaks Eigen's headers.
-#include <httplib.h>
+#include "api/httplib.hpp"
 
 namespace deburr {
 

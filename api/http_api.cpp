@@ -11,6 +11,7 @@
 
 #include "api/access_token.hpp"
 #include "api/dashboard_assets.hpp"
+#include "api/guarded_server.hpp"
 #include "api/result_views.hpp"
 #include "api/run_views.hpp"
 #include "core/burr_case.hpp"
@@ -19,10 +20,6 @@
 #include "service/batch_queue.hpp"
 #include "service/rule_analysis.hpp"
 #include "service/run_lookup.hpp"
-
-// Last: it includes httplib.h, and so <resolv.h>, whose macro _res breaks
-// Eigen's headers.
-#include "api/guarded_server.hpp"
 
 namespace deburr {
 

@@ -18,7 +18,7 @@
 namespace deburr {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 // A run's wall time in its parts [s]. Without storing, only `before` (the
 // optimizer and the evaluator made) and `training` are spent.
@@ -32,15 +32,15 @@ struct TrainingRun {
 };
 
 // The seconds since `mark`, which moves on to now: one lap of a stopwatch.
-double lap(Clock::time_point& mark) {
-  const Clock::time_point now = Clock::now();
+double lap(SteadyClock::time_point& mark) {
+  const SteadyClock::time_point now = SteadyClock::now();
   const double seconds = std::chrono::duration<double>(now - mark).count();
   mark = now;
   return seconds;
 }
 
 TrainingRun train_once(const Job& job, const Problem& problem, const TemporaryDatabase* file) {
-  Clock::time_point mark = Clock::now();
+  SteadyClock::time_point mark = SteadyClock::now();
   std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
   ThreadPoolEvaluator evaluator(problem, 2);
   Trainer trainer(*optimizer, evaluator, problem, job.stop);

@@ -17,7 +17,7 @@ namespace deburr {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 // How often rank 0 looks whether the workers of its host still exist.
 constexpr auto kLivenessPeriod = std::chrono::milliseconds(20);
@@ -45,14 +45,14 @@ MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& prob
   for (int r = 1; r < cluster.size(); ++r) sends.send(r, mpi::Tag::job, message);
   int ready = 1;
   mpi::Backoff backoff;
-  auto checked = Clock::now();
+  auto checked = SteadyClock::now();
   while (ready < cluster.size()) {
     sends.progress();
     std::optional<mpi::Message> reply = cluster.inbox().poll();
     if (!reply) {
-      if (Clock::now() - checked > kLivenessPeriod) {
+      if (SteadyClock::now() - checked > kLivenessPeriod) {
         for (int r = 1; r < cluster.size(); ++r) check_alive(r);
-        checked = Clock::now();
+        checked = SteadyClock::now();
       }
       backoff.wait();
       continue;
@@ -96,7 +96,7 @@ class MpiEvaluator::Exchange {
   bool step() {
     bool active = false;
     const bool stopping = e_.cancel_ && e_.cancel_->load();
-    if (stopping && !stop_seen_) stop_seen_ = Clock::now();
+    if (stopping && !stop_seen_) stop_seen_ = SteadyClock::now();
     // Three chunks in flight: a worker's lanes run on into the next chunk
     // waiting (service/chunk_stream.hpp), and with two the next was often
     // not there yet, rank 0 looking only when one of its own lanes ends.
@@ -108,14 +108,14 @@ class MpiEvaluator::Exchange {
       active = true;
     }
     // A worker stopped by a signal: a stop for all if rank 0 gets one too.
-    if (worker_stopped_ && !stopping && Clock::now() - worker_stopped_->second > kStopGrace) {
+    if (worker_stopped_ && !stopping && SteadyClock::now() - worker_stopped_->second > kStopGrace) {
       throw RankLost(fmt::format("{} was stopped by a signal",
                                  rank_name(e_.cluster_, worker_stopped_->first)));
     }
     sends_.progress();
-    if (Clock::now() - checked_ > kLivenessPeriod) {
+    if (SteadyClock::now() - checked_ > kLivenessPeriod) {
       check_workers();
-      checked_ = Clock::now();
+      checked_ = SteadyClock::now();
     }
     return active;
   }
@@ -176,7 +176,7 @@ class MpiEvaluator::Exchange {
     in_flight_[r].pop_front();
     held_all_ -= expected.count;
     if (chunk.cancelled) {  // incomplete: the batch cannot complete any more
-      if (!worker_stopped_) worker_stopped_ = {r, Clock::now()};
+      if (!worker_stopped_) worker_stopped_ = {r, SteadyClock::now()};
       return;
     }
     std::copy(chunk.results.begin(), chunk.results.end(), results_.begin() + expected.first_task);
@@ -189,7 +189,7 @@ class MpiEvaluator::Exchange {
     for (int r = 1; r < e_.cluster_.size(); ++r) {
       if (in_flight_[r].empty()) continue;
       e_.check_alive(r);
-      if (stop_seen_ && Clock::now() - *stop_seen_ > kStopGrace &&
+      if (stop_seen_ && SteadyClock::now() - *stop_seen_ > kStopGrace &&
           std::string_view(e_.cluster_.ranks()[r].host) != host) {
         e_.cluster_.mark_lost();
         throw RankLost(fmt::format("{} did not answer within {} ms of the stop",
@@ -211,9 +211,9 @@ class MpiEvaluator::Exchange {
   std::vector<std::deque<TaskQueue::Tasks>> in_flight_;
   long held_all_ = 0;  // the passes of every worker's chunks in flight
   mpi::PendingSends sends_;
-  Clock::time_point checked_ = Clock::now();
-  std::optional<Clock::time_point> stop_seen_;
-  std::optional<std::pair<int, Clock::time_point>> worker_stopped_;  // which, and when
+  SteadyClock::time_point checked_ = SteadyClock::now();
+  std::optional<SteadyClock::time_point> stop_seen_;
+  std::optional<std::pair<int, SteadyClock::time_point>> worker_stopped_;  // which, and when
 };
 
 void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) {
@@ -230,9 +230,9 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
     // MPI was initialised on) trades messages whenever one of its lanes takes
     // a task, and once every lane has ended, until every chunk is back.
     queue.run(kLanes, workspaces_, [&] {
-      const auto start = Clock::now();
+      const auto start = SteadyClock::now();
       exchange.step();
-      trading_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
+      trading_seconds_ += std::chrono::duration<double>(SteadyClock::now() - start).count();
     });
     mpi::Backoff backoff;
     while (!exchange.finished()) exchange.step() ? backoff.reset() : backoff.wait();

@@ -65,8 +65,6 @@ add_executable(deburr_tests
 if(EXISTS "${DEBURR_SHARED_DIR}/golden/reference-results.json")
   target_sources(deburr_tests PRIVATE core/test_data_test.cpp)
 endif()
-# It includes httplib.h: see api/CMakeLists.txt.
-set_source_files_properties(cli/serve_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(deburr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deburr_tests PRIVATE deburr_api deburr_service GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(deburr_tests PRIVATE ${DEBURR_WARNINGS})

@@ -8,12 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "api/httplib.hpp"
 #include "storage/job_queue.hpp"
 #include "support/temp_dir_test.hpp"
 #include "support/test_clock.hpp"
-
-// Last: it includes <resolv.h>, whose macro _res breaks other headers.
-#include <httplib.h>
 
 namespace deburr {
 namespace {

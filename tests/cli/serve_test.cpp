@@ -15,13 +15,11 @@
 #include <set>
 #include <thread>
 
+#include "api/httplib.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
 #include "support/test_data.hpp"
-
-// Last: it includes <resolv.h>, whose macro _res breaks other headers.
-#include <httplib.h>
 
 namespace deburr {
 namespace {
