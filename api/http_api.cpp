@@ -336,7 +336,7 @@ struct HttpApi::Routes {
                        }));
     server.Get(R"(/api/runs/([^/]+)/generations/([^/]+))",
                handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
-                 const long gen = whole_number(req.matches[2], "generation", 0, 1000000);
+                 const long gen = whole_number(req.matches[2], "generation", 0, kMaxGenerations);
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
                  const RunInfo run = find_run(store, req.matches[1]);
@@ -393,51 +393,53 @@ struct HttpApi::Routes {
   void mount_writes() {
     server.Post(
         "/api/jobs",
-        reading_handler({"name", "priority", "seeds", "optimizer"},
-                        [this](const httplib::Request& req, httplib::Response& res,
-                               const httplib::ContentReader& reader) {
-                          const std::string body = read_body(reader);
-                          if (body.empty()) {
-                            throw HttpError{400, "the body is empty: send a job file (TOML)"};
-                          }
-                          if (!sets_something(body)) {
-                            throw HttpError{
-                                400,
+        reading_handler(
+            {"name", "priority", "seeds", "optimizer"},
+            [this](const httplib::Request& req, httplib::Response& res,
+                   const httplib::ContentReader& reader) {
+              const std::string body = read_body(reader);
+              if (body.empty()) {
+                throw HttpError{400, "the body is empty: send a job file (TOML)"};
+              }
+              if (!sets_something(body)) {
+                throw HttpError{400,
                                 "the job file sets nothing (only blank lines and comments): "
                                 "send the keys of the job to queue"};
-                          }
-                          SubmitOverrides overrides;
-                          if (req.has_param("name")) overrides.name = req.get_param_value("name");
-                          if (req.has_param("seeds"))
-                            overrides.seeds = req.get_param_value("seeds");
-                          if (req.has_param("optimizer"))
-                            overrides.optimizer = req.get_param_value("optimizer");
-                          overrides.priority =
-                              static_cast<int>(query_number(req, "priority", 0, -1000000, 1000000));
-                          const std::vector<std::int64_t> ids = or_refuse(400, [&] {
-                            return submit_jobs(settings.db_path,
-                                               job_requests(body, "the job file", {}, overrides,
-                                                            ProfileFiles::refused));
-                          });
-                          nlohmann::json jobs = nlohmann::json::array();
-                          for (const JobInfo& job : list_jobs(settings.db_path)) {
-                            if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
-                              jobs.push_back(job_json(job));
-                            }
-                          }
-                          send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
-                        }));
+              }
+              SubmitOverrides overrides;
+              if (req.has_param("name")) overrides.name = req.get_param_value("name");
+              if (req.has_param("seeds")) overrides.seeds = req.get_param_value("seeds");
+              if (req.has_param("optimizer"))
+                overrides.optimizer = or_refuse(400, [&] {
+                  return parse_choice<OptimizerKind>("optimizer", req.get_param_value("optimizer"));
+                });
+              overrides.priority =
+                  static_cast<int>(query_number(req, "priority", 0, -kMaxPriority, kMaxPriority));
+              const std::vector<std::int64_t> ids = or_refuse(400, [&] {
+                return submit_jobs(
+                    settings.db_path,
+                    job_requests(body, "the job file", {}, overrides, ProfileFiles::refused));
+              });
+              nlohmann::json jobs = nlohmann::json::array();
+              for (const JobInfo& job : list_jobs(settings.db_path)) {
+                if (std::find(ids.begin(), ids.end(), job.id) != ids.end()) {
+                  jobs.push_back(job_json(job));
+                }
+              }
+              send_json(res, {{"ids", ids}, {"jobs", jobs}}, 201);
+            }));
     // A cancellation's body, if any, means nothing and is not read.
-    server.Post(R"(/api/jobs/([^/]+)/cancel)",
-                reading_handler({}, [this](const httplib::Request& req, httplib::Response& res,
-                                           const httplib::ContentReader&) {
-                  const JobInfo job = job_named(settings.db_path, req.matches[1]);
-                  const bool at_once =
-                      or_refuse(409, [&] { return cancel_job(settings.db_path, job.id); });
-                  send_json(res, {{"job", job.id},
-                                  {"cancelled", at_once},
-                                  {"state", find_job(settings.db_path, job.id).state}});
-                }));
+    server.Post(
+        R"(/api/jobs/([^/]+)/cancel)",
+        reading_handler({}, [this](const httplib::Request& req, httplib::Response& res,
+                                   const httplib::ContentReader&) {
+          const JobInfo job = job_named(settings.db_path, req.matches[1]);
+          const bool at_once = or_refuse(409, [&] { return cancel_job(settings.db_path, job.id); });
+          send_json(res,
+                    {{"job", job.id},
+                     {"cancelled", at_once},
+                     {"state", std::string(enum_name(find_job(settings.db_path, job.id).state))}});
+        }));
     // Any other POST: refused before its body is read (httplib would read
     // it whole to answer 404).
     server.Post(".*", reading_handler({}, [](const httplib::Request& req, httplib::Response& res,

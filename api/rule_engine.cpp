@@ -187,7 +187,7 @@ std::optional<std::string> shape_mismatch(const std::map<std::string, const fl::
     return x == y || std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y));
   };
   for (int t = 0; t < kTableCount; ++t) {
-    if (input_name(rule_tables()[t].input) != variable) continue;
+    if (enum_name(rule_tables()[t].input) != variable) continue;
     for (int r = 0; r < rule_tables()[t].regions; ++r) {
       const fl::Trapezoid& term = *terms.at(region_term_name(t, r));
       const Shape want = region_shape(rules, t, r);
@@ -286,10 +286,10 @@ RuleMapping mapping_of(const fl::Rule& rule, const std::string& source) {
     if (then_part.variable->getName() != table.name) continue;
     for (int r = 0; r < table.regions; ++r) {
       if (then_part.term->getName() != consequent_term_name(r)) continue;
-      if (if_part->variable->getName() != input_name(table.input) ||
+      if (if_part->variable->getName() != enum_name(table.input) ||
           if_part->term->getName() != region_term_name(t, r)) {
         differs(source, fmt::format("its rule '{}' should read 'if {} is {} then {} is {}'",
-                                    rule.getText(), input_name(table.input), region_term_name(t, r),
+                                    rule.getText(), enum_name(table.input), region_term_name(t, r),
                                     table.name, consequent_term_name(r)));
       }
       return {t, r};
@@ -317,7 +317,7 @@ void check_rules(const fl::Engine& engine, const std::string& source) {
     for (int r = 0; r < rule_tables()[t].regions; ++r) {
       if (!seen.count({t, r})) {
         differs(source, fmt::format("it has no rule 'if {} is {} then {} is {}'",
-                                    input_name(rule_tables()[t].input), region_term_name(t, r),
+                                    enum_name(rule_tables()[t].input), region_term_name(t, r),
                                     rule_tables()[t].name, consequent_term_name(r)));
       }
     }
@@ -339,7 +339,7 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
   engine->setDescription(engine_description(settings.softness));
   for (RuleInput input : kInputs) {
     const InputRange range = engine_range(input);
-    auto* variable = new fl::InputVariable(std::string(input_name(input)), range.min, range.max);
+    auto* variable = new fl::InputVariable(std::string(enum_name(input)), range.min, range.max);
     engine->addInputVariable(variable);
     variable->setDescription(input_description(input));
     variable->setLockValueInRange(false);
@@ -380,7 +380,7 @@ std::unique_ptr<fl::Engine> make_rule_engine(const Genes& genes, const Settings&
     const RuleTableLayout& table = rule_tables()[t];
     for (int r = 0; r < table.regions; ++r) {
       block->addRule(
-          fl::Rule::parse(fmt::format("if {} is {} then {} is {}", input_name(table.input),
+          fl::Rule::parse(fmt::format("if {} is {} then {} is {}", enum_name(table.input),
                                       region_term_name(t, r), table.name, consequent_term_name(r)),
                           engine.get()));
     }
@@ -425,7 +425,7 @@ EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
                             std::optional<double> softness,
                             const std::optional<RuleStatements>& stated) {
   std::set<std::string> inputs, tables;
-  for (RuleInput input : kInputs) inputs.insert(std::string(input_name(input)));
+  for (RuleInput input : kInputs) inputs.insert(std::string(enum_name(input)));
   for (const RuleTableLayout& table : rule_tables()) tables.insert(std::string(table.name));
   check_variable_names(variable_names(engine.inputVariables()), inputs, "input", source);
   check_variable_names(variable_names(engine.outputVariables()), tables, "output", source);
@@ -457,7 +457,7 @@ EngineRules rules_of_engine(const fl::Engine& engine, const std::string& source,
 
   InputTerms trapezoids;
   for (RuleInput input : kInputs) {
-    const std::string name(input_name(input));
+    const std::string name(enum_name(input));
     trapezoids[name] =
         terms_of<fl::Trapezoid>(*engine.getInputVariable(name), region_term_names(input), source);
   }

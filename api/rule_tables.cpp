@@ -66,7 +66,7 @@ nlohmann::json rule_tables_json(const Genes& genes, const Settings& settings) {
   for (int t = 0; t < kTableCount; ++t) {
     const RuleTableLayout& table = rule_tables()[t];
     nlohmann::json entry = {{"table", table.name},
-                            {"input", input_name(table.input)},
+                            {"input", enum_name(table.input)},
                             {"input_meaning", input_meaning(table.input)},
                             {"scale", settings.scales()[t]},
                             {"unit", table.si_unit}};

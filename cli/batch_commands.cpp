@@ -60,11 +60,11 @@ int run_worker_command(const WorkerCommandOptions& o, const EvaluatorFactory& fa
       return;
     }
     const TrainingSummary& s = *outcome.summary;
-    spdlog::info("job {} {}: run {} after generation {}, best {}", job.id,
-                 outcome.state == JobState::queued ? "handed back to the queue"
-                                                   : job_state_name(outcome.state),
-                 s.run, s.last_generation ? std::to_string(*s.last_generation) : "-",
-                 s.best ? fmt::format("{:.6f}", s.best->fitness) : "-");
+    spdlog::info(
+        "job {} {}: run {} after generation {}, best {}", job.id,
+        outcome.state == JobState::queued ? "handed back to the queue" : enum_name(outcome.state),
+        s.run, s.last_generation ? std::to_string(*s.last_generation) : "-",
+        s.best ? fmt::format("{:.6f}", s.best->fitness) : "-");
   };
   // Under MPI, mpirun passes a signal to every rank, and the other ranks cut
   // their passes short: the generation in flight cannot be finished, so it is
@@ -117,7 +117,8 @@ int run_jobs(const JobsOptions& o) {
   print_row(row, "id", "name", "state", "prio", "run", "progress", "best", "worker", "heartbeat",
             "reason");
   for (const JobInfo& j : jobs) {
-    const std::string state = j.state == "running" && j.cancel_requested ? "cancelling" : j.state;
+    const std::string_view state =
+        j.state == JobState::running && j.cancel_requested ? "cancelling" : enum_name(j.state);
     // Progress: generations after the initial population (generation 0) of
     // max_generations, so 400/400 when a job of 400 ends (401 stored).
     print_row(row, j.id, j.name, state, j.priority, j.run ? std::to_string(*j.run) : "-",
@@ -146,7 +147,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   cmd->add_option("--priority", submit->overrides.priority,
                   "Higher runs first; among equals, the older")
       ->capture_default_str()
-      ->transform(whole_number(-1000000, 1000000));
+      ->transform(whole_number(-kMaxPriority, kMaxPriority));
   cmd->add_option("--seeds", submit->overrides.seeds, "One job per seed: e.g. 1-20, or 1,4,9-12");
   add_optimizer_option(cmd, submit->overrides.optimizer);
   cmd->add_option("--set", submit->overrides.assignments,
@@ -165,7 +166,7 @@ void add_batch_commands(CLI::App& app, const EvaluatorFactory& factory, int& exi
   cmd->add_option("--threads", worker->worker.threads,
                   "Worker threads, per rank under MPI (default: each job's; 0: OMP_NUM_THREADS, "
                   "else one per core); results do not depend on it")
-      ->transform(whole_number(0, 1024));
+      ->transform(whole_number(job_key("", "threads")));
   cmd->add_flag("--once", worker->worker.once,
                 "Exit when no job is waiting, instead of waiting for more");
   cmd->add_option("--max-jobs", worker->worker.max_jobs, "Exit after this many jobs")

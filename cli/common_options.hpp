@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/numbers.hpp"
 #include "optimizer/job.hpp"
 #include "storage/commit_interval.hpp"
@@ -76,6 +78,21 @@ inline CLI::Validator file_path() {
       "FILE");
 }
 
+// Checks that an option's value is one of E's names.
+template <NamedEnum E>
+CLI::IsMember one_of() {
+  const std::vector<std::string_view> names = enum_name_list<E>();
+  return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
+}
+
+// A whole-number option that sets job key `key`: its range is the key's.
+inline CLI::Validator whole_number(const JobKey& key) {
+  return whole_number(static_cast<std::int64_t>(key.min), static_cast<std::int64_t>(key.max));
+}
+
+// Checks a generation number of a run: 0 to the most a job runs.
+inline CLI::Validator generation_number() { return whole_number(0, kMaxGenerations); }
+
 // --db FILE (default deburr.db).
 inline void add_db_option(CLI::App* cmd, std::string& db,
                           const std::string& help = "Results database") {
@@ -87,7 +104,7 @@ inline void add_threads_option(CLI::App* cmd, int& threads) {
   cmd->add_option("--threads", threads,
                   "Worker threads, per rank under MPI (0: OMP_NUM_THREADS, else one per core the "
                   "process may use)")
-      ->transform(whole_number(0, 1024));
+      ->transform(whole_number(job_key("", "threads")));
 }
 
 // --backend NAME: auto, threads or mpi, kept as text and checked here;
@@ -99,20 +116,22 @@ inline void add_backend_option(CLI::App* cmd, std::optional<std::string>& backen
                   "else threads), threads, or mpi (on a world of one rank: threads, with a "
                   "warning); results do not depend on it (default: " +
                       default_text + ")")
-      ->check(CLI::IsMember({"auto", "threads", "mpi"}));
+      ->check(one_of<Backend>());
 }
 
 // The backend --backend names (automatic without it).
 inline Backend backend_option(const std::optional<std::string>& backend) {
-  return backend ? *parse_backend(*backend) : Backend::automatic;
+  return backend ? *parse_enum<Backend>(*backend) : Backend::automatic;
 }
 
 // --optimizer NAME: es or cmaes, over the job file's `optimizer`.
-inline void add_optimizer_option(CLI::App* cmd, std::optional<std::string>& optimizer) {
-  cmd->add_option("--optimizer", optimizer,
-                  "es (the paper's evolution strategy, [es] in a job file) or cmaes (CMA-ES, "
-                  "[cmaes]) (default: the job's, es)")
-      ->check(CLI::IsMember({"es", "cmaes"}));
+inline void add_optimizer_option(CLI::App* cmd, std::optional<OptimizerKind>& optimizer) {
+  cmd->add_option_function<std::string>(
+         "--optimizer",
+         [&optimizer](const std::string& name) { optimizer = parse_enum<OptimizerKind>(name); },
+         "es (the paper's evolution strategy, [es] in a job file) or cmaes (CMA-ES, "
+         "[cmaes]) (default: the job's, es)")
+      ->check(one_of<OptimizerKind>());
 }
 
 // --heartbeat S and --lease-timeout S: how a process holds the lease on the
@@ -121,12 +140,12 @@ inline void add_lease_options(CLI::App* cmd, LeaseTerms& terms) {
   cmd->add_option("--heartbeat", terms.heartbeat_seconds,
                   "Seconds between renewals of the lease on the run being trained")
       ->capture_default_str()
-      ->check(finite_number(0.001, 86400.0));
+      ->check(finite_number(kMinLeaseSeconds, kMaxLeaseSeconds));
   cmd->add_option("--lease-timeout", terms.timeout_seconds,
                   "Seconds a renewal holds: a process silent this long (killed, paused, cut off) "
                   "loses the run, which another process may then take over")
       ->capture_default_str()
-      ->check(finite_number(0.001, 86400.0));
+      ->check(finite_number(kMinLeaseSeconds, kMaxLeaseSeconds));
 }
 
 // --commit-interval S: how long the writer gathers generations before it

@@ -93,12 +93,12 @@ class ScoreTable {
   }
 
   std::string row(const RuleSet& rules, const RuleScores& scores) const {
-    std::string line = fmt::format("{:<{}} {:<9}", rules.label, label_width_,
-                                   objective_name(rules.settings.objective));
+    std::string line =
+        fmt::format("{:<{}} {:<9}", rules.label, label_width_, enum_name(rules.settings.objective));
     for (std::size_t c = 0; c < scores.results.size(); ++c) {
       const EvaluationResult& r = scores.results[c];
       const std::string cell =
-          r.failed() ? fmt::format("0 ({})", fail_reason_name(r.fail_reason))
+          r.failed() ? fmt::format("0 ({})", enum_name(r.fail_reason))
                      : fmt::format("{:.4f} ({}, {:.3f} mm)", r.score, percent_text(r.removed_frac),
                                    r.max_burr_left * 1e3);
       line += fmt::format(" {:>{}}", cell, widths_[c]);
@@ -124,7 +124,7 @@ class ScoreTable {
 nlohmann::json scores_json(const RuleSet& rules, const RuleScores& scores,
                            const std::vector<std::string>& case_names) {
   nlohmann::json entry = {{"rules", rules.label},
-                          {"objective", objective_name(rules.settings.objective)},
+                          {"objective", enum_name(rules.settings.objective)},
                           {"mean", scores.mean},
                           {"min", scores.min}};
   for (std::size_t c = 0; c < scores.results.size(); ++c) {

@@ -64,7 +64,7 @@ Statement rule_statement(const RuleBase& rules, const Genes& genes, const Settin
                          int r) {
   const RuleTableLayout& table = rule_tables()[t];
   const DisplayUnit in = input_unit(table.input), out = output_unit(table);
-  const std::string var(input_name(table.input));
+  const std::string var(enum_name(table.input));
   auto x = [&](double v) { return fmt::format("{:g}", v * in.factor); };
   std::string condition;
   if (r == 0) {
@@ -175,7 +175,7 @@ void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& ex
   cmd->add_option("RUN", o->run, "Run id or name")->required();
   add_db_option(cmd, o->db);
   cmd->add_option("--gen", o->gen, "Explain the best of this generation (default: of the run)")
-      ->transform(whole_number(0, 1000000));
+      ->transform(generation_number());
   cmd->add_option("--shift", o->shift, "Perturbation [table units]")
       ->capture_default_str()
       ->check(finite_number());

@@ -120,14 +120,14 @@ std::string result_summary(const EvaluationResult& r, Objective objective, doubl
   text += fmt::format(
       "  score          {:.6f}  ({} objective: position {:.6f} + force {:.6f} + "
       "time {:.6f}; q {:.6f})\n",
-      r.score, objective_name(objective), r.position_part, r.force_part, r.time_term, r.q);
+      r.score, enum_name(objective), r.position_part, r.force_part, r.time_term, r.q);
   text += fmt::format("  burr removed   {}\n", percent_text(r.removed_frac));
   text += fmt::format("  max burr left  {:.4f} mm\n", r.max_burr_left * 1e3);
   text += fmt::format("  max gouge      {:.4f} mm\n", r.max_gouge * 1e3);
   text += fmt::format("  score1, score2 {:.6f}, {:.6f}\n", r.score1, r.score2);
   text += fmt::format("  count          {} control instants ({:.2f} s)\n", r.count,
                       r.count * control_period);
-  text += fmt::format("  fail reason    {}\n", fail_reason_name(r.fail_reason));
+  text += fmt::format("  fail reason    {}\n", enum_name(r.fail_reason));
   text += fmt::format("  max |F1|, |F2| {:.4f} N, {:.4f} N\n", r.max_abs_f1, r.max_abs_f2);
   return text;
 }
@@ -144,7 +144,7 @@ std::string result_table_row(std::string_view first_column, const EvaluationResu
       "{:<12} {:>10.4f} {:>8.4f} {:>8} {:>9.4f} {:>9.4f} {:>11.4f} {:>10.4f} {:>8.4f} {:>6} "
       "{:<12} {:>8.3f} {:>8.3f}",
       first_column, r.score, r.q, percent_text(r.removed_frac), r.max_burr_left * 1e3,
-      r.max_gouge * 1e3, r.score1, r.score2, r.time_term, r.count, fail_reason_name(r.fail_reason),
+      r.max_gouge * 1e3, r.score1, r.score2, r.time_term, r.count, enum_name(r.fail_reason),
       r.max_abs_f1, r.max_abs_f2);
 }
 

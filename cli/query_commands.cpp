@@ -50,7 +50,8 @@ int run_runs(const QueryOptions& o) {
   for (const RunInfo& r : runs) {
     // gens: the generations after the initial population (generation 0),
     // so 100 for a run of max_generations = 100, which stores 101.
-    print_row(row, r.id, r.name, r.status == "running" && !r.lease_held() ? "stale" : r.status,
+    print_row(row, r.id, r.name,
+              r.status == RunStatus::running && !r.lease_held() ? "stale" : enum_name(r.status),
               r.optimizer, r.objective, r.generations > 0 ? std::to_string(r.generations - 1) : "-",
               r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
               r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
@@ -115,9 +116,10 @@ int run_show(const QueryOptions& o) {
       "run {} ({}): {}{}, {} on {}, {} objective, seed {}, {} thread(s), deburr {}\n"
       "  started {}, {} {}\n"
       "  evaluated on {}\n",
-      run.id, run.name, run.status, run.stop_reason.empty() ? "" : " (" + run.stop_reason + ")",
-      run.optimizer, fmt::join(run.case_names, ", "), run.objective, run.seed, run.threads,
-      run.program_version, run.started_at, run.ended_at.empty() ? "updated" : "ended",
+      run.id, run.name, enum_name(run.status),
+      run.stop_reason.empty() ? "" : " (" + run.stop_reason + ")", run.optimizer,
+      fmt::join(run.case_names, ", "), run.objective, run.seed, run.threads, run.program_version,
+      run.started_at, run.ended_at.empty() ? "updated" : "ended",
       run.ended_at.empty() ? run.updated_at : run.ended_at, sessions_text(run.sessions));
   constexpr std::string_view kHeader =
       "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>9} {:>10} {:>9} {:>9}\n";
@@ -191,7 +193,7 @@ int run_export(const QueryOptions& o) {
           "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", ind.gen, ind.idx, ind.fitness,
           ind.carried_from ? std::to_string(*ind.carried_from) : "", csv_field(run.case_names[c]),
           r.score, r.score1, r.score2, r.position_part, r.force_part, r.time_term, r.q, r.count,
-          fail_reason_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
+          enum_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
           std::isnan(r.removed_frac) ? "" : fmt::format("{}", r.removed_frac));
       for (double gene : ind.genes) std::cout << ',' << fmt::format("{}", gene);
       std::cout << '\n';
@@ -230,7 +232,7 @@ void add_query_commands(CLI::App& app, int& exit_code) {
                 "not evaluated again); cumulative: evaluated since generation 0.",
                 show, true);
   show_cmd->add_option("--gen", show->gen, "Show the individuals of this generation")
-      ->transform(whole_number(0, 1000000));
+      ->transform(generation_number());
   show_cmd->add_flag("--json", show->json, "Print JSON");
   show_cmd->callback([show, &exit_code] { exit_code = run_show(*show); });
 
@@ -250,7 +252,7 @@ void add_query_commands(CLI::App& app, int& exit_code) {
       "case) or JSON.",
       exported, true);
   export_cmd->add_option("--gen", exported->gen, "Only this generation")
-      ->transform(whole_number(0, 1000000));
+      ->transform(generation_number());
   export_cmd->add_option("--format", exported->format,
                          "csv (one row per individual and case) or json (default: csv)");
   export_cmd->add_flag("--json", exported->json, "The same as --format json");

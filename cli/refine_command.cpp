@@ -211,7 +211,7 @@ void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory, int& ex
       ->capture_default_str()
       ->check(finite_number());
   refine_cmd->add_option("--seed", o->config.seed, "Seed of the stochastic global algorithms")
-      ->transform(whole_number(0, kMaxSeed))
+      ->transform(whole_number(job_key("", "seed")))
       ->capture_default_str();
   add_threads_option(refine_cmd, o->threads);
   add_backend_option(refine_cmd, o->backend);

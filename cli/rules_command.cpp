@@ -105,7 +105,7 @@ void add_rules_command(CLI::App& app, int& exit_code) {
       "table units; 'deburr simulate --rules FILE' reads FLL, FIS and FCL back.");
   cmd->add_option("RUN", o->run, "The run (id or name) whose best rules to write");
   cmd->add_option("--gen", o->gen, "The best of this generation of the run instead")
-      ->transform(whole_number(0, 1'000'000'000));
+      ->transform(generation_number());
   cmd->add_option("--table1", o->table1, "Rules: chromosome N (1-10) of the paper's Table 1");
   cmd->add_option("--genes", o->genes_file,
                   "Rules: a file of 34 numbers (whitespace or comma separated, gene order)")

@@ -135,7 +135,7 @@ int run_simulate(const SimulateOptions& options) {
         out["results"].push_back(entry);
       }
     }
-    out["objective"] = objective_name(settings.objective);
+    out["objective"] = enum_name(settings.objective);
     out["case"] = c.name;
     print_json(out);
   } else if (candidates.size() == 1) {
@@ -144,7 +144,7 @@ int run_simulate(const SimulateOptions& options) {
               << result_summary(results.front(), settings.objective, settings.Tc);
   } else {
     std::cout << fmt::format("Table-1 chromosomes on {} (softness {}, {} objective):\n", c.name,
-                             settings.softness, objective_name(settings.objective))
+                             settings.softness, enum_name(settings.objective))
               << result_table_header("rules") << '\n';
     for (std::size_t i = 0; i < results.size(); ++i) {
       std::cout << result_table_row(candidates[i].label, results[i]) << '\n';

@@ -28,7 +28,7 @@ struct TrainOptions {
   std::optional<std::string> backend;
   std::optional<std::string> name;
   std::optional<std::uint64_t> seed;
-  std::optional<std::string> optimizer;
+  std::optional<OptimizerKind> optimizer;
   std::optional<int> generations;
   std::optional<int> population;
   std::vector<std::string> assignments;  // --set name=value
@@ -47,7 +47,7 @@ std::string job_as_given(const TrainOptions& o, std::string given) {
   if (o.backend) flags += fmt::format(" --backend {}", *o.backend);
   if (o.name) flags += fmt::format(" --name '{}'", *o.name);
   if (o.seed) flags += fmt::format(" --seed {}", *o.seed);
-  if (o.optimizer) flags += fmt::format(" --optimizer {}", *o.optimizer);
+  if (o.optimizer) flags += fmt::format(" --optimizer {}", enum_name(*o.optimizer));
   if (o.generations) flags += fmt::format(" --generations {}", *o.generations);
   if (o.population) flags += fmt::format(" --population {}", *o.population);
   for (const std::string& assignment : o.assignments) flags += " --set " + assignment;
@@ -80,7 +80,7 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
       "run {} {} after generation {} ({}): {} on {}; storing held training up {:.4f} s "
       "({:.2f}%), the writer thread took {:.3f} s\n",
       s.run, s.interrupted() ? "interrupted" : "finished", *s.last_generation,
-      stop_reason_name(s.stop_reason), evaluations, s.evaluator.text(), s.store_blocked_seconds,
+      enum_name(s.stop_reason), evaluations, s.evaluator.text(), s.store_blocked_seconds,
       100 * s.storage_share(), s.writer_seconds);
   std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "", "score (" + s.objective + ")",
                            "burr removed", "max burr left");
@@ -144,13 +144,13 @@ int run_train(const TrainOptions& o, const EvaluatorFactory& factory) {
                 ? Job{}
                 : parse_job_toml(given, o.config, std::filesystem::path(o.config).parent_path());
   if (o.threads) job.threads = *o.threads;
-  if (o.backend) job.backend = *parse_backend(*o.backend);
+  if (o.backend) job.backend = *parse_enum<Backend>(*o.backend);
   if (o.name) job.name = *o.name;
   if (o.seed) job.seed = *o.seed;
   if (o.optimizer) job.optimizer = *o.optimizer;
   if (o.generations) job.stop.max_generations = *o.generations;
   if (o.population)
-    (job.optimizer == "cmaes" ? job.cmaes.lambda : job.es.population) = *o.population;
+    (job.optimizer == OptimizerKind::cmaes ? job.cmaes.lambda : job.es.population) = *o.population;
   for (const std::string& assignment : o.assignments) apply_assignment(job.settings, assignment);
   return train_and_report(NewTraining{job, job_as_given(o, given), o.lease}, o.db,
                           o.commit_interval, o.quiet, factory);
@@ -170,7 +170,7 @@ struct ResumeOptions {
 int run_resume(const ResumeOptions& o, const EvaluatorFactory& factory) {
   configure_logging(o.log_level, o.quiet);
   ResumeTraining request{o.run, o.threads, std::nullopt, o.lease, std::nullopt};
-  if (o.backend) request.backend = *parse_backend(*o.backend);
+  if (o.backend) request.backend = *parse_enum<Backend>(*o.backend);
   return train_and_report(request, o.db, o.commit_interval, o.quiet, factory);
 }
 
@@ -198,17 +198,17 @@ void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit
                   "Worker threads, per rank under MPI (0: OMP_NUM_THREADS, else one per core the "
                   "process may "
                   "use); results do not depend on it")
-      ->transform(whole_number(0, 1024));
+      ->transform(whole_number(job_key("", "threads")));
   add_backend_option(cmd, o->backend, "the job's, auto");
   cmd->add_option("--name", o->name, "Name of the run");
   cmd->add_option("--seed", o->seed, "Random seed (default: the job's, 1)")
-      ->transform(whole_number(0, kMaxSeed));
+      ->transform(whole_number(job_key("", "seed")));
   add_optimizer_option(cmd, o->optimizer);
   cmd->add_option("--generations", o->generations, "Reproduction rounds (stop.max_generations)")
-      ->transform(whole_number(0, 1000000));
+      ->transform(whole_number(job_key("stop", "max_generations")));
   cmd->add_option("--population", o->population,
                   "Individuals per generation (es.population, or cmaes.population for CMA-ES)")
-      ->transform(whole_number(1, 100000));
+      ->transform(whole_number(job_key("es", "population")));
   cmd->add_option("--set", o->assignments,
                   "Override a setting after the job file, e.g. --set objective=paper (repeatable; "
                   "'deburr settings' lists them)");
@@ -232,7 +232,7 @@ void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exi
   add_db_option(cmd, o->db);
   cmd->add_option("--threads", o->threads,
                   "Worker threads, per rank under MPI (default: as the run had)")
-      ->transform(whole_number(0, 1024));
+      ->transform(whole_number(job_key("", "threads")));
   add_backend_option(cmd, o->backend, "the run's job's");
   add_lease_options(cmd, o->lease);
   add_commit_interval_option(cmd, o->commit_interval);

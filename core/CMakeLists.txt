@@ -2,6 +2,7 @@
 # Depends on Eigen and the standard library only.
 add_library(deburr_core
   burr_case.cpp
+  enum_names.cpp
   evaluation_result.cpp
   genes_file.cpp
   model.cpp

@@ -1,9 +1,12 @@
 // EvaluationResult: everything one simulated deburring pass reports (SPEC 6).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <span>
 #include <string_view>
+
+#include "core/enum_names.hpp"
 
 namespace deburr {
 
@@ -12,10 +15,13 @@ namespace deburr {
 // defect, or settings that bypassed validation, rather than a way to fail.
 enum class FailReason { none, too_slow, force_limit, unstable, non_finite };
 
-std::string_view fail_reason_name(FailReason reason);
-
-// The reason called `name` ("none", "too_slow", ...), or nothing.
-std::optional<FailReason> parse_fail_reason(std::string_view name);
+constexpr std::array<EnumName<FailReason>, 5> enum_names(FailReason) {
+  return {{{FailReason::none, "none"},
+           {FailReason::too_slow, "too_slow"},
+           {FailReason::force_limit, "force_limit"},
+           {FailReason::unstable, "unstable"},
+           {FailReason::non_finite, "non_finite"}}};
+}
 
 // One pass's result. A failed pass scores 0 (score, its parts and q) but
 // keeps its diagnostics: count, forces and the surface measures.

@@ -77,18 +77,6 @@ constexpr std::array<Genes, kTable1Count> kTable1Chromosomes = transpose_table1(
 
 std::span<const RuleTableLayout, kTableCount> rule_tables() { return kTables; }
 
-std::string_view input_name(RuleInput input) {
-  switch (input) {
-    case RuleInput::e1:
-      return "e1";
-    case RuleInput::v2:
-      return "v2";
-    case RuleInput::e2:
-      return "e2";
-  }
-  return "?";
-}
-
 const Genes& table1_chromosome(int index) {
   if (index < 0 || index >= kTable1Count) throw std::out_of_range("Table 1 has chromosomes 1..10");
   return kTable1Chromosomes[index];

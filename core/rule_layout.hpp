@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.hpp"
+
 namespace deburr {
 
 inline constexpr int kTableCount = 8;
@@ -20,6 +22,10 @@ using Genes = std::array<double, kGeneCount>;
 
 // The variable a table reads: e1 = xd1 - x1, v2 = dx2/dt, e2 = xd2 - x2.
 enum class RuleInput { e1, v2, e2 };
+
+constexpr std::array<EnumName<RuleInput>, 3> enum_names(RuleInput) {
+  return {{{RuleInput::e1, "e1"}, {RuleInput::v2, "v2"}, {RuleInput::e2, "e2"}}};
+}
 
 struct RuleTableLayout {
   std::string_view name;  // "M1" ... "X2d"
@@ -41,8 +47,6 @@ struct RuleTableLayout {
 
 // The eight tables in chromosome order.
 std::span<const RuleTableLayout, kTableCount> rule_tables();
-
-std::string_view input_name(RuleInput input);
 
 // The ten initial chromosomes of Table 1 (index 0 is the paper's c1).
 inline constexpr int kTable1Count = 10;

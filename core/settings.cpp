@@ -13,9 +13,6 @@ namespace {
 
 constexpr double kBig = 1e9;
 
-// Objective names in enum order.
-constexpr std::array<std::string_view, 2> kObjectiveNames = {"line", "paper"};
-
 // Every field with its allowed range. A range that is open at the bottom is
 // marked by min_exclusive; the top is always inclusive.
 const SettingField kFields[] = {
@@ -67,7 +64,7 @@ const SettingField kFields[] = {
     {"scale_X2d", &Settings::scale_X2d, -kBig, kBig, false, "SI value of one X2d table unit [m]"},
     {"gene_min", &Settings::gene_min, -1e6, 1e6, false, "lower gene bound [table units]"},
     {"gene_max", &Settings::gene_max, -1e6, 1e6, false, "upper gene bound [table units]"},
-    {"objective", &Settings::objective, 0, 1, false,
+    {"objective", choice_member<&Settings::objective>(), 0, 0, false,
      "the score: line (the finished line, default) or paper (the paper's, sampled in time)"},
     {"W1", &Settings::W1, 0, 100, false, "weight of the position score"},
     {"W2", &Settings::W2, 0, 100, false, "weight of the force score"},
@@ -87,12 +84,8 @@ const SettingField kFields[] = {
 
 }  // namespace
 
-std::string_view objective_name(Objective objective) {
-  return kObjectiveNames[static_cast<std::size_t>(objective)];
-}
-
-std::span<const std::string_view> SettingField::choices() const {
-  if (std::holds_alternative<Objective Settings::*>(member)) return kObjectiveNames;
+std::vector<std::string_view> SettingField::choices() const {
+  if (const auto* choice = std::get_if<SettingChoice>(&member)) return choice->names();
   return {};
 }
 
@@ -115,6 +108,7 @@ std::string range_text(const SettingField& field) {
 namespace {
 
 bool in_range(const SettingField& field, double value) {
+  if (field.is_choice()) return value >= 0 && value < static_cast<double>(field.choices().size());
   bool above_min = field.min_exclusive ? value > field.min : value >= field.min;
   return std::isfinite(value) && above_min && value <= field.max;
 }
@@ -195,8 +189,15 @@ const SettingField* find_setting(std::string_view name) {
 }
 
 double setting_value(const Settings& settings, const SettingField& field) {
-  return std::visit([&](auto member) { return static_cast<double>(settings.*member); },
-                    field.member);
+  return std::visit(
+      [&]<class Member>(Member member) {
+        if constexpr (std::is_same_v<Member, SettingChoice>) {
+          return static_cast<double>(member.get(settings));
+        } else {
+          return static_cast<double>(settings.*member);
+        }
+      },
+      field.member);
 }
 
 std::string setting_text(const Settings& settings, const SettingField& field) {
@@ -211,14 +212,14 @@ void apply_setting(Settings& settings, std::string_view name, std::string_view v
     throw InputError("unknown setting '" + std::string(name) +
                      "': run 'deburr settings' for the list of names");
   }
-  if (auto* choice = std::get_if<Objective Settings::*>(&field->member)) {
-    const auto names = field->choices();
+  if (const auto* choice = std::get_if<SettingChoice>(&field->member)) {
+    const auto names = choice->names();
     const auto found = std::find(names.begin(), names.end(), value);
     if (found == names.end()) {
       throw InputError("setting " + std::string(name) + " = '" + std::string(value) +
                        "' is not one of its choices: " + range_text(*field));
     }
-    settings.*(*choice) = static_cast<Objective>(found - names.begin());
+    choice->set(settings, static_cast<std::size_t>(found - names.begin()));
     return;
   }
   std::optional<double> number = parse_finite(value);

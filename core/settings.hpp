@@ -8,6 +8,9 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
+
+#include "core/enum_names.hpp"
 
 namespace deburr {
 
@@ -17,8 +20,9 @@ enum class Objective {
   paper,  // the paper's score, sampled in time (SPEC 6a)
 };
 
-// "line" or "paper".
-std::string_view objective_name(Objective objective);
+constexpr std::array<EnumName<Objective>, 2> enum_names(Objective) {
+  return {{{Objective::line, "line"}, {Objective::paper, "paper"}}};
+}
 
 struct Settings {
   // Workpiece and grid (SPEC 1).
@@ -85,20 +89,23 @@ struct Settings {
   void validate() const;
 };
 
+// A field of Settings that holds a named enum (a choice, such as the objective).
+using SettingChoice = ChoiceMember<Settings>;
+
 // One named, range-checked field of Settings, for --set, job files and docs.
-// A number, a whole number, or one of a few names (a choice, such as the
-// objective), whose value as a number is the index of the name.
+// A number, a whole number, or one of a few names (a choice), whose value as
+// a number is the index of the name.
 struct SettingField {
   std::string_view name;
-  std::variant<double Settings::*, int Settings::*, Objective Settings::*> member;
-  double min;
+  std::variant<double Settings::*, int Settings::*, SettingChoice> member;
+  double min;  // a number's range; a choice's is its names
   double max;
   bool min_exclusive;  // the range is (min, max] rather than [min, max]
   std::string_view help;
 
   // The names a choice takes, in index order; empty for a number.
-  std::span<const std::string_view> choices() const;
-  bool is_choice() const { return !choices().empty(); }
+  std::vector<std::string_view> choices() const;
+  bool is_choice() const { return std::holds_alternative<SettingChoice>(member); }
   bool is_integer() const { return std::holds_alternative<int Settings::*>(member); }
 };
 

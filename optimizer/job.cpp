@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <stdexcept>
 
 #include <toml++/toml.h>
 
@@ -21,40 +22,54 @@ namespace {
 // the default population within minutes.
 constexpr std::size_t kMaxCases = 1000;
 
-// One key of the job file that holds a number: its table, name, target, range
-// and help. Integer targets must be written as TOML integers.
-struct NumberKey {
-  std::string_view table;  // "" for the top level
-  std::string_view name;
-  std::variant<int Job::*, double EsConfig::*, int EsConfig::*, int StopCriteria::*,
-               int CmaesConfig::*, double CmaesConfig::*>
-      target;
-  double min;
-  double max;
-  std::string_view help;
-};
+// Any finite score (target_score).
+constexpr double kMaxScore = 1e300;
 
-const NumberKey kNumberKeys[] = {
+const JobKey kJobKeys[] = {
+    {"", "name", &Job::name, 0, 0, "a label for the run", 24},
+    {"", "seed", &Job::seed, 0, kMaxSeed, "the same seed gives the same run", 25},
+    {"", "optimizer", choice_member<&Job::optimizer>(), 0, 0,
+     "\"es\": the paper's evolution strategy; \"cmaes\": CMA-ES", 24},
+    {"", "backend", choice_member<&Job::backend>(), 0, 0,
+     "\"auto\": MPI under mpirun/srun with more than one rank, else \"threads\"; or \"mpi\"", 24},
+    {"", "cases", &Job::cases, 1, kMaxCases,
+     "built-in case1/case2/case3 or profile CSV paths (relative to this file)", 24},
+    {"", "fitness", choice_member<&Job::fitness>(), 0, 0,
+     "over several cases: \"mean\" or \"min\" of their scores", 24},
     {"", "threads", &Job::threads, 0, 1024,
      "worker threads, per MPI rank; 0: OMP_NUM_THREADS, else one per core (results do not "
-     "depend on it)"},
+     "depend on it)",
+     32},
     {"es", "population", &EsConfig::population, 1, 100000,
-     "individuals per generation (the first 10 from Table 1)"},
+     "individuals per generation (the first 10 from Table 1)", 32},
     {"es", "elite", &EsConfig::elite, 0, 100000,
-     "best individuals copied unchanged (0: the paper, literally)"},
+     "best individuals copied unchanged (0: the paper, literally)", 32},
     {"es", "crossover_probability", &EsConfig::crossover_probability, 0, 1,
-     "pc: chance a pair is crossed"},
+     "pc: chance a pair is crossed", 32},
     {"es", "mutation_probability", &EsConfig::mutation_probability, 0, 1,
-     "chance each gene mutates"},
+     "chance each gene mutates", 32},
     {"es", "mutation_step", &EsConfig::mutation_step, 0, 1000,
-     "a mutation adds U(-step, step) table units"},
+     "a mutation adds U(-step, step) table units", 32},
     {"cmaes", "population", &CmaesConfig::lambda, 2, 100000,
-     "samples per generation (lambda; 4 + floor(3 ln 34) = 14)"},
-    {"cmaes", "sigma", &CmaesConfig::sigma, 1e-6, 1000, "initial step size [table units]"},
-    {"stop", "max_generations", &StopCriteria::max_generations, 0, 1000000, "reproduction rounds"},
-    {"stop", "stall_generations", &StopCriteria::stall_generations, 0, 1000000,
-     "stop after this many rounds without a better best; 0: off"},
+     "samples per generation (lambda; 4 + floor(3 ln 34) = 14)", 32},
+    {"cmaes", "sigma", &CmaesConfig::sigma, 1e-6, 1000, "initial step size [table units]", 32},
+    {"stop", "max_generations", &StopCriteria::max_generations, 0, kMaxGenerations,
+     "reproduction rounds", 32},
+    {"stop", "stall_generations", &StopCriteria::stall_generations, 0, kMaxGenerations,
+     "stop after this many rounds without a better best; 0: off", 32},
+    {"stop", "target_score", OptionalNumber{&StopCriteria::target_score, 25.0}, -kMaxScore,
+     kMaxScore, "stop once the best score reaches this; omit for none", 32},
 };
+
+// The tables of a job file beside [settings], in its order, with the
+// comment on the line of each.
+struct JobTable {
+  std::string_view name;
+  std::string_view comment;
+};
+
+constexpr JobTable kJobTables[] = {
+    {"es", ""}, {"cmaes", "used with optimizer = \"cmaes\""}, {"stop", ""}};
 
 // "<name> = <value> is out of range: it must be in [<min>, <max>]", the one
 // wording for a job file, a stored job and validation.
@@ -63,12 +78,18 @@ std::string out_of_range(const std::string& name, double value, double min, doub
          format_number(min) + ", " + format_number(max) + "]";
 }
 
-std::string where(const std::string& source, const toml::node& node) {
-  return source + ":" + std::to_string(node.source().begin.line);
+// Sets `choice` in `job` to the value called `name`; false, changing
+// nothing, when it has none of that name.
+bool set_choice(const ChoiceMember<Job>& choice, Job& job, std::string_view name) {
+  const auto names = choice.names();
+  const auto found = std::find(names.begin(), names.end(), name);
+  if (found == names.end()) return false;
+  choice.set(job, static_cast<std::size_t>(found - names.begin()));
+  return true;
 }
 
-std::string dotted(std::string_view table, std::string_view key) {
-  return table.empty() ? std::string(key) : std::string(table) + "." + std::string(key);
+std::string where(const std::string& source, const toml::node& node) {
+  return source + ":" + std::to_string(node.source().begin.line);
 }
 
 // The struct of `job` that a member pointer of class C points into.
@@ -80,43 +101,62 @@ auto& owner_of(J& job) {
   if constexpr (std::is_same_v<C, CmaesConfig>) return job.cmaes;
 }
 
-// Calls `use` with the field of `job` that `key` names.
-template <class J, class Use>
-decltype(auto) with_field(J& job, const NumberKey& key, Use use) {
-  return std::visit([&]<class T, class C>(
-                        T C::*member) -> decltype(auto) { return use(owner_of<C>(job).*member); },
-                    key.target);
+// The type of the field a member pointer points to.
+template <class T, class C>
+T member_type(T C::*);
+
+// Whether a field is a number: an int, a double or the seed.
+template <class T>
+constexpr bool kIsNumber = std::is_arithmetic_v<T>;
+
+// Calls one of `use`'s overloads with what `key` names in `job`: the field
+// (a number, the name, the cases), or the ChoiceMember or OptionalNumber
+// with the job.
+template <class J, class... Use>
+decltype(auto) with_key(J& job, const JobKey& key, Use... use) {
+  struct : Use... {
+    using Use::operator()...;
+  } overloads{use...};
+  return std::visit(
+      [&]<class Target>(const Target& target) -> decltype(auto) {
+        if constexpr (std::is_member_object_pointer_v<Target>) {
+          return overloads(owner_of<decltype(detail::owner_of_member(target))>(job).*target);
+        } else {
+          return overloads(target, job);
+        }
+      },
+      key.target);
 }
 
-void set_number(Job& job, const NumberKey& key, double value) {
-  with_field(job, key, [&](auto& field) {
-    field = static_cast<std::remove_reference_t<decltype(field)>>(value);
-  });
-}
-
-double get_number(const Job& job, const NumberKey& key) {
-  return with_field(job, key, [](const auto& field) { return static_cast<double>(field); });
-}
-
-bool is_integer_key(const NumberKey& key) {
-  return !std::holds_alternative<double EsConfig::*>(key.target) &&
-         !std::holds_alternative<double CmaesConfig::*>(key.target);
-}
-
-const NumberKey* find_number_key(std::string_view table, std::string_view name) {
-  for (const NumberKey& key : kNumberKeys) {
+const JobKey* find_key(std::string_view table, std::string_view name) {
+  for (const JobKey& key : kJobKeys) {
     if (key.table == table && key.name == name) return &key;
   }
   return nullptr;
 }
 
-std::string key_list(std::string_view table, std::initializer_list<std::string_view> extra) {
+bool is_table(std::string_view name) {
+  return std::any_of(std::begin(kJobTables), std::end(kJobTables),
+                     [&](const JobTable& table) { return table.name == name; });
+}
+
+// The keys of `table`, as an error lists them: "population, elite, ...".
+std::string key_list(std::string_view table) {
   std::string list;
-  for (std::string_view name : extra) list += (list.empty() ? "" : ", ") + std::string(name);
-  for (const NumberKey& key : kNumberKeys) {
+  for (const JobKey& key : kJobKeys) {
     if (key.table == table) list += (list.empty() ? "" : ", ") + std::string(key.name);
   }
   return list;
+}
+
+// The tables as an error lists them: "[es], [cmaes], [stop]", then
+// `last_separator` and "[settings]".
+std::string table_list(std::string_view separator, std::string_view last_separator) {
+  std::string list;
+  for (const JobTable& table : kJobTables) {
+    list += (list.empty() ? "" : std::string(separator)) + "[" + std::string(table.name) + "]";
+  }
+  return list + std::string(last_separator) + "[settings]";
 }
 
 // A number from `node`, range-checked against [min, max].
@@ -145,71 +185,72 @@ std::string read_string(const toml::node& node, const std::string& name,
   return *value;
 }
 
+// The list of cases `node` holds: built-in names, or profile files (read
+// unless `profiles` refuses them).
+std::vector<CaseSpec> read_cases(const toml::node& node, const std::string& source,
+                                 const std::filesystem::path& base_dir, ProfileFiles profiles) {
+  const toml::array* list = node.as_array();
+  if (list == nullptr || list->empty()) {
+    throw InputError(where(source, node) +
+                     ": cases must be a non-empty list, e.g. cases = [\"case1\", \"case2\"]");
+  }
+  std::vector<CaseSpec> cases;
+  for (const toml::node& item : *list) {
+    const std::string case_name = read_string(item, "each case", source);
+    const auto builtins = builtin_case_names();
+    if (profiles == ProfileFiles::refused &&
+        std::find(builtins.begin(), builtins.end(), case_name) == builtins.end()) {
+      throw InputError(where(source, item) + ": case '" + case_name +
+                       "' is not built in, and profile files are not read for this job: use "
+                       "case1, case2 or case3, or submit it with deburr submit");
+    }
+    cases.push_back(case_spec(case_name, base_dir));
+  }
+  return cases;
+}
+
+// Reads `node` into what `key` names in `job`.
+void read_key(Job& job, const JobKey& key, const toml::node& node, const std::string& source,
+              const std::filesystem::path& base_dir, ProfileFiles profiles) {
+  const std::string name = key.dotted_name();
+  with_key(
+      job, key,
+      [&]<class T>(T & field) requires kIsNumber<T> {
+        field = static_cast<T>(read_number(node, name, key.min, key.max, key.is_integer(), source));
+      },
+      [&](std::string& field) { field = read_string(node, name, source); },
+      [&](std::vector<CaseSpec>& cases) { cases = read_cases(node, source, base_dir, profiles); },
+      [&](const ChoiceMember<Job>& choice, Job& owner) {
+        const std::string value = read_string(node, name, source);
+        if (!set_choice(choice, owner, value)) {
+          throw InputError(where(source, node) + ": " + unknown_name(name, value, choice.names()));
+        }
+      },
+      [&](const OptionalNumber& number, Job& owner) {
+        owner.stop.*number.member = read_number(node, name, key.min, key.max, false, source);
+      });
+}
+
 void read_top_level(Job& job, const toml::table& root, const std::string& source,
                     const std::filesystem::path& base_dir, ProfileFiles profiles) {
   for (auto&& [key, node] : root) {
     const std::string name(key.str());
     if (node.is_table()) {
-      if (name != "es" && name != "cmaes" && name != "stop" && name != "settings") {
-        throw InputError(where(source, node) + ": unknown table [" + name +
-                         "]; the tables are [es], [cmaes], [stop] and [settings]");
+      if (!is_table(name) && name != "settings") {
+        throw InputError(where(source, node) + ": unknown table [" + name + "]; the tables are " +
+                         table_list(", ", " and "));
       }
       continue;
     }
-    if (name == "name") {
-      job.name = read_string(node, name, source);
-    } else if (name == "seed") {
-      job.seed = static_cast<std::uint64_t>(read_number(node, name, 0, kMaxSeed, true, source));
-    } else if (name == "optimizer") {
-      job.optimizer = read_string(node, name, source);
-      if (job.optimizer != "es" && job.optimizer != "cmaes") {
-        throw InputError(where(source, node) + ": optimizer '" + job.optimizer +
-                         "' is not known; use \"es\" or \"cmaes\"");
-      }
-    } else if (name == "backend") {
-      const std::string backend = read_string(node, name, source);
-      if (!parse_backend(backend)) {
-        throw InputError(where(source, node) + ": backend '" + backend +
-                         "' is not known; use \"auto\", \"threads\" or \"mpi\"");
-      }
-      job.backend = *parse_backend(backend);
-    } else if (name == "fitness") {
-      std::string fitness = read_string(node, name, source);
-      if (fitness != "mean" && fitness != "min") {
-        throw InputError(where(source, node) + ": fitness must be \"mean\" or \"min\", not \"" +
-                         fitness + "\"");
-      }
-      job.fitness = fitness == "mean" ? Aggregation::mean : Aggregation::min;
-    } else if (name == "cases") {
-      const toml::array* list = node.as_array();
-      if (list == nullptr || list->empty()) {
-        throw InputError(where(source, node) +
-                         ": cases must be a non-empty list, e.g. cases = [\"case1\", \"case2\"]");
-      }
-      job.cases.clear();
-      for (const toml::node& item : *list) {
-        const std::string case_name = read_string(item, "each case", source);
-        const auto builtins = builtin_case_names();
-        if (profiles == ProfileFiles::refused &&
-            std::find(builtins.begin(), builtins.end(), case_name) == builtins.end()) {
-          throw InputError(where(source, item) + ": case '" + case_name +
-                           "' is not built in, and profile files are not read for this job: use "
-                           "case1, case2 or case3, or submit it with deburr submit");
-        }
-        job.cases.push_back(case_spec(case_name, base_dir));
-      }
-    } else if (const NumberKey* number = find_number_key("", name)) {
-      set_number(
-          job, *number,
-          read_number(node, name, number->min, number->max, is_integer_key(*number), source));
+    if (const JobKey* job_key = find_key("", name)) {
+      read_key(job, *job_key, node, source, base_dir, profiles);
     } else if (find_setting(name) != nullptr) {
       throw InputError(where(source, node) + ": '" + name +
                        "' is a model setting: put it under [settings]");
     } else {
       throw InputError(where(source, node) + ": unknown key '" + name +
-                       "'; the top-level keys are " +
-                       key_list("", {"name", "seed", "optimizer", "backend", "fitness", "cases"}) +
-                       ", and the tables [es], [cmaes], [stop], [settings]");
+                       "'; the top-level keys are " + key_list("") + ", and the tables " +
+                       table_list(", ", ", "));
     }
   }
 }
@@ -218,20 +259,12 @@ void read_table(Job& job, const toml::table& table, std::string_view table_name,
                 const std::string& source) {
   for (auto&& [key, node] : table) {
     const std::string name(key.str());
-    if (table_name == "stop" && name == "target_score") {
-      job.stop.target_score = read_number(node, "stop.target_score", -1e300, 1e300, false, source);
-    } else if (const NumberKey* number = find_number_key(table_name, name)) {
-      set_number(job, *number,
-                 read_number(node, dotted(table_name, name), number->min, number->max,
-                             is_integer_key(*number), source));
-    } else {
-      throw InputError(
-          where(source, node) + ": unknown key '" + name + "' in [" + std::string(table_name) +
-          "]; the keys are " +
-          key_list(table_name, table_name == "stop"
-                                   ? std::initializer_list<std::string_view>{"target_score"}
-                                   : std::initializer_list<std::string_view>{}));
+    const JobKey* job_key = find_key(table_name, name);
+    if (job_key == nullptr) {
+      throw InputError(where(source, node) + ": unknown key '" + name + "' in [" +
+                       std::string(table_name) + "]; the keys are " + key_list(table_name));
     }
+    read_key(job, *job_key, node, source, {}, ProfileFiles::read);
   }
 }
 
@@ -256,6 +289,29 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
 }
 
 }  // namespace
+
+std::string JobKey::dotted_name() const {
+  return table.empty() ? std::string(name) : std::string(table) + "." + std::string(name);
+}
+
+bool JobKey::is_integer() const {
+  return std::visit(
+      []<class Target>(const Target&) {
+        if constexpr (std::is_member_object_pointer_v<Target>) {
+          return std::is_integral_v<decltype(member_type(Target{}))>;
+        } else {
+          return false;
+        }
+      },
+      target);
+}
+
+std::span<const JobKey> job_keys() { return kJobKeys; }
+
+const JobKey& job_key(std::string_view table, std::string_view name) {
+  if (const JobKey* key = find_key(table, name)) return *key;
+  throw std::logic_error("no job key " + std::string(table) + "." + std::string(name));
+}
 
 CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir) {
   for (std::string_view builtin : builtin_case_names()) {
@@ -285,36 +341,57 @@ void validate_new_run_name(const std::string& name) {
   }
 }
 
+namespace {
+
+// Throws InputError unless what `key` names in `job` is valid.
+void check_key(const Job& job, const JobKey& key) {
+  const std::string name = key.dotted_name();
+  auto check_range = [&](double value) {
+    if (!(value >= key.min && value <= key.max)) {
+      throw InputError(out_of_range(name, value, key.min, key.max));
+    }
+  };
+  with_key(
+      job, key,
+      [&]<class T>(const T& field) requires kIsNumber<T> {
+        check_range(static_cast<double>(field));
+      },
+      // Stored as JSON, which holds only UTF-8 text.
+      [&](const std::string& field) {
+        if (!is_utf8(field)) throw InputError("the run name is not UTF-8 text");
+      },
+      [&](const std::vector<CaseSpec>& cases) {
+        if (cases.empty()) throw InputError("a job needs at least one case");
+        if (static_cast<double>(cases.size()) > key.max) {
+          throw InputError("a job has at most " + format_number(key.max) + " cases, not " +
+                           std::to_string(cases.size()));
+        }
+        for (const CaseSpec& c : cases) {
+          if (!is_utf8(c.name)) throw InputError("a case name is not UTF-8 text");
+          if (!is_utf8(c.profile_csv)) {
+            throw InputError("profile '" + c.name + "' is not UTF-8 text: save it as UTF-8");
+          }
+        }
+      },
+      [&](const ChoiceMember<Job>& choice, const Job& owner) {
+        const std::size_t index = choice.get(owner);
+        if (index >= choice.names().size()) {
+          throw InputError(unknown_name(name, std::to_string(index), choice.names()));
+        }
+      },
+      [&](const OptionalNumber& number, const Job& owner) {
+        if (const std::optional<double>& value = owner.stop.*number.member) check_range(*value);
+      });
+}
+
+}  // namespace
+
 void Job::validate() const {
   settings.validate();
-  if (optimizer != "es" && optimizer != "cmaes") {
-    throw InputError("optimizer '" + optimizer + "' is not known; use \"es\" or \"cmaes\"");
-  }
-  if (seed > kMaxSeed) {
-    throw InputError(out_of_range("seed", static_cast<double>(seed), 0, kMaxSeed));
-  }
-  // Stored as JSON, which holds only UTF-8 text.
-  if (!is_utf8(name)) throw InputError("the run name is not UTF-8 text");
-  if (cases.empty()) throw InputError("a job needs at least one case");
-  if (cases.size() > kMaxCases) {
-    throw InputError("a job has at most " + std::to_string(kMaxCases) + " cases, not " +
-                     std::to_string(cases.size()));
-  }
-  for (const CaseSpec& c : cases) {
-    if (!is_utf8(c.name)) throw InputError("a case name is not UTF-8 text");
-    if (!is_utf8(c.profile_csv)) {
-      throw InputError("profile '" + c.name + "' is not UTF-8 text: save it as UTF-8");
-    }
-  }
+  for (const JobKey& key : kJobKeys) check_key(*this, key);
   if (es.elite > es.population) {
     throw InputError("es.elite = " + std::to_string(es.elite) +
                      " must not exceed es.population = " + std::to_string(es.population));
-  }
-  for (const NumberKey& key : kNumberKeys) {
-    double value = get_number(*this, key);
-    if (!(value >= key.min && value <= key.max)) {
-      throw InputError(out_of_range(dotted(key.table, key.name), value, key.min, key.max));
-    }
   }
 }
 
@@ -332,9 +409,11 @@ Job parse_job_toml(std::string_view text, const std::string& source,
   const toml::table root = parse_toml_text(text, source);
   Job job;
   read_top_level(job, root, source, base_dir, profiles);
-  if (const toml::table* es = root["es"].as_table()) read_table(job, *es, "es", source);
-  if (const toml::table* cmaes = root["cmaes"].as_table()) read_table(job, *cmaes, "cmaes", source);
-  if (const toml::table* stop = root["stop"].as_table()) read_table(job, *stop, "stop", source);
+  for (const JobTable& table : kJobTables) {
+    if (const toml::table* keys = root[table.name].as_table()) {
+      read_table(job, *keys, table.name, source);
+    }
+  }
   if (const toml::table* settings = root["settings"].as_table())
     read_settings(job, *settings, source);
   try {
@@ -345,46 +424,72 @@ Job parse_job_toml(std::string_view text, const std::string& source,
   return job;
 }
 
+namespace {
+
+// `text` as a TOML string.
+std::string toml_string(std::string_view text) {
+  std::string quoted = "\"";
+  quoted += text;
+  quoted += '"';
+  return quoted;
+}
+
+// The job file's line for `key` without its comment: "seed = 1", or for a
+// number left out its example, commented out.
+std::string toml_assignment(const Job& job, const JobKey& key) {
+  const std::string name(key.name);
+  return with_key(
+      job, key,
+      [&]<class T>(const T& field) requires kIsNumber<T> {
+        return name + " = " + format_number(static_cast<double>(field));
+      },
+      [&](const std::string& field) { return name + " = " + toml_string(field); },
+      [&](const std::vector<CaseSpec>& cases) {
+        std::string list;
+        for (const CaseSpec& c : cases) list += (list.empty() ? "" : ", ") + toml_string(c.name);
+        return name + " = [" + list + "]";
+      },
+      [&](const ChoiceMember<Job>& choice, const Job& owner) {
+        return name + " = " + toml_string(choice.names()[choice.get(owner)]);
+      },
+      [&](const OptionalNumber& number, const Job& owner) {
+        const std::optional<double>& value = owner.stop.*number.member;
+        return value ? name + " = " + format_number(*value)
+                     : "# " + name + " = " + format_number(number.example) + ".0";
+      });
+}
+
+// The job file's lines for the keys of `table`, each with its comment.
+std::string toml_lines(const Job& job, std::string_view table) {
+  std::string out;
+  for (const JobKey& key : kJobKeys) {
+    if (key.table != table) continue;
+    out += fmt::format("{:<{}}# {}\n", toml_assignment(job, key), key.help_column, key.help);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string job_toml(const Job& job) {
   std::string out;
   out += "# deburr training job. Every key is optional: a key left out takes its default.\n";
   out += "# The defaults together are the paper's job (case1, the ten Table-1 chromosomes,\n";
   out += "# 100 generations of the evolution strategy) scored by the finished line. For the\n";
   out += "# paper's own score, set objective = \"paper\" under [settings].\n\n";
-  out += fmt::format("{:<24}# a label for the run\n", "name = \"" + job.name + "\"");
-  out += "seed = " + std::to_string(job.seed) +
-         "                 # the same seed gives the same run\n";
-  out += "optimizer = \"es\"        # \"es\": the paper's evolution strategy; \"cmaes\": CMA-ES\n";
-  out += fmt::format(
-      "{:<24}# \"auto\": MPI under mpirun/srun with more than one rank, else \"threads\"; or "
-      "\"mpi\"\n",
-      "backend = \"" + std::string(backend_name(job.backend)) + "\"");
-  out +=
-      "cases = [\"case1\"]       # built-in case1/case2/case3 or profile CSV paths (relative to "
-      "this file)\n";
-  out += "fitness = \"mean\"        # over several cases: \"mean\" or \"min\" of their scores\n";
-  auto number_lines = [&](std::string_view table) {
-    for (const NumberKey& key : kNumberKeys) {
-      if (key.table != table) continue;
-      std::string line = std::string(key.name) + " = " + format_number(get_number(job, key));
-      out += fmt::format("{:<32}# {}\n", line, key.help);
-    }
-  };
-  number_lines("");
-  out += "\n[es]\n";
-  number_lines("es");
-  out += "\n[cmaes]                         # used with optimizer = \"cmaes\"\n";
-  number_lines("cmaes");
-  out += "\n[stop]\n";
-  number_lines("stop");
-  out += fmt::format("{:<32}# stop once the best score reaches this; omit for none\n",
-                     "# target_score = 25.0");
+  out += toml_lines(job, "");
+  for (const JobTable& table : kJobTables) {
+    const std::string header = fmt::format("[{}]", table.name);
+    out += table.comment.empty() ? fmt::format("\n{}\n", header)
+                                 : fmt::format("\n{:<32}# {}\n", header, table.comment);
+    out += toml_lines(job, table.name);
+  }
   out += "\n[settings]\n# The model, the rule base and the score (SPEC defaults).\n";
   for (const SettingField& field : setting_fields()) {
     const std::string value = setting_text(job.settings, field);
     std::string line = std::string(field.name) + " = ";
     if (field.is_choice()) {
-      line += "\"" + value + "\"";
+      line += toml_string(value);
     } else if (!field.is_integer() && value.find_first_of(".e") == std::string::npos) {
       line += value + ".0";  // keep it a TOML float
     } else {
@@ -395,28 +500,40 @@ std::string job_toml(const Job& job) {
   return out;
 }
 
+namespace {
+
+// What `key` names in `job`, as the stored job holds it.
+nlohmann::json json_value(const Job& job, const JobKey& key) {
+  return with_key(
+      job,
+      key, [&]<class T>(const T& field) requires kIsNumber<T> { return nlohmann::json(field); },
+      [&](const std::string& field) { return nlohmann::json(field); },
+      [&](const std::vector<CaseSpec>& cases) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const CaseSpec& c : cases) {
+          nlohmann::json entry = {{"name", c.name}};
+          if (!c.profile_csv.empty()) entry["profile_csv"] = c.profile_csv;
+          list.push_back(entry);
+        }
+        return list;
+      },
+      [&](const ChoiceMember<Job>& choice, const Job& owner) {
+        return nlohmann::json(std::string(choice.names()[choice.get(owner)]));
+      },
+      [&](const OptionalNumber& number, const Job& owner) {
+        const std::optional<double>& value = owner.stop.*number.member;
+        return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+      });
+}
+
+}  // namespace
+
 nlohmann::json job_to_json(const Job& job) {
   nlohmann::json json;
-  json["name"] = job.name;
-  json["seed"] = job.seed;
-  json["threads"] = job.threads;
-  json["backend"] = std::string(backend_name(job.backend));
-  json["optimizer"] = job.optimizer;
-  json["fitness"] = std::string(aggregation_name(job.fitness));
-  for (const CaseSpec& c : job.cases) {
-    nlohmann::json entry = {{"name", c.name}};
-    if (!c.profile_csv.empty()) entry["profile_csv"] = c.profile_csv;
-    json["cases"].push_back(entry);
+  for (const JobKey& key : kJobKeys) {
+    nlohmann::json& holder = key.table.empty() ? json : json[std::string(key.table)];
+    holder[std::string(key.name)] = json_value(job, key);
   }
-  for (const NumberKey& key : kNumberKeys) {
-    if (key.table.empty()) continue;
-    const double value = get_number(job, key);
-    json[std::string(key.table)][std::string(key.name)] =
-        is_integer_key(key) ? nlohmann::json(static_cast<std::int64_t>(value))
-                            : nlohmann::json(value);
-  }
-  json["stop"]["target_score"] =
-      job.stop.target_score ? nlohmann::json(*job.stop.target_score) : nlohmann::json(nullptr);
   for (const SettingField& field : setting_fields()) {
     const double value = setting_value(job.settings, field);
     nlohmann::json& entry = json["settings"][std::string(field.name)];
@@ -454,54 +571,53 @@ std::string stored_string(const nlohmann::json& entry, const std::string& name) 
   return entry.get<std::string>();
 }
 
+// The list of cases a stored job holds under "cases".
+std::vector<CaseSpec> stored_cases(const nlohmann::json& list) {
+  if (!list.is_array()) throw InputError("cases is not a list");
+  std::vector<CaseSpec> cases;
+  for (const nlohmann::json& entry : list) {
+    if (!entry.is_object() || !entry.contains("name")) throw InputError("a case has no name");
+    CaseSpec c{stored_string(entry["name"], "a case's name"), ""};
+    if (entry.contains("profile_csv")) {
+      c.profile_csv = stored_string(entry["profile_csv"], "case " + c.name + "'s profile");
+    }
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+// Reads `entry`, as a stored job holds it, into what `key` names in `job`.
+void read_stored_key(Job& job, const JobKey& key, const nlohmann::json& entry) {
+  const std::string name = key.dotted_name();
+  with_key(
+      job, key,
+      [&]<class T>(T & field) requires kIsNumber<T> {
+        field = static_cast<T>(stored_number(entry, name, key.min, key.max, key.is_integer()));
+      },
+      [&](std::string& field) { field = stored_string(entry, name); },
+      [&](std::vector<CaseSpec>& cases) { cases = stored_cases(entry); },
+      [&](const ChoiceMember<Job>& choice, Job& owner) {
+        const std::string value = stored_string(entry, name);
+        if (!set_choice(choice, owner, value)) {
+          throw InputError(unknown_name(name, value, choice.names()));
+        }
+      },
+      [&](const OptionalNumber& number, Job& owner) {
+        if (entry.is_null()) return;  // none
+        owner.stop.*number.member = stored_number(entry, name, key.min, key.max, false);
+      });
+}
+
 Job read_stored_job(const nlohmann::json& json) {
   if (!json.is_object()) throw InputError("it is not a JSON object");
   // A key missing from a run stored by an older version keeps its default.
   Job job;
-  if (json.contains("name")) job.name = stored_string(json["name"], "name");
-  if (json.contains("seed")) {
-    job.seed = static_cast<std::uint64_t>(stored_number(json["seed"], "seed", 0, kMaxSeed, true));
-  }
-  if (json.contains("optimizer")) job.optimizer = stored_string(json["optimizer"], "optimizer");
-  if (json.contains("backend")) {
-    const std::string backend = stored_string(json["backend"], "backend");
-    if (!parse_backend(backend)) throw InputError("backend '" + backend + "' is not known");
-    job.backend = *parse_backend(backend);
-  }
-  if (json.contains("fitness")) {
-    const std::string fitness = stored_string(json["fitness"], "fitness");
-    if (fitness != "mean" && fitness != "min") {
-      throw InputError("fitness '" + fitness + "' is neither mean nor min");
-    }
-    job.fitness = fitness == "min" ? Aggregation::min : Aggregation::mean;
-  }
-  if (json.contains("cases")) {
-    if (!json["cases"].is_array()) throw InputError("cases is not a list");
-    job.cases.clear();
-    for (const nlohmann::json& entry : json["cases"]) {
-      if (!entry.is_object() || !entry.contains("name")) {
-        throw InputError("a case has no name");
-      }
-      CaseSpec c{stored_string(entry["name"], "a case's name"), ""};
-      if (entry.contains("profile_csv")) {
-        c.profile_csv = stored_string(entry["profile_csv"], "case " + c.name + "'s profile");
-      }
-      job.cases.push_back(std::move(c));
-    }
-  }
-  for (const NumberKey& key : kNumberKeys) {
+  for (const JobKey& key : kJobKeys) {
     const std::string table(key.table), name(key.name);
     const nlohmann::json* holder = &json;  // a top-level key, or one in its table
     if (!table.empty()) holder = json.contains(table) ? &json[table] : nullptr;
     if (holder == nullptr || !holder->is_object() || !holder->contains(name)) continue;
-    set_number(
-        job, key,
-        stored_number((*holder)[name], dotted(table, name), key.min, key.max, is_integer_key(key)));
-  }
-  if (json.contains("stop") && json["stop"].is_object() && json["stop"].contains("target_score") &&
-      !json["stop"]["target_score"].is_null()) {
-    job.stop.target_score =
-        stored_number(json["stop"]["target_score"], "stop.target_score", -1e300, 1e300, false);
+    read_stored_key(job, key, (*holder)[name]);
   }
   // Runs stored before the objective existed were scored by the paper's score.
   job.settings.objective = Objective::paper;
@@ -535,25 +651,6 @@ Job job_from_json(const nlohmann::json& json) {
   }
 }
 
-std::string_view backend_name(Backend backend) {
-  switch (backend) {
-    case Backend::automatic:
-      return "auto";
-    case Backend::threads:
-      return "threads";
-    case Backend::mpi:
-      return "mpi";
-  }
-  return "?";
-}
-
-std::optional<Backend> parse_backend(std::string_view name) {
-  for (Backend b : {Backend::automatic, Backend::threads, Backend::mpi}) {
-    if (backend_name(b) == name) return b;
-  }
-  return std::nullopt;
-}
-
 Problem make_problem(const Job& job) {
   Problem problem{Model(job.settings), {}, job.fitness};
   for (const CaseSpec& c : job.cases) {
@@ -565,7 +662,7 @@ Problem make_problem(const Job& job) {
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const Job& job) {
-  if (job.optimizer == "cmaes") {
+  if (job.optimizer == OptimizerKind::cmaes) {
     CmaesConfig config = job.cmaes;
     config.gene_min = job.settings.gene_min;
     config.gene_max = job.settings.gene_max;

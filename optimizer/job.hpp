@@ -3,12 +3,15 @@
 // job file, stored with its run as JSON with every default filled in.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/settings.hpp"
@@ -40,10 +43,23 @@ enum class Backend {
   mpi,        // every rank of the MPI world, each with its threads
 };
 
-std::string_view backend_name(Backend backend);  // "auto", "threads", "mpi"
+constexpr std::array<EnumName<Backend>, 3> enum_names(Backend) {
+  return {{{Backend::automatic, "auto"}, {Backend::threads, "threads"}, {Backend::mpi, "mpi"}}};
+}
 
-// The backend called `name`, or nothing.
-std::optional<Backend> parse_backend(std::string_view name);
+// The optimizer a job trains with.
+enum class OptimizerKind {
+  es,     // the paper's evolution strategy, [es]
+  cmaes,  // CMA-ES, [cmaes]
+};
+
+constexpr std::array<EnumName<OptimizerKind>, 2> enum_names(OptimizerKind) {
+  return {{{OptimizerKind::es, "es"}, {OptimizerKind::cmaes, "cmaes"}}};
+}
+
+// The most reproduction rounds a job runs (stop.max_generations), and so the
+// highest generation number a run stores.
+inline constexpr int kMaxGenerations = 1000000;
 
 // The largest seed, 2^53 - 1: exact in JSON and SQLite.
 inline constexpr std::uint64_t kMaxSeed = 9007199254740991;
@@ -55,8 +71,8 @@ struct Job {
   Backend backend = Backend::automatic;
   std::vector<CaseSpec> cases = {{"case1", ""}};
   Aggregation fitness = Aggregation::mean;
-  std::string optimizer = "es";  // "es" or "cmaes"
-  EsConfig es;                   // gene bounds come from settings
+  OptimizerKind optimizer = OptimizerKind::es;
+  EsConfig es;  // gene bounds come from settings
   CmaesConfig cmaes;
   StopCriteria stop;
   Settings settings;
@@ -64,6 +80,45 @@ struct Job {
   // Throws InputError naming the first bad field.
   void validate() const;
 };
+
+// A number that may be left out (the stop criterion target_score), and the
+// value the job file shows for it, commented out, when it is.
+struct OptionalNumber {
+  std::optional<double> StopCriteria::*member;
+  double example;
+};
+
+// What a job key fills: a text, a number (int or double) of any of the job's
+// structs, the case list, a choice (a named enum) or a number that may be
+// left out.
+using JobKeyTarget =
+    std::variant<std::string Job::*, std::uint64_t Job::*, int Job::*, double Job::*,
+                 std::vector<CaseSpec> Job::*, ChoiceMember<Job>, int EsConfig::*,
+                 double EsConfig::*, int CmaesConfig::*, double CmaesConfig::*, int StopCriteria::*,
+                 double StopCriteria::*, OptionalNumber>;
+
+// One key of a job: in the job file (TOML), the stored job (JSON), the job
+// file --print-default-job writes, validation and the command-line options
+// that set it. The one table of them (job_keys()) drives all of these; a
+// new key is a field of its struct and one row there.
+struct JobKey {
+  std::string_view table;  // "" for the top level, else "es", "cmaes" or "stop"
+  std::string_view name;
+  JobKeyTarget target;
+  double min;  // a number's range, [min, max]
+  double max;
+  std::string_view help;
+  int help_column;  // where the job file's comment starts
+
+  std::string dotted_name() const;  // "seed", "es.population"
+  bool is_integer() const;          // a whole number
+};
+
+// Every job key, in the job file's order.
+std::span<const JobKey> job_keys();
+
+// The key called `name` in `table`; std::logic_error if there is none.
+const JobKey& job_key(std::string_view table, std::string_view name);
 
 // Throws InputError for a name a new run cannot have: empty, or all digits
 // (query commands take a run's id or its name). Runs stored before this rule

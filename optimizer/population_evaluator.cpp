@@ -9,10 +9,6 @@
 
 namespace deburr {
 
-std::string_view aggregation_name(Aggregation aggregation) {
-  return aggregation == Aggregation::mean ? "mean" : "min";
-}
-
 double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation aggregation) {
   const double n = static_cast<double>(per_case.size());
   double fitness = aggregation == Aggregation::mean ? 0 : per_case.front().score;

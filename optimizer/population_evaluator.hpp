@@ -3,12 +3,14 @@
 // backend, and a distributed one can stand beside it.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "core/burr_case.hpp"
+#include "core/enum_names.hpp"
 #include "core/evaluation_result.hpp"
 #include "core/model.hpp"
 #include "core/simulator.hpp"
@@ -18,7 +20,9 @@ namespace deburr {
 // How a job with several cases turns their scores into one fitness.
 enum class Aggregation { mean, min };
 
-std::string_view aggregation_name(Aggregation aggregation);
+constexpr std::array<EnumName<Aggregation>, 2> enum_names(Aggregation) {
+  return {{{Aggregation::mean, "mean"}, {Aggregation::min, "min"}}};
+}
 
 // Mean (as the sum of score/n, in case order) or min of the case scores.
 double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation aggregation);

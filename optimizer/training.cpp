@@ -20,20 +20,6 @@ void summarise_fitness(GenerationRecord& r) {
   r.stddev = std::sqrt(squares / static_cast<double>(f.size()));
 }
 
-std::string_view stop_reason_name(StopReason reason) {
-  switch (reason) {
-    case StopReason::max_generations:
-      return "max_generations";
-    case StopReason::target_score:
-      return "target_score";
-    case StopReason::stalled:
-      return "stalled";
-    case StopReason::interrupted:
-      return "interrupted";
-  }
-  return "?";
-}
-
 Trainer::Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
                  const StopCriteria& stop)
     : optimizer_(optimizer), evaluator_(evaluator), problem_(problem), stop_(stop) {}

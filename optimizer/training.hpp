@@ -3,6 +3,7 @@
 // them beyond their interfaces.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -19,7 +20,12 @@ namespace deburr {
 
 enum class StopReason { max_generations, target_score, stalled, interrupted };
 
-std::string_view stop_reason_name(StopReason reason);
+constexpr std::array<EnumName<StopReason>, 4> enum_names(StopReason) {
+  return {{{StopReason::max_generations, "max_generations"},
+           {StopReason::target_score, "target_score"},
+           {StopReason::stalled, "stalled"},
+           {StopReason::interrupted, "interrupted"}}};
+}
 
 class Trainer {
  public:

@@ -132,14 +132,18 @@ std::vector<CaseSpec> cases_argument(py::handle cases) {
 }
 
 Aggregation aggregation_argument(std::string_view name) {
-  if (name == "mean") return Aggregation::mean;
-  if (name == "min") return Aggregation::min;
-  throw InputError(fmt::format("aggregation must be \"mean\" or \"min\", not \"{}\"", name));
+  if (const std::optional<Aggregation> aggregation = parse_enum<Aggregation>(name)) {
+    return *aggregation;
+  }
+  throw InputError(fmt::format("aggregation must be {}, not \"{}\"",
+                               quoted_alternatives(enum_name_list<Aggregation>()), name));
 }
 
 int threads_argument(int threads) {
-  if (threads < 0 || threads > 1024) {
-    throw InputError(fmt::format("threads = {} is out of range: use 0 to 1024", threads));
+  const JobKey& key = job_key("", "threads");
+  if (threads < key.min || threads > key.max) {
+    throw InputError(
+        fmt::format("threads = {} is out of range: use {} to {}", threads, key.min, key.max));
   }
   return threads;
 }

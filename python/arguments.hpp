@@ -33,10 +33,10 @@ Settings settings_argument(const pybind11::dict& overrides);
 // working directory): a sequence of str or path-like, or one of them alone.
 std::vector<CaseSpec> cases_argument(pybind11::handle cases);
 
-// "mean" or "min".
+// An aggregation's name: "mean" or "min".
 Aggregation aggregation_argument(std::string_view name);
 
-// 0 (one per core) to 1024, as --threads takes.
+// A thread count in the job key threads' range, as --threads takes.
 int threads_argument(int threads);
 
 // A run's id (an int) or name (a str), as the query commands take RUN.

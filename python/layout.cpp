@@ -65,7 +65,7 @@ py::list rule_tables_layout(const py::dict& overrides) {
     for (double bound : table.boundaries()) bounds.append(bound);
     py::dict entry;
     entry["name"] = std::string(table.name);
-    entry["input"] = std::string(input_name(table.input));
+    entry["input"] = std::string(enum_name(table.input));
     entry["unit"] = std::string(table.si_unit);
     entry["scale"] = scales[static_cast<std::size_t>(t)];
     entry["first_gene"] = table.first_gene;

@@ -93,7 +93,7 @@ py::dict simulate(const py::object& genes, const py::object& case_name, const py
   }
   py::dict out = to_python(result_json(pass.result));
   out["case"] = pass.case_name;
-  out["objective"] = std::string(objective_name(model_settings.objective));
+  out["objective"] = std::string(enum_name(model_settings.objective));
   if (trace) out["trace"] = trace_arrays(pass.trace);
   if (surface) {
     py::dict arrays;

@@ -72,7 +72,10 @@ void refuse_swept_and_set(const JobSweep& sweep, std::string_view key, std::stri
 std::string training_key(const Job& job) {
   nlohmann::json json = job_to_json(job);
   json.erase("name");
-  json.erase(job.optimizer == "cmaes" ? "es" : "cmaes");
+  // Each optimizer's settings are the table of its name.
+  for (const auto& [optimizer, table] : enum_names(OptimizerKind{})) {
+    if (optimizer != job.optimizer) json.erase(std::string(table));
+  }
   return json.dump();
 }
 
@@ -120,7 +123,7 @@ std::vector<JobRequest> job_requests(std::string_view text, const std::string& s
       if (overrides.name) job.name = *overrides.name;
       if (overrides.optimizer) {
         job.optimizer = *overrides.optimizer;
-        flags += " --optimizer " + job.optimizer;
+        flags += " --optimizer " + std::string(enum_name(job.optimizer));
       }
       if (seed) {
         job.seed = *seed;

@@ -21,13 +21,16 @@ struct JobRequest {
   int priority = 0;          // higher first; among equals, the older first
 };
 
+// A job's priority is from -kMaxPriority to kMaxPriority.
+inline constexpr int kMaxPriority = 1000000;
+
 // What a submission asks for beside its job file.
 struct SubmitOverrides {
-  std::optional<std::string> name;       // the jobs' name instead of the file's
-  int priority = 0;                      // of every job
-  std::optional<std::string> seeds;      // one job per seed: "1-20", "3" or "1,4,9-12"
-  std::optional<std::string> optimizer;  // every job's instead of the file's: "es" or "cmaes"
-  std::vector<std::string> assignments;  // settings, name=value, applied after the file
+  std::optional<std::string> name;         // the jobs' name instead of the file's
+  int priority = 0;                        // of every job
+  std::optional<std::string> seeds;        // one job per seed: "1-20", "3" or "1,4,9-12"
+  std::optional<OptimizerKind> optimizer;  // every job's instead of the file's
+  std::vector<std::string> assignments;    // settings, name=value, applied after the file
 };
 
 // The jobs a job file's text stands for: one, or one per combination of its

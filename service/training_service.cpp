@@ -37,7 +37,7 @@ void mark_failed(RunStore& store, RunRecorder& recorder, std::int64_t run, const
 // Refuses to resume a run that is finished, or whose stored generations
 // changed since they were restored (a holder committed one meanwhile).
 void check_resumable(const RunInfo& run, std::size_t restored) {
-  if (run.status == "finished") {
+  if (run.status == RunStatus::finished) {
     throw InputError(fmt::format("run {} is finished ({}): there is nothing to resume", run.id,
                                  run.stop_reason));
   }
@@ -95,7 +95,7 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   const EvaluatorInfo& info = evaluator.info;
   RunSession evaluated_on;
   evaluated_on.first_gen = static_cast<int>(stored.size());
-  evaluated_on.backend = backend_name(info.backend);
+  evaluated_on.backend = enum_name(info.backend);
   evaluated_on.ranks = info.ranks;
   evaluated_on.threads = info.threads;
   store.add_session(session.run, evaluated_on, session.lease);
@@ -108,8 +108,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   }
   std::vector<std::string> case_names;
   for (const CaseSpec& c : job.cases) case_names.push_back(c.name);
-  spdlog::info("run {}: {} on {} with {}", session.run, job.optimizer, fmt::join(case_names, ", "),
-               evaluator.info.text());
+  spdlog::info("run {}: {} on {} with {}", session.run, enum_name(job.optimizer),
+               fmt::join(case_names, ", "), evaluator.info.text());
   if (hooks.on_start) hooks.on_start(started);
 
   RunRecorder recorder(store.path(), session.run, session.lease, hooks.commit_interval);
@@ -133,13 +133,13 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.cancelled = summary.interrupted() && keeper.cancel_requested();
-  store.set_status(
-      session.run, summary.interrupted() ? RunStatus::interrupted : RunStatus::finished,
-      summary.cancelled ? "cancelled" : stop_reason_name(summary.stop_reason), session.lease);
+  store.set_status(session.run,
+                   summary.interrupted() ? RunStatus::interrupted : RunStatus::finished,
+                   summary.cancelled ? "cancelled" : enum_name(summary.stop_reason), session.lease);
 
   summary.run = session.run;
   summary.name = session.name;
-  summary.objective = objective_name(job.settings.objective);
+  summary.objective = enum_name(job.settings.objective);
   summary.discarded_generation = trainer.discarded_generation();
   summary.store_blocked_seconds = recorder.blocked_seconds();
   summary.writer_seconds = recorder.store_seconds();
@@ -186,9 +186,15 @@ void check_new_job(const Job& job) {
 }
 
 NewRun new_run_of(const Job& job, const std::string& job_as_given) {
-  NewRun run{job.name, job.optimizer,  std::string(objective_name(job.settings.objective)),
-             job.seed, job_as_given,   job_to_json(job).dump(),
-             {},       DEBURR_VERSION, resolved_threads(job.threads)};
+  NewRun run{job.name,
+             std::string(enum_name(job.optimizer)),
+             std::string(enum_name(job.settings.objective)),
+             job.seed,
+             job_as_given,
+             job_to_json(job).dump(),
+             {},
+             DEBURR_VERSION,
+             resolved_threads(job.threads)};
   for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
   return run;
 }

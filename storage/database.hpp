@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/enum_names.hpp"
 #include "core/input_error.hpp"
 
 namespace deburr {
@@ -178,6 +179,15 @@ class Statement {
   std::string column_text(int column) const;
   bool column_is_null(int column) const {
     return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
+  }
+  // A column holding an enum's name (a state, which the schema's CHECK keeps
+  // to the names); a StorageError for any other text.
+  template <NamedEnum E>
+  E column_enum(int column) const {
+    const std::string text = column_text(column);
+    if (const std::optional<E> value = parse_enum<E>(text)) return *value;
+    throw StorageError("results database '" + db_->path() + "' is damaged: a row holds '" + text +
+                       "' where one of " + quoted_alternatives(enum_name_list<E>()) + " belongs");
   }
 
  private:

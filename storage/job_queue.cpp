@@ -18,22 +18,6 @@ const std::string kHeld = "(r.id IS NOT NULL AND NOT " + kWorkerGone + ")";
 
 }  // namespace
 
-std::string_view job_state_name(JobState state) {
-  switch (state) {
-    case JobState::queued:
-      return "queued";
-    case JobState::running:
-      return "running";
-    case JobState::finished:
-      return "finished";
-    case JobState::failed:
-      return "failed";
-    case JobState::cancelled:
-      return "cancelled";
-  }
-  return "?";
-}
-
 std::vector<std::int64_t> JobQueue::submit(std::span<const NewJob> jobs) {
   std::vector<std::int64_t> ids;
   db_.transaction([&] {
@@ -57,7 +41,7 @@ void JobQueue::set_state(std::int64_t job, JobState state, std::string_view reas
   const bool ended = state != JobState::queued && state != JobState::running;
   Statement update = db_.prepare(with_now(std::string("UPDATE jobs SET state = ?, reason = ?") +
                                           (ended ? ", ended_at = NOW" : "") + " WHERE id = ?"));
-  update.bind(1, job_state_name(state));
+  update.bind(1, enum_name(state));
   if (reason.empty()) {
     update.bind(2, std::nullopt);
   } else {
@@ -80,12 +64,13 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
       const std::int64_t id = next.column_int(0);
       const std::string name = next.column_text(1);
       const std::string given = next.column_text(2), resolved = next.column_text(3);
-      const bool was_running = next.column_text(4) == "running";
+      const bool was_running = next.column_enum<JobState>(4) == JobState::running;
       const bool cancel_requested = next.column_int(5) != 0;
       const int attempts = static_cast<int>(next.column_int(6)) + 1;
       const bool has_run = !next.column_is_null(7);
       const std::int64_t run = has_run ? next.column_int(7) : 0;
-      const std::string run_status = has_run ? next.column_text(8) : "";
+      const bool run_finished = has_run && next.column_enum<RunStatus>(8) == RunStatus::finished;
+      const bool run_running = has_run && next.column_enum<RunStatus>(8) == RunStatus::running;
       const std::string previous = next.column_is_null(9) ? "" : next.column_text(9);
       next.reset();
       if (cancel_requested) {  // asked while running, then handed back or abandoned
@@ -93,7 +78,7 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
         set_state(id, JobState::cancelled, "cancelled after its worker let go of it");
         continue;
       }
-      if (run_status == "finished") {  // its worker ended before it could say so
+      if (run_finished) {  // its worker ended before it could say so
         set_state(id, JobState::finished, {});
         continue;
       }
@@ -115,7 +100,7 @@ std::optional<ClaimedJob> JobQueue::claim_next(const Lease& lease, std::optional
           .bind(3, id)
           .run();
       claimed = ClaimedJob{id, name, run_id, attempts, std::nullopt};
-      if (was_running && run_status == "running") claimed->taken_from = previous;
+      if (was_running && run_running) claimed->taken_from = previous;
     }
   });
   return claimed;
@@ -146,10 +131,10 @@ bool JobQueue::cancel(std::int64_t job) {
   bool at_once = false;
   db_.transaction([&] {
     const JobInfo info = find(job);
-    if (info.state == "queued") {
+    if (info.state == JobState::queued) {
       set_state(job, JobState::cancelled, "cancelled while queued");
       at_once = true;
-    } else if (info.state == "running") {
+    } else if (info.state == JobState::running) {
       db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?").bind(1, job).run();
       if (!info.lease_left || *info.lease_left <= 0) {  // its worker is gone
         if (info.run) runs_.stop_abandoned(*info.run, "cancelled");
@@ -157,7 +142,8 @@ bool JobQueue::cancel(std::int64_t job) {
         at_once = true;
       }
     } else {
-      throw InputError(fmt::format("job {} is {}: there is nothing to cancel", job, info.state));
+      throw InputError(
+          fmt::format("job {} is {}: there is nothing to cancel", job, enum_name(info.state)));
     }
   });
   return at_once;
@@ -185,7 +171,7 @@ std::vector<JobInfo> JobQueue::select(std::string_view where, std::optional<std:
     j.id = rows.column_int(0);
     j.name = rows.column_text(1);
     j.priority = static_cast<int>(rows.column_int(2));
-    j.state = rows.column_text(3);
+    j.state = rows.column_enum<JobState>(3);
     j.reason = rows.column_text(4);
     j.cancel_requested = rows.column_int(5) != 0;
     if (!rows.column_is_null(6)) j.run = rows.column_int(6);

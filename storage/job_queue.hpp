@@ -6,6 +6,7 @@
 // after its worker is gone.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "storage/database.hpp"
 #include "storage/lease.hpp"
 #include "storage/run_store.hpp"
@@ -21,7 +23,13 @@ namespace deburr {
 
 enum class JobState { queued, running, finished, failed, cancelled };
 
-std::string_view job_state_name(JobState state);
+constexpr std::array<EnumName<JobState>, 5> enum_names(JobState) {
+  return {{{JobState::queued, "queued"},
+           {JobState::running, "running"},
+           {JobState::finished, "finished"},
+           {JobState::failed, "failed"},
+           {JobState::cancelled, "cancelled"}}};
+}
 
 // Why a job whose stored JSON is not JSON cannot run.
 inline constexpr std::string_view kQueuedJobNotJson = "the queued job is not valid: it is not JSON";
@@ -35,7 +43,8 @@ struct NewJob {
 
 struct JobInfo {
   std::int64_t id = 0;
-  std::string name, state, reason;
+  std::string name, reason;
+  JobState state = JobState::queued;
   int priority = 0;
   bool cancel_requested = false;
   std::optional<std::int64_t> run;  // created when a worker first claims the job

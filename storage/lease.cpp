@@ -20,11 +20,10 @@ std::string host_name() {
 }  // namespace
 
 void LeaseTerms::validate() const {
-  constexpr double kDay = 86400;
-  if (!(heartbeat_seconds > 0 && heartbeat_seconds <= kDay)) {
+  if (!(heartbeat_seconds > 0 && heartbeat_seconds <= kMaxLeaseSeconds)) {
     throw InputError("the heartbeat period must be more than 0 s and at most a day (86400 s)");
   }
-  if (!(timeout_seconds <= kDay)) {
+  if (!(timeout_seconds <= kMaxLeaseSeconds)) {
     throw InputError("the lease timeout must be at most a day (86400 s)");
   }
   if (timeout_seconds <= heartbeat_seconds) {

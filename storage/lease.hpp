@@ -13,6 +13,10 @@
 
 namespace deburr {
 
+// The range --heartbeat and --lease-timeout take [s]: at most a day.
+inline constexpr double kMinLeaseSeconds = 0.001;
+inline constexpr double kMaxLeaseSeconds = 86400;
+
 struct LeaseTerms {
   double heartbeat_seconds = 5;  // how often the holder renews
   double timeout_seconds = 30;   // how long a renewal holds

@@ -53,7 +53,7 @@ EvaluationResult read_result(const Statement& row, int first) {
   r.force_part = row.column_double(first + 4);
   r.time_term = row.column_double(first + 5);
   r.count = static_cast<int>(row.column_int(first + 6));
-  r.fail_reason = parse_fail_reason(row.column_text(first + 7)).value_or(FailReason::none);
+  r.fail_reason = parse_enum<FailReason>(row.column_text(first + 7)).value_or(FailReason::none);
   r.max_abs_f1 = row.column_double(first + 8);
   r.max_abs_f2 = row.column_double(first + 9);
   r.max_gouge = row.column_double(first + 10);
@@ -126,20 +126,6 @@ auto all_rows(Statement& select, const Read& read) {
 }
 
 }  // namespace
-
-std::string_view run_status_name(RunStatus status) {
-  switch (status) {
-    case RunStatus::running:
-      return "running";
-    case RunStatus::interrupted:
-      return "interrupted";
-    case RunStatus::finished:
-      return "finished";
-    case RunStatus::failed:
-      return "failed";
-  }
-  return "?";
-}
 
 std::int64_t RunStore::create_run(const NewRun& run, const Lease& lease) {
   std::int64_t id = 0;
@@ -254,7 +240,7 @@ void RunStore::set_status(std::int64_t run, RunStatus status, std::string_view s
                      ? "UPDATE runs SET status = ?, stop_reason = ?, updated_at = NOW WHERE id = ?"
                      : "UPDATE runs SET status = ?, stop_reason = ?, " + std::string(kEnded) +
                            " WHERE id = ?"));
-    update.bind(1, run_status_name(status));
+    update.bind(1, enum_name(status));
     if (stop_reason.empty()) {
       update.bind(2, std::nullopt);
     } else {
@@ -344,7 +330,7 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
           results.add(static_cast<int>(c));
           results.add(r.score).add(r.score1).add(r.score2);
           results.add(r.position_part).add(r.force_part).add(r.time_term);
-          results.add(r.count).add(fail_reason_name(r.fail_reason));
+          results.add(r.count).add(enum_name(r.fail_reason));
           results.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
           results.add(r.q).add(r.removed_frac);
           results.end_row();
@@ -406,7 +392,7 @@ RunInfo RunStore::read_run(Statement& row) {
   info.id = row.column_int(0);
   info.name = row.column_text(1);
   info.optimizer = row.column_text(2);
-  info.status = row.column_text(3);
+  info.status = row.column_enum<RunStatus>(3);
   info.stop_reason = row.column_text(4);
   info.program_version = row.column_text(5);
   info.started_at = row.column_text(6);
@@ -577,7 +563,8 @@ void RunStore::finish_refinement(std::int64_t refinement, bool failed,
         "evaluations = ?, ended_at = NOW";
     for (int g = 1; g <= kGeneCount; ++g) sql += ", g" + std::to_string(g) + " = ?";
     Statement update = db_.prepare(with_now(sql + " WHERE id = ?"));
-    update.bind(1, failed ? "failed" : "finished").bind(2, return_code);
+    update.bind(1, enum_name(failed ? RunStatus::failed : RunStatus::finished))
+        .bind(2, return_code);
     auto bind_optional = [&](int index, std::optional<double> value) {
       if (value) {
         update.bind(index, *value);

@@ -4,6 +4,7 @@
 // every group it committed and nothing of a group cut short.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/evaluation_result.hpp"
 #include "core/rule_layout.hpp"
 #include "storage/batch_insert.hpp"
@@ -22,7 +24,12 @@ namespace deburr {
 
 enum class RunStatus { running, interrupted, finished, failed };
 
-std::string_view run_status_name(RunStatus status);
+constexpr std::array<EnumName<RunStatus>, 4> enum_names(RunStatus) {
+  return {{{RunStatus::running, "running"},
+           {RunStatus::interrupted, "interrupted"},
+           {RunStatus::finished, "finished"},
+           {RunStatus::failed, "failed"}}};
+}
 
 struct NewRun {
   std::string name;
@@ -49,7 +56,8 @@ struct RunSession {
 
 struct RunInfo {
   std::int64_t id = 0;
-  std::string name, optimizer, objective, status, stop_reason, program_version;
+  std::string name, optimizer, objective, stop_reason, program_version;
+  RunStatus status = RunStatus::running;
   std::string started_at, updated_at, ended_at;
   std::string job_given, job_resolved;
   std::vector<std::string> case_names;
@@ -71,7 +79,7 @@ struct RunInfo {
   std::vector<RunSession> sessions;
 
   // Whether a live lease holds the run: only its holder may write to it.
-  bool lease_held() const { return status == "running" && lease_left && *lease_left > 0; }
+  bool lease_held() const { return status == RunStatus::running && lease_left && *lease_left > 0; }
 };
 
 struct GenerationSummary {

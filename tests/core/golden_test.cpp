@@ -14,7 +14,7 @@ namespace {
 void expect_matches(const EvaluationResult& r, const nlohmann::json& expected,
                     const std::string& what) {
   EXPECT_EQ(r.count, expected["count"].get<int>()) << what;
-  EXPECT_EQ(fail_reason_name(r.fail_reason), expected["fail_reason"].get<std::string>()) << what;
+  EXPECT_EQ(enum_name(r.fail_reason), expected["fail_reason"].get<std::string>()) << what;
   const std::pair<const char*, double> ten_digits[] = {{"score", r.score},
                                                        {"score1", r.score1},
                                                        {"score2", r.score2},

@@ -112,8 +112,8 @@ TEST(Score, SettingRangesKeepTheScoreFinite) {
     s.objective = objective;
     EvaluationResult r;
     score_pass({x2, f1, f2}, initial, gouged, grid, s, r);
-    EXPECT_TRUE(std::isfinite(r.score)) << objective_name(objective);
-    EXPECT_LT(r.score, -1e200) << objective_name(objective);
+    EXPECT_TRUE(std::isfinite(r.score)) << enum_name(objective);
+    EXPECT_LT(r.score, -1e200) << enum_name(objective);
   }
 }
 
@@ -130,11 +130,11 @@ TEST(Score, AScoreThatIsNotFiniteFailsThePass) {
     s.objective = objective;
     EvaluationResult r;
     score_pass({x2, f1, f2}, initial, gouged, grid, s, r);
-    EXPECT_EQ(r.fail_reason, FailReason::non_finite) << objective_name(objective);
-    EXPECT_EQ(fail_reason_name(r.fail_reason), "non_finite");
+    EXPECT_EQ(r.fail_reason, FailReason::non_finite) << enum_name(objective);
+    EXPECT_EQ(enum_name(r.fail_reason), "non_finite");
     for (double value :
          {r.score, r.score1, r.score2, r.position_part, r.force_part, r.time_term, r.q}) {
-      EXPECT_EQ(value, 0) << objective_name(objective);
+      EXPECT_EQ(value, 0) << enum_name(objective);
     }
   }
 }

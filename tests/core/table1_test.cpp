@@ -47,7 +47,7 @@ TEST(Table1, EmbeddedTableEqualsThePapersCsv) {
     int region = gene - layout.first_gene;
     EXPECT_EQ(f[0], layout.name) << line;
     EXPECT_EQ(std::stoi(f[1]), region + 1) << line;
-    EXPECT_EQ(f[2], input_name(layout.input)) << line;
+    EXPECT_EQ(f[2], enum_name(layout.input)) << line;
     EXPECT_EQ(bound(f[3]), layout.lower(region)) << line;
     EXPECT_EQ(bound(f[4]), layout.upper(region)) << line;
     for (int c = 0; c < kTable1Count; ++c) {

@@ -114,7 +114,7 @@ TEST(CmaEs, TheFirstUpdateStallsThePathAsTheTutorialSays) {
 
 TEST(CmaEs, ImprovesOnTheBestTableOneChromosome) {
   Job job;
-  job.optimizer = "cmaes";
+  job.optimizer = OptimizerKind::cmaes;
   job.stop.max_generations = 25;
   Problem problem = make_problem(job);
   std::unique_ptr<Optimizer> optimizer = make_optimizer(job);

@@ -256,7 +256,7 @@ Outcome run_and_compare(const Job& job, const std::vector<double>& fitness0,
 
 Job cmaes_job() {
   Job job;
-  job.optimizer = "cmaes";
+  job.optimizer = OptimizerKind::cmaes;
   return job;
 }
 

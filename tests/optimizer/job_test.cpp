@@ -217,7 +217,7 @@ TEST(JobFile, AStoredJobOfTheWrongShapeIsAnInputError) {
       {R"({"seed": 1e300})", "seed = 1e+300 is out of range"},
       {R"({"seed": -1})", "seed = -1 is out of range"},
       {R"({"optimizer": "pso"})", "optimizer 'pso' is not known"},
-      {R"({"fitness": "max"})", "fitness 'max' is neither mean nor min"},
+      {R"({"fitness": "max"})", "fitness 'max' is not known; fitness must be \"mean\" or \"min\""},
       {R"([1, 2])", "it is not a JSON object"},
   };
   for (const auto& [text, message] : cases) {
@@ -280,7 +280,9 @@ TEST(JobFile, BadFilesNameTheKeyAndLine) {
   EXPECT_EQ(error_of("\n[settings]\nkbb = 3\n").rfind("job.toml:3: unknown setting 'kbb'", 0), 0u);
   EXPECT_EQ(error_of("cases = []\n").rfind("job.toml:1: cases must be a non-empty list", 0), 0u);
   EXPECT_NE(error_of("cases = [\"case7\"]\n").find("unknown case 'case7'"), std::string::npos);
-  EXPECT_EQ(error_of("fitness = \"max\"\n").rfind("job.toml:1: fitness must be", 0), 0u);
+  EXPECT_EQ(error_of("fitness = \"max\"\n")
+                .rfind("job.toml:1: fitness 'max' is not known; fitness must be", 0),
+            0u);
   EXPECT_EQ(error_of("optimizer = \"pso\"\n").rfind("job.toml:1: optimizer 'pso' is not known", 0),
             0u);
   EXPECT_EQ(error_of("name = \n").rfind("job.toml:1: ", 0), 0u);  // TOML syntax

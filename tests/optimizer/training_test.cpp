@@ -12,7 +12,7 @@ struct Collector : GenerationObserver {
   void on_generation(const GenerationRecord& r) override { records.push_back(r); }
 };
 
-Job small_job(const std::string& optimizer = "es") {
+Job small_job(OptimizerKind optimizer = OptimizerKind::es) {
   Job job;
   job.optimizer = optimizer;
   job.seed = 3;
@@ -56,8 +56,8 @@ void expect_identical(const std::vector<GenerationRecord>& a,
 }
 
 TEST(Training, OneAndTwoThreadsGiveBitIdenticalGenerations) {
-  for (const char* optimizer : {"es", "cmaes"}) {
-    SCOPED_TRACE(optimizer);
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
     expect_identical(train(small_job(optimizer), 1), train(small_job(optimizer), 2));
   }
 }
@@ -100,9 +100,9 @@ TEST(Training, StopCriteria) {
 }
 
 TEST(Training, ResumingAfterAnyGenerationContinuesExactly) {
-  for (const char* name : {"es", "cmaes"}) {
-    SCOPED_TRACE(name);
-    const Job job = small_job(name);
+  for (OptimizerKind kind : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(kind));
+    const Job job = small_job(kind);
     const std::vector<GenerationRecord> whole = train(job, 2);
     for (int stop_after : {0, 2, 5}) {
       Problem problem = make_problem(job);

@@ -68,8 +68,10 @@ LIFECYCLE_NAMES = [
 # layers' public types, and what it does goes through service/'s entry
 # points.
 PUBLIC_HEADERS = {
-    # core/: the model's inputs and outputs, and the one-line errors.
+    # core/: the model's inputs and outputs, the names of its enums, and the
+    # one-line errors.
     "core/burr_case.hpp",
+    "core/enum_names.hpp",
     "core/evaluation_result.hpp",
     "core/genes_file.hpp",
     "core/input_error.hpp",

@@ -134,12 +134,12 @@ TEST(JobRequests, JobsThatWouldTrainAlikeAreRefused) {
 // job's, and refuses a sweep over it, whose values it would override.
 TEST(JobRequests, AnOptimizerGivenSetsEveryJobsAndRefusesASweepOverIt) {
   SubmitOverrides overrides;
-  overrides.optimizer = "cmaes";
+  overrides.optimizer = OptimizerKind::cmaes;
   const std::vector<JobRequest> jobs =
       requests(kJob + "[sweep]\n\"settings.kb\" = [1e-4, 2e-4]\n", overrides);
   ASSERT_EQ(jobs.size(), 2u);
   for (const JobRequest& job : jobs) {
-    EXPECT_EQ(job.job.optimizer, "cmaes");
+    EXPECT_EQ(job.job.optimizer, OptimizerKind::cmaes);
     EXPECT_NE(job.job_as_given.find("# overrides: --optimizer cmaes"), std::string::npos);
   }
   EXPECT_EQ(error_of(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n", overrides),

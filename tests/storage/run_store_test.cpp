@@ -103,7 +103,7 @@ TEST_F(Store, AHolderPastItsLeaseCannotWrite) {
   EXPECT_THROW(store.set_store_seconds(id, {0, 0, 1.0}, lease), LeaseLost);
   EXPECT_THROW(store.set_status(id, RunStatus::finished, "max_generations", lease), LeaseLost);
   EXPECT_EQ(store.generations(id).size(), 1u);
-  EXPECT_EQ(store.find_run(std::to_string(id)).status, "running");
+  EXPECT_EQ(store.find_run(std::to_string(id)).status, RunStatus::running);
   EXPECT_FALSE(store.generations(id)[0].store_seconds);
 }
 
