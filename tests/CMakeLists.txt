@@ -39,6 +39,7 @@ add_executable(deburr_tests
   optimizer/es_golden_test.cpp
   optimizer/es_operators_test.cpp
   optimizer/job_test.cpp
+  optimizer/key_tables_test.cpp
   optimizer/nlopt_refiner_test.cpp
   optimizer/task_queue_test.cpp
   optimizer/training_test.cpp
