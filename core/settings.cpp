@@ -80,7 +80,6 @@ const SettingField kFields[] = {
      "position score multiplier where gouged [1/m]"},
     {"Flmt", &Settings::Flmt, -kBig, kBig, false, "desired force [N]"},
     {"tol", &Settings::tol, 0, 1, false, "distance from the line that counts as on it [m]"},
-    {"scratch", &Settings::scratch, 0, 10, false, "a scratch setting"},
 };
 
 }  // namespace

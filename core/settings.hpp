@@ -77,7 +77,6 @@ struct Settings {
   double p3_gouge = 200;  // p3 where the line is gouged, both objectives [1/m]
   double Flmt = -15;      // desired force [N]
   double tol = 1e-5;      // |0.4 - X01| below this counts as on the line [m]
-  double scratch = 1;     // scratch setting
 
   // The eight table scales in chromosome order M1, M2, B1, B2, K1, K2, X1d, X2d.
   std::array<double, 8> scales() const;

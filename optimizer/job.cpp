@@ -57,7 +57,6 @@ const JobKey kJobKeys[] = {
      "reproduction rounds", 32},
     {"stop", "stall_generations", &StopCriteria::stall_generations, 0, kMaxGenerations,
      "stop after this many rounds without a better best; 0: off", 32},
-    {"stop", "min_gain", &StopCriteria::min_gain, 0, 100, "a smaller gain is no gain", 32},
     {"stop", "target_score", OptionalNumber{&StopCriteria::target_score, 25.0}, -kMaxScore,
      kMaxScore, "stop once the best score reaches this; omit for none", 32},
 };

@@ -34,7 +34,6 @@ struct StopCriteria {
   int max_generations = 100;           // reproduction rounds
   std::optional<double> target_score;  // stop once the best reaches it
   int stall_generations = 0;           // rounds without a strictly better best; 0: off
-  double min_gain = 0;                 // scratch: a better best by less does not count
 };
 
 // Where a job's evaluations run. Results do not depend on it.
