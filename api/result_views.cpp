@@ -53,7 +53,7 @@ nlohmann::json result_json(const EvaluationResult& r) {
       {"time_term", r.time_term},
       {"q", r.q},
       {"count", r.count},
-      {"fail_reason", std::string(fail_reason_name(r.fail_reason))},
+      {"fail_reason", std::string(enum_name(r.fail_reason))},
       {"max_abs_f1", r.max_abs_f1},
       {"max_abs_f2", r.max_abs_f2},
       {"max_gouge", r.max_gouge},
@@ -74,15 +74,15 @@ nlohmann::json case_results_json(std::span<const EvaluationResult> results,
   return out;
 }
 
-bool is_stale(const RunInfo& run) { return run.status == "running" && !run.lease_held(); }
+bool is_stale(const RunInfo& run) { return run.status == RunStatus::running && !run.lease_held(); }
 
 nlohmann::json run_json(const RunInfo& r) {
   return {{"id", r.id},
           {"name", r.name},
           {"optimizer", r.optimizer},
           {"objective", r.objective},
-          {"status", r.status},
-          {"lease", r.status == "running" ? lease_json(r) : nlohmann::json(nullptr)},
+          {"status", std::string(enum_name(r.status))},
+          {"lease", r.status == RunStatus::running ? lease_json(r) : nlohmann::json(nullptr)},
           {"stale", is_stale(r)},
           {"stop_reason", r.stop_reason},
           {"seed", r.seed},
@@ -140,7 +140,7 @@ nlohmann::json individuals_json(std::span<const StoredIndividual> individuals, c
 nlohmann::json job_json(const JobInfo& j) {
   return {{"id", j.id},
           {"name", j.name},
-          {"state", j.state},
+          {"state", std::string(enum_name(j.state))},
           {"reason", j.reason},
           {"priority", j.priority},
           {"cancel_requested", j.cancel_requested},

@@ -36,7 +36,7 @@ RuleStatement rule_statement(const RuleBase& rules, const Genes& genes, const Se
                              int t, int r) {
   const RuleTableLayout& table = rule_tables()[t];
   const DisplayUnit in = input_unit(table.input), out = output_unit(table);
-  const std::string var(input_name(table.input));
+  const std::string var(enum_name(table.input));
   auto x = [&](double v) { return fmt::format("{:g}", v * in.factor); };
   std::string condition;
   if (r == 0) {

@@ -80,7 +80,7 @@ void add_explain_command(CLI::App& app, const EvaluatorFactory& factory, int& ex
   cmd->add_option("RUN", o->run, "Run id or name")->required();
   add_db_option(cmd, o->db);
   cmd->add_option("--gen", o->gen, "Explain the best of this generation (default: of the run)")
-      ->transform(whole_number(0, 1000000));
+      ->transform(generation_number());
   cmd->add_option("--shift", o->shift, "Perturbation [table units]")
       ->capture_default_str()
       ->check(finite_number());

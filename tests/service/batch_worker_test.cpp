@@ -115,14 +115,14 @@ TEST_F(Worker, AnIdleWorkerLooksAtItsQueueAgainAfterItsPollPeriod) {
   const bool waiting = clock.await_waiters(1);  // it found the queue empty
   const std::int64_t job = submit(small_job(2));
   // It waits for its clock, which stands still: the job is not looked at.
-  EXPECT_EQ(find_job(path, job, clock).state, "queued");
+  EXPECT_EQ(find_job(path, job, clock).state, JobState::queued);
   if (waiting) clock.advance(60);
   drain.store(!waiting);  // a worker that never waits is stopped rather than left running
   worker.join();
   ASSERT_TRUE(waiting);
   EXPECT_EQ(summary.jobs, 1);
   const JobInfo done = find_job(path, job, clock);
-  EXPECT_EQ(done.state, "finished");
+  EXPECT_EQ(done.state, JobState::finished);
   EXPECT_EQ(done.started_at, "2024-01-01T00:01:00.000Z");
 }
 
@@ -136,13 +136,13 @@ TEST_F(Worker, AJobOfAWorkerPausedPastItsLeaseIsTakenOverAndEndsAsIfUninterrupte
   WorkerHooks paused = hooks;
   paused.observers = {&pause};
   EXPECT_THROW(run_worker(path, options, factory, paused), LeaseLost);
-  EXPECT_EQ(find_job(path, id, clock).state, "running");
+  EXPECT_EQ(find_job(path, id, clock).state, JobState::running);
   EXPECT_LT(std::stoi(test::sql_value(path, "SELECT count(*) FROM generations")), 7);
 
   const WorkerSummary summary = run_worker(path, options, factory, hooks);
   EXPECT_EQ(summary.jobs, 1);
   const JobInfo taken = find_job(path, id, clock);
-  EXPECT_EQ(taken.state, "finished");
+  EXPECT_EQ(taken.state, JobState::finished);
   EXPECT_EQ(taken.attempts, 2);
   const std::string plain = dir + "/plain.db";
   train(plain, NewTraining{job, "", {}}, factory);
@@ -164,10 +164,10 @@ TEST_F(Worker, MaxJobsStopsAWorkerAndAJobThatCannotRunFailsWithItsReason) {
   options.max_jobs = 1;  // the job that fails is not one of them: it is never trained
   EXPECT_EQ(run_worker(path, options, factory, hooks).jobs, 1);
   const std::vector<JobInfo> jobs = list_jobs(path, clock);
-  EXPECT_EQ(jobs[0].state, "failed");
+  EXPECT_EQ(jobs[0].state, JobState::failed);
   EXPECT_NE(jobs[0].reason.find("es.population"), std::string::npos) << jobs[0].reason;
-  EXPECT_EQ(jobs[1].state, "finished");
-  EXPECT_EQ(jobs[2].state, "queued");
+  EXPECT_EQ(jobs[1].state, JobState::finished);
+  EXPECT_EQ(jobs[2].state, JobState::queued);
 }
 
 }  // namespace

@@ -75,9 +75,9 @@ TEST_F(Queue, AJobIsTakenOverOnlyOnceItsWorkersLeaseExpired) {
   EXPECT_EQ(second->taken_from, gone.owner);
   // The first worker's word on the job is stale: its outcome is dropped.
   EXPECT_FALSE(queue->end(*first, JobState::finished));
-  EXPECT_EQ(queue->find(id).state, "running");
+  EXPECT_EQ(queue->find(id).state, JobState::running);
   EXPECT_TRUE(queue->end(*second, JobState::finished));
-  EXPECT_EQ(queue->find(id).state, "finished");
+  EXPECT_EQ(queue->find(id).state, JobState::finished);
 }
 
 TEST_F(Queue, AJobListsItsWorkersHeartbeatAndLeaseByTheClock) {
@@ -126,12 +126,12 @@ TEST_F(Queue, ARunningJobIsCancelledAtOnceOnlyOnceItsWorkerIsGone) {
   EXPECT_TRUE(queue->cancel(gone));
   EXPECT_FALSE(queue->cancel(live));
   const JobInfo cancelled = queue->find(gone);
-  EXPECT_EQ(cancelled.state, "cancelled");
+  EXPECT_EQ(cancelled.state, JobState::cancelled);
   EXPECT_EQ(cancelled.reason, "cancelled after its worker was gone");
   RunStore runs(*db, clock);
-  EXPECT_EQ(runs.find_run(std::to_string(*cancelled.run)).status, "interrupted");
+  EXPECT_EQ(runs.find_run(std::to_string(*cancelled.run)).status, RunStatus::interrupted);
   const JobInfo asked = queue->find(live);
-  EXPECT_EQ(asked.state, "running");
+  EXPECT_EQ(asked.state, JobState::running);
   EXPECT_TRUE(asked.cancel_requested);
   // Its worker's next heartbeat hears of it.
   EXPECT_TRUE(runs.renew(held->run, live_lease).cancel_requested);
