@@ -13,7 +13,8 @@ namespace deburr {
 
 namespace {
 
-constexpr int n = kGeneCount;
+// The dimension of the search, n in the CMA-ES literature.
+constexpr int kDimension = kGeneCount;
 
 // A standard normal draw (Box-Muller on two uniforms of the stream).
 double standard_normal(Rng& rng) {
@@ -23,7 +24,7 @@ double standard_normal(Rng& rng) {
 }
 
 Eigen::VectorXd to_vector(const Genes& genes) {
-  return Eigen::Map<const Eigen::VectorXd>(genes.data(), n);
+  return Eigen::Map<const Eigen::VectorXd>(genes.data(), kDimension);
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {
@@ -73,16 +74,18 @@ CmaEs::CmaEs(const CmaesConfig& config, std::uint64_t seed, std::span<const Gene
   for (int i = 0; i < mu_; ++i) weights_[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);
   weights_ /= weights_.sum();
   mu_eff_ = 1.0 / weights_.squaredNorm();
-  c_sigma_ = (mu_eff_ + 2) / (n + mu_eff_ + 5);
-  d_sigma_ = 1 + 2 * std::max(0.0, std::sqrt((mu_eff_ - 1) / (n + 1)) - 1) + c_sigma_;
-  c_c_ = (4 + mu_eff_ / n) / (n + 4 + 2 * mu_eff_ / n);
-  c_1_ = 2 / ((n + 1.3) * (n + 1.3) + mu_eff_);
-  c_mu_ = std::min(1 - c_1_, 2 * (mu_eff_ - 2 + 1 / mu_eff_) / ((n + 2) * (n + 2) + mu_eff_));
-  chi_n_ = std::sqrt(double(n)) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
-  mean_ = Eigen::VectorXd::Zero(n);
+  c_sigma_ = (mu_eff_ + 2) / (kDimension + mu_eff_ + 5);
+  d_sigma_ = 1 + 2 * std::max(0.0, std::sqrt((mu_eff_ - 1) / (kDimension + 1)) - 1) + c_sigma_;
+  c_c_ = (4 + mu_eff_ / kDimension) / (kDimension + 4 + 2 * mu_eff_ / kDimension);
+  c_1_ = 2 / ((kDimension + 1.3) * (kDimension + 1.3) + mu_eff_);
+  c_mu_ = std::min(
+      1 - c_1_, 2 * (mu_eff_ - 2 + 1 / mu_eff_) / ((kDimension + 2) * (kDimension + 2) + mu_eff_));
+  chi_n_ = std::sqrt(double(kDimension)) *
+           (1 - 1.0 / (4 * kDimension) + 1.0 / (21.0 * kDimension * kDimension));
+  mean_ = Eigen::VectorXd::Zero(kDimension);
   sigma_ = config_.sigma;
-  C_ = Eigen::MatrixXd::Identity(n, n);
-  p_sigma_ = p_c_ = Eigen::VectorXd::Zero(n);
+  C_ = Eigen::MatrixXd::Identity(kDimension, kDimension);
+  p_sigma_ = p_c_ = Eigen::VectorXd::Zero(kDimension);
   decompose();
 }
 
@@ -102,11 +105,12 @@ Proposal CmaEs::ask() {
   } else {
     Rng rng = Rng::for_generation(seed_, next_generation_);
     for (int k = 0; k < config_.lambda; ++k) {
-      Eigen::VectorXd z(n);
-      for (int i = 0; i < n; ++i) z[i] = standard_normal(rng);
+      Eigen::VectorXd z(kDimension);
+      for (int i = 0; i < kDimension; ++i) z[i] = standard_normal(rng);
       const Eigen::VectorXd x = mean_ + sigma_ * (B_ * D_.cwiseProduct(z));
       Genes genes{};
-      for (int i = 0; i < n; ++i) genes[i] = std::clamp(x[i], config_.gene_min, config_.gene_max);
+      for (int i = 0; i < kDimension; ++i)
+        genes[i] = std::clamp(x[i], config_.gene_min, config_.gene_max);
       p.population.push_back(genes);
     }
   }
@@ -126,7 +130,7 @@ void CmaEs::update(std::span<const Genes> population, std::span<const double> fi
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return fitness[a] > fitness[b]; });
 
-  Eigen::MatrixXd y(n, mu_);  // steps of the mu best, in units of sigma
+  Eigen::MatrixXd y(kDimension, mu_);  // steps of the mu best, in units of sigma
   for (int i = 0; i < mu_; ++i) y.col(i) = (to_vector(population[order[i]]) - mean_) / sigma_;
   const Eigen::VectorXd y_w = y * weights_;
   mean_ += sigma_ * y_w;
@@ -141,11 +145,11 @@ void CmaEs::update(std::span<const Genes> population, std::span<const double> fi
   const double updates = pending_.generation;
   const double norm_ratio =
       p_sigma_.norm() / std::sqrt(1 - std::pow(1 - c_sigma_, 2 * updates)) / chi_n_;
-  const bool h_sigma = norm_ratio < 1.4 + 2.0 / (n + 1);
+  const bool h_sigma = norm_ratio < 1.4 + 2.0 / (kDimension + 1);
   p_c_ = (1 - c_c_) * p_c_ + (h_sigma ? std::sqrt(c_c_ * (2 - c_c_) * mu_eff_) : 0.0) * y_w;
 
   const double delta_h = h_sigma ? 0.0 : c_c_ * (2 - c_c_);
-  Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(kDimension, kDimension);
   for (int i = 0; i < mu_; ++i) rank_mu += weights_[i] * y.col(i) * y.col(i).transpose();
   C_ = (1 - c_1_ - c_mu_) * C_ + c_1_ * (p_c_ * p_c_.transpose() + delta_h * C_) + c_mu_ * rank_mu;
   sigma_ *= std::exp((c_sigma_ / d_sigma_) * (p_sigma_.norm() / chi_n_ - 1));
@@ -174,11 +178,11 @@ nlohmann::json CmaEs::save_state() const {
 
 void CmaEs::restore(int generation, std::span<const Genes>, std::span<const double>,
                     const nlohmann::json& state) {
-  mean_ = from_json(state.at("mean"), n, 1);
+  mean_ = from_json(state.at("mean"), kDimension, 1);
   sigma_ = state.at("sigma").get<double>();
-  C_ = symmetric_from_json(state.at("C_upper"), n);
-  p_sigma_ = from_json(state.at("p_sigma"), n, 1);
-  p_c_ = from_json(state.at("p_c"), n, 1);
+  C_ = symmetric_from_json(state.at("C_upper"), kDimension);
+  p_sigma_ = from_json(state.at("p_sigma"), kDimension, 1);
+  p_c_ = from_json(state.at("p_c"), kDimension, 1);
   decompose();
   next_generation_ = generation + 1;
 }

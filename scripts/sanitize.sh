@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The checks under sanitizers, each in its own build directory:
 #   address  the test suite built with AddressSanitizer and UndefinedBehavior-
-#            Sanitizer (float-to-integer overflow included), g++; the longest
-#            end-to-end tests are left out (they run in the plain build).
+#            Sanitizer (float-to-integer overflow included), clang-14, which
+#            builds it in 200 s where g++ took 266; the longest end-to-end
+#            tests are left out (they run in the plain build).
 #   thread   a two-thread training, with its writer thread, then an interrupt
 #            and a resume, and a training on two MPI ranks, under ThreadSanitizer: clang-14 with LLVM's OpenMP
 #            and its Archer tool, which tells ThreadSanitizer about OpenMP's
@@ -33,8 +34,8 @@ flags=(-DCMAKE_BUILD_TYPE=Sanitized "-DCMAKE_CXX_FLAGS=-O1 -g1" -DDEBURR_BUILD_B
 
 address() {
   local start=$SECONDS
-  cmake -S . -B build-asan "${flags[@]}" -DDEBURR_SANITIZE=address -DDEBURR_BUILD_TESTS=ON \
-    >/dev/null
+  cmake -S . -B build-asan "${flags[@]}" -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DDEBURR_SANITIZE=address -DDEBURR_BUILD_TESTS=ON >/dev/null
   cmake --build build-asan -j "$jobs" >/dev/null
   local built=$SECONDS
   ASAN_OPTIONS=detect_leaks=1:exitcode=86 \
