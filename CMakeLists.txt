@@ -26,8 +26,9 @@ add_compile_options(-ffp-contract=off -fno-semantic-interposition)
 # Each library, the program and the tests compile as a few "unity" units of
 # up to 8 source files each, unless -DCMAKE_UNITY_BUILD=OFF: the headers of
 # CLI11, gtest, nlohmann-json and fmt are parsed and their inline code
-# compiled once per unit, not once per file. A fresh build with the tests
-# took 685 s of CPU and takes 300 s (docs/TESTING.md, "What CI costs").
+# compiled once per unit, not once per file (CLI11's took 7 s in each file
+# that included it). A fresh Release build with the tests took about 270 s
+# on 2 cores and takes 160 s (docs/TESTING.md, "What CI costs").
 # Results are unchanged: no flag that could change a floating-point result
 # differs, and the tests compare them bit for bit.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
