@@ -406,7 +406,7 @@ struct HttpApi::Routes {
                 return submit_jobs(
                     settings.db_path,
                     job_requests(body, "the job file", {}, overrides, ProfileFiles::refused),
-                     *settings.clock);
+                    *settings.clock);
               });
               nlohmann::json jobs = nlohmann::json::array();
               for (const JobInfo& job : list_jobs(settings.db_path, *settings.clock)) {
@@ -424,9 +424,11 @@ struct HttpApi::Routes {
           const JobInfo job = job_named(req.matches[1]);
           const bool at_once =
               or_refuse(409, [&] { return cancel_job(settings.db_path, job.id, *settings.clock); });
-          send_json(res, {{"job", job.id},
-                          {"cancelled", at_once},
-                          {"state", std::string(enum_name(find_job(settings.db_path, job.id, *settings.clock).state))}});
+          send_json(res,
+                    {{"job", job.id},
+                     {"cancelled", at_once},
+                     {"state", std::string(enum_name(
+                                   find_job(settings.db_path, job.id, *settings.clock).state))}});
         }));
     // Any other POST: refused before its body is read (httplib would read
     // it whole to answer 404).

@@ -47,9 +47,9 @@ int run_runs(const QueryOptions& o) {
   for (const RunInfo& r : runs) {
     // gens: the generations after the initial population (generation 0),
     // so 100 for a run of max_generations = 100, which stores 101.
-    print_row(row, r.id, r.name, is_stale(r) ? "stale" : enum_name(r.status), r.optimizer, r.objective,
-              r.generations > 0 ? std::to_string(r.generations - 1) : "-", r.evaluations,
-              r.best ? fmt::format("{:.6f}", *r.best) : "-",
+    print_row(row, r.id, r.name, is_stale(r) ? "stale" : enum_name(r.status), r.optimizer,
+              r.objective, r.generations > 0 ? std::to_string(r.generations - 1) : "-",
+              r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
               r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
               r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
               r.started_at, fmt::format("{}", fmt::join(r.case_names, ",")));
