@@ -430,8 +430,9 @@ TEST_F(Train, AnInterruptCutsALongGenerationShortAndASecondStopsAtOnce) {
   stopped = test::wait_deburr(process);
   EXPECT_TRUE(stopped.status == -1 || stopped.status == 130) << stopped.status << stopped.err;
   EXPECT_EQ(test::sql_value(twice, "PRAGMA integrity_check"), "ok");
-  if (stopped.status == -1) {  // the run's owner is gone
-    EXPECT_NE(run_deburr({"runs", "--db", twice}).out.find("killed"), std::string::npos);
+  if (stopped.status == -1) {  // the run's owner is gone: once its lease ends, the run is stale
+    test::expire_leases(twice);
+    EXPECT_NE(run_deburr({"runs", "--db", twice}).out.find(" stale "), std::string::npos);
   }
   ASSERT_EQ(run_deburr({"resume", "1", "--db", twice, "--quiet"}).status, 0);
   EXPECT_EQ(test::run_content(twice, 1), test::run_content(db("reference.db"), 1));
