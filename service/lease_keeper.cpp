@@ -45,8 +45,10 @@ void LeaseKeeper::beat() {
       const RunStore::Renewal renewal = store->renew(run_, lease_);
       if (renewal.cancel_requested) cancel_requested_.store(true);
       if (!renewal.held) {
+        // Renewing is over; the thread waits for the stop alone, as a
+        // thread that beats does between beats.
         lost_.store(true);
-        return;
+        next = Clock::TimePoint::max();
       }
     } catch (const std::exception& e) {
       // A busy or failing database: the next beat tries again, and if the

@@ -1,8 +1,9 @@
 // LeaseKeeper: the heartbeat of a run's lease holder. A thread of its own
 // renews the lease every heartbeat period of its clock, through a database
 // connection of its own, and notes when the lease was lost (the holder was paused or cut
-// off past the timeout) or the run's job was asked to be cancelled; training
-// asks at every generation boundary.
+// off past the timeout), after which it renews no more, or the run's job was
+// asked to be cancelled; training asks at every generation boundary. Every
+// beat ends in a wait on the clock, so a test clock can tell when one is done.
 #pragma once
 
 #include <atomic>

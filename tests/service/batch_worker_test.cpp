@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <functional>
 #include <thread>
 
 #include "service/batch_queue.hpp"
@@ -17,17 +16,6 @@
 
 namespace deburr {
 namespace {
-
-// Whether `holds()` comes true within 30 s: what a thread of the code under
-// test does on its own, once the clock has moved, is looked for until then.
-bool eventually(const std::function<bool()>& holds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!holds()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return true;
-}
 
 Job small_job(int generations) {
   Job job;
@@ -89,19 +77,28 @@ TEST_F(Worker, TheHeartbeatRenewsAtOnceThenEveryPeriodAndLosesALeasePausedPastIt
       });
   ASSERT_TRUE(claimed);
   clock.advance(3);
+  // Each beat is done once the keeper's next wait has begun: the first at
+  // once, the others when the clock reaches them.
+  int waits = clock.waits_begun();
+  auto beat_after = [&](double seconds) {
+    clock.advance(seconds);
+    return clock.await_waits_begun(++waits);
+  };
   LeaseKeeper keeper(path, claimed->run, lease, clock);
-  EXPECT_TRUE(eventually([&] { return heartbeat() == "3.000"; })) << heartbeat();
-  clock.advance(5);
-  EXPECT_TRUE(eventually([&] { return heartbeat() == "8.000"; })) << heartbeat();
+  waits += 2;  // the first wait, already due, then the wait for the next beat
+  ASSERT_TRUE(clock.await_waits_begun(waits));
+  EXPECT_EQ(heartbeat(), "3.000");
+  ASSERT_TRUE(beat_after(5));
+  EXPECT_EQ(heartbeat(), "8.000");
   // A cancel is heard at the next renewal.
   EXPECT_FALSE(cancel_job(path, job, clock));
   EXPECT_FALSE(keeper.cancel_requested());
-  clock.advance(5);
-  EXPECT_TRUE(eventually([&] { return keeper.cancel_requested(); }));
+  ASSERT_TRUE(beat_after(5));
+  EXPECT_TRUE(keeper.cancel_requested());
   EXPECT_FALSE(keeper.lost());
   // Paused past the timeout: the lease is not renewed, and the keeper says so.
-  clock.advance(31);
-  EXPECT_TRUE(eventually([&] { return keeper.lost(); }));
+  ASSERT_TRUE(beat_after(31));
+  EXPECT_TRUE(keeper.lost());
   EXPECT_EQ(heartbeat(), "13.000");
 }
 
@@ -112,7 +109,7 @@ TEST_F(Worker, AnIdleWorkerLooksAtItsQueueAgainAfterItsPollPeriod) {
   hooks.drain = &drain;
   WorkerSummary summary;
   std::thread worker([&] { summary = run_worker(path, options, factory, hooks); });
-  const bool waiting = clock.await_waiters(1);  // it found the queue empty
+  const bool waiting = clock.await_waits_begun(1);  // it found the queue empty
   const std::int64_t job = submit(small_job(2));
   // It waits for its clock, which stands still: the job is not looked at.
   EXPECT_EQ(find_job(path, job, clock).state, JobState::queued);

@@ -16,21 +16,23 @@ void TestClock::advance(double seconds) {
 
 bool TestClock::wait_until(TimePoint deadline, std::unique_lock<std::mutex>& lock,
                            std::condition_variable& wake, const std::function<bool()>& done) const {
-  auto count = [this](int change) {
+  {
     const std::lock_guard counting(mutex_);
-    waiters_ += change;
-    waiters_changed_.notify_all();
-  };
-  count(+1);
-  const bool result = Clock::wait_until(deadline, lock, wake, done);
-  count(-1);
-  return result;
+    ++waits_begun_;
+    waits_changed_.notify_all();
+  }
+  return Clock::wait_until(deadline, lock, wake, done);
 }
 
-bool TestClock::await_waiters(int count) const {
+int TestClock::waits_begun() const {
+  const std::lock_guard lock(mutex_);
+  return waits_begun_;
+}
+
+bool TestClock::await_waits_begun(int count) const {
   std::unique_lock lock(mutex_);
-  return waiters_changed_.wait_for(lock, std::chrono::seconds(30),
-                                   [&] { return waiters_ >= count; });
+  return waits_changed_.wait_for(lock, std::chrono::seconds(30),
+                                 [&] { return waits_begun_ >= count; });
 }
 
 }  // namespace deburr::test

@@ -21,19 +21,24 @@ class TestClock : public Clock {
   // Moves the clock on by `seconds` (whole milliseconds).
   void advance(double seconds);
 
-  // Counts itself among the waits under way while it waits.
+  // Counts itself among the waits begun, then waits.
   bool wait_until(TimePoint deadline, std::unique_lock<std::mutex>& lock,
                   std::condition_variable& wake, const std::function<bool()>& done) const override;
 
-  // Waits (up to 30 s, then false) until `count` waits on this clock are
-  // under way: the threads that wait on it have reached their waits.
-  bool await_waiters(int count) const;
+  // How many waits on this clock have begun so far.
+  int waits_begun() const;
+
+  // Waits (up to 30 s, then false) until `count` waits on this clock have
+  // begun: a thread that waits on it has done what came before its wait. So
+  // a test that moves the clock past a thread's deadline knows that the
+  // thread has acted on it once that thread's next wait has begun.
+  bool await_waits_begun(int count) const;
 
  private:
   mutable std::mutex mutex_;
-  mutable std::condition_variable waiters_changed_;
+  mutable std::condition_variable waits_changed_;
   TimePoint now_ = kStart;
-  mutable int waiters_ = 0;
+  mutable int waits_begun_ = 0;
 };
 
 }  // namespace deburr::test
