@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
@@ -132,20 +133,27 @@ std::string result_summary(const EvaluationResult& r, Objective objective, doubl
   return text;
 }
 
-std::string result_table_header(std::string_view first_column) {
+std::string result_table_header(std::string_view first_column, std::size_t width) {
   return fmt::format(
-      "{:<12} {:>10} {:>8} {:>8} {:>9} {:>9} {:>11} {:>10} {:>8} {:>6} {:<12} {:>8} {:>8}",
-      first_column, "score", "q", "removed", "left mm", "gouge mm", "score1", "score2", "time",
-      "count", "fail_reason", "|F1| N", "|F2| N");
+      "{:<{}} {:>10} {:>8} {:>8} {:>9} {:>9} {:>11} {:>10} {:>8} {:>6} {:<12} {:>8} {:>8}",
+      first_column, width, "score", "q", "removed", "left mm", "gouge mm", "score1", "score2",
+      "time", "count", "fail_reason", "|F1| N", "|F2| N");
 }
 
-std::string result_table_row(std::string_view first_column, const EvaluationResult& r) {
+std::string result_table_row(std::string_view first_column, const EvaluationResult& r,
+                             std::size_t width) {
   return fmt::format(
-      "{:<12} {:>10.4f} {:>8.4f} {:>8} {:>9.4f} {:>9.4f} {:>11.4f} {:>10.4f} {:>8.4f} {:>6} "
+      "{:<{}} {:>10.4f} {:>8.4f} {:>8} {:>9.4f} {:>9.4f} {:>11.4f} {:>10.4f} {:>8.4f} {:>6} "
       "{:<12} {:>8.3f} {:>8.3f}",
-      first_column, r.score, r.q, percent_text(r.removed_frac), r.max_burr_left * 1e3,
+      first_column, width, r.score, r.q, percent_text(r.removed_frac), r.max_burr_left * 1e3,
       r.max_gouge * 1e3, r.score1, r.score2, r.time_term, r.count, enum_name(r.fail_reason),
       r.max_abs_f1, r.max_abs_f2);
+}
+
+std::size_t first_column_width(std::span<const std::string> labels) {
+  std::size_t width = 12;
+  for (const std::string& label : labels) width = std::max(width, label.size());
+  return width;
 }
 
 std::string result_table_legend() {

@@ -43,9 +43,14 @@ std::string result_summary(const EvaluationResult& result, Objective objective,
                            double control_period);
 
 // The header and the row of a one-line-per-result table, and the legend of
-// its terse columns (lines ending in a line break) to print below it.
-std::string result_table_header(std::string_view first_column);
-std::string result_table_row(std::string_view first_column, const EvaluationResult& result);
+// its terse columns (lines ending in a line break) to print below it. The
+// first column is `width` wide (first_column_width() of its labels).
+std::string result_table_header(std::string_view first_column, std::size_t width = 12);
+std::string result_table_row(std::string_view first_column, const EvaluationResult& result,
+                             std::size_t width = 12);
+
+// The width of a first column that holds `labels` and its heading: at least 12.
+std::size_t first_column_width(std::span<const std::string> labels);
 std::string result_table_legend();
 
 // A file the user named for a command to write (simulate --trace and

@@ -86,9 +86,10 @@ int run_show(const QueryOptions& o) {
       std::cout << fmt::format(
           "individual {} fitness {:.6f}{}\n", ind.idx, ind.fitness,
           ind.carried_from ? fmt::format(" (elite, from individual {})", *ind.carried_from) : "");
-      std::cout << "  " << result_table_header("case") << '\n';
+      const std::size_t width = first_column_width(run.case_names);
+      std::cout << "  " << result_table_header("case", width) << '\n';
       for (int c = 0; c < cases; ++c) {
-        std::cout << "  " << result_table_row(run.case_names[c], ind.results[c]) << '\n';
+        std::cout << "  " << result_table_row(run.case_names[c], ind.results[c], width) << '\n';
       }
     }
     std::cout << result_table_legend();
@@ -136,9 +137,10 @@ int run_best(const QueryOptions& o) {
       "run {} ({}): best fitness {:.6f} ({} objective; {}), generation {}, individual {}\n", run.id,
       run.name, best.fitness, run.objective, removal_text(burr_removal(best.results)), best.gen,
       best.idx);
-  std::cout << "  " << result_table_header("case") << '\n';
+  const std::size_t width = first_column_width(run.case_names);
+  std::cout << "  " << result_table_header("case", width) << '\n';
   for (std::size_t c = 0; c < best.results.size(); ++c) {
-    std::cout << "  " << result_table_row(run.case_names[c], best.results[c]) << '\n';
+    std::cout << "  " << result_table_row(run.case_names[c], best.results[c], width) << '\n';
   }
   std::cout << result_table_legend();
   std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best.genes, " ")) << '\n';

@@ -82,6 +82,10 @@ const SettingField kFields[] = {
     {"tol", &Settings::tol, 0, 1, false, "distance from the line that counts as on it [m]"},
 };
 
+// The settings a workpiece may have of its own (varies_per_workpiece()).
+constexpr std::string_view kPerWorkpiece[] = {"Be1",   "Be2", "Ke1",   "Ke2",
+                                              "C_fri", "kb",  "sigma", "x1_init"};
+
 }  // namespace
 
 std::vector<std::string_view> SettingField::choices() const {
@@ -180,6 +184,19 @@ void Settings::validate() const {
 }
 
 std::span<const SettingField> setting_fields() { return kFields; }
+
+bool varies_per_workpiece(const SettingField& field) {
+  return std::find(std::begin(kPerWorkpiece), std::end(kPerWorkpiece), field.name) !=
+         std::end(kPerWorkpiece);
+}
+
+std::string per_workpiece_setting_names() {
+  std::string names;
+  for (std::string_view name : kPerWorkpiece) {
+    names += (names.empty() ? "" : ", ") + std::string(name);
+  }
+  return names;
+}
 
 const SettingField* find_setting(std::string_view name) {
   for (const SettingField& field : kFields) {

@@ -123,6 +123,15 @@ void apply_setting(Settings& settings, std::string_view name, std::string_view v
 // Parses "name=value" and applies it as above.
 void apply_assignment(Settings& settings, std::string_view assignment);
 
+// Whether a workpiece may have its own value of `field`: the process
+// settings that spread from part to part (Be1, Be2, Ke1, Ke2, C_fri, kb,
+// sigma) and the registration x1_init. They leave the grid and the timing as
+// the job's, so every workpiece of a job is stepped alike.
+bool varies_per_workpiece(const SettingField& field);
+
+// Their names, as an error lists them: "Be1, Be2, ..., x1_init".
+std::string per_workpiece_setting_names();
+
 // The field's allowed range, e.g. "(0, 0.01]" or "[0, 1]"; for a choice its
 // names, e.g. "line | paper".
 std::string range_text(const SettingField& field);

@@ -47,7 +47,7 @@ void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass
   int in_flight = 0;
   auto refill = [&](int l) {
     if (!next(task[l])) return false;
-    pass[l].start(model, *task[l].genes, *task[l].c, ws.lane(l));
+    pass[l].start(task[l].model ? *task[l].model : model, *task[l].genes, *task[l].c, ws.lane(l));
     return true;
   };
   for (int l = 0; l < lanes && refill(l); ++l) active[in_flight++] = l;

@@ -66,13 +66,15 @@ EvaluationResult evaluate(const Model& model, const Genes& genes, const Case& c,
                           Trace* trace = nullptr);
 
 // One evaluation for evaluate_lanes(): the chromosome, the case (made with the
-// model's settings), where its result goes, and the task source's own number
-// for it (evaluate_lanes() only hands it back with the finished pass).
+// model's settings), where its result goes, the task source's own number for
+// it (evaluate_lanes() only hands it back with the finished pass), and the
+// model of the case's workpiece when it has settings of its own.
 struct PassTask {
   const Genes* genes = nullptr;
   const Case* c = nullptr;
   EvaluationResult* result = nullptr;
   long id = 0;
+  const Model* model = nullptr;  // null: evaluate_lanes()'s model
 };
 
 // Fills `task` with the next evaluation to run; false when there is none
@@ -88,8 +90,11 @@ using NextPass = std::function<bool(PassTask&)>;
 // failed, too slow); it is scored and takes the next task at the next control
 // instant, so it idles at most one period, never until the last pass ends.
 // Every result is bit-identical to evaluate() of the same task.
-// Throws std::invalid_argument unless `lanes` is 1..kMaxLanes; evaluate_lanes()
-// checks it, and so can a caller before it starts threads that call it.
+// A task's own model must step as `model` does (the same steps per control
+// period): the settings a workpiece may have of its own leave the timing
+// alone. Throws std::invalid_argument unless `lanes` is 1..kMaxLanes;
+// evaluate_lanes() checks it, and so can a caller before it starts threads
+// that call it.
 void check_lanes(int lanes);
 
 void evaluate_lanes(const Model& model, int lanes, Workspace& ws, const NextPass& next);

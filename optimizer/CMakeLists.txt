@@ -9,6 +9,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
 
 add_library(deburr_optimizer
+  case_spec.cpp
   cma_es.cpp
   evolution_strategy.cpp
   job.cpp
@@ -18,6 +19,7 @@ add_library(deburr_optimizer
   random.cpp
   rule_influence.cpp
   task_queue.cpp
+  toml_text.cpp
   training.cpp
 )
 target_link_libraries(deburr_optimizer

@@ -88,10 +88,6 @@ bool set_choice(const ChoiceMember<Job>& choice, Job& job, std::string_view name
   return true;
 }
 
-std::string where(const std::string& source, const toml::node& node) {
-  return source + ":" + std::to_string(node.source().begin.line);
-}
-
 // The struct of `job` that a member pointer of class C points into.
 template <class C, class J>
 auto& owner_of(J& job) {
@@ -169,11 +165,11 @@ double read_number(const toml::node& node, const std::string& name, double min, 
     value = node.value<double>();
   }
   if (!value) {
-    throw InputError(where(source, node) + ": " + name + " must be " +
+    throw InputError(source_line(source, node) + ": " + name + " must be " +
                      (integer ? "a whole number" : "a number"));
   }
   if (!(*value >= min && *value <= max)) {
-    throw InputError(where(source, node) + ": " + out_of_range(name, *value, min, max));
+    throw InputError(source_line(source, node) + ": " + out_of_range(name, *value, min, max));
   }
   return *value;
 }
@@ -181,30 +177,75 @@ double read_number(const toml::node& node, const std::string& name, double min, 
 std::string read_string(const toml::node& node, const std::string& name,
                         const std::string& source) {
   std::optional<std::string> value = node.value<std::string>();
-  if (!value) throw InputError(where(source, node) + ": " + name + " must be a string");
+  if (!value) throw InputError(source_line(source, node) + ": " + name + " must be a string");
   return *value;
 }
 
-// The list of cases `node` holds: built-in names, or profile files (read
-// unless `profiles` refuses them).
+// The case `item` names: a string, or a table's `case`, e.g.
+// { case = "case1", settings = { Ke1 = 5000 } }.
+std::string case_name_of(const toml::node& item, const std::string& source) {
+  const toml::table* table = item.as_table();
+  if (table == nullptr) return read_string(item, "each case", source);
+  for (const auto& [key, value] : *table) {
+    if (key != "case" && key != "settings") {
+      throw InputError(source_line(source, value) + ": unknown key '" + std::string(key.str()) +
+                       "' in a case; a case table holds case = \"case1\" or a profile path, "
+                       "and settings = { ... }");
+    }
+  }
+  const toml::node* name = table->get("case");
+  if (name == nullptr) {
+    throw InputError(source_line(source, item) +
+                     ": a case table needs case = \"case1\" or a profile path");
+  }
+  return read_string(*name, "case", source);
+}
+
+// The settings of its own that a case table gives `spec`.
+void read_case_settings(CaseSpec& spec, const toml::node& item, const std::string& source) {
+  const toml::table* table = item.as_table();
+  const toml::node* own = table ? table->get("settings") : nullptr;
+  if (own == nullptr) return;
+  const toml::table* settings = own->as_table();
+  if (settings == nullptr) {
+    throw InputError(source_line(source, *own) +
+                     ": a case's settings must be a table, e.g. settings = { Ke1 = 5000 }");
+  }
+  for (const auto& [key, value] : *settings) {
+    const std::string name(key.str());
+    const double number = read_number(value, "case '" + spec.name + "': setting " + name, -1e300,
+                                      1e300, false, source);
+    try {
+      set_case_setting(spec, name, number);
+    } catch (const InputError& e) {
+      throw InputError(source_line(source, value) + ": " + e.what());
+    }
+  }
+}
+
+// The list of cases `node` holds: built-in names or profile files (read
+// unless `profiles` refuses them), each alone or as a table with settings of
+// its own.
 std::vector<CaseSpec> read_cases(const toml::node& node, const std::string& source,
                                  const std::filesystem::path& base_dir, ProfileFiles profiles) {
   const toml::array* list = node.as_array();
   if (list == nullptr || list->empty()) {
-    throw InputError(where(source, node) +
+    throw InputError(source_line(source, node) +
                      ": cases must be a non-empty list, e.g. cases = [\"case1\", \"case2\"]");
   }
   std::vector<CaseSpec> cases;
   for (const toml::node& item : *list) {
-    const std::string case_name = read_string(item, "each case", source);
+    const std::string case_name = case_name_of(item, source);
     const auto builtins = builtin_case_names();
     if (profiles == ProfileFiles::refused &&
         std::find(builtins.begin(), builtins.end(), case_name) == builtins.end()) {
-      throw InputError(where(source, item) + ": case '" + case_name +
+      throw InputError(source_line(source, item) + ": case '" + case_name +
                        "' is not built in, and profile files are not read for this job: use "
                        "case1, case2 or case3, or submit it with deburr submit");
     }
-    cases.push_back(case_spec(case_name, base_dir));
+    CaseSpec spec = case_spec(case_name, base_dir);
+    read_case_settings(spec, item, source);
+    cases.push_back(std::move(spec));
   }
   return cases;
 }
@@ -223,7 +264,8 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
       [&](const ChoiceMember<Job>& choice, Job& owner) {
         const std::string value = read_string(node, name, source);
         if (!set_choice(choice, owner, value)) {
-          throw InputError(where(source, node) + ": " + unknown_name(name, value, choice.names()));
+          throw InputError(source_line(source, node) + ": " +
+                           unknown_name(name, value, choice.names()));
         }
       },
       [&](const OptionalNumber& number, Job& owner) {
@@ -237,18 +279,18 @@ void read_top_level(Job& job, const toml::table& root, const std::string& source
     const std::string name(key.str());
     if (node.is_table()) {
       if (!is_table(name) && name != "settings") {
-        throw InputError(where(source, node) + ": unknown table [" + name + "]; the tables are " +
-                         table_list(", ", " and "));
+        throw InputError(source_line(source, node) + ": unknown table [" + name +
+                         "]; the tables are " + table_list(", ", " and "));
       }
       continue;
     }
     if (const JobKey* job_key = find_key("", name)) {
       read_key(job, *job_key, node, source, base_dir, profiles);
     } else if (find_setting(name) != nullptr) {
-      throw InputError(where(source, node) + ": '" + name +
+      throw InputError(source_line(source, node) + ": '" + name +
                        "' is a model setting: put it under [settings]");
     } else {
-      throw InputError(where(source, node) + ": unknown key '" + name +
+      throw InputError(source_line(source, node) + ": unknown key '" + name +
                        "'; the top-level keys are " + key_list("") + ", and the tables " +
                        table_list(", ", ", "));
     }
@@ -261,7 +303,7 @@ void read_table(Job& job, const toml::table& table, std::string_view table_name,
     const std::string name(key.str());
     const JobKey* job_key = find_key(table_name, name);
     if (job_key == nullptr) {
-      throw InputError(where(source, node) + ": unknown key '" + name + "' in [" +
+      throw InputError(source_line(source, node) + ": unknown key '" + name + "' in [" +
                        std::string(table_name) + "]; the keys are " + key_list(table_name));
     }
     read_key(job, *job_key, node, source, {}, ProfileFiles::read);
@@ -273,7 +315,7 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
     const std::string name(key.str());
     const SettingField* field = find_setting(name);
     if (field == nullptr) {
-      throw InputError(where(source, node) + ": unknown setting '" + name +
+      throw InputError(source_line(source, node) + ": unknown setting '" + name +
                        "' in [settings]; run 'deburr settings' for the list");
     }
     const std::string value = field->is_choice()
@@ -283,7 +325,7 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
     try {
       apply_setting(job.settings, name, value);
     } catch (const InputError& e) {
-      throw InputError(where(source, node) + ": " + e.what());
+      throw InputError(source_line(source, node) + ": " + e.what());
     }
   }
 }
@@ -311,20 +353,6 @@ std::span<const JobKey> job_keys() { return kJobKeys; }
 const JobKey& job_key(std::string_view table, std::string_view name) {
   if (const JobKey* key = find_key(table, name)) return *key;
   throw std::logic_error("no job key " + std::string(table) + "." + std::string(name));
-}
-
-CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir) {
-  for (std::string_view builtin : builtin_case_names()) {
-    if (builtin == name) return {name, ""};
-  }
-  std::filesystem::path path =
-      std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : base_dir / name;
-  std::error_code error;  // a name too long for a path is no file either
-  if (!std::filesystem::exists(path, error)) {
-    throw InputError("unknown case '" + name +
-                     "': use case1, case2, case3 or the path of a profile CSV file");
-  }
-  return {name, read_text_file(path, "profile")};
 }
 
 void validate_new_run_name(const std::string& name) {
@@ -371,6 +399,12 @@ void check_key(const Job& job, const JobKey& key) {
           if (!is_utf8(c.profile_csv)) {
             throw InputError("profile '" + c.name + "' is not UTF-8 text: save it as UTF-8");
           }
+          if (c.settings.empty()) continue;
+          try {
+            case_settings(job.settings, c).validate();
+          } catch (const InputError& e) {
+            throw InputError("case '" + case_label(c) + "': " + e.what());
+          }
         }
       },
       [&](const ChoiceMember<Job>& choice, const Job& owner) {
@@ -392,15 +426,6 @@ void Job::validate() const {
   if (es.elite > es.population) {
     throw InputError("es.elite = " + std::to_string(es.elite) +
                      " must not exceed es.population = " + std::to_string(es.population));
-  }
-}
-
-toml::table parse_toml_text(std::string_view text, const std::string& source) {
-  try {
-    return toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
-                     std::string(e.description()));
   }
 }
 
@@ -426,12 +451,15 @@ Job parse_job_toml(std::string_view text, const std::string& source,
 
 namespace {
 
-// `text` as a TOML string.
-std::string toml_string(std::string_view text) {
-  std::string quoted = "\"";
-  quoted += text;
-  quoted += '"';
-  return quoted;
+// A case as the job file lists it: "case1", or with settings of its own
+// { case = "case1", settings = { Ke1 = 5000 } }.
+std::string case_toml(const CaseSpec& spec) {
+  if (spec.settings.empty()) return toml_string(spec.name);
+  std::string own;
+  for (const SettingValue& setting : spec.settings) {
+    own += (own.empty() ? "" : ", ") + setting.name + " = " + format_number(setting.value);
+  }
+  return "{ case = " + toml_string(spec.name) + ", settings = { " + own + " } }";
 }
 
 // The job file's line for `key` without its comment: "seed = 1", or for a
@@ -446,7 +474,7 @@ std::string toml_assignment(const Job& job, const JobKey& key) {
       [&](const std::string& field) { return name + " = " + toml_string(field); },
       [&](const std::vector<CaseSpec>& cases) {
         std::string list;
-        for (const CaseSpec& c : cases) list += (list.empty() ? "" : ", ") + toml_string(c.name);
+        for (const CaseSpec& c : cases) list += (list.empty() ? "" : ", ") + case_toml(c);
         return name + " = [" + list + "]";
       },
       [&](const ChoiceMember<Job>& choice, const Job& owner) {
@@ -510,11 +538,7 @@ nlohmann::json json_value(const Job& job, const JobKey& key) {
       [&](const std::string& field) { return nlohmann::json(field); },
       [&](const std::vector<CaseSpec>& cases) {
         nlohmann::json list = nlohmann::json::array();
-        for (const CaseSpec& c : cases) {
-          nlohmann::json entry = {{"name", c.name}};
-          if (!c.profile_csv.empty()) entry["profile_csv"] = c.profile_csv;
-          list.push_back(entry);
-        }
+        for (const CaseSpec& c : cases) list.push_back(case_to_json(c));
         return list;
       },
       [&](const ChoiceMember<Job>& choice, const Job& owner) {
@@ -575,14 +599,7 @@ std::string stored_string(const nlohmann::json& entry, const std::string& name) 
 std::vector<CaseSpec> stored_cases(const nlohmann::json& list) {
   if (!list.is_array()) throw InputError("cases is not a list");
   std::vector<CaseSpec> cases;
-  for (const nlohmann::json& entry : list) {
-    if (!entry.is_object() || !entry.contains("name")) throw InputError("a case has no name");
-    CaseSpec c{stored_string(entry["name"], "a case's name"), ""};
-    if (entry.contains("profile_csv")) {
-      c.profile_csv = stored_string(entry["profile_csv"], "case " + c.name + "'s profile");
-    }
-    cases.push_back(std::move(c));
-  }
+  for (const nlohmann::json& entry : list) cases.push_back(case_from_json(entry));
   return cases;
 }
 
@@ -654,9 +671,11 @@ Job job_from_json(const nlohmann::json& json) {
 Problem make_problem(const Job& job) {
   Problem problem{Model(job.settings), {}, job.fitness};
   for (const CaseSpec& c : job.cases) {
-    problem.cases.push_back(c.profile_csv.empty()
-                                ? make_builtin_case(c.name, job.settings)
-                                : parse_profile_case(c.profile_csv, c.name, job.settings));
+    problem.cases.push_back(make_case(c, job.settings));
+    if (!c.settings.empty()) {
+      problem.case_models.resize(job.cases.size());
+      problem.case_models[problem.cases.size() - 1].emplace(case_settings(job.settings, c));
+    }
   }
   return problem;
 }

@@ -15,20 +15,12 @@
 #include <vector>
 
 #include "core/settings.hpp"
+#include "optimizer/case_spec.hpp"
 #include "optimizer/cma_es.hpp"
 #include "optimizer/evolution_strategy.hpp"
 #include "optimizer/population_evaluator.hpp"
 
 namespace deburr {
-
-struct CaseSpec {
-  std::string name;         // a built-in case name, or the profile path as given
-  std::string profile_csv;  // the profile's text; empty for a built-in case
-};
-
-// A built-in case, or a profile CSV read from `name` (relative to
-// `base_dir`). Throws InputError for a name that is neither.
-CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir);
 
 struct StopCriteria {
   int max_generations = 100;           // reproduction rounds

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,13 +29,21 @@ constexpr std::array<EnumName<Aggregation>, 2> enum_names(Aggregation) {
 double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation aggregation);
 
 // What is being optimised: a model, the cases a chromosome is scored on, and
-// how their scores combine.
+// how their scores combine. A case is a workpiece: its surface and, when it
+// has settings of its own (process spread, registration), its own model.
 struct Problem {
   Model model;
   std::vector<Case> cases;
   Aggregation aggregation = Aggregation::mean;
+  // Case c's own model, when it has one; empty when no case has.
+  std::vector<std::optional<Model>> case_models = {};
 
   int case_count() const { return static_cast<int>(cases.size()); }
+
+  // The model case `c` is scored under: its own, else the job's.
+  const Model& model_of(int c) const {
+    return c < static_cast<int>(case_models.size()) && case_models[c] ? *case_models[c] : model;
+  }
 
   // Task `task` of a batch for evaluate_lanes(): chromosome task / case_count
   // on case task % case_count, where chromosomes[0] is chromosome
@@ -42,7 +51,8 @@ struct Problem {
   PassTask pass_task(std::span<const Genes> chromosomes, long first_individual, long task,
                      EvaluationResult* result) const {
     const int n = case_count();
-    return {&chromosomes[task / n - first_individual], &cases[task % n], result};
+    const int c = static_cast<int>(task % n);
+    return {&chromosomes[task / n - first_individual], &cases[c], result, 0, &model_of(c)};
   }
 };
 

@@ -78,7 +78,7 @@ TracedPass trace_best_pass(const std::string& db_path, const std::string& run, i
   const Case& c = problem.cases[static_cast<std::size_t>(case_index)];
   Workspace workspace;
   pass.case_name = pass.run.case_names[static_cast<std::size_t>(case_index)];
-  pass.result = evaluate(problem.model, pass.best.genes, c, workspace, &pass.trace);
+  pass.result = evaluate(problem.model_of(case_index), pass.best.genes, c, workspace, &pass.trace);
   const Grid& grid = problem.model.grid();
   for (int i = 0; i < grid.cells; ++i) pass.x2.push_back(grid.centre(i));
   pass.initial = c.surface;

@@ -107,7 +107,7 @@ TrainingSummary train_session(RunStore& store, const Session& session,
                  stored.back().gen, stored.size());
   }
   std::vector<std::string> case_names;
-  for (const CaseSpec& c : job.cases) case_names.push_back(c.name);
+  for (const CaseSpec& c : job.cases) case_names.push_back(case_label(c));
   spdlog::info("run {}: {} on {} with {}", session.run, enum_name(job.optimizer),
                fmt::join(case_names, ", "), evaluator.info.text());
   if (hooks.on_start) hooks.on_start(started);
@@ -196,7 +196,7 @@ NewRun new_run_of(const Job& job, const std::string& job_as_given) {
              {},
              DEBURR_VERSION,
              resolved_threads(job.threads)};
-  for (const CaseSpec& c : job.cases) run.case_names.push_back(c.name);
+  for (const CaseSpec& c : job.cases) run.case_names.push_back(case_label(c));
   return run;
 }
 

@@ -1,0 +1,121 @@
+#include "case_spec.hpp"
+
+#include <algorithm>
+
+#include "core/input_error.hpp"
+#include "core/numbers.hpp"
+#include "core/text_file.hpp"
+
+namespace deburr {
+
+namespace {
+
+// The position of setting `name` in the settings table.
+std::ptrdiff_t table_index(const std::string& name) {
+  const auto fields = setting_fields();
+  return std::find_if(fields.begin(), fields.end(),
+                      [&](const SettingField& field) { return field.name == name; }) -
+         fields.begin();
+}
+
+}  // namespace
+
+CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir) {
+  for (std::string_view builtin : builtin_case_names()) {
+    if (builtin == name) return {name, "", {}};
+  }
+  std::filesystem::path path =
+      std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : base_dir / name;
+  std::error_code error;  // a name too long for a path is no file either
+  if (!std::filesystem::exists(path, error)) {
+    throw InputError("unknown case '" + name +
+                     "': use case1, case2, case3 or the path of a profile CSV file");
+  }
+  return {name, read_text_file(path, "profile"), {}};
+}
+
+std::string case_label(const CaseSpec& spec) {
+  if (spec.settings.empty()) return spec.name;
+  std::string own;
+  for (const SettingValue& setting : spec.settings) {
+    own += (own.empty() ? "" : ", ") + setting.name + "=" + format_number(setting.value);
+  }
+  return spec.name + " (" + own + ")";
+}
+
+void set_case_setting(CaseSpec& spec, const std::string& name, double value) {
+  const std::string where = "case '" + spec.name + "': ";
+  const SettingField* field = find_setting(name);
+  if (field == nullptr) {
+    throw InputError(where + "unknown setting '" + name + "'; a workpiece may set its own " +
+                     per_workpiece_setting_names());
+  }
+  if (!varies_per_workpiece(*field)) {
+    throw InputError(where + "setting '" + name +
+                     "' is the job's and cannot differ per workpiece; a workpiece may set its "
+                     "own " +
+                     per_workpiece_setting_names());
+  }
+  const auto has_name = [&](const SettingValue& s) { return s.name == name; };
+  if (std::any_of(spec.settings.begin(), spec.settings.end(), has_name)) {
+    throw InputError(where + "setting '" + name + "' is given twice");
+  }
+  Settings checked;
+  try {
+    apply_setting(checked, name, format_number(value));
+  } catch (const InputError& e) {
+    throw InputError(where + e.what());
+  }
+  const auto at =
+      std::find_if(spec.settings.begin(), spec.settings.end(),
+                   [&](const SettingValue& s) { return table_index(s.name) > table_index(name); });
+  spec.settings.insert(at, {name, value});
+}
+
+Settings case_settings(const Settings& job_settings, const CaseSpec& spec) {
+  Settings settings = job_settings;
+  for (const SettingValue& setting : spec.settings) {
+    apply_setting(settings, setting.name, format_number(setting.value));
+  }
+  return settings;
+}
+
+Case make_case(const CaseSpec& spec, const Settings& settings) {
+  Case c = spec.profile_csv.empty() ? make_builtin_case(spec.name, settings)
+                                    : parse_profile_case(spec.profile_csv, spec.name, settings);
+  c.name = case_label(spec);
+  return c;
+}
+
+nlohmann::json case_to_json(const CaseSpec& spec) {
+  nlohmann::json entry = {{"name", spec.name}};
+  if (!spec.profile_csv.empty()) entry["profile_csv"] = spec.profile_csv;
+  for (const SettingValue& setting : spec.settings) entry["settings"][setting.name] = setting.value;
+  return entry;
+}
+
+CaseSpec case_from_json(const nlohmann::json& entry) {
+  if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) {
+    throw InputError("a case has no name");
+  }
+  CaseSpec spec{entry["name"].get<std::string>(), "", {}};
+  if (entry.contains("profile_csv")) {
+    if (!entry["profile_csv"].is_string()) {
+      throw InputError("case " + spec.name + "'s profile is not a string");
+    }
+    spec.profile_csv = entry["profile_csv"].get<std::string>();
+  }
+  if (entry.contains("settings")) {
+    const nlohmann::json& own = entry["settings"];
+    if (!own.is_object()) throw InputError("case " + spec.name + "'s settings are not an object");
+    for (const auto& [name, value] : own.items()) {
+      if (!value.is_number()) {
+        throw InputError("case " + spec.name + "'s setting " + name + " is not a number");
+      }
+      set_case_setting(spec, name, value.get<double>());
+    }
+  }
+  return spec;
+}
+
+}  // namespace deburr
