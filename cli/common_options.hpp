@@ -85,9 +85,11 @@ CLI::IsMember one_of() {
   return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
 }
 
-// A whole-number option that sets job key `key`: its range is the key's.
+// A whole-number option that sets job key `key`: its range is the key's
+// (from the whole number above min when the range is open there).
 inline CLI::Validator whole_number(const JobKey& key) {
-  return whole_number(static_cast<std::int64_t>(key.min), static_cast<std::int64_t>(key.max));
+  return whole_number(static_cast<std::int64_t>(key.min) + (key.min_exclusive ? 1 : 0),
+                      static_cast<std::int64_t>(key.max));
 }
 
 // Checks a generation number of a run: 0 to the most a job runs.

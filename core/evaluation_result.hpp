@@ -54,4 +54,14 @@ struct BurrRemoval {
 
 BurrRemoval burr_removal(std::span<const EvaluationResult> results);
 
+// The scores of the passes of one rule base (one per case) in three figures:
+// their mean, their min and their CVaR at a job's cvar_alpha (the mean of the
+// worst share of them; docs/MODEL.md). A generation stores them for its best
+// individual, whatever the job's fitness.
+struct CaseScoreSummary {
+  double mean = 0;
+  double min = 0;
+  double cvar = 0;
+};
+
 }  // namespace deburr

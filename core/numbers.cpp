@@ -27,6 +27,15 @@ std::vector<std::string_view> split_list(std::string_view text, std::string_view
   }
 }
 
+bool NumberRange::contains(double value) const {
+  const bool above_min = min_exclusive ? value > min : value >= min;
+  return std::isfinite(value) && above_min && value <= max;
+}
+
+std::string NumberRange::text() const {
+  return (min_exclusive ? "(" : "[") + format_number(min) + ", " + format_number(max) + "]";
+}
+
 std::vector<std::string_view> split_numbers(std::string_view text) {
   std::vector<std::string_view> pieces = split_list(text, " \t\r\n,");
   std::erase(pieces, std::string_view());

@@ -26,4 +26,15 @@ std::vector<std::string_view> split_numbers(std::string_view text);
 // Formats a double with the shortest text that reads back as the same value.
 std::string format_number(double value);
 
+// The range of a number a setting or a job key takes: [min, max], or
+// (min, max] when it is open at min. The top is always inclusive.
+struct NumberRange {
+  double min = 0;
+  double max = 0;
+  bool min_exclusive = false;
+
+  bool contains(double value) const;  // false for NaN and the infinities
+  std::string text() const;           // "[0, 1024]", "(0, 1]"
+};
+
 }  // namespace deburr

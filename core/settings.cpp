@@ -97,20 +97,14 @@ std::string range_text(const SettingField& field) {
     }
     return names;
   }
-  std::string range(field.min_exclusive ? "(" : "[");
-  range += format_number(field.min);
-  range += ", ";
-  range += format_number(field.max);
-  range += "]";
-  return range;
+  return field.range().text();
 }
 
 namespace {
 
 bool in_range(const SettingField& field, double value) {
   if (field.is_choice()) return value >= 0 && value < static_cast<double>(field.choices().size());
-  bool above_min = field.min_exclusive ? value > field.min : value >= field.min;
-  return std::isfinite(value) && above_min && value <= field.max;
+  return field.range().contains(value);
 }
 
 // Throws unless `low` <= `high` for two fields called low_name and high_name.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/enum_names.hpp"
+#include "core/numbers.hpp"
 
 namespace deburr {
 
@@ -107,6 +108,7 @@ struct SettingField {
   std::vector<std::string_view> choices() const;
   bool is_choice() const { return std::holds_alternative<SettingChoice>(member); }
   bool is_integer() const { return std::holds_alternative<int Settings::*>(member); }
+  NumberRange range() const { return {min, max, min_exclusive}; }  // a number's
 };
 
 // Every field of Settings, in declaration order.

@@ -25,6 +25,10 @@ constexpr std::size_t kMaxCases = 1000;
 // Any finite score (target_score).
 constexpr double kMaxScore = 1e300;
 
+// The numbers a setting is read as before its own range is checked
+// (apply_setting): any finite one.
+constexpr NumberRange kSettingNumbers{-1e300, 1e300};
+
 const JobKey kJobKeys[] = {
     {"", "name", &Job::name, 0, 0, "a label for the run", 24},
     {"", "seed", &Job::seed, 0, kMaxSeed, "the same seed gives the same run", 25},
@@ -35,7 +39,10 @@ const JobKey kJobKeys[] = {
     {"", "cases", &Job::cases, 1, kMaxCases,
      "built-in case1/case2/case3 or profile CSV paths (relative to this file)", 24},
     {"", "fitness", choice_member<&Job::fitness>(), 0, 0,
-     "over several cases: \"mean\" or \"min\" of their scores", 24},
+     "over several cases: \"mean\", \"min\" or \"cvar\" of their scores", 24},
+    {"", "cvar_alpha", &Job::cvar_alpha, 0, 1,
+     "fitness = \"cvar\": the mean of the worst ceil(cvar_alpha * cases) scores", 24,
+     true},  // open at 0: no case at all is no fitness
     {"", "threads", &Job::threads, 0, 1024,
      "worker threads, per MPI rank; 0: OMP_NUM_THREADS, else one per core (results do not "
      "depend on it)",
@@ -70,13 +77,6 @@ struct JobTable {
 
 constexpr JobTable kJobTables[] = {
     {"es", ""}, {"cmaes", "used with optimizer = \"cmaes\""}, {"stop", ""}};
-
-// "<name> = <value> is out of range: it must be in [<min>, <max>]", the one
-// wording for a job file, a stored job and validation.
-std::string out_of_range(const std::string& name, double value, double min, double max) {
-  return name + " = " + format_number(value) + " is out of range: it must be in [" +
-         format_number(min) + ", " + format_number(max) + "]";
-}
 
 // Sets `choice` in `job` to the value called `name`; false, changing
 // nothing, when it has none of that name.
@@ -159,8 +159,8 @@ std::string table_list(std::string_view separator, std::string_view last_separat
   return list + std::string(last_separator) + "[settings]";
 }
 
-// A number from `node`, range-checked against [min, max].
-double read_number(const toml::node& node, const std::string& name, double min, double max,
+// A number from `node`, range-checked.
+double read_number(const toml::node& node, const std::string& name, const NumberRange& range,
                    bool integer, const std::string& source) {
   std::optional<double> value;
   if (integer) {
@@ -172,8 +172,8 @@ double read_number(const toml::node& node, const std::string& name, double min, 
     throw InputError(where(source, node) + ": " + name + " must be " +
                      (integer ? "a whole number" : "a number"));
   }
-  if (!(*value >= min && *value <= max)) {
-    throw InputError(where(source, node) + ": " + out_of_range(name, *value, min, max));
+  if (!range.contains(*value)) {
+    throw InputError(where(source, node) + ": " + out_of_range(name, *value, range));
   }
   return *value;
 }
@@ -216,7 +216,7 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
   with_key(
       job, key,
       [&]<class T>(T & field) requires kIsNumber<T> {
-        field = static_cast<T>(read_number(node, name, key.min, key.max, key.is_integer(), source));
+        field = static_cast<T>(read_number(node, name, key.range(), key.is_integer(), source));
       },
       [&](std::string& field) { field = read_string(node, name, source); },
       [&](std::vector<CaseSpec>& cases) { cases = read_cases(node, source, base_dir, profiles); },
@@ -227,7 +227,7 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
         }
       },
       [&](const OptionalNumber& number, Job& owner) {
-        owner.stop.*number.member = read_number(node, name, key.min, key.max, false, source);
+        owner.stop.*number.member = read_number(node, name, key.range(), false, source);
       });
 }
 
@@ -276,10 +276,10 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
       throw InputError(where(source, node) + ": unknown setting '" + name +
                        "' in [settings]; run 'deburr settings' for the list");
     }
-    const std::string value = field->is_choice()
-                                  ? read_string(node, "settings." + name, source)
-                                  : format_number(read_number(node, "settings." + name, -1e300,
-                                                              1e300, field->is_integer(), source));
+    const std::string value =
+        field->is_choice() ? read_string(node, "settings." + name, source)
+                           : format_number(read_number(node, "settings." + name, kSettingNumbers,
+                                                       field->is_integer(), source));
     try {
       apply_setting(job.settings, name, value);
     } catch (const InputError& e) {
@@ -289,6 +289,11 @@ void read_settings(Job& job, const toml::table& table, const std::string& source
 }
 
 }  // namespace
+
+std::string out_of_range(std::string_view name, double value, const NumberRange& range) {
+  return std::string(name) + " = " + format_number(value) + " is out of range: it must be in " +
+         range.text();
+}
 
 std::string JobKey::dotted_name() const {
   return table.empty() ? std::string(name) : std::string(table) + "." + std::string(name);
@@ -347,8 +352,8 @@ namespace {
 void check_key(const Job& job, const JobKey& key) {
   const std::string name = key.dotted_name();
   auto check_range = [&](double value) {
-    if (!(value >= key.min && value <= key.max)) {
-      throw InputError(out_of_range(name, value, key.min, key.max));
+    if (!key.range().contains(value)) {
+      throw InputError(out_of_range(name, value, key.range()));
     }
   };
   with_key(
@@ -550,15 +555,15 @@ nlohmann::json job_to_json(const Job& job) {
 
 namespace {
 
-// The number a stored job holds under `name`, checked against [min, max]
+// The number a stored job holds under `name`, checked against its range
 // (and for a whole number) before any conversion, since resume trusts
 // nothing it reads back.
-double stored_number(const nlohmann::json& entry, const std::string& name, double min, double max,
+double stored_number(const nlohmann::json& entry, const std::string& name, const NumberRange& range,
                      bool integer) {
   if (!entry.is_number()) throw InputError(name + " is not a number");
   const double value = entry.get<double>();
-  if (!(value >= min && value <= max)) {
-    throw InputError(out_of_range(name, value, min, max));
+  if (!range.contains(value)) {
+    throw InputError(out_of_range(name, value, range));
   }
   if (integer && value != std::floor(value)) {
     throw InputError(name + " = " + format_number(value) + " is not a whole number");
@@ -592,7 +597,7 @@ void read_stored_key(Job& job, const JobKey& key, const nlohmann::json& entry) {
   with_key(
       job, key,
       [&]<class T>(T & field) requires kIsNumber<T> {
-        field = static_cast<T>(stored_number(entry, name, key.min, key.max, key.is_integer()));
+        field = static_cast<T>(stored_number(entry, name, key.range(), key.is_integer()));
       },
       [&](std::string& field) { field = stored_string(entry, name); },
       [&](std::vector<CaseSpec>& cases) { cases = stored_cases(entry); },
@@ -604,7 +609,7 @@ void read_stored_key(Job& job, const JobKey& key, const nlohmann::json& entry) {
       },
       [&](const OptionalNumber& number, Job& owner) {
         if (entry.is_null()) return;  // none
-        owner.stop.*number.member = stored_number(entry, name, key.min, key.max, false);
+        owner.stop.*number.member = stored_number(entry, name, key.range(), false);
       });
 }
 
@@ -633,7 +638,7 @@ Job read_stored_job(const nlohmann::json& json) {
       const std::string text =
           field.is_choice()
               ? stored_string(entry, "settings." + name)
-              : format_number(stored_number(entry, "settings." + name, -1e300, 1e300, false));
+              : format_number(stored_number(entry, "settings." + name, kSettingNumbers, false));
       apply_setting(job.settings, name, text);
     }
   }
@@ -652,7 +657,7 @@ Job job_from_json(const nlohmann::json& json) {
 }
 
 Problem make_problem(const Job& job) {
-  Problem problem{Model(job.settings), {}, job.fitness};
+  Problem problem{Model(job.settings), {}, job.fitness, job.cvar_alpha};
   for (const CaseSpec& c : job.cases) {
     problem.cases.push_back(c.profile_csv.empty()
                                 ? make_builtin_case(c.name, job.settings)

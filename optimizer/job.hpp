@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/numbers.hpp"
 #include "core/settings.hpp"
 #include "optimizer/cma_es.hpp"
 #include "optimizer/evolution_strategy.hpp"
@@ -71,6 +72,7 @@ struct Job {
   Backend backend = Backend::automatic;
   std::vector<CaseSpec> cases = {{"case1", ""}};
   Aggregation fitness = Aggregation::mean;
+  double cvar_alpha = kDefaultCvarAlpha;  // of fitness = "cvar": the share of worst cases
   OptimizerKind optimizer = OptimizerKind::es;
   EsConfig es;  // gene bounds come from settings
   CmaesConfig cmaes;
@@ -105,14 +107,20 @@ struct JobKey {
   std::string_view table;  // "" for the top level, else "es", "cmaes" or "stop"
   std::string_view name;
   JobKeyTarget target;
-  double min;  // a number's range, [min, max]
+  double min;  // a number's range, [min, max], or (min, max] if min_exclusive
   double max;
   std::string_view help;
-  int help_column;  // where the job file's comment starts
+  int help_column;             // where the job file's comment starts
+  bool min_exclusive = false;  // last, so that the rows of closed ranges leave it out
 
   std::string dotted_name() const;  // "seed", "es.population"
   bool is_integer() const;          // a whole number
+  NumberRange range() const { return {min, max, min_exclusive}; }
 };
+
+// "<name> = <value> is out of range: it must be in <range>", the one wording
+// for a job file, a stored job, validation and the Python module's job keys.
+std::string out_of_range(std::string_view name, double value, const NumberRange& range);
 
 // Every job key, in the job file's order.
 std::span<const JobKey> job_keys();

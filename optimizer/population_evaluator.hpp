@@ -17,15 +17,42 @@
 
 namespace deburr {
 
-// How a job with several cases turns their scores into one fitness.
-enum class Aggregation { mean, min };
+// How a job with several cases turns their scores into one fitness (SPEC 6).
+enum class Aggregation {
+  mean,  // of every case score
+  min,   // the worst case score
+  cvar,  // the mean of the worst share cvar_alpha of the case scores
+};
 
-constexpr std::array<EnumName<Aggregation>, 2> enum_names(Aggregation) {
-  return {{{Aggregation::mean, "mean"}, {Aggregation::min, "min"}}};
+constexpr std::array<EnumName<Aggregation>, 3> enum_names(Aggregation) {
+  return {{{Aggregation::mean, "mean"}, {Aggregation::min, "min"}, {Aggregation::cvar, "cvar"}}};
 }
 
-// Mean (as the sum of score/n, in case order) or min of the case scores.
-double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation aggregation);
+// The share of worst cases Aggregation::cvar averages unless a job says
+// otherwise (the job key cvar_alpha).
+inline constexpr double kDefaultCvarAlpha = 0.2;
+
+// The mean of the case scores, Σ (score / n) in case order.
+double mean_score(std::span<const EvaluationResult> per_case);
+
+// The least case score; of equal ones, the first in case order.
+double min_score(std::span<const EvaluationResult> per_case);
+
+// The conditional value at risk of the case scores at `alpha` in (0, 1]: the
+// mean of the worst k = min(n, max(1, ceil(alpha * n))) of them, with alpha * n
+// the double product. The scores are sorted ascending, equal ones in case
+// order, and the first k summed as Σ (score / k) in that order. alpha = 1
+// gives the mean up to the order of the sum; alpha <= 1 / n the min, exactly.
+double cvar_score(std::span<const EvaluationResult> per_case, double alpha);
+
+// One chromosome's fitness from its results on every case: `aggregation` of
+// their scores, cvar at `cvar_alpha` (which the other two ignore).
+double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation aggregation,
+                         double cvar_alpha);
+
+// The mean, the min and the CVaR at `cvar_alpha` of one chromosome's case
+// scores, as each generation stores them for its best individual.
+CaseScoreSummary case_score_summary(std::span<const EvaluationResult> per_case, double cvar_alpha);
 
 // What is being optimised: a model, the cases a chromosome is scored on, and
 // how their scores combine.
@@ -33,8 +60,14 @@ struct Problem {
   Model model;
   std::vector<Case> cases;
   Aggregation aggregation = Aggregation::mean;
+  double cvar_alpha = kDefaultCvarAlpha;  // of Aggregation::cvar
 
   int case_count() const { return static_cast<int>(cases.size()); }
+
+  // The fitness of a chromosome whose results on the cases are `per_case`.
+  double fitness(std::span<const EvaluationResult> per_case) const {
+    return aggregate_fitness(per_case, aggregation, cvar_alpha);
+  }
 
   // Task `task` of a batch for evaluate_lanes(): chromosome task / case_count
   // on case task % case_count, where chromosomes[0] is chromosome

@@ -33,7 +33,7 @@ InfluenceReport rule_influence(const Problem& problem, PopulationEvaluator& eval
   std::vector<EvaluationResult> results(batch.size() * cases);
   evaluator.evaluate(batch, results);
   auto fitness = [&](std::size_t i) {
-    return aggregate_fitness(std::span(results).subspan(i * cases, cases), problem.aggregation);
+    return problem.fitness(std::span(results).subspan(i * cases, cases));
   };
   InfluenceReport report{fitness(0), {}};
   for (std::size_t k = 0; k < rules.size(); ++k) {

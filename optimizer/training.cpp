@@ -87,9 +87,8 @@ std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>
 
   record.fitness.resize(n);
   for (int i = 0; i < n; ++i) {
-    record.fitness[i] = aggregate_fitness(
-        std::span(record.results).subspan(static_cast<std::size_t>(i) * cases, cases),
-        problem_.aggregation);
+    record.fitness[i] = problem_.fitness(
+        std::span(record.results).subspan(static_cast<std::size_t>(i) * cases, cases));
   }
   optimizer_.tell(record.fitness);
   record.population = std::move(proposal.population);

@@ -139,9 +139,15 @@ Aggregation aggregation_argument(std::string_view name) {
                                quoted_alternatives(enum_name_list<Aggregation>()), name));
 }
 
+double cvar_alpha_argument(double alpha) {
+  const JobKey& key = job_key("", "cvar_alpha");
+  if (!key.range().contains(alpha)) throw InputError(out_of_range(key.name, alpha, key.range()));
+  return alpha;
+}
+
 int threads_argument(int threads) {
   const JobKey& key = job_key("", "threads");
-  if (threads < key.min || threads > key.max) {
+  if (!key.range().contains(threads)) {
     throw InputError(
         fmt::format("threads = {} is out of range: use {} to {}", threads, key.min, key.max));
   }

@@ -1,6 +1,6 @@
 // Python arguments as deburr's values, checked: chromosomes from sequences
-// or numpy arrays, settings from a dict, cases, the aggregation and the
-// thread count. Each refusal is an InputError with a one-line message that
+// or numpy arrays, settings from a dict, cases, the aggregation with its
+// cvar_alpha and the thread count. Each refusal is an InputError with a one-line message that
 // names the argument, as the CLI names its option.
 #pragma once
 
@@ -33,8 +33,12 @@ Settings settings_argument(const pybind11::dict& overrides);
 // working directory): a sequence of str or path-like, or one of them alone.
 std::vector<CaseSpec> cases_argument(pybind11::handle cases);
 
-// An aggregation's name: "mean" or "min".
+// An aggregation's name: "mean", "min" or "cvar".
 Aggregation aggregation_argument(std::string_view name);
+
+// A share of worst cases for the cvar aggregation, in the job key
+// cvar_alpha's range, (0, 1], as a job file takes it.
+double cvar_alpha_argument(double alpha);
 
 // A thread count in the job key threads' range, as --threads takes.
 int threads_argument(int threads);

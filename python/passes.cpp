@@ -107,16 +107,17 @@ py::dict simulate(const py::object& genes, const py::object& case_name, const py
 
 py::array_t<double> evaluate_batch(const py::object& genes, const py::object& cases, int threads,
                                    const py::dict& settings, const std::string& aggregation,
-                                   bool per_case) {
+                                   bool per_case, double cvar_alpha) {
   const std::vector<Genes> batch = batch_argument(genes, "genes_2d");
   const std::vector<CaseSpec> specs = cases_argument(cases);
   const Settings model_settings = settings_argument(settings);
   const Aggregation combine = aggregation_argument(aggregation);
+  const double share = cvar_alpha_argument(cvar_alpha);
   const int thread_count = threads_argument(threads);
   BatchScores scores;
   {
     py::gil_scoped_release release;
-    scores = score_batch(batch, specs, model_settings, combine, EvaluatorFactory(),
+    scores = score_batch(batch, specs, model_settings, combine, share, EvaluatorFactory(),
                          Backend::threads, thread_count);
   }
   const auto rows = static_cast<py::ssize_t>(batch.size());
@@ -155,7 +156,7 @@ max_abs_f2, max_gouge, max_burr_left, removed_frac) with "case" and
   module.def("evaluate_batch", &evaluate_batch, py::arg("genes_2d"),
              py::arg("cases") = std::vector<std::string>{"case1"}, py::arg("threads") = 0,
              py::arg("settings") = py::dict(), py::arg("aggregation") = "mean",
-             py::arg("per_case") = false,
+             py::arg("per_case") = false, py::arg("cvar_alpha") = kDefaultCvarAlpha,
              R"(Scores of many chromosomes on one or more cases, on this process's threads.
 
 genes_2d: an (n, 34) array, one chromosome per row.
@@ -163,9 +164,11 @@ cases: built-in case names or profile CSV paths, as in a job file.
 threads: 0 for one per core (OMP_NUM_THREADS if set); the scores never
     depend on it.
 settings: {name: value}, as for simulate.
-aggregation: "mean" or "min" of a chromosome's case scores, as a training
-    job's fitness combines them.
+aggregation: "mean", "min" or "cvar" of a chromosome's case scores, as a
+    training job's fitness combines them.
 per_case: return each case's score instead, shape (n, len(cases)).
+cvar_alpha: for "cvar", the share of worst cases averaged, in (0, 1] (the
+    job key cvar_alpha): the mean of the worst ceil(cvar_alpha * n) scores.
 
 Returns a float64 array of shape (n,), or (n, len(cases)) with per_case.
 The scores are bit-identical to the CLI's (`deburr evaluate --json`). The

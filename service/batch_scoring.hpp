@@ -21,10 +21,10 @@ struct BatchScores {
 
 // Every chromosome of `batch` on every case of `cases` under `settings`
 // (validated here: InputError), each one's case scores combined by
-// `aggregation` (aggregate_fitness). The results do not depend on the
-// backend or the threads.
+// `aggregation` (aggregate_fitness; cvar at `cvar_alpha`). The results do not
+// depend on the backend or the threads.
 BatchScores score_batch(std::span<const Genes> batch, const std::vector<CaseSpec>& cases,
-                        const Settings& settings, Aggregation aggregation,
+                        const Settings& settings, Aggregation aggregation, double cvar_alpha,
                         const EvaluatorFactory& factory, Backend backend, int threads);
 
 }  // namespace deburr

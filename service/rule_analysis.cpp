@@ -35,11 +35,11 @@ std::vector<RuleSet> best_rules_of_runs(const std::string& db_path,
 RuleScores score_rules(const RuleSet& rules, const std::vector<CaseSpec>& cases,
                        const EvaluatorFactory& factory, Backend backend, int threads) {
   BatchScores batch = score_batch(std::span(&rules.genes, 1), cases, rules.settings,
-                                  Aggregation::mean, factory, backend, threads);
+                                  Aggregation::mean, kDefaultCvarAlpha, factory, backend, threads);
   RuleScores scores;
   scores.results = std::move(batch.results);
   scores.mean = batch.fitness.front();
-  scores.min = aggregate_fitness(scores.results, Aggregation::min);
+  scores.min = min_score(scores.results);
   return scores;
 }
 
