@@ -25,6 +25,12 @@ nlohmann::json lease_json(const RunInfo& r) {
           {"heartbeat_age", optional_json(r.heartbeat_age)}};
 }
 
+// One figure of a generation's best scores; null for a generation stored
+// before they were kept.
+nlohmann::json best_score_json(const GenerationSummary& g, double CaseScoreSummary::*figure) {
+  return g.best_scores ? nlohmann::json((*g.best_scores).*figure) : nlohmann::json(nullptr);
+}
+
 nlohmann::json sessions_json(const std::vector<RunSession>& sessions) {
   nlohmann::json out = nlohmann::json::array();
   for (const RunSession& s : sessions) {
@@ -110,6 +116,9 @@ nlohmann::json generation_json(const GenerationSummary& g) {
           {"best_index", g.best_index},
           {"best_removed_frac", g.best_removed_frac},
           {"best_max_burr_left", g.best_max_burr_left},
+          {"best_mean_score", best_score_json(g, &CaseScoreSummary::mean)},
+          {"best_min_score", best_score_json(g, &CaseScoreSummary::min)},
+          {"best_cvar_score", best_score_json(g, &CaseScoreSummary::cvar)},
           {"evaluated", g.evaluated},
           {"evaluations", g.evaluations},
           {"wall_seconds", g.wall_seconds},

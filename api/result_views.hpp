@@ -53,7 +53,9 @@ nlohmann::json run_json(const RunInfo& run);
 // Every run of `runs`, as `deburr runs --json` lists them.
 nlohmann::json runs_json(std::span<const RunInfo> runs);
 
-// A generation's summary, as `deburr show RUN --json` lists them.
+// A generation's summary, as `deburr show RUN --json` lists them, with its
+// best individual's case scores (best_mean_score, best_min_score,
+// best_cvar_score: null before schema 8).
 nlohmann::json generation_json(const GenerationSummary& generation);
 
 // Every generation of `generations`, as "generations" of `deburr show RUN --json`.

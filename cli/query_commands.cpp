@@ -69,6 +69,12 @@ std::string sessions_text(const std::vector<RunSession>& sessions) {
   return text;
 }
 
+// One figure of a generation's best scores, as show's table has it: "-"
+// for a generation stored before they were kept.
+std::string best_score_text(const GenerationSummary& g, double CaseScoreSummary::*figure) {
+  return g.best_scores ? fmt::format("{:.6f}", (*g.best_scores).*figure) : "-";
+}
+
 int run_show(const QueryOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
@@ -109,16 +115,23 @@ int run_show(const QueryOptions& o) {
       run.started_at, run.ended_at.empty() ? "updated" : "ended",
       run.ended_at.empty() ? run.updated_at : run.ended_at, sessions_text(run.sessions));
   constexpr std::string_view kHeader =
-      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>10} {:>9} {:>10} {:>9} {:>9}\n";
-  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "mean", "stddev",
-                           "evaluated", "cumulative", "wall s", "store s");
+      "{:>5} {:>12} {:>8} {:>9} {:>12} {:>12} {:>12} {:>12} {:>10} {:>9} {:>10} {:>9} {:>9}\n";
+  std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "case mean", "case min",
+                           "case cvar", "mean", "stddev", "evaluated", "cumulative", "wall s",
+                           "store s");
   for (const GenerationSummary& g : generations) {
     std::cout << fmt::format(
-        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12.6f} {:>10.6f} {:>9} {:>10} {:>9.3f} {:>9}\n", g.gen,
-        g.best, percent_text(g.best_removed_frac), g.best_max_burr_left * 1e3, g.mean, g.stddev,
-        g.evaluated, g.evaluations, g.wall_seconds,
-        g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
+        "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12} {:>12} {:>12} {:>12.6f} {:>10.6f} {:>9} {:>10} "
+        "{:>9.3f} {:>9}\n",
+        g.gen, g.best, percent_text(g.best_removed_frac), g.best_max_burr_left * 1e3,
+        best_score_text(g, &CaseScoreSummary::mean), best_score_text(g, &CaseScoreSummary::min),
+        best_score_text(g, &CaseScoreSummary::cvar), g.mean, g.stddev, g.evaluated, g.evaluations,
+        g.wall_seconds, g.store_seconds ? fmt::format("{:.4f}", *g.store_seconds) : "-");
   }
+  std::cout << "best, removed, left mm: the generation's best individual's fitness and burr;\n"
+               "case mean, case min, case cvar: its scores over the cases, their mean, min and\n"
+               "CVaR at the job's cvar_alpha (-: stored before they were kept); mean, stddev:\n"
+               "of every individual's fitness\n";
   return 0;
 }
 

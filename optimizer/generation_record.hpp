@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -22,7 +23,10 @@ struct GenerationRecord {
   long evaluations = 0;                   // chromosomes evaluated so far in the run
   double best = 0, mean = 0, stddev = 0;  // of fitness over the population
   int best_index = 0;                     // first individual with the best fitness
-  double seconds = 0;                     // wall time to produce and evaluate it
+  // The best individual's case scores: mean, min and CVaR at the job's
+  // cvar_alpha. None for a generation stored before they were kept.
+  std::optional<CaseScoreSummary> best_scores;
+  double seconds = 0;  // wall time to produce and evaluate it
   nlohmann::json optimizer_state;
 
   // The results of individual i, one per case.

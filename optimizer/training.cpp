@@ -97,6 +97,8 @@ std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>
   record.evaluations = evaluations_ + record.evaluated;
   record.optimizer_state = optimizer_.save_state();
   summarise_fitness(record);
+  record.best_scores =
+      case_score_summary(record.results_of(record.best_index), problem_.cvar_alpha);
   record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return record;
 }

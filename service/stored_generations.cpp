@@ -16,6 +16,7 @@ void for_each_summary_field(const Visit& visit) {
   visit(&GenerationRecord::mean, &StoredGeneration::mean);
   visit(&GenerationRecord::stddev, &StoredGeneration::stddev);
   visit(&GenerationRecord::best_index, &StoredGeneration::best_index);
+  visit(&GenerationRecord::best_scores, &StoredGeneration::best_scores);
   visit(&GenerationRecord::evaluated, &StoredGeneration::evaluated);
   visit(&GenerationRecord::evaluations, &StoredGeneration::evaluations);
   visit(&GenerationRecord::seconds, &StoredGeneration::wall_seconds);

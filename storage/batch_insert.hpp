@@ -27,6 +27,11 @@ class BatchInsert {
   BatchInsert& add(int value) { return add(static_cast<std::int64_t>(value)); }
   BatchInsert& add(std::string_view text);
   BatchInsert& add(std::nullopt_t);
+  // A value, or NULL when there is none.
+  template <class T>
+  BatchInsert& add(const std::optional<T>& value) {
+    return value ? add(*value) : add(std::nullopt);
+  }
 
   // Ends the current row; runs a full statement's worth of rows.
   void end_row();

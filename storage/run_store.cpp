@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -65,17 +66,27 @@ EvaluationResult read_result(const Statement& row, int first) {
   return r;
 }
 
+// The columns of a generation's best scores (schema 8 on), and the figures
+// of a CaseScoreSummary they hold, in the same order.
+constexpr std::string_view kBestScoreColumns = "best_mean_score, best_min_score, best_cvar_score";
+constexpr std::array kBestScoreFigures = {&CaseScoreSummary::mean, &CaseScoreSummary::min,
+                                          &CaseScoreSummary::cvar};
+
 // The columns of generations g, then its best individual's burr removed
 // (mean over cases; NULL in a file of schema < 3) and max burr left (max over
-// cases), looked up by primary key.
+// cases), looked up by primary key, then from column kFirstBestScore its
+// kBestScoreColumns (NULL in a file of schema < 8): kGenerationColumns in all.
 std::string generation_select(int version) {
   const std::string best_results =
       " FROM results r WHERE r.run_id = g.run_id AND r.gen = g.gen AND r.idx = g.best_index)";
   return "g.gen, g.best, g.mean, g.stddev, g.best_index, g.evaluated, g.evaluations, "
          "g.wall_seconds, g.store_seconds, " +
          (version >= 3 ? "(SELECT avg(r.removed_frac)" + best_results : std::string("NULL")) +
-         ", (SELECT max(r.max_burr_left)" + best_results;
+         ", (SELECT max(r.max_burr_left)" + best_results + ", " +
+         (version >= 8 ? std::string(kBestScoreColumns) : std::string("NULL, NULL, NULL"));
 }
+constexpr int kFirstBestScore = 11;
+constexpr int kGenerationColumns = kFirstBestScore + static_cast<int>(kBestScoreFigures.size());
 
 // Reads the columns of generation_select().
 GenerationSummary read_generation(const Statement& row) {
@@ -91,6 +102,13 @@ GenerationSummary read_generation(const Statement& row) {
   if (!row.column_is_null(8)) g.store_seconds = row.column_double(8);
   g.best_removed_frac = row.column_is_null(9) ? std::nan("") : row.column_double(9);
   g.best_max_burr_left = row.column_double(10);
+  if (!row.column_is_null(kFirstBestScore)) {
+    CaseScoreSummary& scores = g.best_scores.emplace();
+    int column = kFirstBestScore;
+    for (double CaseScoreSummary::*figure : kBestScoreFigures) {
+      scores.*figure = row.column_double(column++);
+    }
+  }
   return g;
 }
 
@@ -308,6 +326,9 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
       generation_rows.add(g.stddev).add(g.best_index).add(g.evaluated);
       generation_rows.add(static_cast<std::int64_t>(g.evaluations)).add(g.wall_seconds);
       generation_rows.add(std::string_view(states.back())).add(std::string_view(committed_at));
+      for (double CaseScoreSummary::*figure : kBestScoreFigures) {
+        generation_rows.add(g.best_scores ? std::optional((*g.best_scores).*figure) : std::nullopt);
+      }
       generation_rows.end_row();
     }
     generation_rows.flush();
@@ -316,11 +337,7 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
       for (std::size_t i = 0; i < g.individuals.size(); ++i) {
         const StoredIndividual& individual = g.individuals[i];
         individuals.add(run).add(g.gen).add(static_cast<int>(i)).add(individual.fitness);
-        if (individual.carried_from) {
-          individuals.add(*individual.carried_from);
-        } else {
-          individuals.add(std::nullopt);
-        }
+        individuals.add(individual.carried_from);
         for (double gene : individual.genes) individuals.add(gene);
         individuals.end_row();
       }
@@ -352,8 +369,9 @@ BatchInsert& RunStore::generations_batch() {
     generations_batch_.emplace(db_,
                                "generations (run_id, gen, best, mean, stddev, best_index, "
                                "evaluated, evaluations, wall_seconds, optimizer_state, "
-                               "committed_at)",
-                               11, kRowsPerInsert);
+                               "committed_at, " +
+                                   std::string(kBestScoreColumns) + ")",
+                               11 + static_cast<int>(kBestScoreFigures.size()), kRowsPerInsert);
   }
   return *generations_batch_;
 }
@@ -668,10 +686,12 @@ StoredGeneration RunStore::load_generation(std::int64_t run, int gen, int case_c
   stored.mean = summary.mean;
   stored.stddev = summary.stddev;
   stored.best_index = summary.best_index;
+  stored.best_scores = summary.best_scores;
   stored.evaluated = summary.evaluated;
   stored.evaluations = summary.evaluations;
   stored.wall_seconds = summary.wall_seconds;
-  stored.optimizer_state = nlohmann::json::parse(select.column_text(11), nullptr, false);
+  stored.optimizer_state =
+      nlohmann::json::parse(select.column_text(kGenerationColumns), nullptr, false);
   if (stored.optimizer_state.is_discarded()) {
     throw StorageError("results database '" + db_.path() + "' is damaged: generation " +
                        std::to_string(gen) + " of run " + std::to_string(run) +

@@ -88,6 +88,9 @@ struct GenerationSummary {
   // The best individual's burr removed (mean over cases; NaN where a file of
   // schema < 3 does not know it) and max burr left (max over cases) [m].
   double best_removed_frac = 0, best_max_burr_left = 0;
+  // The best individual's case scores: mean, min and CVaR at the run's
+  // cvar_alpha; none for a generation stored before schema 8 kept them.
+  std::optional<CaseScoreSummary> best_scores;
   int best_index = 0;
   int evaluated = 0;
   long evaluations = 0;
@@ -108,11 +111,12 @@ struct StoredIndividual {
 // back: its summary, every individual and the optimizer's state after it.
 struct StoredGeneration {
   int gen = 0;
-  double best = 0, mean = 0, stddev = 0;  // of fitness over the individuals
-  int best_index = 0;                     // the first individual with the best fitness
-  int evaluated = 0;                      // chromosomes evaluated in this generation
-  long evaluations = 0;                   // chromosomes evaluated so far in the run
-  double wall_seconds = 0;                // to make and evaluate it
+  double best = 0, mean = 0, stddev = 0;        // of fitness over the individuals
+  int best_index = 0;                           // the first individual with the best fitness
+  std::optional<CaseScoreSummary> best_scores;  // as GenerationSummary has them
+  int evaluated = 0;                            // chromosomes evaluated in this generation
+  long evaluations = 0;                         // chromosomes evaluated so far in the run
+  double wall_seconds = 0;                      // to make and evaluate it
   // In order, each with its results on every case of the run: the i-th is
   // stored as individual i of generation `gen` (the gen and idx of each are
   // what a read fills in).

@@ -9,7 +9,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 7> kMigrations = {
+inline constexpr std::array<std::string_view, 8> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -265,6 +265,14 @@ CREATE INDEX sessions_by_run ON sessions (run_id);
     // names the holder, and nothing read the PID.
     R"sql(
 ALTER TABLE runs DROP COLUMN pid;
+)sql",
+    // Version 8: the case scores of each generation's best individual in
+    // three figures, their mean, min and CVaR at the job's cvar_alpha, which
+    // its fitness is one of. Unknown (NULL) for generations stored before.
+    R"sql(
+ALTER TABLE generations ADD COLUMN best_mean_score REAL;
+ALTER TABLE generations ADD COLUMN best_min_score REAL;
+ALTER TABLE generations ADD COLUMN best_cvar_score REAL;
 )sql",
 };
 
