@@ -40,6 +40,7 @@ add_executable(deburr_tests
   optimizer/cma_es_update_test.cpp
   optimizer/es_golden_test.cpp
   optimizer/es_operators_test.cpp
+  optimizer/fitness_test.cpp
   optimizer/job_test.cpp
   optimizer/key_tables_test.cpp
   optimizer/nlopt_refiner_test.cpp

@@ -136,6 +136,22 @@ INSTANTIATE_TEST_SUITE_P(
              (layout.population > 0 ? "_population" + std::to_string(layout.population) : "");
     });
 
+// A cvar job (three cases, the worst two averaged) on 3 ranks stores its
+// fitness and its bests' case scores as the thread backend does.
+TEST_F(MpiTest, ACvarJobStoresWhatTheThreadBackendStores) {
+  const std::string job = path("cvar.toml");
+  test::write_file(job,
+                   "seed = 5\ncases = [\"case1\", \"case2\", \"case3\"]\nfitness = \"cvar\"\n"
+                   "cvar_alpha = 0.5\n[es]\npopulation = 10\n[stop]\nmax_generations = 2\n");
+  const std::string db = path("mpi.db");
+  const test::CommandResult r =
+      test::run_mpirun(3, {"train", "--config", job, "--db", db, "--threads", "1", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::sql_value(db, "SELECT count(*) FROM generations WHERE best = best_cvar_score"),
+            "3");
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
 using MpiFaults = MpiTest;
 
 TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {

@@ -55,6 +55,9 @@ TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
   ASSERT_EQ(show["generations"].size(), 4u);
   EXPECT_TRUE(show["generations"][0]["best_removed_frac"].is_null());
   EXPECT_GT(show["generations"][0]["best_max_burr_left"].get<double>(), 0);
+  for (const char* figure : {"best_mean_score", "best_min_score", "best_cvar_score"}) {
+    EXPECT_TRUE(show["generations"][3][figure].is_null()) << figure;  // not kept before schema 8
+  }
 
   const nlohmann::json best = query({"best", "1"});
   EXPECT_EQ(best["results"][0]["q"], 1.0);
@@ -76,6 +79,15 @@ TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
 
   test::CommandResult text = run_deburr({"show", "1", "--db", path});
   EXPECT_NE(text.out.find("paper objective"), std::string::npos) << text.out;
+  // Generation 0's row: its best's case mean, min and cvar are not known.
+  EXPECT_NE(text.out.find("\n    0 "), std::string::npos) << text.out;
+  const std::string row = text.out.substr(text.out.find("\n    0 ") + 1);
+  std::istringstream figures(row.substr(0, row.find('\n')));
+  std::vector<std::string> words;
+  for (std::string word; figures >> word;) words.push_back(word);
+  ASSERT_GE(words.size(), 7u) << row;
+  EXPECT_EQ(std::vector<std::string>(words.begin() + 4, words.begin() + 7),
+            (std::vector<std::string>{"-", "-", "-"}));
   EXPECT_EQ(test::read_file(path), before);  // reading never migrates
 }
 
@@ -100,6 +112,22 @@ TEST_F(OldDatabase, TheNextWriteMigratesItAndKeepsTheOldRun) {
             "0");
   const nlohmann::json best = query({"best", "1"});
   EXPECT_NEAR(best["fitness"].get<double>(), 24.181784, 1e-6);
+  // Schema 8 keeps each generation's best case scores: none for the old
+  // run's generations, all three for the new run's.
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM generations WHERE run_id = 1 AND "
+                            "best_mean_score IS NULL AND best_min_score IS NULL AND "
+                            "best_cvar_score IS NULL"),
+            "4");
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM generations WHERE run_id = 2 AND "
+                            "best_mean_score = best AND best_min_score = best AND "
+                            "best_cvar_score = best"),
+            "2");
+  const nlohmann::json old_run = query({"show", "1"});
+  EXPECT_TRUE(old_run["generations"][0]["best_cvar_score"].is_null());
+  const nlohmann::json new_run = query({"show", "2"});
+  EXPECT_EQ(new_run["generations"][1]["best_cvar_score"], new_run["generations"][1]["best"]);
 }
 
 }  // namespace

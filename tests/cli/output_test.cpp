@@ -30,6 +30,15 @@ std::vector<std::string> words_of(const std::string& line) {
   return words;
 }
 
+// The line of show's table header among `lines` (lines.size() if none).
+std::size_t table_header(const std::vector<std::string>& lines) {
+  const auto header = std::find_if(lines.begin(), lines.end(), [](const std::string& line) {
+    const std::vector<std::string> words = words_of(line);
+    return !words.empty() && words[0] == "gen";
+  });
+  return static_cast<std::size_t>(header - lines.begin());
+}
+
 class Output : public test::TempDirTest {
  protected:
   std::string db() const { return dir + "/runs.db"; }
@@ -81,17 +90,41 @@ TEST_F(Output, RunsLinesUpRowsWhateverTheNamesLength) {
 TEST_F(Output, ShowNamesTheGenerationsEvaluationsAndTheirTotalApart) {
   train(2);
   const std::vector<std::string> lines = lines_of(output_of({"show", "1", "--db", db()}));
-  // The header, generations 0 to 2, and the run's lines above them.
-  ASSERT_GE(lines.size(), 4u);
-  const std::size_t header = lines.size() - 4;
+  const std::size_t header = table_header(lines);
+  // The header and generations 0 to 2.
+  ASSERT_LT(header + 3, lines.size());
   EXPECT_EQ(words_of(lines[header]),
-            (std::vector<std::string>{"gen", "best", "removed", "left", "mm", "mean", "stddev",
-                                      "evaluated", "cumulative", "wall", "s", "store", "s"}));
+            (std::vector<std::string>{"gen", "best", "removed", "left", "mm", "case", "mean",
+                                      "case", "min", "case", "cvar", "mean", "stddev", "evaluated",
+                                      "cumulative", "wall", "s", "store", "s"}));
   // Generation 1: 9 evaluated (one elite carried over), 19 since generation 0.
   const std::vector<std::string> second = words_of(lines[header + 2]);
   EXPECT_EQ(second[0], "1");
-  EXPECT_EQ(second[6], "9");
-  EXPECT_EQ(second[7], "19");
+  EXPECT_EQ(second[9], "9");
+  EXPECT_EQ(second[10], "19");
+}
+
+// A run of one case: its best's case mean, min and CVaR are its one score,
+// the fitness, in every generation; the legend under the table says so and
+// fits a terminal.
+TEST_F(Output, ShowGivesTheBestsCaseScoresWhichOneCaseMakesItsFitness) {
+  train(2);
+  const std::vector<std::string> lines = lines_of(output_of({"show", "1", "--db", db()}));
+  const std::size_t header = table_header(lines);
+  ASSERT_LT(header + 4, lines.size());
+  for (std::size_t row = header + 1; row <= header + 3; ++row) {
+    const std::vector<std::string> figures = words_of(lines[row]);
+    ASSERT_GE(figures.size(), 7u) << lines[row];
+    EXPECT_EQ(figures[4], figures[1]) << lines[row];  // case mean
+    EXPECT_EQ(figures[5], figures[1]) << lines[row];  // case min
+    EXPECT_EQ(figures[6], figures[1]) << lines[row];  // case cvar
+  }
+  bool explained = false;
+  for (std::size_t line = header + 4; line < lines.size(); ++line) {
+    explained |= lines[line].starts_with("case mean, case min, case cvar: ");
+    EXPECT_LE(lines[line].size(), 80u) << lines[line];
+  }
+  EXPECT_TRUE(explained) << "no legend of the case scores under the table";
 }
 
 // jobs showed 401/401 for a job of 400 generations: the progress counts the

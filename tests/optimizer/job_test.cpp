@@ -15,7 +15,7 @@
 namespace deburr {
 namespace {
 
-std::string error_of(const std::string& toml) {
+std::string job_file_error(const std::string& toml) {
   try {
     parse_job_toml(toml, "job.toml", ".");
   } catch (const InputError& e) {
@@ -158,15 +158,15 @@ TEST(JobFile, TheObjectiveIsANameInTheFileAndInTheStoredJob) {
   EXPECT_EQ(job_to_json(job)["settings"]["objective"], "paper");
   EXPECT_EQ(job_from_json(job_to_json(job)).settings.objective, Objective::paper);
   EXPECT_EQ(job_from_json(job_to_json(Job{})).settings.objective, Objective::line);
-  EXPECT_EQ(error_of("[settings]\nobjective = \"fast\"\n")
+  EXPECT_EQ(job_file_error("[settings]\nobjective = \"fast\"\n")
                 .rfind("job.toml:2: setting objective = 'fast' is not one of its choices: "
                        "line | paper",
                        0),
             0u);
-  EXPECT_EQ(error_of("objective = \"paper\"\n")
+  EXPECT_EQ(job_file_error("objective = \"paper\"\n")
                 .rfind("job.toml:1: 'objective' is a model setting: put it under [settings]", 0),
             0u);
-  EXPECT_EQ(error_of("[settings]\nobjective = 1\n")
+  EXPECT_EQ(job_file_error("[settings]\nobjective = 1\n")
                 .rfind("job.toml:2: settings.objective must be a string", 0),
             0u);
 }
@@ -195,7 +195,9 @@ TEST(JobFile, AJobStoredByAnOlderVersionReadsWithDefaultsForNewKeys) {
   old["es"].erase("mutation_step");
   old["settings"].erase("tol");
   old["settings"]["kb"] = 3e-4;
+  old.erase("cvar_alpha");
   Job job = job_from_json(old);
+  EXPECT_EQ(job.cvar_alpha, 0.2);
   EXPECT_EQ(job.es.mutation_step, EsConfig{}.mutation_step);
   EXPECT_EQ(job.settings.tol, Settings{}.tol);
   EXPECT_EQ(job.settings.kb, 3e-4);
@@ -217,7 +219,11 @@ TEST(JobFile, AStoredJobOfTheWrongShapeIsAnInputError) {
       {R"({"seed": 1e300})", "seed = 1e+300 is out of range"},
       {R"({"seed": -1})", "seed = -1 is out of range"},
       {R"({"optimizer": "pso"})", "optimizer 'pso' is not known"},
-      {R"({"fitness": "max"})", "fitness 'max' is not known; fitness must be \"mean\" or \"min\""},
+      {R"({"fitness": "max"})",
+       "fitness 'max' is not known; fitness must be \"mean\", \"min\" or \"cvar\""},
+      {R"({"cvar_alpha": 0})", "cvar_alpha = 0 is out of range: it must be in (0, 1]"},
+      {R"({"cvar_alpha": 1.5})", "cvar_alpha = 1.5 is out of range: it must be in (0, 1]"},
+      {R"({"cvar_alpha": "x"})", "cvar_alpha is not a number"},
       {R"([1, 2])", "it is not a JSON object"},
   };
   for (const auto& [text, message] : cases) {
@@ -230,6 +236,38 @@ TEST(JobFile, AStoredJobOfTheWrongShapeIsAnInputError) {
           << text << ": " << e.what();
     }
   }
+}
+
+// cvar_alpha is a share of the cases in (0, 1]: open at 0, where no case at
+// all would be averaged, closed at 1, every case.
+TEST(JobFile, CvarAlphaIsReadStoredAndGivenToTheProblem) {
+  const Job job = parse_job_toml("fitness = \"cvar\"\ncvar_alpha = 0.5\n", "job.toml", ".");
+  EXPECT_EQ(job.fitness, Aggregation::cvar);
+  EXPECT_EQ(job.cvar_alpha, 0.5);
+  EXPECT_EQ(job_to_json(job)["fitness"], "cvar");
+  EXPECT_EQ(job_to_json(job)["cvar_alpha"], 0.5);
+  EXPECT_EQ(job_from_json(job_to_json(job)).cvar_alpha, 0.5);
+  const Problem problem = make_problem(job);
+  EXPECT_EQ(problem.aggregation, Aggregation::cvar);
+  EXPECT_EQ(problem.cvar_alpha, 0.5);
+  EXPECT_EQ(Job{}.cvar_alpha, 0.2);
+  EXPECT_NE(job_toml().find("\ncvar_alpha = 0.2 "), std::string::npos);
+  // Both ends: 1 is every case, the smallest share one case.
+  EXPECT_EQ(parse_job_toml("cvar_alpha = 1\n", "job.toml", ".").cvar_alpha, 1);
+  EXPECT_EQ(parse_job_toml("cvar_alpha = 1e-300\n", "job.toml", ".").cvar_alpha, 1e-300);
+}
+
+TEST(JobFile, ACvarAlphaOutsideZeroToOneIsRefusedInOneLine) {
+  for (const std::string value : {"0", "0.0", "-1", "1.5", "-0.0", "nan", "inf"}) {
+    EXPECT_EQ(job_file_error("cvar_alpha = " + value + "\n"),
+              "job.toml:1: cvar_alpha = " + format_number(std::stod(value)) +
+                  " is out of range: it must be in (0, 1]")
+        << value;
+  }
+  EXPECT_EQ(job_file_error("cvar_alpha = \"x\"\n"), "job.toml:1: cvar_alpha must be a number");
+  Job job;
+  job.cvar_alpha = 0;
+  EXPECT_THROW(job.validate(), InputError);
 }
 
 TEST(JobFile, TextThatJsonCannotHoldIsRefused) {
@@ -245,7 +283,7 @@ TEST(JobFile, TextThatJsonCannotHoldIsRefused) {
 }
 
 TEST(JobFile, ACaseNameTooLongForAPathIsAnUnknownCase) {
-  EXPECT_NE(error_of("cases = [\"" + std::string(300, 'a') + "\"]\n").find("unknown case"),
+  EXPECT_NE(job_file_error("cases = [\"" + std::string(300, 'a') + "\"]\n").find("unknown case"),
             std::string::npos);
 }
 
@@ -262,32 +300,40 @@ TEST(JobFile, ProfileCasesAreReadRelativeToTheJobFile) {
 }
 
 TEST(JobFile, BadFilesNameTheKeyAndLine) {
-  EXPECT_EQ(error_of("name = \"x\"\nbogus = 1\n").rfind("job.toml:2: unknown key 'bogus'", 0), 0u);
+  EXPECT_EQ(job_file_error("name = \"x\"\nbogus = 1\n").rfind("job.toml:2: unknown key 'bogus'", 0),
+            0u);
+  EXPECT_EQ(job_file_error("[es]\n\npopulaton = 5\n")
+                .rfind("job.toml:3: unknown key 'populaton' in [es]", 0),
+            0u);
   EXPECT_EQ(
-      error_of("[es]\n\npopulaton = 5\n").rfind("job.toml:3: unknown key 'populaton' in [es]", 0),
-      0u);
-  EXPECT_EQ(error_of("[evolution]\nx = 1\n").rfind("job.toml:1: unknown table [evolution]", 0), 0u);
-  EXPECT_EQ(error_of("[es]\npopulation = -3\n")
+      job_file_error("[evolution]\nx = 1\n").rfind("job.toml:1: unknown table [evolution]", 0), 0u);
+  EXPECT_EQ(job_file_error("[es]\npopulation = -3\n")
                 .rfind("job.toml:2: es.population = -3 is out of range", 0),
             0u);
-  EXPECT_EQ(error_of("[es]\npopulation = 2.5\n")
+  EXPECT_EQ(job_file_error("[es]\npopulation = 2.5\n")
                 .rfind("job.toml:2: es.population must be a whole number", 0),
             0u);
-  EXPECT_EQ(error_of("seed = \"abc\"\n").rfind("job.toml:1: seed must be a whole number", 0), 0u);
-  EXPECT_EQ(error_of("[settings]\nsoftness = 3\n")
+  EXPECT_EQ(job_file_error("seed = \"abc\"\n").rfind("job.toml:1: seed must be a whole number", 0),
+            0u);
+  EXPECT_EQ(job_file_error("[settings]\nsoftness = 3\n")
                 .rfind("job.toml:2: setting softness = 3 is out of range", 0),
             0u);
-  EXPECT_EQ(error_of("\n[settings]\nkbb = 3\n").rfind("job.toml:3: unknown setting 'kbb'", 0), 0u);
-  EXPECT_EQ(error_of("cases = []\n").rfind("job.toml:1: cases must be a non-empty list", 0), 0u);
-  EXPECT_NE(error_of("cases = [\"case7\"]\n").find("unknown case 'case7'"), std::string::npos);
-  EXPECT_EQ(error_of("fitness = \"max\"\n")
+  EXPECT_EQ(job_file_error("\n[settings]\nkbb = 3\n").rfind("job.toml:3: unknown setting 'kbb'", 0),
+            0u);
+  EXPECT_EQ(job_file_error("cases = []\n").rfind("job.toml:1: cases must be a non-empty list", 0),
+            0u);
+  EXPECT_NE(job_file_error("cases = [\"case7\"]\n").find("unknown case 'case7'"),
+            std::string::npos);
+  EXPECT_EQ(job_file_error("fitness = \"max\"\n")
                 .rfind("job.toml:1: fitness 'max' is not known; fitness must be", 0),
             0u);
-  EXPECT_EQ(error_of("optimizer = \"pso\"\n").rfind("job.toml:1: optimizer 'pso' is not known", 0),
-            0u);
-  EXPECT_EQ(error_of("name = \n").rfind("job.toml:1: ", 0), 0u);  // TOML syntax
-  EXPECT_NE(error_of("[es]\npopulation = 4\nelite = 5\n").find("es.elite = 5 must not exceed"),
-            std::string::npos);
+  EXPECT_EQ(
+      job_file_error("optimizer = \"pso\"\n").rfind("job.toml:1: optimizer 'pso' is not known", 0),
+      0u);
+  EXPECT_EQ(job_file_error("name = \n").rfind("job.toml:1: ", 0), 0u);  // TOML syntax
+  EXPECT_NE(
+      job_file_error("[es]\npopulation = 4\nelite = 5\n").find("es.elite = 5 must not exceed"),
+      std::string::npos);
 }
 
 }  // namespace

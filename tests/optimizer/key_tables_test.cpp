@@ -3,6 +3,7 @@
 // consumer that skipped a row (or a key added beside the table) fails here.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -101,6 +102,40 @@ TEST(JobKeys, AValueOutOfItsRangeIsRefusedByTheJobFileAndTheStoredJob) {
     holder[std::string(key.name)] = key.max + (key.is_integer() ? 1 : key.max);
     EXPECT_THROW(job_from_json(json), InputError);
   }
+}
+
+// A range open at its min (cvar_alpha's (0, 1]) refuses the min itself in
+// both readers and in validation, and says so with its round bracket; every
+// number of the range above it is taken.
+TEST(JobKeys, ARangeOpenAtItsMinRefusesTheMinItself) {
+  int open = 0;
+  for (const JobKey& key : job_keys()) {
+    if (!key.min_exclusive) continue;
+    SCOPED_TRACE(key.dotted_name());
+    ++open;
+    const std::string message = key.dotted_name() + " = " + format_number(key.min) +
+                                " is out of range: it must be in (" + format_number(key.min) +
+                                ", " + format_number(key.max) + "]";
+    try {
+      parse_job_toml(job_file_setting(key, format_number(key.min)), "job.toml", ".");
+      ADD_FAILURE() << "the job file took the min";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "job.toml:" + std::to_string(key.table.empty() ? 1 : 2) + ": " + message);
+    }
+    nlohmann::json json = job_to_json(Job{});
+    nlohmann::json& holder = key.table.empty() ? json : json[std::string(key.table)];
+    holder[std::string(key.name)] = key.min;
+    try {
+      job_from_json(json);
+      ADD_FAILURE() << "the stored job took the min";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "the stored job is not valid: " + message);
+    }
+    holder[std::string(key.name)] = std::nextafter(key.min, key.max);
+    EXPECT_NO_THROW(job_from_json(json));
+  }
+  EXPECT_GT(open, 0) << "no key's range is open at its min";
 }
 
 TEST(JobKeys, PrintDefaultJobPrintsTheDefaultJobFile) {

@@ -49,6 +49,10 @@ void expect_identical(const std::vector<GenerationRecord>& a,
       EXPECT_EQ(a[g].results[r].count, b[g].results[r].count);
     }
     EXPECT_TRUE(same_bits(a[g].mean, b[g].mean));
+    ASSERT_TRUE(a[g].best_scores && b[g].best_scores);
+    EXPECT_TRUE(same_bits(a[g].best_scores->mean, b[g].best_scores->mean));
+    EXPECT_TRUE(same_bits(a[g].best_scores->min, b[g].best_scores->min));
+    EXPECT_TRUE(same_bits(a[g].best_scores->cvar, b[g].best_scores->cvar));
     EXPECT_EQ(a[g].evaluations, b[g].evaluations);
   }
 }
@@ -60,16 +64,59 @@ TEST(Training, OneAndTwoThreadsGiveBitIdenticalGenerations) {
   }
 }
 
-TEST(Training, MultiCaseFitnessIsTheMeanOrMin) {
+// A small job of three cases whose fitness averages the worst two of them.
+Job cvar_job(OptimizerKind optimizer) {
+  Job job = small_job(optimizer);
+  job.cases.push_back({"case2", ""});
+  job.fitness = Aggregation::cvar;
+  job.cvar_alpha = 0.5;
+  job.stop.max_generations = 3;
+  return job;
+}
+
+TEST(Training, ACvarJobGivesBitIdenticalGenerationsOnOneAndTwoThreads) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    expect_identical(train(cvar_job(optimizer), 1), train(cvar_job(optimizer), 2));
+  }
+}
+
+// Each generation's best: its fitness is the cvar of its case scores, and
+// the three figures are theirs.
+TEST(Training, ACvarJobsFitnessIsItsBestsCvarAmongItsCaseScores) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    for (const GenerationRecord& r : train(cvar_job(optimizer), 2)) {
+      SCOPED_TRACE(r.generation);
+      const std::span<const EvaluationResult> best = r.results_of(r.best_index);
+      ASSERT_TRUE(r.best_scores);
+      EXPECT_TRUE(same_bits(r.best_scores->cvar, r.best));
+      EXPECT_TRUE(same_bits(r.best_scores->cvar, cvar_score(best, 0.5)));
+      EXPECT_TRUE(same_bits(r.best_scores->mean, mean_score(best)));
+      EXPECT_TRUE(same_bits(r.best_scores->min, min_score(best)));
+      EXPECT_LE(r.best_scores->min, r.best_scores->cvar);
+      EXPECT_LE(r.best_scores->cvar, r.best_scores->mean + 1e-12);
+    }
+  }
+}
+
+TEST(Training, MultiCaseFitnessIsTheMeanMinOrCvar) {
   Job job = small_job();
   job.stop.max_generations = 0;
   std::vector<GenerationRecord> mean = train(job, 2);
   job.fitness = Aggregation::min;
   std::vector<GenerationRecord> min = train(job, 2);
+  job.fitness = Aggregation::cvar;  // of two cases at the default 0.2: the worst one
+  std::vector<GenerationRecord> cvar = train(job, 2);
+  job.cvar_alpha = 1;  // both, in ascending order
+  std::vector<GenerationRecord> whole = train(job, 2);
   const GenerationRecord& r = mean.front();
   for (std::size_t i = 0; i < r.fitness.size(); ++i) {
-    EXPECT_EQ(r.fitness[i], r.results[2 * i].score / 2 + r.results[2 * i + 1].score / 2);
-    EXPECT_EQ(min.front().fitness[i], std::min(r.results[2 * i].score, r.results[2 * i + 1].score));
+    const double a = r.results[2 * i].score, b = r.results[2 * i + 1].score;
+    EXPECT_EQ(r.fitness[i], a / 2 + b / 2);
+    EXPECT_EQ(min.front().fitness[i], std::min(a, b));
+    EXPECT_EQ(cvar.front().fitness[i], std::min(a, b));
+    EXPECT_EQ(whole.front().fitness[i], std::min(a, b) / 2 + std::max(a, b) / 2);
   }
 }
 

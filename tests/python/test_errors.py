@@ -131,7 +131,11 @@ def test_other_bad_arguments():
     assert input_error(deburr.evaluate_batch, [GENES], cases=[None]) == (
         "cases: None is not a path (a str or an os.PathLike)")
     assert input_error(deburr.evaluate_batch, [GENES], aggregation="max") == (
-        'aggregation must be "mean" or "min", not "max"')
+        'aggregation must be "mean", "min" or "cvar", not "max"')
+    for alpha in (0, -1, 1.5, math.nan, math.inf):
+        assert input_error(deburr.evaluate_batch, [GENES], aggregation="cvar",
+                           cvar_alpha=alpha) == (
+            f"cvar_alpha = {alpha:g} is out of range: it must be in (0, 1]")
     assert input_error(deburr.evaluate_batch, [GENES], threads=-1) == (
         "threads = -1 is out of range: use 0 to 1024")
     assert input_error(deburr.evaluate_batch, [GENES], threads=2000) == (
@@ -196,6 +200,7 @@ def test_no_input_crashes(value):
         lambda: deburr.evaluate_batch([GENES], cases=value),
         lambda: deburr.evaluate_batch([GENES], threads=value),
         lambda: deburr.evaluate_batch([GENES], aggregation=value),
+        lambda: deburr.evaluate_batch([GENES], aggregation="cvar", cvar_alpha=value),
         lambda: deburr.gene_bounds(settings=value),
         lambda: deburr.open_results(value),
     ]

@@ -57,6 +57,22 @@ def test_mean_min_and_per_case_equal_cli_evaluate():
     assert hex_floats(low) == hex_floats(per_case.min(axis=1))
 
 
+def test_cvar_is_the_mean_of_the_worst_share_of_the_case_scores():
+    cases = ["case1", "case2", "case3", PROFILE]
+    genes = random_chromosomes(20, seed=3)
+    per_case = deburr.evaluate_batch(genes, cases=cases, per_case=True)
+    worst = np.sort(per_case, axis=1)
+    # ceil(0.5 * 4) = 2 worst cases, summed as score / 2 in ascending order
+    half = deburr.evaluate_batch(genes, cases=cases, aggregation="cvar", cvar_alpha=0.5)
+    assert hex_floats(half) == hex_floats(worst[:, 0] / 2 + worst[:, 1] / 2)
+    # the default cvar_alpha, 0.2: ceil(0.8) = 1 case, the min
+    lowest = deburr.evaluate_batch(genes, cases=cases, aggregation="cvar")
+    assert hex_floats(lowest) == hex_floats(per_case.min(axis=1))
+    whole = deburr.evaluate_batch(genes, cases=cases, aggregation="cvar", cvar_alpha=1)
+    mean = deburr.evaluate_batch(genes, cases=cases)
+    assert np.allclose(whole, mean, rtol=0, atol=1e-12)
+
+
 def test_scores_do_not_depend_on_threads():
     genes = random_chromosomes(40, seed=1)
     one = deburr.evaluate_batch(genes, cases=["case1", "case2"], threads=1, per_case=True)

@@ -33,6 +33,7 @@ GenerationRecord made_up_generation() {
     record.fitness.push_back(10 * i + 0.75);
   }
   summarise_fitness(record);
+  record.best_scores = CaseScoreSummary{20.75, 20.25, 20.5};
   record.evaluated = 2;
   record.evaluations = 41;
   record.seconds = 0.375;
@@ -69,6 +70,10 @@ TEST_F(StoredGenerations, AGenerationReadsBackAsTheTrainingLoopMadeIt) {
   EXPECT_TRUE(same_bits(back.mean, made.mean));
   EXPECT_TRUE(same_bits(back.stddev, made.stddev));
   EXPECT_EQ(back.best_index, made.best_index);
+  ASSERT_TRUE(back.best_scores);
+  EXPECT_TRUE(same_bits(back.best_scores->mean, made.best_scores->mean));
+  EXPECT_TRUE(same_bits(back.best_scores->min, made.best_scores->min));
+  EXPECT_TRUE(same_bits(back.best_scores->cvar, made.best_scores->cvar));
   EXPECT_TRUE(same_bits(back.seconds, made.seconds));
   EXPECT_EQ(back.optimizer_state, made.optimizer_state);
 }

@@ -7,9 +7,11 @@
 #include <filesystem>
 
 #include "core/input_error.hpp"
+#include "optimizer/population_evaluator.hpp"
 #include "service/refinement_service.hpp"
 #include "service/rule_analysis.hpp"
 #include "service/training_service.hpp"
+#include "storage/run_store.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
 
@@ -74,6 +76,40 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
   EXPECT_LT(s.storage_share(), 1);
   EXPECT_EQ(test::sql_value(db, "SELECT status || ' ' || threads || ' ' || job_given FROM runs"),
             "finished 2 seed = 3\n");
+}
+
+// A cvar job trains with either optimizer, and every stored generation's
+// best fitness is its stored best_cvar_score, which the best's stored case
+// scores give, between their min and their mean.
+TEST_F(Service, ACvarJobStoresItsBestFitnessAsTheBestsCvarScore) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    Job job = service_job();
+    job.optimizer = optimizer;
+    job.cmaes.lambda = 8;
+    job.stop.max_generations = 2;
+    job.cases = {{"case1", ""}, {"case2", ""}, {"case3", ""}};
+    job.fitness = Aggregation::cvar;
+    job.cvar_alpha = 0.5;
+    const std::string db = path(std::string(enum_name(optimizer)) + ".db");
+    train(db, NewTraining{job, "", {}}, factory);
+    EXPECT_EQ(test::sql_value(db,
+                              "SELECT count(*) FROM generations WHERE best = best_cvar_score "
+                              "AND best_min_score <= best_cvar_score AND "
+                              "best_cvar_score <= best_mean_score + 1e-12"),
+              "3");
+    Database file(db, Database::Access::read);
+    RunStore store(file);
+    for (const GenerationSummary& g : store.generations(1)) {
+      SCOPED_TRACE(g.gen);
+      const std::vector<StoredIndividual> individuals = store.individuals(1, g.gen, 3);
+      const std::vector<EvaluationResult>& best = individuals.at(g.best_index).results;
+      ASSERT_TRUE(g.best_scores);
+      EXPECT_EQ(g.best_scores->cvar, cvar_score(best, 0.5));
+      EXPECT_EQ(g.best_scores->mean, mean_score(best));
+      EXPECT_EQ(g.best_scores->min, min_score(best));
+    }
+  }
 }
 
 TEST_F(Service, StoresGenerationsWithMoreResultsThanAnInsertBatchHolds) {

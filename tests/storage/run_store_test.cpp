@@ -202,6 +202,39 @@ TEST_F(Store, AGroupStoresWhatOneCommitPerGenerationStores) {
             "0.1,0.1,0.1");
 }
 
+// A generation's best scores are stored as given and read back in its
+// summary and in full; one without them (as a generation stored before
+// schema 8 kept them) stores NULL and reads back none.
+TEST_F(Store, AGenerationsBestScoresReadBackAndNoneAreNull) {
+  const std::string path = dir + "/scores.db";
+  Database db(path, Database::Access::write);
+  RunStore store(db);
+  const Lease lease = new_lease({});
+  const std::int64_t id = new_run(store, lease);
+  StoredGeneration with = one_individual(EvaluationResult{});
+  with.best_scores = CaseScoreSummary{2.5, -1.25, 0.125};
+  StoredGeneration without = one_individual(EvaluationResult{});
+  without.gen = 1;
+  const std::vector<StoredGeneration> both = {with, without};
+  store.write_generations(id, both, std::nullopt, lease);
+  EXPECT_EQ(test::sql_rows(path,
+                           "SELECT quote(best_mean_score), quote(best_min_score), "
+                           "quote(best_cvar_score) FROM generations ORDER BY gen"),
+            (std::vector<std::string>{"2.5|-1.25|0.125", "NULL|NULL|NULL"}));
+  const std::vector<GenerationSummary> summaries = store.generations(id);
+  ASSERT_EQ(summaries.size(), 2u);
+  ASSERT_TRUE(summaries[0].best_scores);
+  EXPECT_EQ(summaries[0].best_scores->mean, 2.5);
+  EXPECT_EQ(summaries[0].best_scores->min, -1.25);
+  EXPECT_EQ(summaries[0].best_scores->cvar, 0.125);
+  EXPECT_FALSE(summaries[1].best_scores);
+  const StoredGeneration back = store.load_generation(id, 0, 1);
+  ASSERT_TRUE(back.best_scores);
+  EXPECT_EQ(back.best_scores->cvar, 0.125);
+  EXPECT_EQ(back.optimizer_state, with.optimizer_state);
+  EXPECT_FALSE(store.load_generation(id, 1, 1).best_scores);
+}
+
 TEST_F(Store, ANonFiniteFailureIsStoredAndReadBack) {
   Database db(dir + "/failure.db", Database::Access::write);
   RunStore store(db);

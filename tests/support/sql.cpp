@@ -81,7 +81,7 @@ std::vector<std::string> run_content(const std::string& path, int run) {
   std::vector<std::string> content;
   for (const std::string& query :
        {"SELECT run_id, gen, best, mean, stddev, best_index, evaluated, evaluations, "
-        "optimizer_state "
+        "optimizer_state, best_mean_score, best_min_score, best_cvar_score "
         "FROM generations WHERE run_id = " +
             id + " ORDER BY gen",
         "SELECT * FROM individuals WHERE run_id = " + id + " ORDER BY gen, idx",
