@@ -172,7 +172,9 @@ frame=True a pandas DataFrame with one row per run.)")
            R"(One run, as in `deburr runs --json` (and "run" of `deburr show RUN --json`).)")
       .def("generations", &ResultsView::generations, py::arg("run"), py::arg("frame") = false,
            R"(A run's generations, as "generations" of `deburr show RUN --json`: best,
-mean, stddev, the best's burr removed and burr left, evaluations, timings.
+mean, stddev, the best's burr removed and burr left and its case scores'
+mean, min and CVaR (best_mean_score, best_min_score, best_cvar_score; None
+for generations stored before they were kept), evaluations, timings.
 With frame=True a DataFrame with one row per generation.)")
       .def("individuals", &ResultsView::individuals, py::arg("run"), py::arg("gen") = py::none(),
            py::arg("frame") = false,
