@@ -512,4 +512,26 @@ void HttpApi::serve() { routes_->server.listen_after_bind(); }
 
 void HttpApi::stop() { routes_->server.stop(); }
 
+StartedApi start_api(ApiSettings settings, const std::string& host, int port, Writes writes) {
+  const std::string db_path = settings.db_path, token_file = settings.token_file;
+  StartedApi started;
+  started.api = std::make_unique<HttpApi>(std::move(settings));  // checks the connection limits
+  started.made_database = !std::filesystem::exists(db_path);
+  if (!started.made_database) Database(db_path, Database::Access::read);
+  started.port = started.api->bind(host, port);
+  if (writes == Writes::with_token) {
+    started.token = load_or_create_token(token_file);
+    started.api->take_writes_with(started.token->token);
+  }
+  if (started.made_database) {
+    try {
+      Database(db_path, Database::Access::write);
+    } catch (const InputError&) {
+      if (started.token && started.token->created) std::filesystem::remove(token_file);
+      throw;
+    }
+  }
+  return started;
+}
+
 }  // namespace deburr

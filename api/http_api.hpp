@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "api/access_token.hpp"
 #include "api/connection_limits.hpp"
 #include "storage/clock.hpp"
 
@@ -52,5 +53,28 @@ class HttpApi {
   struct Routes;
   std::unique_ptr<Routes> routes_;
 };
+
+// Whether a server takes writes: with the token of its token file, or none
+// (`deburr serve --no-token`), when they are refused with 403.
+enum class Writes { with_token, refused };
+
+// A server started as `deburr serve` starts one: bound, not yet serving.
+struct StartedApi {
+  std::unique_ptr<HttpApi> api;
+  int port = 0;                      // the port it listens on
+  std::optional<AccessToken> token;  // none: writes are refused
+  bool made_database = false;        // the results file was missing and is made, empty
+};
+
+// Starts the server of `settings.db_path` on `host`:`port` (0: any free
+// port) as `deburr serve` does, with `settings` as they are and, under
+// Writes::with_token, the token in `settings.token_file` (made there if
+// missing: load_or_create_token()). Each step that can fail comes before the
+// first that makes a file: the connection limits are checked, an existing
+// results file is opened to read only (an older schema is migrated by the
+// first submission, not here), the address is bound, the token is read or
+// made, and only then is a missing results file made, empty. So a start that
+// fails (InputError) leaves no file behind, and no token file made for it.
+StartedApi start_api(ApiSettings settings, const std::string& host, int port, Writes writes);
 
 }  // namespace deburr

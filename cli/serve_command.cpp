@@ -5,30 +5,29 @@
 #include <atomic>
 #include <charconv>
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <thread>
 
-#include "api/access_token.hpp"
 #include "api/http_api.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "core/input_error.hpp"
 #include "service/stop_signals.hpp"
-#include "storage/database.hpp"
 
 namespace deburr::cli {
 
 namespace {
 
 struct ServeOptions {
-  std::string db = kDefaultDatabase;
   std::string listen = "127.0.0.1:8080";
   std::string token_file;  // default: beside the database
   bool no_token = false;
-  std::size_t max_body = 1 << 20;
-  ConnectionLimits connections;
+  // The results file, the largest body and the connection limits; the
+  // rest as the API's defaults have them.
+  ApiSettings api;
+
+  ServeOptions() { api.db_path = kDefaultDatabase; }
 };
 
 struct ListenAddress {
@@ -70,12 +69,6 @@ std::string url_host(const std::string& host) {
   return host.find(':') == std::string::npos ? host : "[" + host + "]";
 }
 
-// The API token the server takes writes with, or none under --no-token.
-std::optional<AccessToken> token_of(const ServeOptions& o, const std::string& token_file) {
-  if (o.no_token) return std::nullopt;
-  return load_or_create_token(token_file);
-}
-
 int run_serve(const ServeOptions& o) {
   const ListenAddress address = parse_listen(o.listen);
   if (o.no_token && !is_loopback(address.host)) {
@@ -84,38 +77,22 @@ int run_serve(const ServeOptions& o) {
         "or drop --no-token (writes then need the token)",
         address.host));
   }
-  o.connections.validate();
-  // Each step that can fail comes before the first that makes a file: a
-  // serve that fails leaves none behind. An existing results file is only
-  // read here (an older schema is migrated by the first submission).
-  const bool new_database = !std::filesystem::exists(o.db);
-  if (!new_database) Database(o.db, Database::Access::read);
-  ApiSettings settings;
-  settings.db_path = o.db;
-  settings.max_body_bytes = o.max_body;
-  settings.connections = o.connections;
-  settings.token_file = o.token_file.empty() ? o.db + ".token" : o.token_file;
-  HttpApi api(settings);
-  const int port = api.bind(address.host, address.port);
-  const std::optional<AccessToken> token = token_of(o, settings.token_file);
-  if (token) api.take_writes_with(token->token);
-  if (new_database) {
-    try {
-      Database(o.db, Database::Access::write);
-    } catch (const InputError&) {
-      if (token && token->created) std::filesystem::remove(settings.token_file);
-      throw;
-    }
-    std::cout << fmt::format("deburr: {} did not exist: made a new, empty results file\n", o.db);
+  ApiSettings settings = o.api;
+  settings.token_file = o.token_file.empty() ? settings.db_path + ".token" : o.token_file;
+  const StartedApi started = start_api(settings, address.host, address.port,
+                                       o.no_token ? Writes::refused : Writes::with_token);
+  if (started.made_database) {
+    std::cout << fmt::format("deburr: {} did not exist: made a new, empty results file\n",
+                             settings.db_path);
   }
-  std::cout << fmt::format("deburr: serving {} on http://{}:{}/\n", o.db, url_host(address.host),
-                           port);
-  if (!token) {
+  std::cout << fmt::format("deburr: serving {} on http://{}:{}/\n", settings.db_path,
+                           url_host(address.host), started.port);
+  if (!started.token) {
     std::cout << "deburr: without a token: submitting and cancelling are refused\n";
-  } else if (token->created) {
+  } else if (started.token->created) {
     std::cout << fmt::format(
         "deburr: the API token, written to {} (mode 0600) and shown this once: {}\n",
-        settings.token_file, token->token);
+        settings.token_file, started.token->token);
   } else {
     std::cout << fmt::format("deburr: submitting and cancelling need the token in {}\n",
                              settings.token_file);
@@ -127,9 +104,9 @@ int run_serve(const ServeOptions& o) {
     while (!served.load() && !StopSignals::stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    api.stop();
+    started.api->stop();
   });
-  api.serve();
+  started.api->serve();
   served.store(true);
   watcher.join();
   return 0;
@@ -146,7 +123,7 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       "with a bearer token; and the dashboard at /. Each client must send its request within "
       "--request-timeout and may hold --max-per-address connections. SIGINT/SIGTERM stop it "
       "(docs/SERVICE.md).");
-  add_db_option(cmd, o->db, "Results database (SQLite); made, and said so, if missing");
+  add_db_option(cmd, o->api.db_path, "Results database (SQLite); made, and said so, if missing");
   cmd->add_option("--listen", o->listen,
                   "HOST:PORT to listen on (port 0: any free one); other than a loopback address, "
                   "anyone who reaches it can read the results")
@@ -157,24 +134,24 @@ void add_serve_command(CLI::App& app, int& exit_code) {
       ->check(file_path());
   cmd->add_flag("--no-token", o->no_token,
                 "No token: the write endpoints answer 403 (only on a loopback address)");
-  cmd->add_option("--max-body", o->max_body, "The largest request body taken, in bytes")
+  cmd->add_option("--max-body", o->api.max_body_bytes, "The largest request body taken, in bytes")
       ->capture_default_str()
       ->transform(whole_number(1, std::int64_t{1} << 30));
-  cmd->add_option("--request-timeout", o->connections.request_seconds,
+  cmd->add_option("--request-timeout", o->api.connections.request_seconds,
                   "Seconds a client has to send its whole request, from when it connects; later: "
                   "408 and closed")
       ->capture_default_str()
       ->check(finite_number(0.001, kMostTimeoutSeconds));
-  cmd->add_option("--response-timeout", o->connections.response_seconds,
+  cmd->add_option("--response-timeout", o->api.connections.response_seconds,
                   "Seconds a client has to take in the answer, from its first byte")
       ->capture_default_str()
       ->check(finite_number(0.001, kMostTimeoutSeconds));
-  cmd->add_option("--max-connections", o->connections.max_connections,
+  cmd->add_option("--max-connections", o->api.connections.max_connections,
                   "Connections served at once (each on a thread of its own); the ones beyond "
                   "wait their turn")
       ->capture_default_str()
       ->transform(whole_number(1, kMostConnections));
-  cmd->add_option("--max-per-address", o->connections.max_per_address,
+  cmd->add_option("--max-per-address", o->api.connections.max_per_address,
                   "Connections one client address may have open at once (at most "
                   "--max-connections); beyond: 503")
       ->capture_default_str()
