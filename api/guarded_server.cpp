@@ -222,6 +222,15 @@ int GuardedServer::bind(const std::string& host, int port) {
   return bound;
 }
 
+void GuardedServer::stop_listening() {
+  // The accept loop, and every wait on a connection, ends once the
+  // listening socket is invalid (as httplib's stop() leaves it).
+  const socket_t listening = svr_sock_.exchange(INVALID_SOCKET);
+  if (listening == INVALID_SOCKET) return;
+  shutdown(listening, SHUT_RDWR);
+  close(listening);
+}
+
 bool GuardedServer::admit(const std::string& address) {
   const std::lock_guard lock(mutex_);
   int& open = open_by_address_[address];

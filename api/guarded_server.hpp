@@ -43,6 +43,12 @@ class GuardedServer : public httplib::Server {
   // a second for the kernel to retry); the port, or -1 if it cannot be bound.
   int bind(const std::string& host, int port);
 
+  // Stops listen_after_bind() from any thread, or makes it return at once
+  // when it has not begun: httplib's stop() does nothing before its accept
+  // loop runs, so a stop asked for just before (a signal as the server
+  // started) was lost and the server never stopped.
+  void stop_listening();
+
  private:
   // Called by httplib's accept loop, on a thread of the pool, for each
   // accepted connection.

@@ -510,7 +510,7 @@ void HttpApi::take_writes_with(const std::string& token) { routes_->settings.tok
 
 void HttpApi::serve() { routes_->server.listen_after_bind(); }
 
-void HttpApi::stop() { routes_->server.stop(); }
+void HttpApi::stop() { routes_->server.stop_listening(); }
 
 StartedApi start_api(ApiSettings settings, const std::string& host, int port, Writes writes) {
   const std::string db_path = settings.db_path, token_file = settings.token_file;

@@ -46,7 +46,8 @@ class HttpApi {
   // Serves requests, each on a thread of a pool, until stop().
   void serve();
 
-  // Stops serve() from another thread (a signal watcher).
+  // Stops serve() from another thread (a signal watcher); called before
+  // serve() has begun, it makes serve() return at once.
   void stop();
 
  private:

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <future>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -102,6 +103,21 @@ TEST_F(Api, ACancelEndsARunningJobAtOnceOnlyOnceItsWorkersLeaseExpired) {
             nlohmann::json({{"job", 2}, {"cancelled", false}, {"state", "running"}}));
   EXPECT_EQ(get("/api/jobs/2")["cancel_requested"], true);
   EXPECT_EQ(get("/api/jobs/1")["ended_at"], "2024-01-01T00:00:30.000Z");
+}
+
+// A stop asked for before serve() had begun was lost (httplib stops only a
+// server whose accept loop runs): a SIGTERM as `deburr serve` started left it
+// serving for ever.
+TEST_F(Api, AStopBeforeServingBeginsIsHeard) {
+  ApiSettings settings;
+  settings.db_path = path;
+  HttpApi idle(settings);
+  idle.bind("127.0.0.1", 0);
+  idle.stop();
+  std::future<void> serving = std::async(std::launch::async, [&idle] { idle.serve(); });
+  const bool ended = serving.wait_for(std::chrono::seconds(30)) == std::future_status::ready;
+  EXPECT_TRUE(ended) << "serve() went on serving after a stop";
+  if (!ended) idle.stop();  // it serves by now, and so hears this one
 }
 
 }  // namespace
