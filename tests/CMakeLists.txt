@@ -85,9 +85,19 @@ add_custom_command(OUTPUT "${DEBURR_GOOD_DB}"
   COMMAND deburr train --db "${DEBURR_GOOD_DB}" --name good --generations 1 --quiet
   DEPENDS deburr
   COMMENT "Training the bad-input catalogue's results file")
-add_custom_target(bad_inputs_good_db DEPENDS "${DEBURR_GOOD_DB}")
-add_dependencies(deburr_tests bad_inputs_good_db)
-target_compile_definitions(deburr_tests PRIVATE DEBURR_GOOD_DB="${DEBURR_GOOD_DB}")
+# The same for the HTTP API's tests of two trained runs (ApiOfTwoRuns), which
+# copy it: a sanitized training of the two took 2.3 s of each test's 2.6 s.
+set(DEBURR_TWO_RUNS_DB "${CMAKE_CURRENT_BINARY_DIR}/api-two-runs.db")
+add_custom_command(OUTPUT "${DEBURR_TWO_RUNS_DB}"
+  COMMAND ${CMAKE_COMMAND} -E rm -f "${DEBURR_TWO_RUNS_DB}" "${DEBURR_TWO_RUNS_DB}-wal" "${DEBURR_TWO_RUNS_DB}-shm"
+  COMMAND deburr train --db "${DEBURR_TWO_RUNS_DB}" --generations 6 --quiet
+  COMMAND deburr train --db "${DEBURR_TWO_RUNS_DB}" --generations 4 --seed 2 --name second --quiet
+  DEPENDS deburr
+  COMMENT "Training the HTTP API tests' results file")
+add_custom_target(trained_results_files DEPENDS "${DEBURR_GOOD_DB}" "${DEBURR_TWO_RUNS_DB}")
+add_dependencies(deburr_tests trained_results_files)
+target_compile_definitions(deburr_tests PRIVATE DEBURR_GOOD_DB="${DEBURR_GOOD_DB}"
+                                                DEBURR_TWO_RUNS_DB="${DEBURR_TWO_RUNS_DB}")
 # The catalogue's cases are test names, found when the tests are listed after
 # linking: a changed catalogue relinks, so that its cases are listed again.
 set_property(TARGET deburr_tests APPEND PROPERTY

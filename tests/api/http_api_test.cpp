@@ -24,7 +24,6 @@
 #include "api/result_views.hpp"
 #include "api/run_views.hpp"
 #include "service/batch_queue.hpp"
-#include "service/training_service.hpp"
 #include "storage/job_queue.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
@@ -183,23 +182,15 @@ class Api : public test::TempDirTest {
   std::thread server;
 };
 
-// The results file of `deburr train --generations 6` and `deburr train
-// --generations 4 --seed 2 --name second`: run 1 of generations 0 to 6 and
-// run 2, "second", both finished.
+// A copy of the results file the build trains with `deburr train
+// --generations 6` and `deburr train --generations 4 --seed 2 --name second`
+// (tests/CMakeLists.txt): run 1 of generations 0 to 6 and run 2, "second",
+// both finished.
 class ApiOfTwoRuns : public Api {
  protected:
   void SetUp() override {
     Api::SetUp();
-    train_run("default", 1, 6);
-    train_run("second", 2, 4);
-  }
-
-  void train_run(const std::string& name, std::uint64_t seed, int generations) {
-    Job job;
-    job.name = name;
-    job.seed = seed;
-    job.stop.max_generations = generations;
-    train(path, NewTraining{job, "", {}}, EvaluatorFactory{});
+    std::filesystem::copy_file(DEBURR_TWO_RUNS_DB, path);
   }
 };
 
