@@ -3,20 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.hpp"
+#include "support/error_message.hpp"
 
 namespace deburr {
 namespace {
-
-// The message of the InputError `f` throws, or "" if it throws none.
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(Settings, DefaultsAreValidAndMatchTheSpec) {
   Settings s;
@@ -105,38 +95,49 @@ TEST(Settings, AssignmentsChangeTheNamedField) {
 
 TEST(Settings, BadAssignmentsNameTheProblem) {
   Settings s;
-  EXPECT_NE(error_of([&] { apply_assignment(s, "bogus=1"); }).find("unknown setting 'bogus'"),
+  EXPECT_NE(test::message_of<InputError>([&] {
+              apply_assignment(s, "bogus=1");
+            }).find("unknown setting 'bogus'"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { apply_assignment(s, "kb=fast"); }).find("not a finite number"),
+  EXPECT_NE(test::message_of<InputError>([&] {
+              apply_assignment(s, "kb=fast");
+            }).find("not a finite number"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { apply_assignment(s, "kb=nan"); }).find("not a finite number"),
+  EXPECT_NE(test::message_of<InputError>([&] {
+              apply_assignment(s, "kb=nan");
+            }).find("not a finite number"),
             std::string::npos);
-  std::string range = error_of([&] { apply_assignment(s, "softness=1.5"); });
+  std::string range = test::message_of<InputError>([&] { apply_assignment(s, "softness=1.5"); });
   EXPECT_NE(range.find("softness"), std::string::npos);
   EXPECT_NE(range.find("[0, 1]"), std::string::npos);
-  EXPECT_NE(error_of([&] { apply_assignment(s, "dx=0"); }).find("(0, 0.01]"), std::string::npos);
-  EXPECT_NE(error_of([&] { apply_assignment(s, "max_count=2.5"); }).find("whole number"),
+  EXPECT_NE(test::message_of<InputError>([&] { apply_assignment(s, "dx=0"); }).find("(0, 0.01]"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { apply_assignment(s, "kb"); }).find("name=value"), std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] {
+              apply_assignment(s, "max_count=2.5");
+            }).find("whole number"),
+            std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] { apply_assignment(s, "kb"); }).find("name=value"),
+            std::string::npos);
   EXPECT_EQ(s.kb, Settings{}.kb);  // nothing was applied
 }
 
 TEST(Settings, ValidateNamesContradictoryFields) {
   Settings s;
   s.M_min = 30;
-  EXPECT_NE(error_of([&] { s.validate(); }).find("M_min"), std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] { s.validate(); }).find("M_min"), std::string::npos);
   s = Settings{};
   s.Tc = 1e-5;
-  EXPECT_NE(error_of([&] { s.validate(); }).find("dt"), std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] { s.validate(); }).find("dt"), std::string::npos);
   s = Settings{};
   s.x2_init = 0.06;
-  EXPECT_NE(error_of([&] { s.validate(); }).find("x2_init"), std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] { s.validate(); }).find("x2_init"), std::string::npos);
   s = Settings{};
   s.W1 = 80;
-  EXPECT_NE(error_of([&] { s.validate(); }).find("W1 + W2"), std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] { s.validate(); }).find("W1 + W2"), std::string::npos);
   s = Settings{};
   s.softness = -1;  // set directly, bypassing apply_setting
-  EXPECT_NE(error_of([&] { s.validate(); }).find("softness"), std::string::npos);
+  EXPECT_NE(test::message_of<InputError>([&] { s.validate(); }).find("softness"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "storage/run_store.hpp"
 #include "storage/schema.hpp"
+#include "support/error_message.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
@@ -26,16 +27,6 @@ void run_sql(const std::string& path, const std::string& sql) {
   ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
       << sqlite3_errmsg(db);
   sqlite3_close(db);
-}
-
-template <typename F>
-std::string storage_error(F f) {
-  try {
-    f();
-  } catch (const StorageError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 class DatabaseFiles : public test::TempDirTest {};
@@ -174,7 +165,7 @@ TEST_F(DatabaseFiles, NotSqliteIsRefusedAndLeftAlone) {
   for (int i = 0; i < 200; ++i) text += "line " + std::to_string(i) + "\n";
   test::write_file(path, text);
   for (Database::Access access : {Database::Access::write, Database::Access::read}) {
-    std::string error = storage_error([&] { Database db(path, access); });
+    std::string error = test::message_of<StorageError>([&] { Database db(path, access); });
     EXPECT_NE(error.find("not a deburr results database"), std::string::npos) << error;
   }
   EXPECT_EQ(test::read_file(path), text);
@@ -186,7 +177,7 @@ TEST_F(DatabaseFiles, NewerSchemaIsRefusedAndLeftAlone) {
   run_sql(path, "PRAGMA user_version = 99");
   const std::string before = test::read_file(path);
   for (Database::Access access : {Database::Access::write, Database::Access::read}) {
-    std::string error = storage_error([&] { Database db(path, access); });
+    std::string error = test::message_of<StorageError>([&] { Database db(path, access); });
     EXPECT_NE(error.find("schema version 99, newer than this deburr knows (" +
                          std::to_string(kSchemaVersion) + ")"),
               std::string::npos)
@@ -237,7 +228,8 @@ TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
   const std::string path = dir + "/other.db";
   run_sql(path, "CREATE TABLE recipes (name TEXT); INSERT INTO recipes VALUES ('soup')");
   const std::string before = test::read_file(path);
-  std::string error = storage_error([&] { Database db(path, Database::Access::write); });
+  std::string error =
+      test::message_of<StorageError>([&] { Database db(path, Database::Access::write); });
   EXPECT_NE(error.find("not a deburr one"), std::string::npos) << error;
   EXPECT_EQ(test::read_file(path), before);
 }
@@ -245,14 +237,15 @@ TEST_F(DatabaseFiles, AnotherApplicationsDatabaseIsRefused) {
 TEST_F(DatabaseFiles, TemporaryAndUriNamesAreRefused) {
   for (const std::string name : {"", ":memory:", "file:x.db", "file::memory:"}) {
     for (Database::Access access : {Database::Access::write, Database::Access::read}) {
-      std::string error = storage_error([&] { Database db(name, access); });
+      std::string error = test::message_of<StorageError>([&] { Database db(name, access); });
       EXPECT_NE(error.find("is not a results file"), std::string::npos) << name << ": " << error;
     }
   }
 }
 
 TEST_F(DatabaseFiles, MissingFileForReadingIsAnError) {
-  std::string error = storage_error([&] { Database db(dir + "/none.db", Database::Access::read); });
+  std::string error = test::message_of<StorageError>(
+      [&] { Database db(dir + "/none.db", Database::Access::read); });
   EXPECT_NE(error.find("run 'deburr train' or 'deburr submit' first"), std::string::npos) << error;
   EXPECT_FALSE(std::filesystem::exists(dir + "/none.db"));
 }
@@ -270,7 +263,8 @@ TEST_F(DatabaseFiles, ReadOnlyFileIsRefusedForWriting) {
     std::filesystem::permissions(path, std::filesystem::perms::owner_read);
   }
   const std::string before = test::read_file(path);
-  std::string error = storage_error([&] { Database db(path, Database::Access::write); });
+  std::string error =
+      test::message_of<StorageError>([&] { Database db(path, Database::Access::write); });
   if (root) std::system(("chattr -i " + path).c_str());
   EXPECT_NE(error.find("read-only"), std::string::npos) << error;
   EXPECT_EQ(test::read_file(path), before);
@@ -284,7 +278,7 @@ TEST_F(DatabaseFiles, ALockHeldByAnotherProcessIsReportedNotHung) {
   ASSERT_EQ(sqlite3_exec(holder, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
   Database db(path, Database::Access::write);
   RunStore store(db);
-  std::string error = storage_error([&] {
+  std::string error = test::message_of<StorageError>([&] {
     store.create_run({"x", "es", "line", 1, "", "{}", {}, "t", 1}, new_lease({}));
   });
   EXPECT_NE(error.find("locked by another process"), std::string::npos) << error;
