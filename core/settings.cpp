@@ -13,8 +13,13 @@ namespace {
 
 constexpr double kBig = 1e9;
 
+// Marks a row whose setting a workpiece may hold a value of its own for.
+constexpr bool kPerWorkpiece = true;
+
 // Every field with its allowed range. A range that is open at the bottom is
-// marked by min_exclusive; the top is always inclusive.
+// marked by min_exclusive; the top is always inclusive. The process settings
+// marked kPerWorkpiece may differ from workpiece to workpiece: they change
+// neither the grid nor the timing of a pass.
 const SettingField kFields[] = {
     {"L", &Settings::L, 0, 10, true, "length of the line along x2 [m]"},
     {"dx", &Settings::dx, 0, 0.01, true, "surface grid cell [m]"},
@@ -23,13 +28,16 @@ const SettingField kFields[] = {
     {"burr_end", &Settings::burr_end, 0, 10, false, "end of the built-in burr span [m]"},
     {"burr_ramp", &Settings::burr_ramp, 0, 10, true,
      "ramp length at both ends of the burr span [m]"},
-    {"Be1", &Settings::Be1, 0, kBig, false, "normal damping of the workpiece [N s/m]"},
-    {"Be2", &Settings::Be2, 0, kBig, false, "tangential damping of the workpiece [N s/m]"},
-    {"Ke1", &Settings::Ke1, 0, kBig, true, "normal stiffness of the workpiece [N/m]"},
-    {"Ke2", &Settings::Ke2, 0, kBig, true, "tangential stick stiffness [N/m]"},
-    {"C_fri", &Settings::C_fri, 0, 10, false, "friction coefficient"},
-    {"kb", &Settings::kb, 0, 1, false, "removal rate constant"},
-    {"sigma", &Settings::sigma, 0, 1, true, "removal speed offset [m/s]"},
+    {"Be1", &Settings::Be1, 0, kBig, false, "normal damping of the workpiece [N s/m]",
+     kPerWorkpiece},
+    {"Be2", &Settings::Be2, 0, kBig, false, "tangential damping of the workpiece [N s/m]",
+     kPerWorkpiece},
+    {"Ke1", &Settings::Ke1, 0, kBig, true, "normal stiffness of the workpiece [N/m]",
+     kPerWorkpiece},
+    {"Ke2", &Settings::Ke2, 0, kBig, true, "tangential stick stiffness [N/m]", kPerWorkpiece},
+    {"C_fri", &Settings::C_fri, 0, 10, false, "friction coefficient", kPerWorkpiece},
+    {"kb", &Settings::kb, 0, 1, false, "removal rate constant", kPerWorkpiece},
+    {"sigma", &Settings::sigma, 0, 1, true, "removal speed offset [m/s]", kPerWorkpiece},
     {"M1", &Settings::M1, 0, kBig, true, "initial target mass, normal axis [kg]"},
     {"M2", &Settings::M2, 0, kBig, true, "initial target mass, tangential axis [kg]"},
     {"B1", &Settings::B1, 0, kBig, false, "initial target damping, normal axis [N s/m]"},
@@ -42,7 +50,8 @@ const SettingField kFields[] = {
     {"B_max", &Settings::B_max, 0, kBig, false, "upper bound of B [N s/m]"},
     {"K_min", &Settings::K_min, 0, kBig, false, "lower bound of K [N/m]"},
     {"K_max", &Settings::K_max, 0, kBig, false, "upper bound of K [N/m]"},
-    {"x1_init", &Settings::x1_init, 0.35, 0.45, false, "initial tool position, normal axis [m]"},
+    {"x1_init", &Settings::x1_init, 0.35, 0.45, false, "initial tool position, normal axis [m]",
+     kPerWorkpiece},
     {"x2_init", &Settings::x2_init, -0.01, 10, false, "initial tool position along the line [m]"},
     {"xd1_init", &Settings::xd1_init, -kBig, kBig, false,
      "initial commanded point, normal axis [m]"},
@@ -180,6 +189,14 @@ void Settings::validate() const {
 }
 
 std::span<const SettingField> setting_fields() { return kFields; }
+
+std::vector<const SettingField*> per_workpiece_fields() {
+  std::vector<const SettingField*> fields;
+  for (const SettingField& field : kFields) {
+    if (field.per_workpiece) fields.push_back(&field);
+  }
+  return fields;
+}
 
 const SettingField* find_setting(std::string_view name) {
   for (const SettingField& field : kFields) {

@@ -102,6 +102,9 @@ struct SettingField {
   double max;
   bool min_exclusive;  // the range is (min, max] rather than [min, max]
   std::string_view help;
+  // Whether a workpiece may hold its own value of it (a process setting that
+  // changes neither the grid nor the timing: optimizer/workpiece_set.hpp).
+  bool per_workpiece = false;
 
   // The names a choice takes, in index order; empty for a number.
   std::vector<std::string_view> choices() const;
@@ -111,6 +114,10 @@ struct SettingField {
 
 // Every field of Settings, in declaration order.
 std::span<const SettingField> setting_fields();
+
+// The fields a workpiece may hold its own values of, in declaration order:
+// Be1, Be2, Ke1, Ke2, C_fri, kb, sigma, x1_init.
+std::vector<const SettingField*> per_workpiece_fields();
 
 // The field called `name`, or nullptr.
 const SettingField* find_setting(std::string_view name);

@@ -32,6 +32,18 @@ TEST(Settings, EveryFieldIsSettableByName) {
   }
 }
 
+// The process settings, which change neither the grid nor the timing of a
+// pass, may differ from workpiece to workpiece; no other.
+TEST(Settings, OnlyTheProcessSettingsMayDifferPerWorkpiece) {
+  std::vector<std::string_view> names;
+  for (const SettingField* field : per_workpiece_fields()) names.push_back(field->name);
+  const std::vector<std::string_view> expected = {"Be1",   "Be2", "Ke1",   "Ke2",
+                                                  "C_fri", "kb",  "sigma", "x1_init"};
+  EXPECT_EQ(names, expected);
+  EXPECT_TRUE(find_setting("Ke1")->per_workpiece);
+  EXPECT_FALSE(find_setting("dt")->per_workpiece);
+}
+
 TEST(Settings, TheObjectiveIsANamedChoiceDefaultingToLine) {
   Settings s;
   EXPECT_EQ(s.objective, Objective::line);
