@@ -1,5 +1,5 @@
-# deburr_optimizer: search strategies, population evaluators, jobs and the
-# training loop.
+# deburr_optimizer: search strategies, population evaluators, jobs, the
+# training loop and the workpiece generator.
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -19,6 +19,8 @@ add_library(deburr_optimizer
   rule_influence.cpp
   task_queue.cpp
   training.cpp
+  workpiece_generator.cpp
+  workpiece_set.cpp
 )
 target_link_libraries(deburr_optimizer
   PUBLIC deburr_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX

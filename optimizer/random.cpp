@@ -18,12 +18,21 @@ std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); 
 
 }  // namespace
 
-Rng Rng::for_generation(std::uint64_t seed, std::uint64_t generation) {
-  std::uint64_t x = (seed * 0x9E3779B97F4A7C15ull) ^
-                    ((generation + 0x632BE59BD9B4E019ull) * 0xD1B54A32D192ED03ull);
+Rng Rng::from_seed_word(std::uint64_t x) {
   Rng rng;
   for (std::uint64_t& word : rng.state_) word = splitmix64(x);
   return rng;
+}
+
+Rng Rng::for_generation(std::uint64_t seed, std::uint64_t generation) {
+  return from_seed_word((seed * 0x9E3779B97F4A7C15ull) ^
+                        ((generation + 0x632BE59BD9B4E019ull) * 0xD1B54A32D192ED03ull));
+}
+
+// The offset is "workpiec" in ASCII, in place of the generations' 0x632B...
+Rng Rng::for_workpiece(std::uint64_t seed, std::uint64_t index) {
+  return from_seed_word((seed * 0x9E3779B97F4A7C15ull) ^
+                        ((index + 0x776F726B70696563ull) * 0xD1B54A32D192ED03ull));
 }
 
 std::uint64_t Rng::next() {

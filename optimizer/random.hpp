@@ -14,12 +14,21 @@ class Rng {
   // The stream of generation `generation` of a run seeded with `seed`.
   static Rng for_generation(std::uint64_t seed, std::uint64_t generation);
 
+  // The stream of workpiece `index` of a set seeded with `seed`
+  // (optimizer/workpiece_generator.hpp): seeded as a generation's, with an
+  // offset of its own, so that no workpiece shares a stream with the
+  // generation of the same number.
+  static Rng for_workpiece(std::uint64_t seed, std::uint64_t index);
+
   std::uint64_t next();
   double u01();                        // (next() >> 11) * 2^-53, in [0, 1)
   double uniform(double a, double b);  // a + (b - a) u01()
   int below(int n);                    // min(floor(u01() n), n - 1)
 
  private:
+  // The stream whose state splitmix64 draws from `x`.
+  static Rng from_seed_word(std::uint64_t x);
+
   std::array<std::uint64_t, 4> state_{};
 };
 

@@ -1,14 +1,51 @@
 // TOML text parsed for a job file, with parse errors as one-line InputErrors
-// naming the source and line. For the job readers of optimizer/ only (it
-// brings toml++ with it).
+// naming the source and line. For the readers of optimizer/ only (it brings
+// toml++ with it): job files, workpiece manifests and generator tables.
 #pragma once
 
 #include <toml++/toml.h>
+
+#include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include "core/input_error.hpp"
 
 namespace deburr {
 
 toml::table parse_toml_text(std::string_view text, const std::string& source);
+
+// "<source>:<line>" of `node`, as an error names where it is.
+inline std::string source_line(const std::string& source, const toml::node& node) {
+  return source + ":" + std::to_string(node.source().begin.line);
+}
+
+// The finite number `node` holds, an integer or a float; nothing for any
+// other node, NaN and the infinities.
+inline std::optional<double> finite_toml_number(const toml::node& node) {
+  if (!node.is_integer() && !node.is_floating_point()) return std::nullopt;
+  const std::optional<double> value = node.value<double>();
+  if (!value || !std::isfinite(*value)) return std::nullopt;
+  return value;
+}
+
+// What `check` returns; an InputError it throws is given the place of
+// `node` in `source` ("<source>:<line>: ...").
+template <class Check>
+decltype(auto) at_node(const std::string& source, const toml::node& node, Check check) {
+  try {
+    return check();
+  } catch (const InputError& e) {
+    throw InputError(source_line(source, node) + ": " + e.what());
+  }
+}
+
+struct GeneratorConfig;  // optimizer/workpiece_generator.hpp
+
+// The generator configuration a [generator] table holds (of a job file, a
+// manifest or a --config file), every key checked: InputErrors name `source`
+// and the key's line.
+GeneratorConfig generator_config_from_toml(const toml::table& table, const std::string& source);
 
 }  // namespace deburr

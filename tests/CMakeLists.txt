@@ -45,6 +45,8 @@ add_executable(deburr_tests
   optimizer/nlopt_refiner_test.cpp
   optimizer/task_queue_test.cpp
   optimizer/training_test.cpp
+  optimizer/workpiece_generator_test.cpp
+  optimizer/workpiece_set_test.cpp
   service/batch_queue_test.cpp
   service/batch_worker_test.cpp
   service/mpi_parts_test.cpp

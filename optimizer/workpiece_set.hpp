@@ -1,0 +1,93 @@
+// Workpieces and sets of them. A workpiece is a burr profile together with
+// the process settings that differ on it (Ke1, C_fri, x1_init, ...). A set
+// is kept as plain files in one folder: a manifest, workpieces.toml, naming
+// each workpiece, its family, its profile CSV (a file beside the manifest)
+// and its settings, and for a generated set the seed, count and generator
+// configuration it was drawn with (docs/MODEL.md, "Workpieces and the
+// generator").
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/settings.hpp"
+
+namespace deburr {
+
+// One setting by its name in the settings table, and its value.
+struct SettingValue {
+  std::string name;
+  double value;
+
+  bool operator==(const SettingValue&) const = default;
+};
+
+struct WorkpieceSpec {
+  std::string name;         // unique within a set, e.g. "w0003-spike"
+  std::string family;       // "spike", ... (workpiece_generator.hpp) or "" for a hand-written one
+  std::string profile_csv;  // the profile's CSV text, as core/burr_case.hpp parses it
+  // Settings this workpiece holds for itself, in place of a job's: only
+  // per_workpiece_fields() (core/settings.hpp), in the settings table's order.
+  std::vector<SettingValue> settings;
+
+  bool operator==(const WorkpieceSpec&) const = default;
+};
+
+// The per-workpiece setting called `name` (core/settings.hpp). Throws
+// InputError for an unknown setting and for one that cannot differ per
+// workpiece, naming those that can.
+const SettingField& per_workpiece_field(std::string_view name);
+
+// `base` with the settings `spec` holds for itself. Throws InputError for a
+// setting that cannot differ per workpiece or is out of its range.
+Settings workpiece_settings(const Settings& base, const WorkpieceSpec& spec);
+
+// The manifest's file name in a set's folder.
+inline constexpr std::string_view kManifestName = "workpieces.toml";
+
+// The most workpieces a set holds.
+inline constexpr int kMaxWorkpieces = 10000;
+
+struct GeneratorConfig;  // optimizer/workpiece_generator.hpp
+
+// How a generated set was drawn, written into its manifest so that the set
+// can be drawn again from it.
+struct SetProvenance {
+  std::uint64_t seed;
+  const GeneratorConfig& config;
+  const Settings&
+      settings;  // the base settings; the manifest keeps the line and tool (L, w, x2_init)
+};
+
+// Whether writing a set may replace a set already in its folder.
+enum class Overwrite { refuse, replace };
+
+// Writes `specs` into folder `dir` (made if missing, with its parents):
+// DIR/<name>.csv for each workpiece and the manifest DIR/workpieces.toml.
+// Everything is checked before anything is written, and the files are
+// written under temporary names and renamed into place, the manifest last,
+// so that a refusal or a failure leaves no file made or changed. Throws
+// InputError for an empty set, an invalid or repeated name, an unknown
+// family, a setting that is unknown, cannot differ per workpiece or is out of
+// its range, a profile that does not parse, `dir` not being a folder, a
+// manifest or profile file already there (unless `overwrite` is replace),
+// and a file that cannot be written.
+void write_workpiece_set(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
+                         const SetProvenance& provenance, Overwrite overwrite = Overwrite::refuse);
+
+// The workpieces of the manifest at `path`, each with its profile's text
+// read from its CSV file (a path relative to the manifest's folder). A
+// hand-written manifest needs only [[workpiece]] tables with a name and a
+// profile; seed, count, [settings] and [generator] are checked when given.
+// Throws a one-line InputError naming the file and line for a missing or
+// unreadable manifest or profile, TOML that does not parse, an unknown key,
+// an unknown setting, a setting that cannot differ per workpiece or is out of
+// its range, an invalid or repeated name, an unknown family (of a workpiece
+// or in [generator]), a profile that does not parse, and an empty manifest.
+std::vector<WorkpieceSpec> read_workpiece_manifest(const std::filesystem::path& path);
+
+}  // namespace deburr
