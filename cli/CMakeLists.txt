@@ -23,6 +23,7 @@ add_executable(deburr
   simulate_command.cpp
   table1_option.cpp
   train_command.cpp
+  workpieces_command.cpp
 )
 target_link_libraries(deburr PRIVATE deburr_api deburr_service spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(deburr PRIVATE DEBURR_VERSION="${PROJECT_VERSION}")

@@ -70,6 +70,7 @@ int run_command(int argc, char** argv, deburr::Cluster& cluster) {
   deburr::cli::add_batch_commands(app, factory, exit_code);
   deburr::cli::add_serve_command(app, exit_code);
   deburr::cli::add_settings_command(app, exit_code);
+  deburr::cli::add_workpieces_command(app, exit_code);
   try {
     cluster.check_ranks();
     std::vector<CLI::App*> commands = app.get_subcommands({});

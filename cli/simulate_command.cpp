@@ -48,17 +48,6 @@ std::vector<Candidate> chosen_rules(const SimulateOptions& options) {
   return candidates;
 }
 
-// Whether one of `assignments` sets `name`.
-bool assigns(const std::vector<std::string>& assignments, std::string_view name) {
-  for (std::string_view a : assignments) {
-    std::string_view field = a.substr(0, a.find('='));
-    while (!field.empty() && field.back() == ' ') field.remove_suffix(1);
-    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
-    if (field == name) return true;
-  }
-  return false;
-}
-
 // `settings` with what rules file `file` fixes: its softness (which its
 // ramps have) and the scales it states, unless --set gives them; a --set
 // scale that contradicts the file is refused. A scale neither the file nor

@@ -36,6 +36,7 @@ add_executable(deburr_tests
   cli/rules_test.cpp
   cli/serve_test.cpp
   cli/train_test.cpp
+  cli/workpieces_test.cpp
   optimizer/cma_es_test.cpp
   optimizer/cma_es_update_test.cpp
   optimizer/es_golden_test.cpp

@@ -82,10 +82,12 @@ PUBLIC_HEADERS = {
     "core/settings.hpp",
     "core/simulator.hpp",
     "core/text_file.hpp",
-    # optimizer/: the job a command trains, and the generations a progress
-    # line is shown.
+    # optimizer/: the job a command trains, the generations a progress
+    # line is shown, and the workpiece sets a command draws and writes.
     "optimizer/generation_record.hpp",
     "optimizer/job.hpp",
+    "optimizer/workpiece_generator.hpp",
+    "optimizer/workpiece_set.hpp",
     # storage/: a results file opened and read, a lease's terms, the commit
     # interval, the clock that times and leases go by.
     "storage/clock.hpp",

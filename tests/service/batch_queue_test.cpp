@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.hpp"
+#include "support/error_message.hpp"
 
 namespace deburr {
 namespace {
@@ -26,19 +27,14 @@ std::vector<std::uint64_t> seeds_of(const std::string& seeds) {
 }
 
 // The error job_requests gives for `text` with `overrides`, or "" if none.
-std::string error_of(const std::string& text, const SubmitOverrides& overrides = {}) {
-  try {
-    requests(text, overrides);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string request_error(const std::string& text, const SubmitOverrides& overrides = {}) {
+  return test::message_of<InputError>([&] { requests(text, overrides); });
 }
 
 std::string seeds_error(const std::string& seeds) {
   SubmitOverrides overrides;
   overrides.seeds = seeds;
-  return error_of(kJob, overrides);
+  return request_error(kJob, overrides);
 }
 
 TEST(JobRequests, SeedsNameRangesAndSingleSeedsInOrder) {
@@ -84,7 +80,7 @@ TEST(JobRequests, ASeedNamedTwiceIsRefused) {
 TEST(JobRequests, ASweepOfSeedsBesideSeedsIsRefused) {
   SubmitOverrides overrides;
   overrides.seeds = "5";
-  EXPECT_EQ(error_of(kJob + "[sweep]\nseed = [1, 2]\n", overrides),
+  EXPECT_EQ(request_error(kJob + "[sweep]\nseed = [1, 2]\n", overrides),
             "job.toml: its [sweep] lists seed and --seeds sets it too: set it in one place");
   EXPECT_EQ(requests(kJob + "[sweep]\nseed = [1, 2]\n").size(), 2u);
 }
@@ -92,15 +88,16 @@ TEST(JobRequests, ASweepOfSeedsBesideSeedsIsRefused) {
 // A sweep over a whole table replaced it: `stop = [{target_score = 1}]`
 // queued max_generations 100 beside the file's [stop] max_generations = 1.
 TEST(JobRequests, ASweepOfTablesOrListsIsRefusedNamingTheKey) {
-  EXPECT_EQ(error_of(kJob + "[sweep]\nstop = [{target_score = 1}]\n"),
+  EXPECT_EQ(request_error(kJob + "[sweep]\nstop = [{target_score = 1}]\n"),
             "job.toml: sweep.stop holds a table: a sweep lists single values of one key, e.g. "
             "\"stop.max_generations\" = [50, 100]");
-  EXPECT_NE(error_of(kJob + "[sweep]\nes = [{population = 5}]\n").find("sweep.es holds a table"),
-            std::string::npos);
-  EXPECT_NE(error_of(kJob + "[sweep]\ncases = [[\"case1\"], [\"case2\"]]\n")
+  EXPECT_NE(
+      request_error(kJob + "[sweep]\nes = [{population = 5}]\n").find("sweep.es holds a table"),
+      std::string::npos);
+  EXPECT_NE(request_error(kJob + "[sweep]\ncases = [[\"case1\"], [\"case2\"]]\n")
                 .find("sweep.cases holds a list"),
             std::string::npos);
-  EXPECT_NE(error_of(kJob + "[sweep]\nseed = [1, [2]]\n").find("sweep.seed holds a list"),
+  EXPECT_NE(request_error(kJob + "[sweep]\nseed = [1, [2]]\n").find("sweep.seed holds a list"),
             std::string::npos);
   EXPECT_EQ(requests(kJob + "[sweep]\n\"stop.max_generations\" = [1, 2]\n").size(), 2u);
 }
@@ -108,20 +105,21 @@ TEST(JobRequests, ASweepOfTablesOrListsIsRefusedNamingTheKey) {
 // Jobs that differ only where the job does not look train alike: one of
 // them is refused, naming both.
 TEST(JobRequests, JobsThatWouldTrainAlikeAreRefused) {
-  EXPECT_EQ(error_of(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n"
-                            "\"es.population\" = [10, 30]\n"),
+  EXPECT_EQ(request_error(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n"
+                                 "\"es.population\" = [10, 30]\n"),
             "job.toml: jobs 'default [es.population=10 optimizer=cmaes]' and 'default "
             "[es.population=30 optimizer=cmaes]' would train alike: sweep only values that change "
             "the job (CMA-ES uses no es.* key, the ES no cmaes.* key)");
-  EXPECT_NE(error_of(kJob + "[sweep]\n\"cmaes.population\" = [8, 12]\n").find("would train alike"),
-            std::string::npos);
-  EXPECT_NE(error_of(kJob + "[sweep]\nseed = [3, 3]\n").find("would train alike"),
+  EXPECT_NE(
+      request_error(kJob + "[sweep]\n\"cmaes.population\" = [8, 12]\n").find("would train alike"),
+      std::string::npos);
+  EXPECT_NE(request_error(kJob + "[sweep]\nseed = [3, 3]\n").find("would train alike"),
             std::string::npos);
   SubmitOverrides kb;
   kb.assignments = {"kb=3e-4"};
-  EXPECT_NE(
-      error_of(kJob + "[sweep]\n\"settings.kb\" = [1e-4, 2e-4]\n", kb).find("would train alike"),
-      std::string::npos);
+  EXPECT_NE(request_error(kJob + "[sweep]\n\"settings.kb\" = [1e-4, 2e-4]\n", kb)
+                .find("would train alike"),
+            std::string::npos);
   // What does change the job is queued: both optimizers, the ES's sizes.
   EXPECT_EQ(requests(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n"
                             "\"settings.kb\" = [1e-4, 2e-4]\n")
@@ -142,7 +140,7 @@ TEST(JobRequests, AnOptimizerGivenSetsEveryJobsAndRefusesASweepOverIt) {
     EXPECT_EQ(job.job.optimizer, OptimizerKind::cmaes);
     EXPECT_NE(job.job_as_given.find("# overrides: --optimizer cmaes"), std::string::npos);
   }
-  EXPECT_EQ(error_of(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n", overrides),
+  EXPECT_EQ(request_error(kJob + "[sweep]\noptimizer = [\"es\", \"cmaes\"]\n", overrides),
             "job.toml: its [sweep] lists optimizer and --optimizer sets it too: set it in one "
             "place");
 }
