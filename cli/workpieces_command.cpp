@@ -81,7 +81,7 @@ void add_workpieces_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<WorkpiecesOptions>();
   CLI::App* cmd = app.add_subcommand(
       "workpieces",
-      "Draw a seeded set of workpieces and write it as profile CSVs and a manifest\n"
+      "Draw a seeded workpiece set and write its profiles and manifest\n"
       "Each workpiece is a burr profile of one family (ramp, step, spike, gap, sawtooth, rough, "
       "multi) with its own process settings (Be1, Be2, Ke1, Ke2, C_fri, kb, sigma, x1_init), "
       "drawn from the seed alone: the same seed gives the same set, and workpiece i the same "
