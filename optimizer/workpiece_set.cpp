@@ -423,8 +423,14 @@ void write_workpiece_set(const std::filesystem::path& dir, std::span<const Workp
 }
 
 std::vector<WorkpieceSpec> read_workpiece_manifest(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const toml::table root = parse_toml_text(read_text_file(path, "workpiece manifest"), source);
+  return parse_workpiece_manifest(read_text_file(path, "workpiece manifest"), path.string(),
+                                  path.parent_path());
+}
+
+std::vector<WorkpieceSpec> parse_workpiece_manifest(std::string_view text,
+                                                    const std::string& source,
+                                                    const std::filesystem::path& folder) {
+  const toml::table root = parse_toml_text(text, source);
   check_provenance(root, source);
   const toml::node_view<const toml::node> list = root["workpiece"];
   if (!list) {
@@ -444,7 +450,7 @@ std::vector<WorkpieceSpec> read_workpiece_manifest(const std::filesystem::path& 
   std::map<std::string, int> lines;
   std::vector<WorkpieceSpec> specs;
   for (const toml::node& node : *workpieces) {
-    specs.push_back(read_workpiece(node, path.parent_path(), source, lines));
+    specs.push_back(read_workpiece(node, folder, source, lines));
   }
   return specs;
 }

@@ -90,4 +90,10 @@ void write_workpiece_set(const std::filesystem::path& dir, std::span<const Workp
 // or in [generator]), a profile that does not parse, and an empty manifest.
 std::vector<WorkpieceSpec> read_workpiece_manifest(const std::filesystem::path& path);
 
+// The same from a manifest's text already read (`source` names it in
+// errors), its profile paths relative to `folder`.
+std::vector<WorkpieceSpec> parse_workpiece_manifest(std::string_view text,
+                                                    const std::string& source,
+                                                    const std::filesystem::path& folder);
+
 }  // namespace deburr

@@ -9,8 +9,9 @@
 #   scripts/fuzz.sh --runs 100000     # a different count
 #   scripts/fuzz.sh --time 600 genes  # one target for 600 s (-max_total_time)
 #
-# Targets: job_toml job_json profile_csv genes settings. Environment:
-# FUZZ_RUNS, FUZZ_BUILD_DIR (build-fuzz), FUZZ_JOBS (build jobs, nproc),
+# Targets: job_toml job_json profile_csv genes settings generator_toml
+# workpiece_manifest.
+# Environment: FUZZ_RUNS, FUZZ_BUILD_DIR (build-fuzz), FUZZ_JOBS (build jobs, nproc),
 # FUZZ_TIMEOUT (seconds one input may take before it counts as a hang, 10),
 # FUZZ_SEED (libFuzzer's random seed, 1).
 # Prints one line per target: inputs run, seconds, coverage and features.
@@ -24,12 +25,12 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
     --time) time_limit="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(job_toml job_json profile_csv genes settings)
+[ ${#targets[@]} -gt 0 ] || targets=(job_toml job_json profile_csv genes settings generator_toml workpiece_manifest)
 for t in "${targets[@]}"; do
   [ -f "fuzz/$t.cpp" ] || { echo "fuzz.sh: unknown target '$t'" >&2; exit 2; }
 done
