@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "core/burr_case.hpp"
 #include "core/input_error.hpp"
@@ -63,6 +64,23 @@ TEST(WorkpieceGenerator, WorkpieceIIsTheSameWhateverTheCount) {
     EXPECT_TRUE(std::equal(few.begin(), few.end(), many.begin())) << count;
   }
   EXPECT_EQ(generate_workpiece(GeneratorConfig{}, 3, 137, Settings{}), many[137]);
+}
+
+// The generator holds no state: workpieces drawn on four threads at once,
+// each taking every fourth, are those drawn on one.
+TEST(WorkpieceGenerator, WorkpiecesDrawnOnSeveralThreadsAreTheSame) {
+  const std::vector<WorkpieceSpec> one_thread = default_set(8, 64);
+  std::vector<WorkpieceSpec> drawn(one_thread.size());
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < 4; ++t) {
+    threads.emplace_back([&drawn, t] {
+      for (std::size_t i = t; i < drawn.size(); i += 4) {
+        drawn[i] = generate_workpiece(GeneratorConfig{}, 8, i, Settings{});
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(drawn, one_thread);
 }
 
 TEST(WorkpieceGenerator, WorkpieceStreamsAreNotTheGenerationsStreams) {
