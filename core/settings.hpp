@@ -103,6 +103,9 @@ struct SettingField {
   double max;
   bool min_exclusive;  // the range is (min, max] rather than [min, max]
   std::string_view help;
+  // Whether a workpiece may hold its own value of it (a process setting that
+  // changes neither the grid nor the timing: optimizer/workpiece_set.hpp).
+  bool per_workpiece = false;
 
   // The names a choice takes, in index order; empty for a number.
   std::vector<std::string_view> choices() const;
@@ -114,6 +117,10 @@ struct SettingField {
 // Every field of Settings, in declaration order.
 std::span<const SettingField> setting_fields();
 
+// The fields a workpiece may hold its own values of, in declaration order:
+// Be1, Be2, Ke1, Ke2, C_fri, kb, sigma, x1_init.
+std::vector<const SettingField*> per_workpiece_fields();
+
 // The field called `name`, or nullptr.
 const SettingField* find_setting(std::string_view name);
 
@@ -124,15 +131,6 @@ void apply_setting(Settings& settings, std::string_view name, std::string_view v
 
 // Parses "name=value" and applies it as above.
 void apply_assignment(Settings& settings, std::string_view assignment);
-
-// Whether a workpiece may have its own value of `field`: the process
-// settings that spread from part to part (Be1, Be2, Ke1, Ke2, C_fri, kb,
-// sigma) and the registration x1_init. They leave the grid and the timing as
-// the job's, so every workpiece of a job is stepped alike.
-bool varies_per_workpiece(const SettingField& field);
-
-// Their names, as an error lists them: "Be1, Be2, ..., x1_init".
-std::string per_workpiece_setting_names();
 
 // The field's allowed range, e.g. "(0, 0.01]" or "[0, 1]"; for a choice its
 // names, e.g. "line | paper".

@@ -10,6 +10,17 @@ namespace deburr {
 
 namespace {
 
+// "Be1, Be2, ... and x1_init".
+std::string per_workpiece_names() {
+  const std::vector<const SettingField*> fields = per_workpiece_fields();
+  std::string list;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i > 0) list += i + 1 == fields.size() ? " and " : ", ";
+    list += fields[i]->name;
+  }
+  return list;
+}
+
 // The position of setting `name` in the settings table.
 std::ptrdiff_t table_index(const std::string& name) {
   const auto fields = setting_fields();
@@ -19,6 +30,30 @@ std::ptrdiff_t table_index(const std::string& name) {
 }
 
 }  // namespace
+
+const SettingField& per_workpiece_field(std::string_view name) {
+  const SettingField* field = find_setting(name);
+  if (field == nullptr) {
+    throw InputError("unknown setting '" + std::string(name) +
+                     "': run 'deburr settings' for the list of names");
+  }
+  if (!field->per_workpiece) {
+    throw InputError("setting '" + std::string(name) +
+                     "' cannot differ per workpiece; the ones that can are " +
+                     per_workpiece_names());
+  }
+  return *field;
+}
+
+Settings with_own_settings(const Settings& base, std::span<const SettingValue> own) {
+  Settings settings = base;
+  for (const SettingValue& setting : own) {
+    per_workpiece_field(setting.name);
+    apply_setting(settings, setting.name, format_number(setting.value));
+  }
+  settings.validate();
+  return settings;
+}
 
 CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir) {
   for (std::string_view builtin : builtin_case_names()) {
@@ -45,16 +80,10 @@ std::string case_label(const CaseSpec& spec) {
 
 void set_case_setting(CaseSpec& spec, const std::string& name, double value) {
   const std::string where = "case '" + spec.name + "': ";
-  const SettingField* field = find_setting(name);
-  if (field == nullptr) {
-    throw InputError(where + "unknown setting '" + name + "'; a workpiece may set its own " +
-                     per_workpiece_setting_names());
-  }
-  if (!varies_per_workpiece(*field)) {
-    throw InputError(where + "setting '" + name +
-                     "' is the job's and cannot differ per workpiece; a workpiece may set its "
-                     "own " +
-                     per_workpiece_setting_names());
+  try {
+    per_workpiece_field(name);
+  } catch (const InputError& e) {
+    throw InputError(where + e.what());
   }
   const auto has_name = [&](const SettingValue& s) { return s.name == name; };
   if (std::any_of(spec.settings.begin(), spec.settings.end(), has_name)) {
@@ -73,11 +102,7 @@ void set_case_setting(CaseSpec& spec, const std::string& name, double value) {
 }
 
 Settings case_settings(const Settings& job_settings, const CaseSpec& spec) {
-  Settings settings = job_settings;
-  for (const SettingValue& setting : spec.settings) {
-    apply_setting(settings, setting.name, format_number(setting.value));
-  }
-  return settings;
+  return with_own_settings(job_settings, spec.settings);
 }
 
 Case make_case(const CaseSpec& spec, const Settings& settings) {

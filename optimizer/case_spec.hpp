@@ -1,13 +1,15 @@
 // The cases a job is scored on, as its file names them. A case is a
 // workpiece: a built-in burr or a measured profile, with the settings it has
-// of its own (the process spread and registration of varies_per_workpiece()),
+// of its own (the process spread and registration, per_workpiece_fields()),
 // which override the job's for its passes alone.
 #pragma once
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/burr_case.hpp"
@@ -25,8 +27,8 @@ struct SettingValue {
 };
 
 struct CaseSpec {
-  std::string name;                    // a built-in case name, or the profile path as given
-  std::string profile_csv;             // the profile's text; empty for a built-in case
+  std::string name;                         // a built-in case name, or the profile path as given
+  std::string profile_csv;                  // the profile's text; empty for a built-in case
   std::vector<SettingValue> settings = {};  // its own settings, in the settings table's order
 
   bool operator==(const CaseSpec&) const = default;
@@ -40,12 +42,22 @@ CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_di
 // e.g. "case1 (Ke1=5000, C_fri=0.35)".
 std::string case_label(const CaseSpec& spec);
 
+// The per-workpiece setting called `name` (core/settings.hpp). Throws
+// InputError for an unknown setting and for one that cannot differ per
+// workpiece, naming those that can.
+const SettingField& per_workpiece_field(std::string_view name);
+
+// `base` with `own` applied, validated. Throws InputError for a setting that
+// cannot differ per workpiece or is out of its range, and for settings that
+// contradict each other.
+Settings with_own_settings(const Settings& base, std::span<const SettingValue> own);
+
 // Sets the case's own setting `name` to `value`, kept in the settings
 // table's order. Throws InputError (naming the case) for a setting that is
 // unknown, may not vary per workpiece, is given twice or is out of range.
 void set_case_setting(CaseSpec& spec, const std::string& name, double value);
 
-// The job's settings with the case's own applied.
+// The job's settings with the case's own applied (with_own_settings()).
 Settings case_settings(const Settings& job_settings, const CaseSpec& spec);
 
 // The case's surface, made under `settings` (the job's: a workpiece's own

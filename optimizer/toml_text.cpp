@@ -13,10 +13,6 @@ toml::table parse_toml_text(std::string_view text, const std::string& source) {
   }
 }
 
-std::string source_line(const std::string& source, const toml::node& node) {
-  return source + ":" + std::to_string(node.source().begin.line);
-}
-
 std::string toml_string(std::string_view text) {
   std::string quoted = "\"";
   quoted += text;

@@ -36,6 +36,7 @@ add_executable(deburr_tests
   cli/rules_test.cpp
   cli/serve_test.cpp
   cli/train_test.cpp
+  cli/workpieces_test.cpp
   optimizer/case_spec_test.cpp
   optimizer/cma_es_test.cpp
   optimizer/cma_es_update_test.cpp
@@ -47,6 +48,8 @@ add_executable(deburr_tests
   optimizer/nlopt_refiner_test.cpp
   optimizer/task_queue_test.cpp
   optimizer/training_test.cpp
+  optimizer/workpiece_generator_test.cpp
+  optimizer/workpiece_set_test.cpp
   service/batch_queue_test.cpp
   service/batch_worker_test.cpp
   service/mpi_parts_test.cpp

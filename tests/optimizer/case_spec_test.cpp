@@ -28,7 +28,7 @@ std::vector<nlohmann::json> golden_workpieces() {
     for (const nlohmann::json& assignment : entry["set"]) {
       const std::string text = assignment.get<std::string>();
       const SettingField* field = find_setting(text.substr(0, text.find('=')));
-      own = own && field != nullptr && varies_per_workpiece(*field);
+      own = own && field != nullptr && field->per_workpiece;
     }
     if (own) entries.push_back(entry);
   }
@@ -45,7 +45,7 @@ CaseSpec workpiece_of(const nlohmann::json& entry) {
   return spec;
 }
 
-TEST(Workpieces, EachIsScoredAsTheIndependentImplementationScoresItsSettings) {
+TEST(CaseWorkpieces, EachIsScoredAsTheIndependentImplementationScoresItsSettings) {
   const std::vector<nlohmann::json> entries = golden_workpieces();
   ASSERT_GE(entries.size(), 2u);  // Ke1 = 1e5 on case3; C_fri = 0.6, kb = 1e-3 on case1
   Job job;
@@ -79,7 +79,7 @@ TEST(Workpieces, EachIsScoredAsTheIndependentImplementationScoresItsSettings) {
   }
 }
 
-TEST(Workpieces, TheJobFileTheStoredJobAndTheWrittenJobFileKeepThem) {
+TEST(CaseWorkpieces, TheJobFileTheStoredJobAndTheWrittenJobFileKeepThem) {
   const Job job = parse_job_toml(
       "cases = [\"case1\", { case = \"case2\", settings = { x1_init = 0.3985, Ke1 = 8000 } }]\n",
       "job.toml", ".");
@@ -95,7 +95,7 @@ TEST(Workpieces, TheJobFileTheStoredJobAndTheWrittenJobFileKeepThem) {
   EXPECT_EQ(make_problem(job).model_of(0).settings().x1_init, Settings{}.x1_init);
 }
 
-TEST(Workpieces, AWorkpieceSetsOnlyProcessSettingsOnceAndInRange) {
+TEST(CaseWorkpieces, AWorkpieceSetsOnlyProcessSettingsOnceAndInRange) {
   CaseSpec spec{"case1", ""};
   auto refusal = [&](const std::string& name, double value) {
     try {
@@ -105,7 +105,7 @@ TEST(Workpieces, AWorkpieceSetsOnlyProcessSettingsOnceAndInRange) {
     }
     return std::string("taken");
   };
-  EXPECT_NE(refusal("dt", 5e-5).find("setting 'dt' is the job's and cannot differ per workpiece"),
+  EXPECT_NE(refusal("dt", 5e-5).find("setting 'dt' cannot differ per workpiece"),
             std::string::npos);
   EXPECT_NE(refusal("Kee1", 1).find("unknown setting 'Kee1'"), std::string::npos);
   EXPECT_NE(refusal("C_fri", -0.1).find("out of range"), std::string::npos);
