@@ -70,6 +70,7 @@ CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_di
 }
 
 std::string case_label(const CaseSpec& spec) {
+  if (!spec.label.empty()) return spec.label;
   if (spec.settings.empty()) return spec.name;
   std::string own;
   for (const SettingValue& setting : spec.settings) {
@@ -116,6 +117,7 @@ nlohmann::json case_to_json(const CaseSpec& spec) {
   nlohmann::json entry = {{"name", spec.name}};
   if (!spec.profile_csv.empty()) entry["profile_csv"] = spec.profile_csv;
   for (const SettingValue& setting : spec.settings) entry["settings"][setting.name] = setting.value;
+  if (!spec.label.empty()) entry["label"] = spec.label;
   return entry;
 }
 
@@ -129,6 +131,11 @@ CaseSpec case_from_json(const nlohmann::json& entry) {
       throw InputError("case " + spec.name + "'s profile is not a string");
     }
     spec.profile_csv = entry["profile_csv"].get<std::string>();
+  }
+  if (entry.contains("label")) {
+    if (!entry["label"].is_string())
+      throw InputError("case " + spec.name + "'s label is not a string");
+    spec.label = entry["label"].get<std::string>();
   }
   if (entry.contains("settings")) {
     const nlohmann::json& own = entry["settings"];

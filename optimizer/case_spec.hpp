@@ -30,6 +30,7 @@ struct CaseSpec {
   std::string name;                         // a built-in case name, or the profile path as given
   std::string profile_csv;                  // the profile's text; empty for a built-in case
   std::vector<SettingValue> settings = {};  // its own settings, in the settings table's order
+  std::string label = {};  // how runs list it; empty: its name, then its own settings
 
   bool operator==(const CaseSpec&) const = default;
 };
@@ -38,8 +39,8 @@ struct CaseSpec {
 // `base_dir`). Throws InputError for a name that is neither.
 CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_dir);
 
-// The case's name as runs list it: its name, then its own settings, if any,
-// e.g. "case1 (Ke1=5000, C_fri=0.35)".
+// The case's name as runs list it: its label, else its name, then its own
+// settings, if any, e.g. "case1 (Ke1=5000, C_fri=0.35)".
 std::string case_label(const CaseSpec& spec);
 
 // The per-workpiece setting called `name` (core/settings.hpp). Throws
@@ -65,7 +66,8 @@ Settings case_settings(const Settings& job_settings, const CaseSpec& spec);
 Case make_case(const CaseSpec& spec, const Settings& settings);
 
 // The case as a stored job holds it, and back: {"name", "profile_csv" (a
-// profile), "settings": {name: value} (when it has its own)}.
+// profile), "settings": {name: value} (when it has its own), "label" (when
+// it has one)}.
 nlohmann::json case_to_json(const CaseSpec& spec);
 CaseSpec case_from_json(const nlohmann::json& entry);
 

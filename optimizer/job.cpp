@@ -13,6 +13,7 @@
 #include "core/numbers.hpp"
 #include "core/text_file.hpp"
 #include "optimizer/toml_text.hpp"
+#include "optimizer/workpiece_set.hpp"
 
 namespace deburr {
 
@@ -37,7 +38,10 @@ const JobKey kJobKeys[] = {
     {"", "backend", choice_member<&Job::backend>(), 0, 0,
      "\"auto\": MPI under mpirun/srun with more than one rank, else \"threads\"; or \"mpi\"", 24},
     {"", "cases", &Job::cases, 1, kMaxCases,
-     "built-in case1/case2/case3 or profile CSV paths (relative to this file)", 24},
+     "built-in case1/case2/case3, profile CSV paths or workpiece sets (a workpieces.toml), "
+     "relative to this file; { case = \"case1\", settings = { Ke1 = 8000 } } gives a case "
+     "settings of its own",
+     24},
     {"", "fitness", choice_member<&Job::fitness>(), 0, 0,
      "over several cases: \"mean\", \"min\" or \"cvar\" of their scores", 24},
     {"", "cvar_alpha", &Job::cvar_alpha, 0, 1,
@@ -242,6 +246,17 @@ std::vector<CaseSpec> read_cases(const toml::node& node, const std::string& sour
       throw InputError(source_line(source, item) + ": case '" + case_name +
                        "' is not built in, and profile files are not read for this job: use "
                        "case1, case2 or case3, or submit it with deburr submit");
+    }
+    if (names_workpiece_set(case_name)) {
+      if (item.is_table()) {
+        throw InputError(source_line(source, item) + ": workpiece set '" + case_name +
+                         "' gives each workpiece its settings in its manifest; name it alone");
+      }
+      for (CaseSpec& c :
+           at_node(source, item, [&] { return workpiece_set_cases(case_name, base_dir); })) {
+        cases.push_back(std::move(c));
+      }
+      continue;
     }
     CaseSpec spec = case_spec(case_name, base_dir);
     read_case_settings(spec, item, source);

@@ -33,7 +33,8 @@ struct JobSweep {
 // fastest. Throws
 // InputError naming the file for a bad sweep (not a list, an empty list, a
 // list holding a table or a list, a key of no job table, too many
-// combinations) and for a combination that is not a valid job. Profile paths are read relative to `base_dir` (or refused).
+// combinations) and for a combination that is not a valid job. Profile paths are read relative to
+// `base_dir` (or refused).
 JobSweep parse_job_sweep(std::string_view text, const std::string& source,
                          const std::filesystem::path& base_dir,
                          ProfileFiles profiles = ProfileFiles::read);

@@ -356,6 +356,22 @@ WorkpieceSpec read_workpiece(const toml::node& node, const std::filesystem::path
 
 }  // namespace
 
+bool names_workpiece_set(std::string_view case_name) {
+  return std::filesystem::path(case_name).extension() == ".toml";
+}
+
+std::vector<CaseSpec> workpiece_set_cases(const std::string& case_name,
+                                          const std::filesystem::path& base_dir) {
+  const std::filesystem::path given(case_name);
+  const std::filesystem::path manifest = given.is_absolute() ? given : base_dir / given;
+  std::vector<CaseSpec> cases;
+  for (WorkpieceSpec& spec : read_workpiece_manifest(manifest)) {
+    const std::string name = (given.parent_path() / spec.name).string();
+    cases.push_back({name, std::move(spec.profile_csv), std::move(spec.settings), name});
+  }
+  return cases;
+}
+
 Settings workpiece_settings(const Settings& base, const WorkpieceSpec& spec) {
   return with_own_settings(base, spec.settings);
 }

@@ -78,6 +78,17 @@ void write_workpiece_set(const std::filesystem::path& dir, std::span<const Workp
 // or in [generator]), a profile that does not parse, and an empty manifest.
 std::vector<WorkpieceSpec> read_workpiece_manifest(const std::filesystem::path& path);
 
+// Whether a job's case names a workpiece set (its manifest, a .toml file)
+// rather than a built-in case or a profile.
+bool names_workpiece_set(std::string_view case_name);
+
+// The cases of the set whose manifest a job names as `case_name` (relative
+// to `base_dir`): each workpiece as a profile with its own settings, named
+// and listed as the manifest's folder as given, then its name
+// ("train/w0003-spike"). Throws InputError as read_workpiece_manifest().
+std::vector<CaseSpec> workpiece_set_cases(const std::string& case_name,
+                                          const std::filesystem::path& base_dir);
+
 // The same from a manifest's text already read (`source` names it in
 // errors), its profile paths relative to `folder`.
 std::vector<WorkpieceSpec> parse_workpiece_manifest(std::string_view text,
