@@ -9,6 +9,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
 
 add_library(deburr_optimizer
+  case_list.cpp
   case_spec.cpp
   cma_es.cpp
   evolution_strategy.cpp

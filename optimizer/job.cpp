@@ -12,6 +12,7 @@
 #include "core/input_error.hpp"
 #include "core/numbers.hpp"
 #include "core/text_file.hpp"
+#include "optimizer/case_list.hpp"
 #include "optimizer/toml_text.hpp"
 #include "optimizer/workpiece_set.hpp"
 
@@ -26,9 +27,6 @@ constexpr std::size_t kMaxCases = 1000;
 // Any finite score (target_score).
 constexpr double kMaxScore = 1e300;
 
-// The numbers a setting is read as before its own range is checked
-// (apply_setting): any finite one.
-constexpr NumberRange kSettingNumbers{-1e300, 1e300};
 
 const JobKey kJobKeys[] = {
     {"", "name", &Job::name, 0, 0, "a label for the run", 24},
@@ -149,125 +147,19 @@ std::string key_list(std::string_view table) {
   return list;
 }
 
-// The tables as an error lists them: "[es], [cmaes], [stop]", then
-// `last_separator` and "[settings]".
+// The tables as an error lists them: "[es], [cmaes], [stop], [generator]",
+// then `last_separator` and "[settings]".
 std::string table_list(std::string_view separator, std::string_view last_separator) {
   std::string list;
   for (const JobTable& table : kJobTables) {
     list += (list.empty() ? "" : std::string(separator)) + "[" + std::string(table.name) + "]";
   }
-  return list + std::string(last_separator) + "[settings]";
-}
-
-// A number from `node`, range-checked.
-double read_number(const toml::node& node, const std::string& name, const NumberRange& range,
-                   bool integer, const std::string& source) {
-  std::optional<double> value;
-  if (integer) {
-    if (node.is_integer()) value = static_cast<double>(*node.value<std::int64_t>());
-  } else if (node.is_integer() || node.is_floating_point()) {
-    value = node.value<double>();
-  }
-  if (!value) {
-    throw InputError(source_line(source, node) + ": " + name + " must be " +
-                     (integer ? "a whole number" : "a number"));
-  }
-  if (!range.contains(*value)) {
-    throw InputError(source_line(source, node) + ": " + out_of_range(name, *value, range));
-  }
-  return *value;
-}
-
-std::string read_string(const toml::node& node, const std::string& name,
-                        const std::string& source) {
-  std::optional<std::string> value = node.value<std::string>();
-  if (!value) throw InputError(source_line(source, node) + ": " + name + " must be a string");
-  return *value;
-}
-
-// The case `item` names: a string, or a table's `case`, e.g.
-// { case = "case1", settings = { Ke1 = 5000 } }.
-std::string case_name_of(const toml::node& item, const std::string& source) {
-  const toml::table* table = item.as_table();
-  if (table == nullptr) return read_string(item, "each case", source);
-  for (const auto& [key, value] : *table) {
-    if (key != "case" && key != "settings") {
-      throw InputError(source_line(source, value) + ": unknown key '" + std::string(key.str()) +
-                       "' in a case; a case table holds case = \"case1\" or a profile path, "
-                       "and settings = { ... }");
-    }
-  }
-  const toml::node* name = table->get("case");
-  if (name == nullptr) {
-    throw InputError(source_line(source, item) +
-                     ": a case table needs case = \"case1\" or a profile path");
-  }
-  return read_string(*name, "case", source);
-}
-
-// The settings of its own that a case table gives `spec`.
-void read_case_settings(CaseSpec& spec, const toml::node& item, const std::string& source) {
-  const toml::table* table = item.as_table();
-  const toml::node* own = table ? table->get("settings") : nullptr;
-  if (own == nullptr) return;
-  const toml::table* settings = own->as_table();
-  if (settings == nullptr) {
-    throw InputError(source_line(source, *own) +
-                     ": a case's settings must be a table, e.g. settings = { Ke1 = 5000 }");
-  }
-  for (const auto& [key, value] : *settings) {
-    const std::string name(key.str());
-    const double number = read_number(value, "case '" + spec.name + "': setting " + name,
-                                      kSettingNumbers, false, source);
-    try {
-      set_case_setting(spec, name, number);
-    } catch (const InputError& e) {
-      throw InputError(source_line(source, value) + ": " + e.what());
-    }
-  }
-}
-
-// The list of cases `node` holds: built-in names or profile files (read
-// unless `profiles` refuses them), each alone or as a table with settings of
-// its own.
-std::vector<CaseSpec> read_cases(const toml::node& node, const std::string& source,
-                                 const std::filesystem::path& base_dir, ProfileFiles profiles) {
-  const toml::array* list = node.as_array();
-  if (list == nullptr || list->empty()) {
-    throw InputError(source_line(source, node) +
-                     ": cases must be a non-empty list, e.g. cases = [\"case1\", \"case2\"]");
-  }
-  std::vector<CaseSpec> cases;
-  for (const toml::node& item : *list) {
-    const std::string case_name = case_name_of(item, source);
-    const auto builtins = builtin_case_names();
-    if (profiles == ProfileFiles::refused &&
-        std::find(builtins.begin(), builtins.end(), case_name) == builtins.end()) {
-      throw InputError(source_line(source, item) + ": case '" + case_name +
-                       "' is not built in, and profile files are not read for this job: use "
-                       "case1, case2 or case3, or submit it with deburr submit");
-    }
-    if (names_workpiece_set(case_name)) {
-      if (item.is_table()) {
-        throw InputError(source_line(source, item) + ": workpiece set '" + case_name +
-                         "' gives each workpiece its settings in its manifest; name it alone");
-      }
-      for (CaseSpec& c :
-           at_node(source, item, [&] { return workpiece_set_cases(case_name, base_dir); })) {
-        cases.push_back(std::move(c));
-      }
-      continue;
-    }
-    CaseSpec spec = case_spec(case_name, base_dir);
-    read_case_settings(spec, item, source);
-    cases.push_back(std::move(spec));
-  }
-  return cases;
+  return list + std::string(separator) + "[generator]" + std::string(last_separator) + "[settings]";
 }
 
 // Reads `node` into what `key` names in `job`.
 void read_key(Job& job, const JobKey& key, const toml::node& node, const std::string& source,
-              const std::filesystem::path& base_dir, ProfileFiles profiles) {
+              const CaseSources& sources) {
   const std::string name = key.dotted_name();
   with_key(
       job, key,
@@ -275,7 +167,7 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
         field = static_cast<T>(read_number(node, name, key.range(), key.is_integer(), source));
       },
       [&](std::string& field) { field = read_string(node, name, source); },
-      [&](std::vector<CaseSpec>& cases) { cases = read_cases(node, source, base_dir, profiles); },
+      [&](std::vector<CaseSpec>& cases) { cases = read_case_list(node, source, sources); },
       [&](const ChoiceMember<Job>& choice, Job& owner) {
         const std::string value = read_string(node, name, source);
         if (!set_choice(choice, owner, value)) {
@@ -289,18 +181,18 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
 }
 
 void read_top_level(Job& job, const toml::table& root, const std::string& source,
-                    const std::filesystem::path& base_dir, ProfileFiles profiles) {
+                    const CaseSources& sources) {
   for (auto&& [key, node] : root) {
     const std::string name(key.str());
     if (node.is_table()) {
-      if (!is_table(name) && name != "settings") {
+      if (!is_table(name) && name != "settings" && name != "generator") {
         throw InputError(source_line(source, node) + ": unknown table [" + name +
                          "]; the tables are " + table_list(", ", " and "));
       }
       continue;
     }
     if (const JobKey* job_key = find_key("", name)) {
-      read_key(job, *job_key, node, source, base_dir, profiles);
+      read_key(job, *job_key, node, source, sources);
     } else if (find_setting(name) != nullptr) {
       throw InputError(source_line(source, node) + ": '" + name +
                        "' is a model setting: put it under [settings]");
@@ -321,7 +213,7 @@ void read_table(Job& job, const toml::table& table, std::string_view table_name,
       throw InputError(source_line(source, node) + ": unknown key '" + name + "' in [" +
                        std::string(table_name) + "]; the keys are " + key_list(table_name));
     }
-    read_key(job, *job_key, node, source, {}, ProfileFiles::read);
+    read_key(job, *job_key, node, source, CaseSources{});
   }
 }
 
@@ -453,14 +345,19 @@ Job parse_job_toml(std::string_view text, const std::string& source,
                    const std::filesystem::path& base_dir, ProfileFiles profiles) {
   const toml::table root = parse_toml_text(text, source);
   Job job;
-  read_top_level(job, root, source, base_dir, profiles);
+  // The settings and the generator first: a drawn set of cases is made with them.
+  if (const toml::table* settings = root["settings"].as_table())
+    read_settings(job, *settings, source);
+  CaseSources sources{base_dir, profiles, {}, job.settings};
+  if (const toml::table* generator = root["generator"].as_table()) {
+    sources.generator = generator_config_from_toml(*generator, source);
+  }
+  read_top_level(job, root, source, sources);
   for (const JobTable& table : kJobTables) {
     if (const toml::table* keys = root[table.name].as_table()) {
       read_table(job, *keys, table.name, source);
     }
   }
-  if (const toml::table* settings = root["settings"].as_table())
-    read_settings(job, *settings, source);
   try {
     job.validate();
   } catch (const InputError& e) {

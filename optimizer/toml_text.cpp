@@ -1,6 +1,7 @@
 #include "toml_text.hpp"
 
 #include "core/input_error.hpp"
+#include "optimizer/job.hpp"
 
 namespace deburr {
 
@@ -18,6 +19,31 @@ std::string toml_string(std::string_view text) {
   quoted += text;
   quoted += '"';
   return quoted;
+}
+
+double read_number(const toml::node& node, const std::string& name, const NumberRange& range,
+                   bool integer, const std::string& source) {
+  std::optional<double> value;
+  if (integer) {
+    if (node.is_integer()) value = static_cast<double>(*node.value<std::int64_t>());
+  } else if (node.is_integer() || node.is_floating_point()) {
+    value = node.value<double>();
+  }
+  if (!value) {
+    throw InputError(source_line(source, node) + ": " + name + " must be " +
+                     (integer ? "a whole number" : "a number"));
+  }
+  if (!range.contains(*value)) {
+    throw InputError(source_line(source, node) + ": " + out_of_range(name, *value, range));
+  }
+  return *value;
+}
+
+std::string read_string(const toml::node& node, const std::string& name,
+                        const std::string& source) {
+  std::optional<std::string> value = node.value<std::string>();
+  if (!value) throw InputError(source_line(source, node) + ": " + name + " must be a string");
+  return *value;
 }
 
 }  // namespace deburr

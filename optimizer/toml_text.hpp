@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "core/input_error.hpp"
+#include "core/numbers.hpp"
 
 namespace deburr {
 
@@ -44,6 +45,19 @@ decltype(auto) at_node(const std::string& source, const toml::node& node, Check 
 
 // `text` as a TOML string.
 std::string toml_string(std::string_view text);
+
+// The numbers a setting is read as before its own range is checked
+// (apply_setting): any finite one.
+inline constexpr NumberRange kSettingNumbers{-1e300, 1e300};
+
+// The number `node` holds, range-checked, and whole if `integer`. Throws
+// InputError naming `source`, the line and `name`.
+double read_number(const toml::node& node, const std::string& name, const NumberRange& range,
+                   bool integer, const std::string& source);
+
+// The string `node` holds. Throws InputError naming `source`, the line and
+// `name`.
+std::string read_string(const toml::node& node, const std::string& name, const std::string& source);
 
 struct GeneratorConfig;  // optimizer/workpiece_generator.hpp
 

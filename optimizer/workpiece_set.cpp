@@ -205,13 +205,6 @@ void move_into_place(const PendingFile& file) {
 
 // ---- Reading ----
 
-std::string read_string(const toml::node& node, const std::string& what,
-                        const std::string& source) {
-  const std::optional<std::string> value = node.value<std::string>();
-  if (!value) throw InputError(source_line(source, node) + ": " + what + " must be a string");
-  return *value;
-}
-
 // Throws unless `node` is a whole number in [least, most].
 void check_whole(const toml::node& node, const std::string& what, std::int64_t least,
                  std::int64_t most, const std::string& source) {

@@ -10,8 +10,11 @@
 #include "core/input_error.hpp"
 #include "core/rule_layout.hpp"
 #include "optimizer/job.hpp"
+#include "optimizer/workpiece_generator.hpp"
+#include "optimizer/workpiece_set.hpp"
 #include "support/golden.hpp"
 #include "support/same_result.hpp"
+#include "support/temp_dir_test.hpp"
 #include "support/test_data.hpp"
 
 namespace deburr {
@@ -114,6 +117,50 @@ TEST(CaseWorkpieces, AWorkpieceSetsOnlyProcessSettingsOnceAndInRange) {
   // A stored job's workpiece is read through the same checks.
   EXPECT_THROW(case_from_json({{"name", "case1"}, {"settings", {{"dt", 1e-5}}}}), InputError);
   EXPECT_THROW(case_from_json({{"name", "case1"}, {"settings", {{"Ke1", "x"}}}}), InputError);
+}
+
+TEST(CaseWorkpieces, ADrawnSetIsTheGeneratorsUnderTheJobsGeneratorAndSettings) {
+  const std::string table = "[generator]\nweights = { spike = 1, step = 2 }\n";
+  const Job job = parse_job_toml(
+      "cases = [\"case1\", { generate = 5, seed = 11 }]\n" + table + "[settings]\nL = 0.04\n",
+      "job.toml", ".", ProfileFiles::refused);  // drawn sets read no file
+  Settings settings;
+  settings.L = 0.04;
+  const std::vector<WorkpieceSpec> drawn =
+      generate_workpieces(parse_generator_config(table, "g"), 11, 5, settings);
+  ASSERT_EQ(job.cases.size(), 6u);
+  for (std::size_t i = 0; i < drawn.size(); ++i) {
+    const CaseSpec& c = job.cases[i + 1];
+    EXPECT_EQ(c.name, "seed11/" + drawn[i].name);
+    EXPECT_EQ(case_label(c), c.name);
+    EXPECT_EQ(c.profile_csv, drawn[i].profile_csv);
+    EXPECT_EQ(c.settings, drawn[i].settings);
+    EXPECT_TRUE(drawn[i].family == "spike" || drawn[i].family == "step") << drawn[i].family;
+  }
+  // The stored job holds the drawn workpieces themselves.
+  EXPECT_EQ(job_from_json(job_to_json(job)).cases, job.cases);
+}
+
+class CaseWorkpieceSets : public test::TempDirTest {};
+
+TEST_F(CaseWorkpieceSets, ANamedSetStandsForEachOfItsWorkpieces) {
+  const GeneratorConfig config;
+  const Settings settings;
+  const std::vector<WorkpieceSpec> specs = generate_workpieces(config, 4, 3, settings);
+  write_workpiece_set(dir + "/train", specs, {4, config, settings});
+  const Job job =
+      parse_job_toml("cases = [\"train/workpieces.toml\", \"case2\"]\n", "job.toml", dir);
+  ASSERT_EQ(job.cases.size(), 4u);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    EXPECT_EQ(job.cases[i].name, "train/" + specs[i].name);
+    EXPECT_EQ(job.cases[i].profile_csv, specs[i].profile_csv);
+    EXPECT_EQ(job.cases[i].settings, specs[i].settings);
+  }
+  EXPECT_EQ(job.cases[3].name, "case2");
+  // A job from elsewhere reads no set.
+  EXPECT_THROW(parse_job_toml("cases = [\"train/workpieces.toml\"]\n", "job.toml", dir,
+                              ProfileFiles::refused),
+               InputError);
 }
 
 }  // namespace
