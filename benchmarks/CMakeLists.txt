@@ -10,6 +10,7 @@ add_executable(deburr_benchmarks
   simulator_benchmark.cpp
   storage_benchmark.cpp
   training_benchmark.cpp
+  workpieces_benchmark.cpp
 )
 target_link_libraries(deburr_benchmarks PRIVATE deburr_benchmark_support deburr_service benchmark::benchmark_main)
 target_compile_options(deburr_benchmarks PRIVATE ${DEBURR_WARNINGS})
