@@ -16,6 +16,7 @@
 #include "core/input_error.hpp"
 #include "core/numbers.hpp"
 #include "optimizer/job.hpp"
+#include "optimizer/workpiece_set.hpp"
 #include "service/rule_analysis.hpp"
 
 namespace deburr::cli {
@@ -127,11 +128,18 @@ nlohmann::json scores_json(const RuleSet& rules, const RuleScores& scores,
 }
 
 int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
-  const std::vector<std::string> case_names = case_names_of(o.cases);
-  if (case_names.empty())
-    throw InputError("--cases needs at least one case, e.g. --cases case1,case2");
+  const std::vector<std::string> given = case_names_of(o.cases);
+  if (given.empty()) throw InputError("--cases needs at least one case, e.g. --cases case1,case2");
   std::vector<CaseSpec> cases;
-  for (const std::string& name : case_names) cases.push_back(case_spec(name, "."));
+  for (const std::string& name : given) {
+    if (names_workpiece_set(name)) {
+      for (CaseSpec& c : workpiece_set_cases(name, ".")) cases.push_back(std::move(c));
+    } else {
+      cases.push_back(case_spec(name, "."));
+    }
+  }
+  std::vector<std::string> case_names;
+  for (const CaseSpec& c : cases) case_names.push_back(case_label(c));
   const std::vector<RuleSet> rows = rule_rows(o);
 
   nlohmann::json out = nlohmann::json::array();
@@ -173,7 +181,9 @@ void add_evaluate_command(CLI::App& app, const EvaluatorFactory& factory, int& e
   cmd->add_option("--genes", o->genes_files, "Rules from a file of 34 numbers (repeatable)")
       ->check(file_path());
   cmd->add_option("--table1", o->table1, "Table-1 chromosome N (1-10) or 'all' (repeatable)");
-  cmd->add_option("--cases", o->cases, "Comma-separated cases: built-in names or profile CSV paths")
+  cmd->add_option("--cases", o->cases,
+                  "Comma-separated cases: built-in names, profile CSV paths or workpiece sets "
+                  "(a workpieces.toml: each of its workpieces with its own settings)")
       ->capture_default_str();
   cmd->add_option("--set", o->assignments,
                   "Override a setting, also a run's, e.g. --set Ke1=1e5 or --set objective=paper "

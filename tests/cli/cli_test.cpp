@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/numbers.hpp"
+#include "optimizer/workpiece_set.hpp"
 #include "support/run_command.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
@@ -400,6 +402,32 @@ TEST(Evaluate, RulesTimesCasesAgreeWithSimulate) {
   }
   test::CommandResult table = test::run_deburr({"evaluate", "--table1", "all", "--cases", "case1"});
   EXPECT_EQ(test::count_lines(table.out), 11);
+}
+
+class EvaluateSets : public test::TempDirTest {};
+
+// Each workpiece of a named set is scored under its own settings, as
+// simulate scores its profile with those settings set.
+TEST_F(EvaluateSets, ASetStandsForEachWorkpieceWithItsOwnSettings) {
+  const std::string set = dir + "/set";
+  ASSERT_EQ(test::run_deburr({"workpieces", "--seed", "2", "--count", "3", "--out", set}).status,
+            0);
+  test::CommandResult r = test::run_deburr(
+      {"evaluate", "--table1", "1", "--cases", set + "/workpieces.toml,case1", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json results = nlohmann::json::parse(r.out)[0]["results"];
+  ASSERT_EQ(results.size(), 4u);
+  const std::vector<WorkpieceSpec> specs = read_workpiece_manifest(set + "/workpieces.toml");
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    std::vector<std::string> simulate = {
+        "simulate", "--table1", "1", "--profile", set + "/" + specs[i].name + ".csv", "--json"};
+    for (const SettingValue& own : specs[i].settings) {
+      simulate.insert(simulate.end(), {"--set", own.name + "=" + format_number(own.value)});
+    }
+    const nlohmann::json single = nlohmann::json::parse(test::run_deburr(simulate).out);
+    EXPECT_EQ(results[i]["score"], single["score"]) << specs[i].name;
+    EXPECT_EQ(results[i]["removed_frac"], single["removed_frac"]) << specs[i].name;
+  }
 }
 
 TEST(Evaluate, BadInput) {
