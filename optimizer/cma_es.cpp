@@ -66,7 +66,16 @@ Eigen::MatrixXd from_json(const nlohmann::json& json, int rows, int cols) {
 CmaEs::CmaEs(const CmaesConfig& config, std::uint64_t seed, std::span<const Genes> initial)
     : config_(config), seed_(seed), initial_(initial.begin(), initial.end()) {
   if (initial_.empty()) throw std::invalid_argument("CMA-ES needs an initial pool");
-  const int lambda = config_.lambda;
+  set_population(config_.lambda);
+  mean_ = Eigen::VectorXd::Zero(kDimension);
+  sigma_ = config_.sigma;
+  C_ = Eigen::MatrixXd::Identity(kDimension, kDimension);
+  p_sigma_ = p_c_ = Eigen::VectorXd::Zero(kDimension);
+  decompose();
+}
+
+void CmaEs::set_population(int lambda) {
+  lambda_ = lambda;
   mu_ = lambda / 2;
   weights_.resize(mu_);
   // The tutorial's w'_i = ln((λ + 1) / 2) - ln i (its eq. 49); ln(μ + 1/2)
@@ -82,11 +91,6 @@ CmaEs::CmaEs(const CmaesConfig& config, std::uint64_t seed, std::span<const Gene
       1 - c_1_, 2 * (mu_eff_ - 2 + 1 / mu_eff_) / ((kDimension + 2) * (kDimension + 2) + mu_eff_));
   chi_n_ = std::sqrt(double(kDimension)) *
            (1 - 1.0 / (4 * kDimension) + 1.0 / (21.0 * kDimension * kDimension));
-  mean_ = Eigen::VectorXd::Zero(kDimension);
-  sigma_ = config_.sigma;
-  C_ = Eigen::MatrixXd::Identity(kDimension, kDimension);
-  p_sigma_ = p_c_ = Eigen::VectorXd::Zero(kDimension);
-  decompose();
 }
 
 void CmaEs::decompose() {
@@ -98,13 +102,42 @@ void CmaEs::decompose() {
   D_ = eigen.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
 }
 
+int CmaEs::stall_limit() const {
+  if (config_.restart_stall > 0) return config_.restart_stall;
+  return 10 + (30 * kDimension + lambda_ - 1) / lambda_;  // 10 + ceil(30 n / lambda)
+}
+
+bool CmaEs::restart_due() const {
+  if (restart_ >= config_.restarts) return false;
+  const double largest_step = sigma_ * std::sqrt(C_.diagonal().maxCoeff());
+  const double condition = std::pow(D_.maxCoeff() / D_.minCoeff(), 2);
+  return stalled_ >= stall_limit() || largest_step < config_.restart_tolx * config_.sigma ||
+         condition > config_.restart_condition;
+}
+
+// The next search samples from `generation` on: from the best so far, with
+// the initial sigma, C = I, empty paths and a larger population.
+void CmaEs::restart_at(int generation) {
+  ++restart_;
+  first_generation_ = generation;
+  stalled_ = 0;
+  const double grown = std::floor(lambda_ * config_.population_factor);
+  set_population(static_cast<int>(std::min<double>(grown, kMaxCmaesPopulation)));
+  mean_ = to_vector(best_genes_);
+  sigma_ = config_.sigma;
+  C_ = Eigen::MatrixXd::Identity(kDimension, kDimension);
+  p_sigma_ = p_c_ = Eigen::VectorXd::Zero(kDimension);
+  decompose();
+}
+
 Proposal CmaEs::ask() {
   Proposal p{next_generation_, {}, {}};
   if (next_generation_ == 0) {
     p.population = initial_;
   } else {
+    if (restart_due()) restart_at(next_generation_);
     Rng rng = Rng::for_generation(seed_, next_generation_);
-    for (int k = 0; k < config_.lambda; ++k) {
+    for (int k = 0; k < lambda_; ++k) {
       Eigen::VectorXd z(kDimension);
       for (int i = 0; i < kDimension; ++i) z[i] = standard_normal(rng);
       const Eigen::VectorXd x = mean_ + sigma_ * (B_ * D_.cwiseProduct(z));
@@ -122,6 +155,19 @@ Proposal CmaEs::ask() {
 void CmaEs::start_from(std::span<const Genes> population, std::span<const double> fitness) {
   const auto best = std::max_element(fitness.begin(), fitness.end()) - fitness.begin();
   mean_ = to_vector(population[best]);
+  best_fitness_ = fitness[best];
+  best_genes_ = population[best];
+}
+
+void CmaEs::track_best(std::span<const Genes> population, std::span<const double> fitness) {
+  const auto best = std::max_element(fitness.begin(), fitness.end()) - fitness.begin();
+  if (fitness[best] > best_fitness_) {
+    best_fitness_ = fitness[best];
+    best_genes_ = population[best];
+    stalled_ = 0;
+  } else {
+    ++stalled_;
+  }
 }
 
 void CmaEs::update(std::span<const Genes> population, std::span<const double> fitness) {
@@ -140,9 +186,11 @@ void CmaEs::update(std::span<const Genes> population, std::span<const double> fi
   p_sigma_ =
       (1 - c_sigma_) * p_sigma_ + std::sqrt(c_sigma_ * (2 - c_sigma_) * mu_eff_) * c_inv_sqrt_y;
   // Hansen's tutorial: ||p_sigma|| / sqrt(1 - (1 - c_sigma)^(2 g)) with g the
-  // updates so far, this one included. Generation 0 (Table 1) makes none, so
-  // the update of generation g is the g-th.
-  const double updates = pending_.generation;
+  // updates so far, this one included, since the paths were last empty: the
+  // search's (or restart's) first generation makes the first. Generation 0
+  // (Table 1) makes none, so without restarts the update of generation g is
+  // the g-th.
+  const double updates = pending_.generation - first_generation_ + 1;
   const double norm_ratio =
       p_sigma_.norm() / std::sqrt(1 - std::pow(1 - c_sigma_, 2 * updates)) / chi_n_;
   const bool h_sigma = norm_ratio < 1.4 + 2.0 / (kDimension + 1);
@@ -165,15 +213,26 @@ void CmaEs::tell(std::span<const double> fitness) {
     start_from(pending_.population, fitness);
   } else {
     update(pending_.population, fitness);
+    track_best(pending_.population, fitness);
   }
 }
 
 nlohmann::json CmaEs::save_state() const {
-  return {{"mean", to_json(mean_)},
-          {"sigma", sigma_},
-          {"C_upper", upper_triangle_json(C_)},
-          {"p_sigma", to_json(p_sigma_)},
-          {"p_c", to_json(p_c_)}};
+  nlohmann::json state = {{"mean", to_json(mean_)},
+                          {"sigma", sigma_},
+                          {"C_upper", upper_triangle_json(C_)},
+                          {"p_sigma", to_json(p_sigma_)},
+                          {"p_c", to_json(p_c_)}};
+  // Without restarts the state is what it was before they existed.
+  if (config_.restarts > 0) {
+    state["restart"] = restart_;
+    state["population"] = lambda_;
+    state["first_generation"] = first_generation_;
+    state["best"] = best_fitness_;
+    state["best_genes"] = std::vector<double>(best_genes_.begin(), best_genes_.end());
+    state["stalled"] = stalled_;
+  }
+  return state;
 }
 
 void CmaEs::restore(int generation, std::span<const Genes>, std::span<const double>,
@@ -183,8 +242,23 @@ void CmaEs::restore(int generation, std::span<const Genes>, std::span<const doub
   C_ = symmetric_from_json(state.at("C_upper"), kDimension);
   p_sigma_ = from_json(state.at("p_sigma"), kDimension, 1);
   p_c_ = from_json(state.at("p_c"), kDimension, 1);
+  if (config_.restarts > 0) restore_restart(state);
   decompose();
   next_generation_ = generation + 1;
+}
+
+void CmaEs::restore_restart(const nlohmann::json& state) {
+  restart_ = state.at("restart").get<int>();
+  const int lambda = state.at("population").get<int>();
+  if (restart_ < 0 || restart_ > config_.restarts || lambda < 2 || lambda > kMaxCmaesPopulation) {
+    throw std::invalid_argument("bad CMA-ES state");
+  }
+  set_population(lambda);
+  first_generation_ = state.at("first_generation").get<int>();
+  best_fitness_ = state.at("best").get<double>();
+  const Eigen::VectorXd best = from_json(state.at("best_genes"), kDimension, 1);
+  std::copy(best.data(), best.data() + kDimension, best_genes_.begin());
+  stalled_ = state.at("stalled").get<int>();
 }
 
 }  // namespace deburr

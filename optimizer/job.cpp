@@ -27,6 +27,9 @@ constexpr std::size_t kMaxCases = 1000;
 // Any finite score (target_score).
 constexpr double kMaxScore = 1e300;
 
+// Any finite condition number (cmaes.restart_condition): the largest never
+// restarts.
+constexpr double kMaxConditionNumber = 1e300;
 
 const JobKey kJobKeys[] = {
     {"", "name", &Job::name, 0, 0, "a label for the run", 24},
@@ -59,9 +62,21 @@ const JobKey kJobKeys[] = {
      "chance each gene mutates", 32},
     {"es", "mutation_step", &EsConfig::mutation_step, 0, 1000,
      "a mutation adds U(-step, step) table units", 32},
-    {"cmaes", "population", &CmaesConfig::lambda, 2, 100000,
+    {"cmaes", "population", &CmaesConfig::lambda, 2, kMaxCmaesPopulation,
      "samples per generation (lambda; 4 + floor(3 ln 34) = 14)", 32},
     {"cmaes", "sigma", &CmaesConfig::sigma, 1e-6, 1000, "initial step size [table units]", 32},
+    {"cmaes", "restarts", &CmaesConfig::restarts, 0, 100,
+     "IPOP: restart from the best so far at most this many times; 0: none", 32},
+    {"cmaes", "population_factor", &CmaesConfig::population_factor, 1, 10,
+     "each restart's population: the last one's times this, rounded down", 32},
+    {"cmaes", "restart_stall", &CmaesConfig::restart_stall, 0, kMaxGenerations,
+     "restart after this many rounds of a restart without a better best; 0: 10 + ceil(1020 / "
+     "population)",
+     32},
+    {"cmaes", "restart_tolx", &CmaesConfig::restart_tolx, 0, 1,
+     "restart once sigma * max sqrt(diag C) < this * sigma; 0: never", 32},
+    {"cmaes", "restart_condition", &CmaesConfig::restart_condition, 1, kMaxConditionNumber,
+     "restart once the condition number of C exceeds this", 32},
     {"stop", "max_generations", &StopCriteria::max_generations, 0, kMaxGenerations,
      "reproduction rounds", 32},
     {"stop", "stall_generations", &StopCriteria::stall_generations, 0, kMaxGenerations,

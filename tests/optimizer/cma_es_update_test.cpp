@@ -190,6 +190,18 @@ void expect_close(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected
       << ", largest expected entry " << scale;
 }
 
+// The optimizer's saved state after generation `g` against the reference's.
+void expect_state_of(const Optimizer& cma, const TutorialCmaEs& ref, int g) {
+  const nlohmann::json s = cma.save_state();
+  expect_close(vector_from(s.at("mean")), ref.m, "mean", g);
+  expect_close(vector_from(s.at("p_sigma")), ref.p_sigma, "p_sigma", g);
+  expect_close(vector_from(s.at("p_c")), ref.p_c, "p_c", g);
+  expect_close(matrix_from_upper(s.at("C_upper")), ref.C, "C", g);
+  const double sigma = s.at("sigma").get<double>();
+  EXPECT_LE(std::abs(sigma - ref.sigma), kTolerance * ref.sigma)
+      << "sigma after generation " << g << ": " << sigma << " against " << ref.sigma;
+}
+
 using FitnessOf = std::function<std::vector<double>(int generation, const Proposal&)>;
 
 struct Outcome {
@@ -242,14 +254,7 @@ Outcome run_and_compare(const Job& job, const std::vector<double>& fitness0,
     ++outcome.updates;
     if (ref.h_sigma == 0) ++outcome.stalls;
 
-    const nlohmann::json s = cma->save_state();
-    expect_close(vector_from(s.at("mean")), ref.m, "mean", g);
-    expect_close(vector_from(s.at("p_sigma")), ref.p_sigma, "p_sigma", g);
-    expect_close(vector_from(s.at("p_c")), ref.p_c, "p_c", g);
-    expect_close(matrix_from_upper(s.at("C_upper")), ref.C, "C", g);
-    const double sigma = s.at("sigma").get<double>();
-    EXPECT_LE(std::abs(sigma - ref.sigma), kTolerance * ref.sigma)
-        << "sigma after generation " << g << ": " << sigma << " against " << ref.sigma;
+    expect_state_of(*cma, ref, g);
   }
   return outcome;
 }
@@ -272,6 +277,17 @@ const std::vector<std::vector<double>> kFixedFitness = {
 
 std::vector<double> fixed_fitness(int generation, const Proposal&) {
   return kFixedFitness.at(generation - 1);
+}
+
+// Selection along one direction every time: p_sigma grows until h_sigma = 0.
+std::vector<double> linear_fitness(int, const Proposal& p) {
+  std::vector<double> fitness;
+  for (const Genes& genes : p.population) {
+    double f = 0;
+    for (int i = 0; i < n; ++i) f += (i % 3 == 0 ? -1.0 : 0.5) * genes[i];
+    fitness.push_back(f);
+  }
+  return fitness;
 }
 
 // The driver's default job with optimizer = "cmaes" (lambda 14, sigma 3,
@@ -307,16 +323,7 @@ TEST(CmaEsUpdate, MatchesTheTutorialOnClampedSamples) {
 TEST(CmaEsUpdate, MatchesTheTutorialWhenHSigmaStalls) {
   Job job = cmaes_job();
   job.seed = 3;
-  auto linear = [](int, const Proposal& p) {
-    std::vector<double> fitness;
-    for (const Genes& genes : p.population) {
-      double f = 0;
-      for (int i = 0; i < n; ++i) f += (i % 3 == 0 ? -1.0 : 0.5) * genes[i];
-      fitness.push_back(f);
-    }
-    return fitness;
-  };
-  const Outcome outcome = run_and_compare(job, kTable1Fitness, linear, 12);
+  const Outcome outcome = run_and_compare(job, kTable1Fitness, linear_fitness, 12);
   EXPECT_GT(outcome.stalls, 0);
   EXPECT_LT(outcome.stalls, outcome.updates);
 }
@@ -333,6 +340,37 @@ TEST(CmaEsUpdate, MatchesTheTutorialWithAnOddPopulation) {
     return fitness;
   };
   run_and_compare(job, kTable1Fitness, fitness_of, 3);
+}
+
+// An IPOP restart (MODEL.md, "Restarts with a growing population") starts
+// the tutorial's search afresh: from the best so far, with the initial
+// sigma, C = I, empty paths, twice the population and the h_sigma
+// correction counting its own updates from 1. A stall of one generation
+// (every sample below Table 1's best) restarts at generation 2; the
+// restart's updates are then compared with a fresh reference of lambda 28.
+TEST(CmaEsUpdate, ARestartUpdatesAsAFreshSearchOfTheTutorial) {
+  Job job = cmaes_job();
+  job.seed = 3;
+  job.cmaes.restarts = 1;
+  job.cmaes.restart_stall = 1;
+  std::unique_ptr<Optimizer> cma = make_optimizer(job);
+  cma->ask();
+  cma->tell(kTable1Fitness);
+  cma->ask();
+  cma->tell(std::vector<double>(14, 0.0));
+  TutorialCmaEs ref(28, job.cmaes.sigma, to_vector(table1_chromosome(3)));  // 17.3, the best
+  int stalls = 0;
+  for (int g = 2; g <= 13; ++g) {
+    const Proposal p = cma->ask();
+    ASSERT_EQ(p.population.size(), 28u) << "generation " << g;
+    const std::vector<double> fitness = linear_fitness(g, p);
+    cma->tell(fitness);
+    ref.update(p.population, fitness);
+    EXPECT_GT(ref.h_sigma_margin, 1e-9) << "generation " << g;
+    stalls += ref.h_sigma == 0;
+    expect_state_of(*cma, ref, g);
+  }
+  EXPECT_GT(stalls, 0);
 }
 
 }  // namespace

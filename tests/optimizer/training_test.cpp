@@ -144,27 +144,66 @@ TEST(Training, StopCriteria) {
   EXPECT_LE(records[n - 2].best, before);
 }
 
+// Resumes `job` after generation `stop_after` of `whole`, its uninterrupted
+// run, and expects the rest of `whole`, bit for bit.
+void expect_resumed_run_continues_exactly(const Job& job,
+                                          const std::vector<GenerationRecord>& whole,
+                                          int stop_after) {
+  SCOPED_TRACE("resumed after generation " + std::to_string(stop_after));
+  Problem problem = make_problem(job);
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+  ThreadPoolEvaluator evaluator(problem, 2);
+  Trainer trainer(*optimizer, evaluator, problem, job.stop);
+  std::vector<double> history;
+  for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
+  trainer.resume_after(history, whole[stop_after]);
+  Collector collector;
+  GenerationObserver* observers[] = {&collector};
+  std::atomic<bool> interrupt{false};
+  trainer.run(observers, interrupt);
+  std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
+  expect_identical(collector.records, expected);
+}
+
 TEST(Training, ResumingAfterAnyGenerationContinuesExactly) {
   for (OptimizerKind kind : {OptimizerKind::es, OptimizerKind::cmaes}) {
     SCOPED_TRACE(enum_name(kind));
     const Job job = small_job(kind);
     const std::vector<GenerationRecord> whole = train(job, 2);
-    for (int stop_after : {0, 2, 5}) {
-      Problem problem = make_problem(job);
-      std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
-      ThreadPoolEvaluator evaluator(problem, 2);
-      Trainer trainer(*optimizer, evaluator, problem, job.stop);
-      std::vector<double> history;
-      for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
-      trainer.resume_after(history, whole[stop_after]);
-      Collector collector;
-      GenerationObserver* observers[] = {&collector};
-      std::atomic<bool> interrupt{false};
-      trainer.run(observers, interrupt);
-      std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
-      expect_identical(collector.records, expected);
-    }
+    for (int stop_after : {0, 2, 5}) expect_resumed_run_continues_exactly(job, whole, stop_after);
   }
+}
+
+// CMA-ES restarting after each search's first update (any C but the
+// identity exceeds condition number 1), twice: populations 4, 8, then 16.
+Job ipop_job() {
+  Job job = small_job(OptimizerKind::cmaes);
+  job.cmaes.lambda = 4;
+  job.cmaes.restarts = 2;
+  job.cmaes.restart_condition = 1;
+  return job;
+}
+
+TEST(Training, IpopRestartsDoubleThePopulationUntilNoRestartIsLeft) {
+  std::vector<int> sizes, restarts;
+  for (const GenerationRecord& r : train(ipop_job(), 2)) {
+    sizes.push_back(static_cast<int>(r.population.size()));
+    restarts.push_back(r.optimizer_state["restart"].get<int>());
+    EXPECT_EQ(r.optimizer_state["population"].get<int>(), r.generation == 0 ? 4 : sizes.back());
+  }
+  EXPECT_EQ(sizes, (std::vector<int>{10, 4, 8, 16, 16, 16, 16}));
+  EXPECT_EQ(restarts, (std::vector<int>{0, 0, 1, 2, 2, 2, 2}));
+}
+
+TEST(Training, AnIpopRunGivesBitIdenticalGenerationsOnOneAndTwoThreads) {
+  expect_identical(train(ipop_job(), 1), train(ipop_job(), 2));
+}
+
+TEST(Training, AnIpopRunResumedAfterAnyGenerationContinuesExactly) {
+  const Job job = ipop_job();
+  const std::vector<GenerationRecord> whole = train(job, 2);
+  // Before each restart, at the last one's start and within it.
+  for (int stop_after : {1, 2, 3, 4}) expect_resumed_run_continues_exactly(job, whole, stop_after);
 }
 
 TEST(Training, InterruptFinishesTheGenerationInFlight) {

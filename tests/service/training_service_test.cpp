@@ -155,6 +155,35 @@ TEST_F(Service, AnInterruptedRunResumesToTheUninterruptedResult) {
   EXPECT_EQ(test::run_content(cut, 1), test::run_content(whole, 1));
 }
 
+// Through the results file: an IPOP run's generations hold 10, 4, 8 and then
+// 16 individuals, and a run interrupted within its second restart resumes
+// from what was stored to the uninterrupted run's rows, bit for bit.
+TEST_F(Service, AnIpopRunInterruptedInItsSecondRestartResumesToTheUninterruptedResult) {
+  Job job = service_job();
+  job.optimizer = OptimizerKind::cmaes;
+  job.cmaes.lambda = 4;
+  job.cmaes.restarts = 2;
+  job.cmaes.restart_condition = 1;  // a restart after each search's first update
+  job.stop.max_generations = 6;
+  const std::string whole = path("whole.db"), cut = path("cut.db");
+  train(whole, NewTraining{job, "", {}}, factory);
+  EXPECT_EQ(test::sql_rows(whole,
+                           "SELECT gen, count(*), json_extract(optimizer_state, '$.restart') "
+                           "FROM individuals JOIN generations USING (run_id, gen) GROUP BY gen"),
+            (std::vector<std::string>{"0|10|0", "1|4|0", "2|8|1", "3|16|2", "4|16|2", "5|16|2",
+                                      "6|16|2"}));
+
+  InterruptAt interrupt(4);  // the second restart's second generation
+  TrainingHooks hooks;
+  hooks.observers = {&interrupt};
+  hooks.interrupt = &interrupt.flag;
+  EXPECT_EQ(train(cut, NewTraining{job, "", {}}, factory, hooks).last_generation, 4);
+  EXPECT_EQ(train(cut, ResumeTraining{"service", 1, Backend::threads, {}, std::nullopt}, factory)
+                .last_generation,
+            6);
+  EXPECT_EQ(test::run_content(cut, 1), test::run_content(whole, 1));
+}
+
 TEST_F(Service, RefusesAFinishedRunAndABadJobLeavingTheFileAsItWas) {
   const std::string db = path("runs.db");
   train(db, NewTraining{service_job(), "", {}}, factory);
