@@ -70,11 +70,9 @@ const JobKey kJobKeys[] = {
     {"cmaes", "population_factor", &CmaesConfig::population_factor, 1, 10,
      "each restart's population: the last one's times this, rounded down", 32},
     {"cmaes", "restart_stall", &CmaesConfig::restart_stall, 0, kMaxGenerations,
-     "restart after this many rounds of a restart without a better best; 0: 10 + ceil(1020 / "
-     "population)",
-     32},
+     "restart after this many rounds without a better best; 0: 10 + ceil(1020 / population)", 32},
     {"cmaes", "restart_tolx", &CmaesConfig::restart_tolx, 0, 1,
-     "restart once sigma * max sqrt(diag C) < this * sigma; 0: never", 32},
+     "restart once sigma * max sqrt(diag C) < this * the initial sigma; 0: never", 32},
     {"cmaes", "restart_condition", &CmaesConfig::restart_condition, 1, kMaxConditionNumber,
      "restart once the condition number of C exceeds this", 32},
     {"stop", "max_generations", &StopCriteria::max_generations, 0, kMaxGenerations,
