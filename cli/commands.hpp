@@ -15,6 +15,7 @@ void add_settings_command(CLI::App& app, int& exit_code);
 void add_workpieces_command(CLI::App& app, int& exit_code);
 void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code);
 void add_resume_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code);
+void add_validate_command(CLI::App& app, int& exit_code);
 void add_query_commands(CLI::App& app, int& exit_code);  // runs, show, best, export
 void add_refine_commands(CLI::App& app, const EvaluatorFactory& factory,
                          int& exit_code);  // refine, compare

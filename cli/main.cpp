@@ -62,6 +62,7 @@ int run_command(int argc, char** argv, deburr::Cluster& cluster) {
   deburr::cli::add_simulate_command(app, exit_code);
   deburr::cli::add_train_command(app, factory, exit_code);
   deburr::cli::add_resume_command(app, factory, exit_code);
+  deburr::cli::add_validate_command(app, exit_code);
   deburr::cli::add_query_commands(app, exit_code);
   deburr::cli::add_refine_commands(app, factory, exit_code);
   deburr::cli::add_evaluate_command(app, factory, exit_code);

@@ -14,6 +14,7 @@
 #include "core/input_error.hpp"
 #include "core/text_file.hpp"
 #include "optimizer/job.hpp"
+#include "service/held_out_scoring.hpp"
 #include "service/stop_signals.hpp"
 #include "service/training_service.hpp"
 
@@ -84,13 +85,15 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
       100 * s.storage_share(), s.writer_seconds);
   std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "", "score (" + s.objective + ")",
                            "burr removed", "max burr left");
-  auto row = [&](const std::string& label, const StoredIndividual& individual) {
-    const BurrRemoval removal = burr_removal(individual.results);
-    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm\n", label, individual.fitness,
+  auto row = [&](const std::string& label, double fitness,
+                 std::span<const EvaluationResult> results) {
+    const BurrRemoval removal = burr_removal(results);
+    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm\n", label, fitness,
                              percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
   };
-  row("best initial chromosome", *s.best_initial);
-  row(fmt::format("trained rules (gen {})", s.best->gen), *s.best);
+  row("best initial chromosome", s.best_initial->fitness, s.best_initial->results);
+  row(fmt::format("trained rules (gen {})", s.best->gen), s.best->fitness, s.best->results);
+  if (s.test) row("... on the test set", s.test->score.fitness, s.test->score.results);
   if (s.interrupted()) {
     std::cerr << fmt::format("deburr: interrupted; continue with: deburr resume {} --db {}\n",
                              s.run, db);
@@ -174,7 +177,48 @@ int run_resume(const ResumeOptions& o, const EvaluatorFactory& factory) {
   return train_and_report(request, o.db, o.commit_interval, o.quiet, factory);
 }
 
+struct ValidateOptions {
+  std::string run;
+  std::string db = kDefaultDatabase;
+  int threads = 0;
+};
+
+int run_validate(const ValidateOptions& o) {
+  const HeldOutReport report = validate_run(o.db, o.run, o.threads);
+  std::cout << fmt::format("run {} ({}): selected rules, generation {}, individual {}\n",
+                           report.run.id, report.run.name, report.selected.gen,
+                           report.selected.idx);
+  auto row = [](const std::string& label, double fitness, std::span<const EvaluationResult> r) {
+    const BurrRemoval removal = burr_removal(r);
+    std::cout << fmt::format("  {:<12} {:>12.6f} {:>13} {:>11.4f} mm\n", label, fitness,
+                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
+  };
+  std::cout << fmt::format("  {:<12} {:>12} {:>13} {:>14}\n", "", "fitness", "burr removed",
+                           "max burr left");
+  row("training", report.selected.fitness, report.selected.results);
+  if (report.validation) row("validation", report.validation->fitness, report.validation->results);
+  row("test", report.test.score.fitness, report.test.score.results);
+  return 0;
+}
+
 }  // namespace
+
+void add_validate_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Score a run's selected rules on its test set again, and store the scores\n"
+      "The selected rules: the best on the validation set if the job has one, else the best. "
+      "The test scores replace those stored (the same numbers); the validation set's are "
+      "printed beside them.");
+  cmd->add_option("RUN", o->run, "Run id or name (the newest run of that name)")->required();
+  add_db_option(cmd, o->db);
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads (0: OMP_NUM_THREADS, else one per core); results do not "
+                  "depend on it")
+      ->transform(whole_number(job_key("", "threads")));
+  cmd->callback([o, &exit_code] { exit_code = run_validate(*o); });
+}
 
 void add_train_command(CLI::App& app, const EvaluatorFactory& factory, int& exit_code) {
   auto o = std::make_shared<TrainOptions>();

@@ -14,4 +14,13 @@ BurrRemoval burr_removal(std::span<const EvaluationResult> results) {
   return removal;
 }
 
+const HeldOutScore* validation_best(std::span<const HeldOutScore> scores) {
+  const HeldOutScore* best = nullptr;
+  for (const HeldOutScore& s : scores) {
+    if (!best || s.fitness > best->fitness || (s.fitness == best->fitness && s.index < best->index))
+      best = &s;
+  }
+  return best;
+}
+
 }  // namespace deburr

@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "core/enum_names.hpp"
 
@@ -63,5 +64,17 @@ struct CaseScoreSummary {
   double min = 0;
   double cvar = 0;
 };
+
+// One individual scored on a held-out set (validation or test): its index in
+// its generation, its fitness there and its results, one per case of the set.
+struct HeldOutScore {
+  int index = 0;
+  double fitness = 0;
+  std::vector<EvaluationResult> results;
+};
+
+// The validation best of `scores`: the highest fitness, of equal ones the
+// lowest index; null when there are none.
+const HeldOutScore* validation_best(std::span<const HeldOutScore> scores);
 
 }  // namespace deburr

@@ -28,6 +28,9 @@ struct GenerationRecord {
   std::optional<CaseScoreSummary> best_scores;
   double seconds = 0;  // wall time to produce and evaluate it
   nlohmann::json optimizer_state;
+  // With a validation set: the job's validation_top_k best individuals by
+  // training fitness (ties: the lower index), best first, scored there.
+  std::vector<HeldOutScore> validation;
 
   // The results of individual i, one per case.
   std::span<const EvaluationResult> results_of(int i) const {

@@ -42,6 +42,16 @@ const JobKey kJobKeys[] = {
      "relative to this file; { case = \"case1\", settings = { Ke1 = 8000 } } gives a case "
      "settings of its own",
      24},
+    {"", "validation", &Job::validation, 0, kMaxCases,
+     "held-out cases, as cases lists them: each generation's best are scored on them, and "
+     "the run's best is the best there; leave it out for none",
+     24},
+    {"", "test", &Job::test, 0, kMaxCases,
+     "held-out cases the run's selected rules are scored on once, at its end; leave it out "
+     "for none",
+     24},
+    {"", "validation_top_k", &Job::validation_top_k, 1, 100000,
+     "how many of each generation's best by training fitness are scored on validation", 24},
     {"", "fitness", choice_member<&Job::fitness>(), 0, 0,
      "over several cases: \"mean\", \"min\" or \"cvar\" of their scores", 24},
     {"", "cvar_alpha", &Job::cvar_alpha, 0, 1,
@@ -68,6 +78,8 @@ const JobKey kJobKeys[] = {
      "reproduction rounds", 32},
     {"stop", "stall_generations", &StopCriteria::stall_generations, 0, kMaxGenerations,
      "stop after this many rounds without a better best; 0: off", 32},
+    {"stop", "validation_stall", &StopCriteria::validation_stall, 0, kMaxGenerations,
+     "stop after this many rounds without a better validation best; 0: off", 32},
     {"stop", "target_score", OptionalNumber{&StopCriteria::target_score, 25.0}, -kMaxScore,
      kMaxScore, "stop once the best score reaches this; omit for none", 32},
 };
@@ -265,6 +277,16 @@ std::vector<CaseSpec> read_cases(const toml::node& node, const std::string& sour
   return cases;
 }
 
+// Throws InputError for a held-out set (a case list that may be left out)
+// given as an empty list: leaving it out is how a job has none.
+void refuse_empty_held_out(const JobKey& key, const toml::node& node, const std::string& source) {
+  const toml::array* list = node.as_array();
+  if (key.min == 0 && list != nullptr && list->empty()) {
+    throw InputError(source_line(source, node) + ": " + key.dotted_name() +
+                     " is empty: leave it out for none");
+  }
+}
+
 // Reads `node` into what `key` names in `job`.
 void read_key(Job& job, const JobKey& key, const toml::node& node, const std::string& source,
               const std::filesystem::path& base_dir, ProfileFiles profiles) {
@@ -275,7 +297,10 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
         field = static_cast<T>(read_number(node, name, key.range(), key.is_integer(), source));
       },
       [&](std::string& field) { field = read_string(node, name, source); },
-      [&](std::vector<CaseSpec>& cases) { cases = read_cases(node, source, base_dir, profiles); },
+      [&](std::vector<CaseSpec>& cases) {
+        refuse_empty_held_out(key, node, source);
+        cases = read_cases(node, source, base_dir, profiles);
+      },
       [&](const ChoiceMember<Job>& choice, Job& owner) {
         const std::string value = read_string(node, name, source);
         if (!set_choice(choice, owner, value)) {
@@ -409,7 +434,8 @@ void check_key(const Job& job, const JobKey& key) {
         if (!is_utf8(field)) throw InputError("the run name is not UTF-8 text");
       },
       [&](const std::vector<CaseSpec>& cases) {
-        if (cases.empty()) throw InputError("a job needs at least one case");
+        if (static_cast<double>(cases.size()) < key.min)
+          throw InputError("a job needs at least one case");
         if (static_cast<double>(cases.size()) > key.max) {
           throw InputError("a job has at most " + format_number(key.max) + " cases, not " +
                            std::to_string(cases.size()));
@@ -438,6 +464,21 @@ void check_key(const Job& job, const JobKey& key) {
       });
 }
 
+// Throws InputError for a case of `set` that is also one of `other`: the
+// same surface (built-in name or profile text) with the same own settings.
+void check_disjoint(std::span<const CaseSpec> set, std::string_view set_name,
+                    std::span<const CaseSpec> other, std::string_view other_name) {
+  for (const CaseSpec& c : set) {
+    const auto same = [&](const CaseSpec& o) {
+      return o.name == c.name && o.profile_csv == c.profile_csv && o.settings == c.settings;
+    };
+    if (std::any_of(other.begin(), other.end(), same)) {
+      throw InputError(fmt::format("{} case '{}' is also a {} case: the sets must be disjoint",
+                                   set_name, case_label(c), other_name));
+    }
+  }
+}
+
 }  // namespace
 
 void Job::validate() const {
@@ -447,6 +488,15 @@ void Job::validate() const {
     throw InputError("es.elite = " + std::to_string(es.elite) +
                      " must not exceed es.population = " + std::to_string(es.population));
   }
+  const int population = optimizer == OptimizerKind::cmaes ? cmaes.lambda : es.population;
+  if (!validation.empty() && validation_top_k > population) {
+    throw InputError(
+        fmt::format("validation_top_k = {} must not exceed the population, {}: lower it",
+                    validation_top_k, population));
+  }
+  check_disjoint(validation, "validation", cases, "training");
+  check_disjoint(test, "test", cases, "training");
+  check_disjoint(test, "test", validation, "validation");
 }
 
 Job parse_job_toml(std::string_view text, const std::string& source,
@@ -493,6 +543,8 @@ std::string toml_assignment(const Job& job, const JobKey& key) {
       },
       [&](const std::string& field) { return name + " = " + toml_string(field); },
       [&](const std::vector<CaseSpec>& cases) {
+        // A held-out set left out: an example, commented out (an empty list is refused).
+        if (cases.empty()) return "# " + name + " = [\"case2\"]";
         std::string list;
         for (const CaseSpec& c : cases) list += (list.empty() ? "" : ", ") + case_toml(c);
         return name + " = [" + list + "]";
@@ -698,6 +750,14 @@ Problem make_problem(const Job& job) {
     }
   }
   return problem;
+}
+
+Job held_out_job(const Job& job, const std::vector<CaseSpec>& cases) {
+  Job held_out = job;
+  held_out.cases = cases;
+  held_out.validation.clear();
+  held_out.test.clear();
+  return held_out;
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const Job& job) {

@@ -27,6 +27,9 @@ struct StopCriteria {
   int max_generations = 100;           // reproduction rounds
   std::optional<double> target_score;  // stop once the best reaches it
   int stall_generations = 0;           // rounds without a strictly better best; 0: off
+  // Rounds without a strictly better validation best (of a job with a
+  // validation set); 0: off.
+  int validation_stall = 0;
 };
 
 // Where a job's evaluations run. Results do not depend on it.
@@ -63,6 +66,13 @@ struct Job {
   int threads = 0;  // 0: one per core (per rank under MPI); results do not depend on it
   Backend backend = Backend::automatic;
   std::vector<CaseSpec> cases = {{"case1", ""}};
+  // Cases held out of training, disjoint from it and from each other (empty:
+  // none): each generation's validation_top_k best individuals by training
+  // fitness are scored on `validation`, and the run's selected rules once
+  // on `test` at its end.
+  std::vector<CaseSpec> validation = {};
+  std::vector<CaseSpec> test = {};
+  int validation_top_k = 3;
   Aggregation fitness = Aggregation::mean;
   double cvar_alpha = kDefaultCvarAlpha;  // of fitness = "cvar": the share of worst cases
   OptimizerKind optimizer = OptimizerKind::es;
@@ -146,6 +156,11 @@ Job job_from_json(const nlohmann::json& json);
 
 // The model and cases a job optimises over.
 Problem make_problem(const Job& job);
+
+// The job whose training cases are `cases` (the job's validation or test
+// set) and which has no held-out sets: what its rules are scored on there,
+// and what MPI workers build that problem from.
+Job held_out_job(const Job& job, const std::vector<CaseSpec>& cases);
 
 // The job's optimizer, seeded from Table 1.
 std::unique_ptr<Optimizer> make_optimizer(const Job& job);

@@ -1,5 +1,6 @@
 #include "training.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -20,21 +21,40 @@ void summarise_fitness(GenerationRecord& r) {
   r.stddev = std::sqrt(squares / static_cast<double>(f.size()));
 }
 
-Trainer::Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
-                 const StopCriteria& stop)
-    : optimizer_(optimizer), evaluator_(evaluator), problem_(problem), stop_(stop) {}
-
-void Trainer::resume_after(std::span<const double> history, GenerationRecord last) {
-  best_so_far_.reset();
-  stalled_rounds_ = 0;
-  for (double best : history) {
-    if (!best_so_far_ || best > *best_so_far_) {
-      best_so_far_ = best;
-      stalled_rounds_ = 0;
-    } else {
-      ++stalled_rounds_;
-    }
+void RunningBest::add(double figure) {
+  if (!best || figure > *best) {
+    best = figure;
+    stalled = 0;
+  } else {
+    ++stalled;
   }
+}
+
+std::vector<int> top_by_fitness(std::span<const double> fitness, int k) {
+  std::vector<int> order(fitness.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  const auto top = order.begin() + std::min<long>(k, static_cast<long>(order.size()));
+  std::partial_sort(order.begin(), top, order.end(), [&](int a, int b) {
+    return fitness[a] > fitness[b] || (fitness[a] == fitness[b] && a < b);
+  });
+  order.erase(top, order.end());
+  return order;
+}
+
+Trainer::Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
+                 const StopCriteria& stop, const ValidationSet* validation)
+    : optimizer_(optimizer),
+      evaluator_(evaluator),
+      problem_(problem),
+      stop_(stop),
+      validation_(validation) {}
+
+void Trainer::resume_after(std::span<const double> history, GenerationRecord last,
+                           std::span<const double> validation_history) {
+  best_ = {};
+  for (double best : history) best_.add(best);
+  validation_best_ = {};
+  for (double best : validation_history) validation_best_.add(best);
   evaluations_ = last.evaluations;
   optimizer_.restore(last.generation, last.population, last.fitness, last.optimizer_state);
   last_ = std::move(last);
@@ -43,11 +63,14 @@ void Trainer::resume_after(std::span<const double> history, GenerationRecord las
 std::optional<StopReason> Trainer::criterion_met(int next_generation) const {
   if (next_generation == 0) return std::nullopt;  // the initial population always runs
   if (next_generation > stop_.max_generations) return StopReason::max_generations;
-  if (stop_.target_score && best_so_far_ && *best_so_far_ >= *stop_.target_score) {
+  if (stop_.target_score && best_.best && *best_.best >= *stop_.target_score) {
     return StopReason::target_score;
   }
-  if (stop_.stall_generations > 0 && stalled_rounds_ >= stop_.stall_generations) {
+  if (stop_.stall_generations > 0 && best_.stalled >= stop_.stall_generations) {
     return StopReason::stalled;
+  }
+  if (stop_.validation_stall > 0 && validation_best_.stalled >= stop_.validation_stall) {
+    return StopReason::validation_stall;
   }
   return std::nullopt;
 }
@@ -90,8 +113,12 @@ std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>
     record.fitness[i] = problem_.fitness(
         std::span(record.results).subspan(static_cast<std::size_t>(i) * cases, cases));
   }
-  optimizer_.tell(record.fitness);
   record.population = std::move(proposal.population);
+  if (validation_ && !validate(record, interrupt)) {
+    discarded_ = proposal.generation;
+    return std::nullopt;
+  }
+  optimizer_.tell(record.fitness);
   record.carried_from = std::move(proposal.carried_from);
   record.evaluated = static_cast<int>(batch.size());
   record.evaluations = evaluations_ + record.evaluated;
@@ -103,13 +130,29 @@ std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>
   return record;
 }
 
+bool Trainer::validate(GenerationRecord& record, const std::atomic<bool>& interrupt) {
+  const std::vector<int> top = top_by_fitness(record.fitness, validation_->top_k);
+  const int cases = validation_->problem.case_count();
+  std::vector<Genes> batch;
+  for (int i : top) batch.push_back(record.population[i]);
+  std::vector<EvaluationResult> results(batch.size() * cases);
+  validation_->evaluator.evaluate(batch, results);
+  if (interrupt.load()) return false;
+  for (std::size_t t = 0; t < top.size(); ++t) {
+    HeldOutScore& score = record.validation.emplace_back();
+    score.index = top[t];
+    score.results.assign(results.begin() + static_cast<long>(t) * cases,
+                         results.begin() + static_cast<long>(t + 1) * cases);
+    score.fitness = validation_->problem.fitness(score.results);
+  }
+  return true;
+}
+
 void Trainer::account(const GenerationRecord& record) {
   evaluations_ = record.evaluations;
-  if (!best_so_far_ || record.best > *best_so_far_) {
-    best_so_far_ = record.best;
-    stalled_rounds_ = 0;
-  } else {
-    ++stalled_rounds_;
+  best_.add(record.best);
+  if (const HeldOutScore* best = validation_best(record.validation)) {
+    validation_best_.add(best->fitness);
   }
 }
 

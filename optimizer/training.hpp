@@ -18,23 +18,51 @@
 
 namespace deburr {
 
-enum class StopReason { max_generations, target_score, stalled, interrupted };
+enum class StopReason { max_generations, target_score, stalled, validation_stall, interrupted };
 
-constexpr std::array<EnumName<StopReason>, 4> enum_names(StopReason) {
+constexpr std::array<EnumName<StopReason>, 5> enum_names(StopReason) {
   return {{{StopReason::max_generations, "max_generations"},
            {StopReason::target_score, "target_score"},
            {StopReason::stalled, "stalled"},
+           {StopReason::validation_stall, "validation_stall"},
            {StopReason::interrupted, "interrupted"}}};
 }
 
+// The best of a sequence of figures so far, and how many came after it
+// without beating it strictly.
+struct RunningBest {
+  std::optional<double> best;
+  int stalled = 0;
+
+  void add(double figure);
+};
+
+// The indices of the `k` highest of `fitness` (all of them if fewer),
+// highest first; of equal ones the lower index first.
+std::vector<int> top_by_fitness(std::span<const double> fitness, int k);
+
+// What each generation's best are scored on besides training: the
+// validation set's problem, an evaluator of it (the training's kind), and
+// how many of the best by training fitness.
+struct ValidationSet {
+  const Problem& problem;
+  PopulationEvaluator& evaluator;
+  int top_k;
+};
+
 class Trainer {
  public:
+  // With `validation` (if given), each generation's top_k best are scored on
+  // it, and StopCriteria::validation_stall counts its bests.
   Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
-          const StopCriteria& stop);
+          const StopCriteria& stop, const ValidationSet* validation = nullptr);
 
   // Continues a run after `history` (its stored generations' best fitness, in
-  // order) and `last`, the last stored generation in full.
-  void resume_after(std::span<const double> history, GenerationRecord last);
+  // order), `last`, the last stored generation in full, and
+  // `validation_history`, the validation best of each stored generation
+  // (empty without a validation set).
+  void resume_after(std::span<const double> history, GenerationRecord last,
+                    std::span<const double> validation_history = {});
 
   // Runs generations until a stop criterion holds, `interrupt` is set, or
   // `stop_before_next` (if given; asked before each generation) says to stop
@@ -49,21 +77,29 @@ class Trainer {
   std::optional<int> discarded_generation() const { return discarded_; }
 
   // Best fitness over every generation so far (nullopt before the first).
-  std::optional<double> best_so_far() const { return best_so_far_; }
+  std::optional<double> best_so_far() const { return best_.best; }
+
+  // Best validation fitness over every generation so far (nullopt before
+  // the first, or without a validation set).
+  std::optional<double> validation_best_so_far() const { return validation_best_.best; }
 
  private:
   std::optional<StopReason> criterion_met(int next_generation) const;
   // Nothing when `interrupt` was set before the evaluation ended.
   std::optional<GenerationRecord> next_generation(const std::atomic<bool>& interrupt);
+  // The record's top individuals scored on the validation set; false when
+  // `interrupt` was set before the evaluation ended.
+  bool validate(GenerationRecord& record, const std::atomic<bool>& interrupt);
   void account(const GenerationRecord& record);
 
   Optimizer& optimizer_;
   PopulationEvaluator& evaluator_;
   const Problem& problem_;
   StopCriteria stop_;
+  const ValidationSet* validation_;
   std::optional<GenerationRecord> last_;
-  std::optional<double> best_so_far_;
-  int stalled_rounds_ = 0;
+  RunningBest best_;
+  RunningBest validation_best_;
   long evaluations_ = 0;
   std::optional<int> discarded_;
 };

@@ -22,6 +22,7 @@ add_library(deburr_service
   rule_analysis.cpp
   run_lookup.cpp
   stop_signals.cpp
+  held_out_scoring.cpp
   stored_generations.cpp
   training_service.cpp
 )

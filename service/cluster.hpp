@@ -74,10 +74,18 @@ class Cluster {
   mpi::Inbox& inbox() { return *inbox_; }
   std::uint64_t next_batch() { return ++batches_; }
 
+  // Rank 0: the workers build the problem of the job sent them last. An
+  // evaluator takes a number for each job it sends (unique in the world's
+  // life), which is then the one they hold, so that evaluators of several
+  // problems (training, validation) can take turns.
+  std::uint64_t new_held_job() { return held_job_ = ++jobs_; }
+  std::uint64_t held_job() const { return held_job_; }
+
  private:
   bool mpi_ = false;
   std::unique_ptr<mpi::Inbox> inbox_;
   std::uint64_t batches_ = 0;
+  std::uint64_t jobs_ = 0, held_job_ = 0;
   std::vector<int> process_fds_;  // per rank: a pidfd, -1 for none yet, -2 for another host
   int rank_ = 0;
   std::vector<RankIdentity> ranks_;

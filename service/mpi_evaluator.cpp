@@ -40,18 +40,23 @@ MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& prob
   for (const RankIdentity& rank : cluster.ranks())
     threads_.push_back(threads > 0 ? threads : rank.cores);
   workspaces_.resize(static_cast<std::size_t>(threads_[0]));
-  const std::vector<char> message = pack(JobMessage{threads, job_to_json(job).dump()});
+  job_message_ = pack(JobMessage{threads, job_to_json(job).dump()});
+  send_job();
+}
+
+void MpiEvaluator::send_job() {
+  job_ = cluster_.new_held_job();
   mpi::PendingSends sends;  // a large job needs the worker's progress: never wait on one
-  for (int r = 1; r < cluster.size(); ++r) sends.send(r, mpi::Tag::job, message);
+  for (int r = 1; r < cluster_.size(); ++r) sends.send(r, mpi::Tag::job, job_message_);
   int ready = 1;
   mpi::Backoff backoff;
   auto checked = SteadyClock::now();
-  while (ready < cluster.size()) {
+  while (ready < cluster_.size()) {
     sends.progress();
-    std::optional<mpi::Message> reply = cluster.inbox().poll();
+    std::optional<mpi::Message> reply = cluster_.inbox().poll();
     if (!reply) {
       if (SteadyClock::now() - checked > kLivenessPeriod) {
-        for (int r = 1; r < cluster.size(); ++r) check_alive(r);
+        for (int r = 1; r < cluster_.size(); ++r) check_alive(r);
         checked = SteadyClock::now();
       }
       backoff.wait();
@@ -59,11 +64,11 @@ MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& prob
     }
     if (reply->tag != mpi::Tag::job_ready) {
       cluster_.mark_lost();
-      throw RankLost(fmt::format("{} answered out of step", rank_name(cluster, reply->source)));
+      throw RankLost(fmt::format("{} answered out of step", rank_name(cluster_, reply->source)));
     }
     if (!reply->bytes.empty()) {
       cluster_.mark_lost();
-      throw RankLost(fmt::format("{} cannot build the job: {}", rank_name(cluster, reply->source),
+      throw RankLost(fmt::format("{} cannot build the job: {}", rank_name(cluster_, reply->source),
                                  std::string(reply->bytes.begin(), reply->bytes.end())));
     }
     ++ready;
@@ -220,6 +225,7 @@ void MpiEvaluator::evaluate(std::span<const Genes> batch, std::span<EvaluationRe
   if (results.size() != batch.size() * problem_.cases.size()) {
     throw std::invalid_argument("results must hold one entry per chromosome and case");
   }
+  if (cluster_.held_job() != job_) send_job();
   batch_ = cluster_.next_batch();
   TaskQueue queue(problem_, cancel_);
   queue.add(batch, 0, 0, results);

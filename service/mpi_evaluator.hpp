@@ -23,7 +23,8 @@ namespace deburr {
 class MpiEvaluator : public PopulationEvaluator {
  public:
   // Sends `job` to every worker, which builds its problem, and waits until
-  // all have. threads: every rank's (0: each rank's OpenMP default). Once
+  // all have; and again before a batch if another evaluator sent its own
+  // job meanwhile. threads: every rank's (0: each rank's OpenMP default). Once
   // `cancel` is set rank 0 starts and hands out nothing more and waits only
   // for the chunks in flight (which a worker cuts short when its own stop
   // signal arrives: mpirun signals every rank); the batch's results are then
@@ -45,6 +46,8 @@ class MpiEvaluator : public PopulationEvaluator {
 
  private:
   class Exchange;
+  // Sends the job to every worker and waits until all have built it.
+  void send_job();
   // Throws RankLost for a rank of this host that has exited.
   void check_alive(int rank) const;
 
@@ -53,6 +56,8 @@ class MpiEvaluator : public PopulationEvaluator {
   std::vector<int> threads_;           // per rank, resolved
   std::vector<Workspace> workspaces_;  // one per thread of rank 0, for every batch
   const std::atomic<bool>* cancel_;
+  std::vector<char> job_message_;
+  std::uint64_t job_ = 0;  // the cluster's number of the job last sent
   std::uint64_t batch_ = 0;
   double trading_seconds_ = 0;
   long chunks_ = 0;

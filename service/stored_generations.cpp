@@ -29,6 +29,7 @@ StoredGeneration stored_generation(const GenerationRecord& record) {
   for_each_summary_field(
       [&](auto of_record, auto of_stored) { stored.*of_stored = record.*of_record; });
   stored.optimizer_state = record.optimizer_state;
+  stored.validation = record.validation;
   stored.individuals.reserve(record.population.size());
   for (std::size_t i = 0; i < record.population.size(); ++i) {
     const int idx = static_cast<int>(i);
@@ -49,6 +50,7 @@ GenerationRecord generation_record(StoredGeneration stored) {
   for_each_summary_field(
       [&](auto of_record, auto of_stored) { record.*of_record = stored.*of_stored; });
   record.optimizer_state = std::move(stored.optimizer_state);
+  record.validation = std::move(stored.validation);
   for (const StoredIndividual& individual : stored.individuals) {
     record.population.push_back(individual.genes);
     record.carried_from.push_back(individual.carried_from.value_or(-1));

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "core/input_error.hpp"
+#include "service/held_out_scoring.hpp"
 #include "service/lease_keeper.hpp"
 #include "service/run_lookup.hpp"
 #include "service/stored_generations.hpp"
@@ -61,6 +62,22 @@ struct Session {
   std::function<void(std::size_t restored)> claim;
 };
 
+// Scores the run's selected rules on its test set and stores the scores;
+// nothing when the interrupt cut the scoring short (the run is then
+// interrupted, and its resume scores them).
+std::optional<StoredHeldOut> score_test(RunStore& store, const Session& session, int case_count,
+                                        const EvaluatorFactory& factory,
+                                        const std::atomic<bool>& interrupt) {
+  const std::optional<StoredIndividual> selected = store.best_individual(session.run, case_count);
+  if (!selected) return std::nullopt;  // stopped before generation 0
+  HeldOutEvaluation test(session.job, session.job.test, factory, session.backend, session.threads,
+                         &interrupt);
+  StoredHeldOut scored{selected->gen, test.score(*selected)};
+  if (interrupt.load()) return std::nullopt;
+  store.store_test(session.run, scored, &session.lease);
+  return scored;
+}
+
 TrainingSummary train_session(RunStore& store, const Session& session,
                               const EvaluatorFactory& factory, const TrainingHooks& hooks) {
   const Job& job = session.job;
@@ -72,17 +89,29 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   // the run with the file unchanged.
   const std::vector<GenerationSummary> stored = store.generations(session.run);
   std::optional<GenerationRecord> last;
-  std::vector<double> history;
+  std::vector<double> history, validation_history;
   if (!stored.empty()) {
-    for (const GenerationSummary& g : stored) history.push_back(g.best);
+    for (const GenerationSummary& g : stored) {
+      history.push_back(g.best);
+      if (g.validation_best) validation_history.push_back(*g.validation_best);
+    }
     last = generation_record(
         store.load_generation(session.run, stored.back().gen, problem.case_count()));
   }
   Evaluator evaluator = factory.make(job, problem, session.backend, session.threads, &interrupt);
-  Trainer trainer(*optimizer, *evaluator.evaluator, problem, job.stop);
+  std::optional<HeldOutEvaluation> validation_set;
+  std::optional<ValidationSet> validation;
+  if (!job.validation.empty()) {
+    validation_set.emplace(job, job.validation, factory, session.backend, session.threads,
+                           &interrupt);
+    validation.emplace(validation_set->problem(), validation_set->evaluator(),
+                       job.validation_top_k);
+  }
+  Trainer trainer(*optimizer, *evaluator.evaluator, problem, job.stop,
+                  validation ? &*validation : nullptr);
   if (last) {
     try {
-      trainer.resume_after(history, std::move(*last));
+      trainer.resume_after(history, std::move(*last), validation_history);
     } catch (const std::invalid_argument& e) {  // stored rows that do not fit the job
       throw StorageError(fmt::format(
           "results database '{}' is damaged: run {} cannot continue from generation {} ({})",
@@ -125,6 +154,10 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   try {
     summary.stop_reason = trainer.run(observers, interrupt, stop_before_next);
     recorder.finish();
+    if (!summary.interrupted() && !job.test.empty()) {
+      summary.test = score_test(store, session, problem.case_count(), factory, interrupt);
+      if (interrupt.load()) summary.stop_reason = StopReason::interrupted;
+    }
   } catch (const LeaseLost&) {
     throw;  // the run is another's now: nothing more is written
   } catch (const std::exception& e) {

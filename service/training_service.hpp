@@ -87,7 +87,8 @@ struct TrainingSummary {
   long evaluations = 0;                     // of the run's stored generations
   long session_evaluations = 0;             // ... of them evaluated by this session
   std::optional<StoredIndividual> best_initial;  // the best of generation 0
-  std::optional<StoredIndividual> best;          // the best of the run
+  std::optional<StoredIndividual> best;          // the best of the run (its selected rules)
+  std::optional<StoredHeldOut> test;             // ... scored on the test set at the end
   double wall_seconds = 0;                       // this session's training
   double store_blocked_seconds = 0;              // ... spent waiting for storing
   double writer_seconds = 0;                     // the writer thread's time

@@ -83,10 +83,12 @@ std::string generation_select(int version) {
          "g.wall_seconds, g.store_seconds, " +
          (version >= 3 ? "(SELECT avg(r.removed_frac)" + best_results : std::string("NULL")) +
          ", (SELECT max(r.max_burr_left)" + best_results + ", " +
-         (version >= 8 ? std::string(kBestScoreColumns) : std::string("NULL, NULL, NULL"));
+         (version >= 8 ? std::string(kBestScoreColumns) : std::string("NULL, NULL, NULL")) +
+         (version >= 9 ? ", g.validation_best, g.validation_best_index" : ", NULL, NULL");
 }
 constexpr int kFirstBestScore = 11;
-constexpr int kGenerationColumns = kFirstBestScore + static_cast<int>(kBestScoreFigures.size());
+constexpr int kValidationBest = kFirstBestScore + static_cast<int>(kBestScoreFigures.size());
+constexpr int kGenerationColumns = kValidationBest + 2;
 
 // Reads the columns of generation_select().
 GenerationSummary read_generation(const Statement& row) {
@@ -109,7 +111,20 @@ GenerationSummary read_generation(const Statement& row) {
       scores.*figure = row.column_double(column++);
     }
   }
+  if (!row.column_is_null(kValidationBest)) {
+    g.validation_best = row.column_double(kValidationBest);
+    g.validation_best_index = static_cast<int>(row.column_int(kValidationBest + 1));
+  }
   return g;
+}
+
+// Appends the kResultColumns of `r` to the current row of `rows`.
+void add_result(BatchInsert& rows, const EvaluationResult& r) {
+  rows.add(r.score).add(r.score1).add(r.score2);
+  rows.add(r.position_part).add(r.force_part).add(r.time_term);
+  rows.add(r.count).add(enum_name(r.fail_reason));
+  rows.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
+  rows.add(r.q).add(r.removed_frac);
 }
 
 constexpr std::string_view kRunColumns =
@@ -329,6 +344,11 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
       for (double CaseScoreSummary::*figure : kBestScoreFigures) {
         generation_rows.add(g.best_scores ? std::optional((*g.best_scores).*figure) : std::nullopt);
       }
+      const HeldOutScore* validation_best_of = validation_best(g.validation);
+      generation_rows.add(validation_best_of ? std::optional(validation_best_of->fitness)
+                                             : std::nullopt);
+      generation_rows.add(validation_best_of ? std::optional(validation_best_of->index)
+                                             : std::nullopt);
       generation_rows.end_row();
     }
     generation_rows.flush();
@@ -348,19 +368,99 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
       for (std::size_t i = 0; i < g.individuals.size(); ++i) {
         const std::vector<EvaluationResult>& of_individual = g.individuals[i].results;
         for (std::size_t c = 0; c < of_individual.size(); ++c) {
-          const EvaluationResult& r = of_individual[c];
           results.add(run).add(g.gen).add(static_cast<int>(i));
           results.add(static_cast<int>(c));
-          results.add(r.score).add(r.score1).add(r.score2);
-          results.add(r.position_part).add(r.force_part).add(r.time_term);
-          results.add(r.count).add(enum_name(r.fail_reason));
-          results.add(r.max_abs_f1).add(r.max_abs_f2).add(r.max_gouge).add(r.max_burr_left);
-          results.add(r.q).add(r.removed_frac);
+          add_result(results, of_individual[c]);
           results.end_row();
         }
       }
     }
     results.flush();
+    for (const StoredGeneration& g : generations) {
+      for (const HeldOutScore& score : g.validation) {
+        add_held_out(run, HeldOutSet::validation, g.gen, score);
+      }
+    }
+    held_out_batch().flush();
+  });
+}
+
+void RunStore::add_held_out(std::int64_t run, HeldOutSet set, int gen, const HeldOutScore& score) {
+  BatchInsert& rows = held_out_batch();
+  for (std::size_t c = 0; c < score.results.size(); ++c) {
+    rows.add(run).add(enum_name(set)).add(gen).add(score.index).add(static_cast<int>(c));
+    rows.add(score.fitness);
+    add_result(rows, score.results[c]);
+    rows.end_row();
+  }
+}
+
+BatchInsert& RunStore::held_out_batch() {
+  if (!held_out_batch_) {
+    held_out_batch_.emplace(db_,
+                            "held_out_results (run_id, held_out_set, gen, idx, case_index, "
+                            "fitness, " +
+                                std::string(kResultColumns) + ")",
+                            6 + kResultColumnCount, kRowsPerInsert);
+  }
+  return *held_out_batch_;
+}
+
+std::vector<HeldOutScore> RunStore::held_out_scores(std::int64_t run, HeldOutSet set,
+                                                    std::optional<int> gen) {
+  if (version() < 9) return {};
+  Statement select = db_.prepare(
+      "SELECT gen, idx, fitness, " + std::string(kResultColumns) +
+      " FROM held_out_results WHERE run_id = ? AND held_out_set = ? AND (? IS NULL OR gen = ?)"
+      " ORDER BY gen, idx, case_index");
+  select.bind(1, run).bind(2, enum_name(set));
+  if (gen) {
+    select.bind(3, *gen).bind(4, *gen);
+  } else {
+    select.bind(3, std::nullopt).bind(4, std::nullopt);
+  }
+  std::vector<HeldOutScore> all;
+  while (select.step()) {
+    const int idx = static_cast<int>(select.column_int(1));
+    if (all.empty() || all.back().index != idx) {
+      all.push_back({idx, select.column_double(2), {}});
+    }
+    all.back().results.push_back(read_result(select, 3));
+  }
+  return all;
+}
+
+bool RunStore::has_validation(std::int64_t run) {
+  Statement select = db_.prepare(
+      "SELECT EXISTS (SELECT 1 FROM generations WHERE run_id = ? AND validation_best IS NOT NULL)");
+  select.bind(1, run);
+  return select.step() && select.column_int(0) != 0;
+}
+
+std::vector<HeldOutScore> RunStore::validation_scores(std::int64_t run, int gen) {
+  return held_out_scores(run, HeldOutSet::validation, gen);
+}
+
+std::optional<StoredHeldOut> RunStore::test_scores(std::int64_t run) {
+  if (version() < 9) return std::nullopt;
+  Statement select = db_.prepare(
+      "SELECT gen FROM held_out_results WHERE run_id = ? AND held_out_set = 'test' "
+      "LIMIT 1");
+  select.bind(1, run);
+  if (!select.step()) return std::nullopt;
+  const int gen = static_cast<int>(select.column_int(0));
+  std::vector<HeldOutScore> scores = held_out_scores(run, HeldOutSet::test, gen);
+  return StoredHeldOut{gen, std::move(scores.at(0))};
+}
+
+void RunStore::store_test(std::int64_t run, const StoredHeldOut& test, const Lease* lease) {
+  db_.transaction([&] {
+    if (lease) check_held(run, *lease);
+    db_.prepare("DELETE FROM held_out_results WHERE run_id = ? AND held_out_set = 'test'")
+        .bind(1, run)
+        .run();
+    add_held_out(run, HeldOutSet::test, test.gen, test.score);
+    held_out_batch().flush();
   });
 }
 
@@ -370,8 +470,9 @@ BatchInsert& RunStore::generations_batch() {
                                "generations (run_id, gen, best, mean, stddev, best_index, "
                                "evaluated, evaluations, wall_seconds, optimizer_state, "
                                "committed_at, " +
-                                   std::string(kBestScoreColumns) + ")",
-                               11 + static_cast<int>(kBestScoreFigures.size()), kRowsPerInsert);
+                                   std::string(kBestScoreColumns) +
+                                   ", validation_best, validation_best_index)",
+                               13 + static_cast<int>(kBestScoreFigures.size()), kRowsPerInsert);
   }
   return *generations_batch_;
 }
@@ -536,8 +637,13 @@ std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optio
 }
 
 std::optional<StoredIndividual> RunStore::best_individual(std::int64_t run, int case_count) {
+  // A generation's validation best is the first of its best there.
   Statement select = db_.prepare(
-      "SELECT gen, idx FROM individuals WHERE run_id = ? ORDER BY fitness DESC, gen, idx LIMIT 1");
+      version() >= 9 && has_validation(run)
+          ? "SELECT gen, validation_best_index FROM generations WHERE run_id = ? AND "
+            "validation_best IS NOT NULL ORDER BY validation_best DESC, gen LIMIT 1"
+          : "SELECT gen, idx FROM individuals WHERE run_id = ? ORDER BY fitness DESC, gen, idx "
+            "LIMIT 1");
   select.bind(1, run);
   if (!select.step()) return std::nullopt;
   const int gen = static_cast<int>(select.column_int(0));
@@ -690,6 +796,7 @@ StoredGeneration RunStore::load_generation(std::int64_t run, int gen, int case_c
   stored.evaluated = summary.evaluated;
   stored.evaluations = summary.evaluations;
   stored.wall_seconds = summary.wall_seconds;
+  stored.validation = validation_scores(run, gen);
   stored.optimizer_state =
       nlohmann::json::parse(select.column_text(kGenerationColumns), nullptr, false);
   if (stored.optimizer_state.is_discarded()) {

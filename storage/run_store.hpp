@@ -32,6 +32,20 @@ constexpr std::array<EnumName<RunStatus>, 4> enum_names(RunStatus) {
            {RunStatus::failed, "failed"}}};
 }
 
+// The held-out sets a run's rules are scored on besides training.
+enum class HeldOutSet { validation, test };
+
+constexpr std::array<EnumName<HeldOutSet>, 2> enum_names(HeldOutSet) {
+  return {{{HeldOutSet::validation, "validation"}, {HeldOutSet::test, "test"}}};
+}
+
+// The rules of individual `score.index` of generation `gen`, scored on a
+// held-out set.
+struct StoredHeldOut {
+  int gen = 0;
+  HeldOutScore score;
+};
+
 struct NewRun {
   std::string name;
   std::string optimizer;
@@ -96,6 +110,10 @@ struct GenerationSummary {
   long evaluations = 0;
   double wall_seconds = 0;
   std::optional<double> store_seconds;
+  // Of a run with a validation set: the highest validation fitness of the
+  // generation's individuals scored there, and the first of them with it.
+  std::optional<double> validation_best;
+  std::optional<int> validation_best_index;
 };
 
 struct StoredIndividual {
@@ -122,6 +140,9 @@ struct StoredGeneration {
   // what a read fills in).
   std::vector<StoredIndividual> individuals;
   nlohmann::json optimizer_state;  // to resume from
+  // The individuals scored on the validation set, if the run has one; the
+  // generation row keeps the best of them (GenerationSummary).
+  std::vector<HeldOutScore> validation;
 };
 
 // How long one commit of generations `first` .. `last` of a run took; each of
@@ -224,8 +245,23 @@ class RunStore {
   std::vector<StoredIndividual> individuals(std::int64_t run, std::optional<int> gen,
                                             int case_count);
 
-  // The best individual over all generations (the first of the best).
+  // The run's selected rules: with a validation set, the individual with the
+  // best validation fitness over all generations (the earliest generation's,
+  // then the lowest index); without one the best by training fitness (the
+  // first of the best).
   std::optional<StoredIndividual> best_individual(std::int64_t run, int case_count);
+
+  // The individuals of generation `gen` scored on the validation set, in
+  // index order (none without a validation set, or in a file of schema < 9).
+  std::vector<HeldOutScore> validation_scores(std::int64_t run, int gen);
+
+  // The run's selected rules as last scored on its test set, if they were.
+  std::optional<StoredHeldOut> test_scores(std::int64_t run);
+
+  // Stores `test` as the run's test scores, replacing any it had, in one
+  // transaction; with `lease` (the run's holder's), LeaseLost, storing
+  // nothing, when it is not held any more.
+  void store_test(std::int64_t run, const StoredHeldOut& test, const Lease* lease);
 
   // The best individual of generation `gen` (the first of the best), if stored.
   std::optional<StoredIndividual> best_of_generation(std::int64_t run, int gen, int case_count);
@@ -270,9 +306,18 @@ class RunStore {
   BatchInsert& generations_batch();
   BatchInsert& individuals_batch();
   BatchInsert& results_batch();
+  BatchInsert& held_out_batch();
+  // Whether a generation of the run stores a validation best (schema 9 on).
+  bool has_validation(std::int64_t run);
+  // Adds the rows of `score`, of individual score.index of generation `gen`,
+  // on the held-out set `set` to the held-out batch.
+  void add_held_out(std::int64_t run, HeldOutSet set, int gen, const HeldOutScore& score);
+  std::vector<HeldOutScore> held_out_scores(std::int64_t run, HeldOutSet set,
+                                            std::optional<int> gen);
 
   std::optional<Statement> update_store_seconds_, check_held_;
-  std::optional<BatchInsert> generations_batch_, individuals_batch_, results_batch_;
+  std::optional<BatchInsert> generations_batch_, individuals_batch_, results_batch_,
+      held_out_batch_;
 };
 
 }  // namespace deburr

@@ -9,7 +9,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 8> kMigrations = {
+inline constexpr std::array<std::string_view, 9> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -273,6 +273,41 @@ ALTER TABLE runs DROP COLUMN pid;
 ALTER TABLE generations ADD COLUMN best_mean_score REAL;
 ALTER TABLE generations ADD COLUMN best_min_score REAL;
 ALTER TABLE generations ADD COLUMN best_cvar_score REAL;
+)sql",
+    // Version 9: held-out sets. Each generation's validation best (its
+    // fitness there and index; NULL without a validation set and before), and
+    // the results on the held-out cases: of each generation's individuals
+    // scored on the validation set, and of the run's selected rules on the
+    // test set (one row set per run, replaced when scored again). An
+    // individual's fitness on the set is on each of its rows.
+    R"sql(
+ALTER TABLE generations ADD COLUMN validation_best REAL;
+ALTER TABLE generations ADD COLUMN validation_best_index INTEGER;
+CREATE TABLE held_out_results (
+  run_id        INTEGER NOT NULL,
+  held_out_set  TEXT    NOT NULL CHECK (held_out_set IN ('validation', 'test')),
+  gen           INTEGER NOT NULL,
+  idx           INTEGER NOT NULL,
+  case_index    INTEGER NOT NULL,
+  fitness       REAL    NOT NULL,
+  score         REAL    NOT NULL,
+  score1        REAL    NOT NULL,
+  score2        REAL    NOT NULL,
+  position_part REAL    NOT NULL,
+  force_part    REAL    NOT NULL,
+  time_term     REAL    NOT NULL,
+  count         INTEGER NOT NULL,
+  fail_reason   TEXT    NOT NULL CHECK (fail_reason IN ('none', 'too_slow', 'force_limit',
+                                                        'unstable', 'non_finite')),
+  max_abs_f1    REAL    NOT NULL,
+  max_abs_f2    REAL    NOT NULL,
+  max_gouge     REAL    NOT NULL,
+  max_burr_left REAL    NOT NULL,
+  q             REAL    NOT NULL,
+  removed_frac  REAL,
+  PRIMARY KEY (run_id, held_out_set, gen, idx, case_index),
+  FOREIGN KEY (run_id, gen) REFERENCES generations (run_id, gen) ON DELETE CASCADE
+) WITHOUT ROWID;
 )sql",
 };
 

@@ -152,6 +152,29 @@ TEST_F(MpiTest, ACvarJobStoresWhatTheThreadBackendStores) {
   EXPECT_EQ(test::run_content(db, 1), reference(job));
 }
 
+// A job with validation and test sets on 3 ranks stores its validation
+// rows, each generation's validation best and the test scores as the thread
+// backend does: the workers build each set's problem in turn.
+TEST_F(MpiTest, AValidatedJobStoresWhatTheThreadBackendStores) {
+  const std::string job = path("validated.toml");
+  test::write_file(job,
+                   "seed = 5\ncases = [\"case1\"]\nvalidation = [\"case2\"]\ntest = [\"case3\"]\n"
+                   "[es]\npopulation = 10\n[stop]\nmax_generations = 3\n");
+  const std::string db = path("mpi.db");
+  const test::CommandResult r =
+      test::run_mpirun(3, {"train", "--config", job, "--db", db, "--threads", "1", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::sql_value(db,
+                            "SELECT count(*) FROM held_out_results WHERE held_out_set = "
+                            "'validation'"),
+            "12");
+  EXPECT_EQ(test::sql_value(db,
+                            "SELECT count(*) FROM held_out_results WHERE held_out_set = "
+                            "'test'"),
+            "1");
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
 using MpiFaults = MpiTest;
 
 TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {

@@ -262,6 +262,70 @@ TEST_F(Train, KilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
   }
 }
 
+// A job of 8 generations of 12 on case1 with case2 held out for validation
+// and case3 for testing.
+std::string validated_job(const std::string& dir) {
+  const std::string path = dir + "/validated.toml";
+  test::write_file(path,
+                   "seed = 5\ncases = [\"case1\"]\nvalidation = [\"case2\"]\ntest = [\"case3\"]\n"
+                   "[es]\npopulation = 12\n[stop]\nmax_generations = 8\n");
+  return path;
+}
+
+// The run's selected rules are its best on validation (the earliest
+// generation's of equal ones); they are scored on the test set once at the
+// end, and deburr validate scores them again to the same stored rows.
+TEST_F(Train, AValidatedRunSelectsItsBestOnValidationAndValidateReproducesItsTestScores) {
+  const std::string path = db("validated.db");
+  const test::CommandResult r =
+      run_deburr({"train", "--config", validated_job(dir), "--db", path, "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("... on the test set"), std::string::npos) << r.out;
+  const std::string selected = test::sql_value(
+      path,
+      "SELECT gen || ' ' || validation_best_index FROM generations ORDER BY validation_best "
+      "DESC, gen LIMIT 1");
+  const std::string by_training = test::sql_value(
+      path, "SELECT gen || ' ' || idx FROM individuals ORDER BY fitness DESC, gen, idx LIMIT 1");
+  const nlohmann::json best =
+      nlohmann::json::parse(run_deburr({"best", "1", "--db", path, "--json"}).out);
+  EXPECT_EQ(std::to_string(best["gen"].get<int>()) + " " + std::to_string(best["idx"].get<int>()),
+            selected)
+      << "training's best would be " << by_training;
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT gen || ' ' || idx || ' ' || count(*) FROM held_out_results "
+                            "WHERE held_out_set = 'test'"),
+            selected + " 1");
+  const std::vector<std::string> stored = test::run_content(path, 1);
+  const test::CommandResult validated = run_deburr({"validate", "1", "--db", path});
+  ASSERT_EQ(validated.status, 0) << validated.err;
+  EXPECT_NE(validated.out.find("test"), std::string::npos) << validated.out;
+  EXPECT_EQ(test::run_content(path, 1), stored);
+}
+
+// Killed at any of its generations and resumed, a run with validation and
+// test sets stores what the uninterrupted run stores, its test scores too.
+TEST_F(Train, AValidatedRunKilledAndResumedEqualsAnUninterruptedRun) {
+  const std::string job = validated_job(dir);
+  ASSERT_EQ(run_deburr({"train", "--config", job, "--db", db("reference.db"), "--quiet"}).status,
+            0);
+  const std::vector<std::string> reference = test::run_content(db("reference.db"), 1);
+  for (int stored : {1, 4}) {
+    const std::string path = db("killed-" + std::to_string(stored) + ".db");
+    test::Background process = test::start_deburr(
+        {"train", "--config", job, "--db", path, "--commit-interval", "0", "--quiet"});
+    wait_for(path, "SELECT count(*) FROM generations", stored);
+    kill(process.pid, SIGKILL);
+    test::wait_deburr(process);
+    test::expire_leases(path);
+    if (test::sql_value(path, "SELECT status FROM runs") != "finished") {
+      const test::CommandResult resumed = run_deburr({"resume", "1", "--db", path, "--quiet"});
+      ASSERT_EQ(resumed.status, 0) << resumed.err;
+    }
+    EXPECT_EQ(test::run_content(path, 1), reference) << "killed after " << stored;
+  }
+}
+
 // A job whose passes all stop early (max_count 50), so that a generation of
 // 600 is quick to evaluate and slow to store.
 std::string storage_heavy_job(const std::string& dir, int generations) {

@@ -189,5 +189,117 @@ TEST(Training, InterruptFinishesTheGenerationInFlight) {
   EXPECT_EQ(stopper.seen, 3);
 }
 
+// The job with a validation set: case2, which training does not see.
+Job validated_job() {
+  Job job = small_job();
+  job.validation = {{"case2", ""}};
+  return job;
+}
+
+// A trainer of `job` on `threads` with its validation set.
+struct ValidatedTrainer {
+  ValidatedTrainer(const Job& job, int threads)
+      : problem(make_problem(job)),
+        validation_problem(make_problem(held_out_job(job, job.validation))),
+        optimizer(make_optimizer(job)),
+        evaluator(problem, threads),
+        validation_evaluator(validation_problem, threads),
+        validation{validation_problem, validation_evaluator, job.validation_top_k},
+        trainer(*optimizer, evaluator, problem, job.stop, &validation) {}
+
+  // Runs it to its end: every generation, and why it stopped.
+  std::pair<std::vector<GenerationRecord>, StopReason> run() {
+    Collector collector;
+    GenerationObserver* observers[] = {&collector};
+    std::atomic<bool> interrupt{false};
+    const StopReason stop = trainer.run(observers, interrupt);
+    return {collector.records, stop};
+  }
+
+  Problem problem, validation_problem;
+  std::unique_ptr<Optimizer> optimizer;
+  ThreadPoolEvaluator evaluator, validation_evaluator;
+  ValidationSet validation;
+  Trainer trainer;
+};
+
+TEST(Validation, TheTopKAreTheHighestFitnessTheLowerIndexFirstOfEqualOnes) {
+  const std::vector<double> fitness = {1, 3, 2, 3, 0, 2};
+  EXPECT_EQ(top_by_fitness(fitness, 3), (std::vector<int>{1, 3, 2}));
+  EXPECT_EQ(top_by_fitness(fitness, 4), (std::vector<int>{1, 3, 2, 5}));
+  EXPECT_EQ(top_by_fitness(fitness, 1), (std::vector<int>{1}));
+  EXPECT_EQ(top_by_fitness(fitness, 10), (std::vector<int>{1, 3, 2, 5, 0, 4}));
+  const std::vector<HeldOutScore> scores = {{4, 2.0, {}}, {1, 5.0, {}}, {0, 5.0, {}}};
+  EXPECT_EQ(validation_best(scores)->index, 0);
+  EXPECT_EQ(validation_best({}), nullptr);
+}
+
+// Each generation's top k by training fitness are scored on the validation
+// set, each result the bits of a single evaluation of that chromosome there,
+// the same on 1 and 2 threads.
+TEST(Validation, EachGenerationsTopKAreScoredAsSingleEvaluationsWouldScoreThem) {
+  const Job job = validated_job();
+  const std::vector<GenerationRecord> one = ValidatedTrainer(job, 1).run().first;
+  const std::vector<GenerationRecord> two = ValidatedTrainer(job, 2).run().first;
+  expect_identical(one, two);
+  const Problem validation_problem = make_problem(held_out_job(job, job.validation));
+  ThreadPoolEvaluator single(validation_problem, 1);
+  ASSERT_EQ(one.size(), 7u);
+  for (std::size_t g = 0; g < one.size(); ++g) {
+    const GenerationRecord& record = one[g];
+    ASSERT_EQ(record.validation.size(), 3u);
+    const std::vector<int> top = top_by_fitness(record.fitness, 3);
+    for (std::size_t t = 0; t < top.size(); ++t) {
+      const HeldOutScore& score = record.validation[t];
+      EXPECT_EQ(score.index, top[t]);
+      EXPECT_TRUE(same_bits(score.fitness, two[g].validation[t].fitness));
+      std::vector<EvaluationResult> alone(1);
+      const Genes genes[] = {record.population[score.index]};
+      single.evaluate(genes, alone);
+      ASSERT_EQ(score.results.size(), 1u);
+      EXPECT_TRUE(same_result(score.results[0], alone[0])) << "generation " << g;
+      EXPECT_TRUE(same_bits(score.fitness, alone[0].score));
+    }
+  }
+}
+
+// stop.validation_stall = G stops once G generations in a row bring no
+// strictly better validation best, and not before.
+TEST(Validation, ValidationStallStopsAtTheGenerationItCounts) {
+  Job job = validated_job();
+  job.stop.max_generations = 40;
+  job.stop.validation_stall = 3;
+  const auto [records, reason] = ValidatedTrainer(job, 2).run();
+  ASSERT_EQ(reason, StopReason::validation_stall);
+  RunningBest best;
+  for (std::size_t g = 0; g < records.size(); ++g) {
+    EXPECT_LT(best.stalled, 3) << "generation " << g << " ran after the stall";
+    best.add(validation_best(records[g].validation)->fitness);
+  }
+  EXPECT_EQ(best.stalled, 3);
+}
+
+// Resumed after a generation, a run with a validation set goes on as the
+// uninterrupted one, its validation bests counted on from the stored ones.
+TEST(Validation, AResumedRunContinuesWithItsValidationBestSoFar) {
+  Job job = validated_job();
+  job.stop.max_generations = 20;
+  job.stop.validation_stall = 5;
+  const auto [whole, whole_reason] = ValidatedTrainer(job, 1).run();
+  ASSERT_GT(whole.size(), 3u);
+  const std::size_t stop_after = whole.size() - 3;
+  ValidatedTrainer resumed(job, 2);
+  std::vector<double> history, validation_history;
+  for (std::size_t g = 0; g <= stop_after; ++g) {
+    history.push_back(whole[g].best);
+    validation_history.push_back(validation_best(whole[g].validation)->fitness);
+  }
+  resumed.trainer.resume_after(history, whole[stop_after], validation_history);
+  const auto [records, reason] = resumed.run();
+  EXPECT_EQ(reason, whole_reason);
+  expect_identical(records,
+                   std::vector(whole.begin() + static_cast<long>(stop_after) + 1, whole.end()));
+}
+
 }  // namespace
 }  // namespace deburr

@@ -103,7 +103,7 @@ TEST_F(DatabaseFiles, NewFileGetsTheSchemaInWalMode) {
   { Database db(path, Database::Access::write); }
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
   EXPECT_EQ(test::sql_value(path, "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "8");
+  EXPECT_EQ(test::sql_value(path, "SELECT count(*) FROM sqlite_master WHERE type = 'table'"), "9");
   // Opening again keeps it as it is.
   { Database db(path, Database::Access::write); }
   EXPECT_EQ(test::sql_value(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));

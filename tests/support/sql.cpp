@@ -81,11 +81,13 @@ std::vector<std::string> run_content(const std::string& path, int run) {
   std::vector<std::string> content;
   for (const std::string& query :
        {"SELECT run_id, gen, best, mean, stddev, best_index, evaluated, evaluations, "
-        "optimizer_state, best_mean_score, best_min_score, best_cvar_score "
-        "FROM generations WHERE run_id = " +
+        "optimizer_state, best_mean_score, best_min_score, best_cvar_score, validation_best, "
+        "validation_best_index FROM generations WHERE run_id = " +
             id + " ORDER BY gen",
         "SELECT * FROM individuals WHERE run_id = " + id + " ORDER BY gen, idx",
-        "SELECT * FROM results WHERE run_id = " + id + " ORDER BY gen, idx, case_index"}) {
+        "SELECT * FROM results WHERE run_id = " + id + " ORDER BY gen, idx, case_index",
+        "SELECT * FROM held_out_results WHERE run_id = " + id +
+            " ORDER BY held_out_set, gen, idx, case_index"}) {
     for (std::string& row : sql_rows(path, query)) {
       // Without the run's id, so that a run compares with one stored under another id.
       content.push_back(row.substr(row.find('|') + 1));
