@@ -207,7 +207,7 @@ void add_validate_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ValidateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "validate",
-      "Score a run's selected rules on its test set again, and store the scores\n"
+      "Score a run's selected rules on its test set again\n"
       "The selected rules: the best on the validation set if the job has one, else the best. "
       "The test scores replace those stored (the same numbers); the validation set's are "
       "printed beside them.");

@@ -144,9 +144,9 @@ TEST_F(Output, JobsShowProgressOfMaxGenerations) {
 
 // The commands deburr has, as `deburr --help` lists them.
 const std::vector<std::string> kCommands = {
-    "simulate", "train",   "resume",   "runs",     "show",      "best",   "export",
-    "refine",   "compare", "evaluate", "explain",  "rules",     "submit", "worker",
-    "jobs",     "cancel",  "serve",    "settings", "workpieces"};
+    "simulate", "train",  "resume",  "validate", "runs",     "show",      "best",
+    "export",   "refine", "compare", "evaluate", "explain",  "rules",     "submit",
+    "worker",   "jobs",   "cancel",  "serve",    "settings", "workpieces"};
 
 // The top-level help wrapped each command's description into a paragraph:
 // it lists each on one line, and every help fits 80 columns.

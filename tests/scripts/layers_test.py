@@ -103,6 +103,7 @@ PUBLIC_HEADERS = {
     "service/batch_worker.hpp",
     "service/cluster.hpp",
     "service/evaluator_factory.hpp",
+    "service/held_out_scoring.hpp",
     "service/refinement_service.hpp",
     "service/rule_analysis.hpp",
     "service/run_lookup.hpp",
