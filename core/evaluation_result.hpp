@@ -64,4 +64,19 @@ struct CaseScoreSummary {
   double cvar = 0;
 };
 
+// How far the passes of one rule base (one per training workpiece) miss a
+// job's [constraints] (optimizer/constraints.hpp computes it); a generation
+// stores it for every individual.
+struct Violation {
+  // Σ over workpieces and bounds of max(0, m - b) / b (max(0, m) in mm for a
+  // gouge bound of 0), plus kFailedPassViolation per failed pass.
+  double total = 0;
+  // Per bound: the most any workpiece's measure m exceeds it, max of m - b
+  // in the bound's unit (negative: every workpiece meets it with that
+  // margin); none for a bound the job does not set.
+  std::optional<double> burr_left, gouge, max_force;
+
+  bool feasible() const { return total == 0; }
+};
+
 }  // namespace deburr

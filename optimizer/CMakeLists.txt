@@ -12,6 +12,7 @@ add_library(deburr_optimizer
   case_list.cpp
   case_spec.cpp
   cma_es.cpp
+  constraints.cpp
   evolution_strategy.cpp
   job.cpp
   job_sweep.cpp

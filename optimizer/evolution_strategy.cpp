@@ -2,24 +2,57 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
+
+#include "optimizer/constraints.hpp"
 
 namespace deburr {
 
-int roulette(std::span<const double> fitness, Rng& rng) {
-  const int n = static_cast<int>(fitness.size());
+namespace {
+
+// The index a draw of u01() * total lands on, with individual i weighing
+// weights[i] >= 0 and total their sum in order; none, drawing nothing, when
+// no weight is above 0.
+std::optional<int> proportional_draw(std::span<const double> weights, Rng& rng) {
   double total = 0;
-  for (double f : fitness) total += std::max(f, 0.0);
-  if (!(total > 0)) return rng.below(n);
+  for (double w : weights) total += w;
+  if (!(total > 0)) return std::nullopt;
   const double u = rng.u01() * total;
   double running = 0;
   int last_positive = 0;
-  for (int i = 0; i < n; ++i) {
-    if (fitness[i] > 0) last_positive = i;
-    running += std::max(fitness[i], 0.0);
+  for (int i = 0; i < static_cast<int>(weights.size()); ++i) {
+    if (weights[i] > 0) last_positive = i;
+    running += weights[i];
     if (running > u) return i;
   }
   return last_positive;  // rounding left no running sum above u
+}
+
+// Each individual's weight f(ranked fitness), in order.
+template <class Weight>
+std::vector<double> weights_of(std::span<const double> fitness, Weight weight) {
+  std::vector<double> weights;
+  weights.reserve(fitness.size());
+  for (double f : fitness) weights.push_back(weight(f));
+  return weights;
+}
+
+}  // namespace
+
+int roulette(std::span<const double> fitness, Rng& rng) {
+  const auto score_weight = [](double f) { return std::max(f, 0.0); };
+  if (std::optional<int> drawn = proportional_draw(weights_of(fitness, score_weight), rng)) {
+    return *drawn;
+  }
+  std::vector<int> feasible;
+  for (int i = 0; i < static_cast<int>(fitness.size()); ++i) {
+    if (is_feasible_rank(fitness[i])) feasible.push_back(i);
+  }
+  // Without constraints every individual is feasible: SPEC's uniform draw.
+  if (!feasible.empty()) return feasible[rng.below(static_cast<int>(feasible.size()))];
+  const auto violation_weight = [](double f) { return 1 / (1 + violation_of_rank(f)); };
+  return *proportional_draw(weights_of(fitness, violation_weight), rng);
 }
 
 void floating_crossover(const Genes& a, const Genes& b, Rng& rng, Genes& child1, Genes& child2) {

@@ -20,8 +20,11 @@ struct EsConfig {
   double gene_max = 100;
 };
 
-// The index a roulette draw picks: fitness-proportional on max(score, 0), or
-// uniform when no score is above 0.
+// The index a roulette draw picks from ranked fitness (constraints.hpp):
+// fitness-proportional on max(score, 0), so never an infeasible individual;
+// when no score is above 0, uniform over the feasible individuals (all of
+// them without constraints), or with none feasible in proportion to
+// 1 / (1 + violation).
 int roulette(std::span<const double> fitness, Rng& rng);
 
 // Floating crossover of parents a and b into two children (SPEC 7).

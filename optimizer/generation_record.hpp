@@ -9,6 +9,7 @@
 
 #include "core/evaluation_result.hpp"
 #include "core/rule_layout.hpp"
+#include "optimizer/constraints.hpp"
 
 namespace deburr {
 
@@ -18,7 +19,10 @@ struct GenerationRecord {
   std::vector<Genes> population;
   std::vector<int> carried_from;          // see Proposal
   std::vector<EvaluationResult> results;  // population × cases, see PopulationEvaluator
-  std::vector<double> fitness;
+  std::vector<double> fitness;            // ranked_fitness(): the fitness if feasible
+  // Each individual's violation of the job's constraints; empty when the
+  // job sets none.
+  std::vector<Violation> violations;
   int evaluated = 0;                      // chromosomes evaluated in this generation
   long evaluations = 0;                   // chromosomes evaluated so far in the run
   double best = 0, mean = 0, stddev = 0;  // of fitness over the population

@@ -27,6 +27,9 @@ constexpr std::size_t kMaxCases = 1000;
 // Any finite score (target_score).
 constexpr double kMaxScore = 1e300;
 
+// The largest bound of [constraints], in its unit (mm or N): far beyond any
+// pass that does not fail.
+constexpr double kMaxBound = 1e6;
 
 const JobKey kJobKeys[] = {
     {"", "name", &Job::name, 0, 0, "a label for the run", 24},
@@ -68,6 +71,13 @@ const JobKey kJobKeys[] = {
      "stop after this many rounds without a better best; 0: off", 32},
     {"stop", "target_score", OptionalNumber{&StopCriteria::target_score, 25.0}, -kMaxScore,
      kMaxScore, "stop once the best score reaches this; omit for none", 32},
+    {"constraints", "burr_left", OptionalNumber<Constraints>{&Constraints::burr_left, 0.1}, 0,
+     kMaxBound, "highest burr a workpiece may be left with [mm]; omit for none", 32,
+     true},  // open at 0: no burr at all is never met on the line's cells
+    {"constraints", "gouge", OptionalNumber<Constraints>{&Constraints::gouge, 0.05}, 0, kMaxBound,
+     "deepest gouge a workpiece may get [mm]; 0: none at all; omit for no bound", 32},
+    {"constraints", "max_force", OptionalNumber<Constraints>{&Constraints::max_force, 50}, 0,
+     kMaxBound, "largest |F1| and |F2| of a pass [N]; omit for none", 32, true},
 };
 
 // The tables of a job file beside [settings], in its order, with the
@@ -77,8 +87,10 @@ struct JobTable {
   std::string_view comment;
 };
 
-constexpr JobTable kJobTables[] = {
-    {"es", ""}, {"cmaes", "used with optimizer = \"cmaes\""}, {"stop", ""}};
+constexpr JobTable kJobTables[] = {{"es", ""},
+                                   {"cmaes", "used with optimizer = \"cmaes\""},
+                                   {"stop", ""},
+                                   {"constraints", "bounds every training workpiece must meet"}};
 
 // Sets `choice` in `job` to the value called `name`; false, changing
 // nothing, when it has none of that name.
@@ -97,6 +109,7 @@ auto& owner_of(J& job) {
   if constexpr (std::is_same_v<C, EsConfig>) return job.es;
   if constexpr (std::is_same_v<C, StopCriteria>) return job.stop;
   if constexpr (std::is_same_v<C, CmaesConfig>) return job.cmaes;
+  if constexpr (std::is_same_v<C, Constraints>) return job.constraints;
 }
 
 // The type of the field a member pointer points to.
@@ -107,9 +120,15 @@ T member_type(T C::*);
 template <class T>
 constexpr bool kIsNumber = std::is_arithmetic_v<T>;
 
+// Whether a key's target is a number that may be left out.
+template <class T>
+constexpr bool kIsOptionalNumber = false;
+template <class C>
+constexpr bool kIsOptionalNumber<OptionalNumber<C>> = true;
+
 // Calls one of `use`'s overloads with what `key` names in `job`: the field
-// (a number, the name, the cases), or the ChoiceMember or OptionalNumber
-// with the job.
+// (a number, the name, the cases), an optional number's field with its
+// example, or the ChoiceMember with the job.
 template <class J, class... Use>
 decltype(auto) with_key(J& job, const JobKey& key, Use... use) {
   struct : Use... {
@@ -119,6 +138,8 @@ decltype(auto) with_key(J& job, const JobKey& key, Use... use) {
       [&]<class Target>(const Target& target) -> decltype(auto) {
         if constexpr (std::is_member_object_pointer_v<Target>) {
           return overloads(owner_of<decltype(detail::owner_of_member(target))>(job).*target);
+        } else if constexpr (kIsOptionalNumber<Target>) {
+          return overloads(owner_of<typename Target::Owner>(job).*target.member, target.example);
         } else {
           return overloads(target, job);
         }
@@ -147,7 +168,7 @@ std::string key_list(std::string_view table) {
   return list;
 }
 
-// The tables as an error lists them: "[es], [cmaes], [stop], [generator]",
+// The tables as an error lists them: "[es], [cmaes], [stop], [constraints], [generator]",
 // then `last_separator` and "[settings]".
 std::string table_list(std::string_view separator, std::string_view last_separator) {
   std::string list;
@@ -175,8 +196,8 @@ void read_key(Job& job, const JobKey& key, const toml::node& node, const std::st
                            unknown_name(name, value, choice.names()));
         }
       },
-      [&](const OptionalNumber& number, Job& owner) {
-        owner.stop.*number.member = read_number(node, name, key.range(), false, source);
+      [&](std::optional<double>& field, double) {
+        field = read_number(node, name, key.range(), false, source);
       });
 }
 
@@ -325,9 +346,21 @@ void check_key(const Job& job, const JobKey& key) {
           throw InputError(unknown_name(name, std::to_string(index), choice.names()));
         }
       },
-      [&](const OptionalNumber& number, const Job& owner) {
-        if (const std::optional<double>& value = owner.stop.*number.member) check_range(*value);
+      [&](const std::optional<double>& field, double) {
+        if (field) check_range(*field);
       });
+}
+
+// Throws InputError when the job has constraints and its settings allow a
+// score below kInfeasibleFitness, so that an infeasible individual might not
+// rank below every feasible one.
+void check_infeasible_rank(const Job& job) {
+  if (!job.constraints.any() || lowest_score(job.settings) >= kInfeasibleFitness) return;
+  throw InputError("[constraints] ranks infeasible individuals below a fitness of " +
+                   format_number(kInfeasibleFitness) +
+                   ", but these settings allow scores down to " +
+                   format_number(lowest_score(job.settings)) +
+                   ": lower settings.p3_gouge or settings.W1, or leave out [constraints]");
 }
 
 }  // namespace
@@ -339,6 +372,7 @@ void Job::validate() const {
     throw InputError("es.elite = " + std::to_string(es.elite) +
                      " must not exceed es.population = " + std::to_string(es.population));
   }
+  check_infeasible_rank(*this);
 }
 
 Job parse_job_toml(std::string_view text, const std::string& source,
@@ -379,6 +413,11 @@ std::string case_toml(const CaseSpec& spec) {
   return "{ case = " + toml_string(spec.name) + ", settings = { " + own + " } }";
 }
 
+// A number's text as a TOML float: "25" as "25.0", "0.5" and "1e-05" as they are.
+std::string toml_float(const std::string& text) {
+  return text.find_first_of(".e") == std::string::npos ? text + ".0" : text;
+}
+
 // The job file's line for `key` without its comment: "seed = 1", or for a
 // number left out its example, commented out.
 std::string toml_assignment(const Job& job, const JobKey& key) {
@@ -397,10 +436,9 @@ std::string toml_assignment(const Job& job, const JobKey& key) {
       [&](const ChoiceMember<Job>& choice, const Job& owner) {
         return name + " = " + toml_string(choice.names()[choice.get(owner)]);
       },
-      [&](const OptionalNumber& number, const Job& owner) {
-        const std::optional<double>& value = owner.stop.*number.member;
-        return value ? name + " = " + format_number(*value)
-                     : "# " + name + " = " + format_number(number.example) + ".0";
+      [&](const std::optional<double>& field, double example) {
+        return field ? name + " = " + format_number(*field)
+                     : "# " + name + " = " + toml_float(format_number(example));
       });
 }
 
@@ -435,8 +473,8 @@ std::string job_toml(const Job& job) {
     std::string line = std::string(field.name) + " = ";
     if (field.is_choice()) {
       line += toml_string(value);
-    } else if (!field.is_integer() && value.find_first_of(".e") == std::string::npos) {
-      line += value + ".0";  // keep it a TOML float
+    } else if (!field.is_integer()) {
+      line += toml_float(value);
     } else {
       line += value;
     }
@@ -461,9 +499,8 @@ nlohmann::json json_value(const Job& job, const JobKey& key) {
       [&](const ChoiceMember<Job>& choice, const Job& owner) {
         return nlohmann::json(std::string(choice.names()[choice.get(owner)]));
       },
-      [&](const OptionalNumber& number, const Job& owner) {
-        const std::optional<double>& value = owner.stop.*number.member;
-        return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+      [&](const std::optional<double>& field, double) {
+        return field ? nlohmann::json(*field) : nlohmann::json(nullptr);
       });
 }
 
@@ -536,9 +573,9 @@ void read_stored_key(Job& job, const JobKey& key, const nlohmann::json& entry) {
           throw InputError(unknown_name(name, value, choice.names()));
         }
       },
-      [&](const OptionalNumber& number, Job& owner) {
+      [&](std::optional<double>& field, double) {
         if (entry.is_null()) return;  // none
-        owner.stop.*number.member = stored_number(entry, name, key.range(), false);
+        field = stored_number(entry, name, key.range(), false);
       });
 }
 
@@ -587,6 +624,7 @@ Job job_from_json(const nlohmann::json& json) {
 
 Problem make_problem(const Job& job) {
   Problem problem{Model(job.settings), {}, job.fitness, job.cvar_alpha};
+  problem.constraints = job.constraints;
   for (const CaseSpec& c : job.cases) {
     problem.cases.push_back(make_case(c, job.settings));
     if (!c.settings.empty()) {

@@ -18,6 +18,7 @@
 #include "core/settings.hpp"
 #include "optimizer/case_spec.hpp"
 #include "optimizer/cma_es.hpp"
+#include "optimizer/constraints.hpp"
 #include "optimizer/evolution_strategy.hpp"
 #include "optimizer/population_evaluator.hpp"
 
@@ -69,16 +70,20 @@ struct Job {
   EsConfig es;  // gene bounds come from settings
   CmaesConfig cmaes;
   StopCriteria stop;
+  Constraints constraints;  // [constraints]: none by default
   Settings settings;
 
   // Throws InputError naming the first bad field.
   void validate() const;
 };
 
-// A number that may be left out (the stop criterion target_score), and the
-// value the job file shows for it, commented out, when it is.
+// A number of struct C that may be left out (stop.target_score, the bounds
+// of [constraints]), and the value the job file shows for it, commented
+// out, when it is.
+template <class C>
 struct OptionalNumber {
-  std::optional<double> StopCriteria::*member;
+  using Owner = C;
+  std::optional<double> C::*member;
   double example;
 };
 
@@ -89,14 +94,14 @@ using JobKeyTarget =
     std::variant<std::string Job::*, std::uint64_t Job::*, int Job::*, double Job::*,
                  std::vector<CaseSpec> Job::*, ChoiceMember<Job>, int EsConfig::*,
                  double EsConfig::*, int CmaesConfig::*, double CmaesConfig::*, int StopCriteria::*,
-                 double StopCriteria::*, OptionalNumber>;
+                 double StopCriteria::*, OptionalNumber<StopCriteria>, OptionalNumber<Constraints>>;
 
 // One key of a job: in the job file (TOML), the stored job (JSON), the job
 // file --print-default-job writes, validation and the command-line options
 // that set it. The one table of them (job_keys()) drives all of these; a
 // new key is a field of its struct and one row there.
 struct JobKey {
-  std::string_view table;  // "" for the top level, else "es", "cmaes" or "stop"
+  std::string_view table;  // "" for the top level, else "es", "cmaes", "stop" or "constraints"
   std::string_view name;
   JobKeyTarget target;
   double min;  // a number's range, [min, max], or (min, max] if min_exclusive

@@ -82,7 +82,7 @@ struct RefineObjective {
     Genes genes{};
     std::copy(x.begin(), x.end(), genes.begin());
     evaluator.evaluate(std::span(&genes, 1), results);
-    const double fitness = problem.fitness(results);
+    const double fitness = problem.ranked_fitness(results);
     if (best.evaluations == 0) best.start_fitness = fitness;
     if (best.evaluations == 0 || fitness > best.best_fitness) {
       best.best_fitness = fitness;

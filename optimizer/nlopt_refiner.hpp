@@ -1,7 +1,8 @@
 // NLopt refinement (SPEC 8): a comparison baseline that maximises the same
-// fitness as training, from one chromosome, within the gene bounds, with an
-// evaluation budget. Every evaluation is reported, so best-so-far against
-// evaluations can be stored and compared with the ES.
+// ranked fitness as training (the fitness, below which every infeasible
+// chromosome ranks when the job has constraints), from one chromosome, within the gene bounds, with
+// an evaluation budget. Every evaluation is reported, so best-so-far against evaluations can be
+// stored and compared with the ES.
 #pragma once
 
 #include <atomic>

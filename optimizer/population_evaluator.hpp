@@ -15,6 +15,7 @@
 #include "core/evaluation_result.hpp"
 #include "core/model.hpp"
 #include "core/simulator.hpp"
+#include "optimizer/constraints.hpp"
 
 namespace deburr {
 
@@ -56,8 +57,8 @@ double aggregate_fitness(std::span<const EvaluationResult> per_case, Aggregation
 CaseScoreSummary case_score_summary(std::span<const EvaluationResult> per_case, double cvar_alpha);
 
 // What is being optimised: a model, the cases a chromosome is scored on, and
-// how their scores combine. A case is a workpiece: its surface and, when it
-// has settings of its own (process spread, registration), its own model.
+// how their scores combine, and the bounds every case must meet. A case is a workpiece: its surface
+// and, when it has settings of its own (process spread, registration), its own model.
 struct Problem {
   Model model;
   std::vector<Case> cases;
@@ -65,12 +66,24 @@ struct Problem {
   double cvar_alpha = kDefaultCvarAlpha;  // of Aggregation::cvar
   // Case c's own model, when it has one; empty when no case has.
   std::vector<std::optional<Model>> case_models = {};
+  Constraints constraints = {};  // none: every chromosome is feasible
 
   int case_count() const { return static_cast<int>(cases.size()); }
 
   // The fitness of a chromosome whose results on the cases are `per_case`.
   double fitness(std::span<const EvaluationResult> per_case) const {
     return aggregate_fitness(per_case, aggregation, cvar_alpha);
+  }
+
+  // How far a chromosome whose results are `per_case` misses the constraints.
+  Violation violation(std::span<const EvaluationResult> per_case) const {
+    return constraint_violation(constraints, per_case);
+  }
+
+  // What the optimizers rank that chromosome by: its fitness if feasible,
+  // else below every feasible one (ranked_fitness()).
+  double ranked_fitness(std::span<const EvaluationResult> per_case) const {
+    return deburr::ranked_fitness(fitness(per_case), violation(per_case));
   }
 
   // The model case `c` is scored under: its own, else the job's.

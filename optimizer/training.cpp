@@ -52,6 +52,17 @@ std::optional<StopReason> Trainer::criterion_met(int next_generation) const {
   return std::nullopt;
 }
 
+void Trainer::rank(GenerationRecord& record) const {
+  const int n = static_cast<int>(record.population.size());
+  record.fitness.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const std::span<const EvaluationResult> results = record.results_of(i);
+    const Violation violation = problem_.violation(results);
+    record.fitness[i] = ranked_fitness(problem_.fitness(results), violation);
+    if (problem_.constraints.any()) record.violations.push_back(violation);
+  }
+}
+
 std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>& interrupt) {
   const auto start = std::chrono::steady_clock::now();
   Proposal proposal = optimizer_.ask();
@@ -85,14 +96,10 @@ std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>
                 record.results.begin() + static_cast<long>(batch_index[b]) * cases);
   }
 
-  record.fitness.resize(n);
-  for (int i = 0; i < n; ++i) {
-    record.fitness[i] = problem_.fitness(
-        std::span(record.results).subspan(static_cast<std::size_t>(i) * cases, cases));
-  }
-  optimizer_.tell(record.fitness);
   record.population = std::move(proposal.population);
   record.carried_from = std::move(proposal.carried_from);
+  rank(record);
+  optimizer_.tell(record.fitness);
   record.evaluated = static_cast<int>(batch.size());
   record.evaluations = evaluations_ + record.evaluated;
   record.optimizer_state = optimizer_.save_state();

@@ -56,6 +56,9 @@ class Trainer {
   // Nothing when `interrupt` was set before the evaluation ended.
   std::optional<GenerationRecord> next_generation(const std::atomic<bool>& interrupt);
   void account(const GenerationRecord& record);
+  // Fills the ranked fitness and the violations of `record`'s individuals
+  // from their results.
+  void rank(GenerationRecord& record) const;
 
   Optimizer& optimizer_;
   PopulationEvaluator& evaluator_;

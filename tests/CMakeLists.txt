@@ -40,6 +40,7 @@ add_executable(deburr_tests
   optimizer/case_spec_test.cpp
   optimizer/cma_es_test.cpp
   optimizer/cma_es_update_test.cpp
+  optimizer/constraints_test.cpp
   optimizer/es_golden_test.cpp
   optimizer/es_operators_test.cpp
   optimizer/fitness_test.cpp

@@ -151,6 +151,26 @@ TEST(JobFile, ValuesAreRead) {
   EXPECT_EQ(job_to_json(job_from_json(job_to_json(job))), job_to_json(job));
 }
 
+TEST(JobFile, ConstraintsAreReadStoredAndCheckedAgainstTheLowestScore) {
+  const Job job = parse_job_toml("[constraints]\nburr_left = 0.2\ngouge = 0\n", "job.toml", ".");
+  EXPECT_EQ(job.constraints.burr_left, 0.2);
+  EXPECT_EQ(job.constraints.gouge, 0.0);
+  EXPECT_FALSE(job.constraints.max_force);
+  const nlohmann::json stored = job_to_json(job);
+  EXPECT_TRUE(stored["constraints"]["max_force"].is_null());
+  EXPECT_EQ(job_to_json(job_from_json(stored)), stored);
+  EXPECT_EQ(job_file_error("[constraints]\nburr = 0.2\n"),
+            "job.toml:2: unknown key 'burr' in [constraints]; the keys are burr_left, gouge, "
+            "max_force");
+  EXPECT_EQ(
+      job_file_error("[constraints]\ngouge = 0.1\n[settings]\np3_gouge = 300\n"),
+      "job.toml: [constraints] ranks infeasible individuals below a fitness of -1e+06, "
+      "but these settings allow scores down to -81725434.31180276: lower settings.p3_gouge or "
+      "settings.W1, or leave out [constraints]");
+  // Without constraints the same settings are a valid job.
+  EXPECT_EQ(job_file_error("[settings]\np3_gouge = 300\n"), "");
+}
+
 TEST(JobFile, TheObjectiveIsANameInTheFileAndInTheStoredJob) {
   EXPECT_NE(job_toml().find("objective = \"line\""), std::string::npos);
   Job job = parse_job_toml("[settings]\nobjective = \"paper\"\n", "job.toml", ".");

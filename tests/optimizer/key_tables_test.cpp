@@ -41,7 +41,10 @@ std::string changed_value(const JobKey& key) {
     const std::size_t index = choice->get(Job{});
     return "\"" + std::string(names[(index + 1) % names.size()]) + "\"";
   }
-  if (std::holds_alternative<OptionalNumber>(key.target)) return "12.5";
+  if (std::holds_alternative<OptionalNumber<StopCriteria>>(key.target) ||
+      std::holds_alternative<OptionalNumber<Constraints>>(key.target)) {
+    return "12.5";
+  }
   // A step towards the top of the range (or the bottom, from the top): within
   // every bound between keys (es.elite <= es.population).
   const double value = default_value.get<double>();

@@ -83,6 +83,70 @@ TEST(Training, ACvarJobGivesBitIdenticalGenerationsOnOneAndTwoThreads) {
 
 // Each generation's best: its fitness is the cvar of its case scores, and
 // the three figures are theirs.
+// A small job with bounds that some individuals of case1 and case3 meet
+// and others miss (their burr left is 0.1 to 3.5 mm, their forces 30 to
+// 40 N), and some of whose passes fail.
+Job constrained_job(OptimizerKind optimizer, Constraints constraints = {1.0, std::nullopt, 40}) {
+  Job job = small_job(optimizer);
+  job.stop.max_generations = 4;
+  job.constraints = constraints;
+  return job;
+}
+
+TEST(Training, AConstrainedJobRanksByTheViolationItsResultsGive) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    const Job job = constrained_job(optimizer);
+    const Problem problem = make_problem(job);
+    int feasible = 0, infeasible = 0;
+    for (const GenerationRecord& record : train(job, 2)) {
+      ASSERT_EQ(record.violations.size(), record.population.size());
+      for (int i = 0; i < static_cast<int>(record.population.size()); ++i) {
+        const Violation v = constraint_violation(job.constraints, record.results_of(i));
+        EXPECT_TRUE(same_bits(record.violations[i].total, v.total));
+        EXPECT_TRUE(
+            same_bits(record.fitness[i], ranked_fitness(problem.fitness(record.results_of(i)), v)));
+        ++(v.feasible() ? feasible : infeasible);
+      }
+    }
+    EXPECT_GT(feasible, 0);
+    EXPECT_GT(infeasible, 0);
+  }
+}
+
+TEST(Training, AConstrainedJobGivesBitIdenticalGenerationsOnOneAndTwoThreads) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    expect_identical(train(constrained_job(optimizer), 1), train(constrained_job(optimizer), 2));
+  }
+}
+
+// A small job of case1 and case3 in which no pass fails (seen in its
+// generations), so that a loose bound leaves every individual feasible.
+Job no_failure_job(OptimizerKind optimizer) {
+  Job job = small_job(optimizer);
+  job.seed = optimizer == OptimizerKind::es ? 5 : 3;
+  job.es.population = 10;
+  job.cmaes.lambda = 8;
+  job.cmaes.sigma = 0.5;
+  job.stop.max_generations = 3;
+  return job;
+}
+
+TEST(Training, ALooseConstraintLeavesEveryoneFeasibleAndTheRunBitIdentical) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    Job loose = no_failure_job(optimizer);
+    loose.constraints = {1000, 1000, 1e6};
+    const std::vector<GenerationRecord> constrained = train(loose, 2);
+    for (const GenerationRecord& record : constrained) {
+      for (const EvaluationResult& r : record.results) ASSERT_FALSE(r.failed());
+      for (const Violation& v : record.violations) EXPECT_TRUE(v.feasible());
+    }
+    expect_identical(constrained, train(no_failure_job(optimizer), 2));
+  }
+}
+
 TEST(Training, ACvarJobsFitnessIsItsBestsCvarAmongItsCaseScores) {
   for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
     SCOPED_TRACE(enum_name(optimizer));
