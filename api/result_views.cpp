@@ -129,6 +129,22 @@ nlohmann::json generations_json(std::span<const GenerationSummary> generations) 
   return array_of(generations, generation_json);
 }
 
+namespace {
+
+// An individual's standing against its run's constraints: null for a run
+// without them, else feasible, the violation and each bound's worst miss
+// (null for a bound not set).
+nlohmann::json violation_json(const std::optional<Violation>& violation) {
+  if (!violation) return nullptr;
+  return {{"feasible", violation->feasible()},
+          {"violation", violation->total},
+          {"burr_left_miss", optional_json(violation->burr_left)},
+          {"gouge_miss", optional_json(violation->gouge)},
+          {"max_force_miss", optional_json(violation->max_force)}};
+}
+
+}  // namespace
+
 nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) {
   nlohmann::json out = {{"gen", ind.gen},
                         {"idx", ind.idx},
@@ -136,6 +152,7 @@ nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) 
                         {"carried_from", ind.carried_from ? nlohmann::json(*ind.carried_from)
                                                           : nlohmann::json(nullptr)},
                         {"genes", ind.genes}};
+  out["constraints"] = violation_json(ind.violation);
   out["results"] = case_results_json(ind.results, run.case_names);
   return out;
 }

@@ -111,6 +111,27 @@ std::string percent_text(double fraction) {
   return std::isnan(fraction) ? "-" : fmt::format("{:.1f}%", 100 * fraction);
 }
 
+std::string feasibility_text(const std::optional<Violation>& violation) {
+  if (!violation) return "";
+  if (violation->feasible()) return "; feasible";
+  struct Bound {
+    std::string_view name;
+    const std::optional<double>& miss;
+    std::string_view unit;
+  };
+  const Bound bounds[] = {{"burr_left", violation->burr_left, "mm"},
+                          {"gouge", violation->gouge, "mm"},
+                          {"max_force", violation->max_force, "N"}};
+  std::string misses;
+  for (const Bound& bound : bounds) {
+    if (!bound.miss || !(*bound.miss > 0)) continue;
+    misses += fmt::format("{}{} {:.4g} {}", misses.empty() ? "" : ", ", bound.name, *bound.miss,
+                          bound.unit);
+  }
+  return fmt::format("; infeasible, violation {:.6g}{}", violation->total,
+                     misses.empty() ? " (a pass failed)" : "; missed by " + misses);
+}
+
 std::string removal_text(const BurrRemoval& removal) {
   return fmt::format("burr removed {}, max burr left {:.3f} mm", percent_text(removal.removed_frac),
                      removal.max_burr_left * 1e3);

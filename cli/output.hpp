@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -37,6 +38,12 @@ std::string percent_text(double fraction);
 
 // "burr removed 95.3%, max burr left 0.012 mm": what to print beside a score.
 std::string removal_text(const BurrRemoval& removal);
+
+// "; feasible", or "; infeasible, violation 0.75; missed by burr_left
+// 0.05 mm, max_force 10 N" (the bounds some workpiece exceeds, by the most
+// any does): what to print beside an individual of a run with constraints;
+// "" for one without.
+std::string feasibility_text(const std::optional<Violation>& violation);
 
 // A multi-line readable summary of one evaluation under `objective`.
 std::string result_summary(const EvaluationResult& result, Objective objective,

@@ -90,8 +90,9 @@ int run_show(const QueryOptions& o) {
                              run.objective, *o.gen);
     for (const StoredIndividual& ind : generation.individuals) {
       std::cout << fmt::format(
-          "individual {} fitness {:.6f}{}\n", ind.idx, ind.fitness,
-          ind.carried_from ? fmt::format(" (elite, from individual {})", *ind.carried_from) : "");
+          "individual {} fitness {:.6f}{}{}\n", ind.idx, ind.fitness,
+          ind.carried_from ? fmt::format(" (elite, from individual {})", *ind.carried_from) : "",
+          feasibility_text(ind.violation));
       const std::size_t width = first_column_width(run.case_names);
       std::cout << "  " << result_table_header("case", width) << '\n';
       for (int c = 0; c < cases; ++c) {
@@ -147,9 +148,9 @@ int run_best(const QueryOptions& o) {
   const RunInfo& run = view.run;
   const StoredIndividual& best = view.best;
   std::cout << fmt::format(
-      "run {} ({}): best fitness {:.6f} ({} objective; {}), generation {}, individual {}\n", run.id,
-      run.name, best.fitness, run.objective, removal_text(burr_removal(best.results)), best.gen,
-      best.idx);
+      "run {} ({}): best fitness {:.6f} ({} objective; {}{}), generation {}, individual {}\n",
+      run.id, run.name, best.fitness, run.objective, removal_text(burr_removal(best.results)),
+      feasibility_text(best.violation), best.gen, best.idx);
   const std::size_t width = first_column_width(run.case_names);
   std::cout << "  " << result_table_header("case", width) << '\n';
   for (std::size_t c = 0; c < best.results.size(); ++c) {

@@ -40,6 +40,7 @@ StoredGeneration stored_generation(const GenerationRecord& record) {
     if (record.carried_from[i] >= 0) individual.carried_from = record.carried_from[i];
     individual.genes = record.population[i];
     individual.results.assign(results.begin(), results.end());
+    if (!record.violations.empty()) individual.violation = record.violations[i];
   }
   return stored;
 }
@@ -53,6 +54,7 @@ GenerationRecord generation_record(StoredGeneration stored) {
     record.population.push_back(individual.genes);
     record.carried_from.push_back(individual.carried_from.value_or(-1));
     record.fitness.push_back(individual.fitness);
+    if (individual.violation) record.violations.push_back(*individual.violation);
     record.results.insert(record.results.end(), individual.results.begin(),
                           individual.results.end());
   }

@@ -30,6 +30,38 @@ constexpr std::string_view kResultColumns =
     "max_abs_f1, max_abs_f2, max_gouge, max_burr_left, q, removed_frac";
 constexpr int kResultColumnCount = 14;
 
+// An individual's standing against the constraints (schema 9): feasible,
+// the violation and each bound's worst miss.
+constexpr std::string_view kViolationColumns =
+    "feasible, violation, burr_left_miss, gouge_miss, max_force_miss";
+constexpr int kViolationColumnCount = 5;
+
+// The bounds' worst misses of a Violation, in kViolationColumns' order.
+constexpr std::optional<double> Violation::*kMisses[] = {&Violation::burr_left, &Violation::gouge,
+                                                         &Violation::max_force};
+
+// The individual's kViolationColumns as a file of schema `version` gives them.
+std::string violation_select(int version) {
+  std::string columns;
+  for (std::string_view column :
+       {"feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"}) {
+    columns += (columns.empty() ? "" : ", ") + (version >= 9 ? "i." + std::string(column) : "NULL");
+  }
+  return columns;
+}
+
+// Reads the kViolationColumns starting at column `first`: none when the
+// violation is NULL.
+std::optional<Violation> read_violation(const Statement& row, int first) {
+  if (row.column_is_null(first + 1)) return std::nullopt;
+  Violation v;
+  v.total = row.column_double(first + 1);
+  for (int k = 0; k < 3; ++k) {
+    if (!row.column_is_null(first + 2 + k)) v.*kMisses[k] = row.column_double(first + 2 + k);
+  }
+  return v;
+}
+
 // Rows per insert statement of a generation's rows. Preparing a statement
 // costs about as much per row as running two rows through it, and running
 // one costs no less per row beyond 8 rows: at 16, the few statements a run
@@ -339,6 +371,12 @@ void RunStore::write_generations(std::int64_t run, std::span<const StoredGenerat
         individuals.add(run).add(g.gen).add(static_cast<int>(i)).add(individual.fitness);
         individuals.add(individual.carried_from);
         for (double gene : individual.genes) individuals.add(gene);
+        const std::optional<Violation>& v = individual.violation;
+        individuals.add(v ? std::optional<int>(v->feasible() ? 1 : 0) : std::nullopt);
+        individuals.add(v ? std::optional(v->total) : std::nullopt);
+        for (std::optional<double> Violation::*miss : kMisses) {
+          individuals.add(v ? (*v).*miss : std::nullopt);
+        }
         individuals.end_row();
       }
     }
@@ -378,9 +416,10 @@ BatchInsert& RunStore::generations_batch() {
 
 BatchInsert& RunStore::individuals_batch() {
   if (!individuals_batch_) {
-    individuals_batch_.emplace(
-        db_, "individuals (run_id, gen, idx, fitness, carried_from, " + gene_columns() + ")",
-        5 + kGeneCount, kRowsPerInsert);
+    individuals_batch_.emplace(db_,
+                               "individuals (run_id, gen, idx, fitness, carried_from, " +
+                                   gene_columns() + ", " + std::string(kViolationColumns) + ")",
+                               5 + kGeneCount + kViolationColumnCount, kRowsPerInsert);
   }
   return *individuals_batch_;
 }
@@ -505,7 +544,7 @@ std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optio
                                                     int case_count) {
   Statement select = db_.prepare(
       "SELECT i.gen, i.idx, i.fitness, i.carried_from, r.case_index, " + result_select(version()) +
-      ", " + gene_columns() +
+      ", " + gene_columns() + ", " + violation_select(version()) +
       " FROM individuals i JOIN results r USING (run_id, gen, idx)"
       " WHERE i.run_id = ? AND (? IS NULL OR i.gen = ?) ORDER BY i.gen, i.idx, r.case_index");
   select.bind(1, run);
@@ -527,6 +566,7 @@ std::vector<StoredIndividual> RunStore::individuals(std::int64_t run, std::optio
       for (int g = 0; g < kGeneCount; ++g) {
         ind.genes[g] = select.column_double(5 + kResultColumnCount + g);
       }
+      ind.violation = read_violation(select, 5 + kResultColumnCount + kGeneCount);
       ind.results.reserve(case_count);
       all.push_back(std::move(ind));
     }

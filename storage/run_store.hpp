@@ -105,6 +105,8 @@ struct StoredIndividual {
   std::optional<int> carried_from;  // the individual of the generation before it was copied from
   Genes genes{};
   std::vector<EvaluationResult> results;  // one per case
+  // Against the job's [constraints]; none for a run without them.
+  std::optional<Violation> violation;
 };
 
 // A generation in full, as a run's writer stores it and a resume reads it

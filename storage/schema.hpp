@@ -9,7 +9,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 8> kMigrations = {
+inline constexpr std::array<std::string_view, 9> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -273,6 +273,18 @@ ALTER TABLE runs DROP COLUMN pid;
 ALTER TABLE generations ADD COLUMN best_mean_score REAL;
 ALTER TABLE generations ADD COLUMN best_min_score REAL;
 ALTER TABLE generations ADD COLUMN best_cvar_score REAL;
+)sql",
+    // Version 9: each individual's standing against the job's
+    // [constraints]: feasible (0 or 1), its total violation and, per bound,
+    // the most any workpiece exceeds it (negative: the margin). NULL for a
+    // run without constraints, a bound it does not set, and rows stored
+    // before.
+    R"sql(
+ALTER TABLE individuals ADD COLUMN feasible INTEGER;
+ALTER TABLE individuals ADD COLUMN violation REAL;
+ALTER TABLE individuals ADD COLUMN burr_left_miss REAL;
+ALTER TABLE individuals ADD COLUMN gouge_miss REAL;
+ALTER TABLE individuals ADD COLUMN max_force_miss REAL;
 )sql",
 };
 

@@ -60,6 +60,7 @@ TEST_F(OldDatabase, ReadsAsPaperRunsAndStaysUnchanged) {
   }
 
   const nlohmann::json best = query({"best", "1"});
+  EXPECT_TRUE(best["constraints"].is_null());  // not kept before schema 9
   EXPECT_EQ(best["results"][0]["q"], 1.0);
   EXPECT_TRUE(best["results"][0]["removed_frac"].is_null());
   EXPECT_NEAR(best["fitness"].get<double>(), 24.181784, 1e-6);
@@ -128,6 +129,17 @@ TEST_F(OldDatabase, TheNextWriteMigratesItAndKeepsTheOldRun) {
   EXPECT_TRUE(old_run["generations"][0]["best_cvar_score"].is_null());
   const nlohmann::json new_run = query({"show", "2"});
   EXPECT_EQ(new_run["generations"][1]["best_cvar_score"], new_run["generations"][1]["best"]);
+  // Schema 9 keeps each individual's standing against its run's
+  // constraints: none for either run, which has none.
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM individuals WHERE feasible IS NOT NULL OR "
+                            "violation IS NOT NULL OR max_force_miss IS NOT NULL"),
+            "0");
+  EXPECT_EQ(test::sql_value(path,
+                            "SELECT count(*) FROM pragma_table_info('individuals') "
+                            "WHERE name IN ('feasible', 'violation', 'burr_left_miss', "
+                            "'gouge_miss', 'max_force_miss')"),
+            "5");
 }
 
 }  // namespace

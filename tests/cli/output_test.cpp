@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "support/run_command.hpp"
@@ -129,6 +130,29 @@ TEST_F(Output, ShowGivesTheBestsCaseScoresWhichOneCaseMakesItsFitness) {
 
 // jobs showed 401/401 for a job of 400 generations: the progress counts the
 // generations after the initial population, of max_generations.
+TEST_F(Output, ShowAndBestSayWhetherAnIndividualMeetsTheConstraintsAndByHowMuchItMisses) {
+  const std::string job = dir + "/constrained.toml";
+  {
+    std::ofstream out(job);
+    out << "cases = [\"case1\", \"case3\"]\n[es]\npopulation = 12\n[stop]\n"
+           "max_generations = 1\n[constraints]\nburr_left = 1\nmax_force = 40\n";
+  }
+  const test::CommandResult r = run_deburr({"train", "--db", db(), "--config", job, "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string shown = output_of({"show", "1", "--gen", "0", "--db", db()});
+  // Table-1 chromosome 9 leaves 1.17 mm of burr on a case: 0.17 above the bound.
+  EXPECT_NE(shown.find("individual 0 fitness 7.629798; feasible\n"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("individual 8 fitness -1000000.172995; infeasible, violation 0.172995; "
+                       "missed by burr_left 0.173 mm\n"),
+            std::string::npos)
+      << shown;
+  EXPECT_NE(output_of({"best", "1", "--db", db()}).find("; feasible), generation"),
+            std::string::npos);
+  train(1, "free");
+  EXPECT_EQ(output_of({"show", "2", "--gen", "0", "--db", db()}).find("feasible"),
+            std::string::npos);
+}
+
 TEST_F(Output, JobsShowProgressOfMaxGenerations) {
   const std::string job = dir + "/job.toml";
   test::write_file(job, "[es]\npopulation = 10\n[stop]\nmax_generations = 3\n");

@@ -127,8 +127,7 @@ Job no_failure_job(OptimizerKind optimizer) {
   Job job = small_job(optimizer);
   job.seed = optimizer == OptimizerKind::es ? 5 : 3;
   job.es.population = 10;
-  job.cmaes.lambda = 8;
-  job.cmaes.sigma = 0.5;
+  job.cmaes = CmaesConfig{.lambda = 8, .sigma = 0.5};
   job.stop.max_generations = 3;
   return job;
 }

@@ -28,6 +28,15 @@ Job service_job() {
   return job;
 }
 
+// The service job of `optimizer` cut to two generations (of 8 for CMA-ES).
+Job short_job(OptimizerKind optimizer) {
+  Job job = service_job();
+  job.optimizer = optimizer;
+  job.cmaes.lambda = 8;
+  job.stop.max_generations = 2;
+  return job;
+}
+
 // Sets a flag once generation `at` is seen: an interrupt at a known point.
 struct InterruptAt : GenerationObserver {
   int at;
@@ -78,16 +87,57 @@ TEST_F(Service, TrainsANewRunAndSummarisesIt) {
             "finished 2 seed = 3\n");
 }
 
+// A job with constraints trains with either optimizer, and every stored
+// individual's feasibility, violation and misses are those its stored
+// results give; an unconstrained run stores them NULL.
+TEST_F(Service, AConstrainedJobStoresEachIndividualsViolationAsItsResultsGiveIt) {
+  for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
+    SCOPED_TRACE(enum_name(optimizer));
+    Job job = short_job(optimizer);
+    job.constraints = {1.0, 0.5, 40};
+    job.cases = {{"case1", ""}, {"case3", ""}};
+    const int cases = 2;
+    const std::string db = path(std::string(enum_name(optimizer)) + "-constrained.db");
+    train(db, NewTraining{job, "", {}}, factory);
+    Database file(db, Database::Access::read);
+    RunStore store(file);
+    int feasible = 0, infeasible = 0;
+    for (const StoredIndividual& ind : store.individuals(1, std::nullopt, cases)) {
+      SCOPED_TRACE(ind.gen * 100 + ind.idx);
+      ASSERT_TRUE(ind.violation);
+      const Violation expected = constraint_violation(job.constraints, ind.results);
+      EXPECT_EQ(ind.violation->total, expected.total);
+      EXPECT_EQ(ind.violation->burr_left, expected.burr_left);
+      EXPECT_EQ(ind.violation->gouge, expected.gouge);
+      EXPECT_EQ(ind.violation->max_force, expected.max_force);
+      ++(expected.feasible() ? feasible : infeasible);
+    }
+    EXPECT_GT(feasible, 0);
+    EXPECT_GT(infeasible, 0);
+    EXPECT_EQ(test::sql_value(db,
+                              "SELECT count(*) FROM individuals WHERE feasible != "
+                              "(violation = 0)"),
+              "0");
+    EXPECT_EQ(test::sql_value(db,
+                              "SELECT count(*) FROM runs WHERE json_extract(job_resolved, "
+                              "'$.constraints.gouge') = 0.5"),
+              "1");
+  }
+  const std::string plain = path("unconstrained.db");
+  train(plain, NewTraining{service_job(), "", {}}, factory);
+  EXPECT_EQ(test::sql_value(plain,
+                            "SELECT count(*) FROM individuals WHERE feasible IS NOT NULL "
+                            "OR violation IS NOT NULL OR burr_left_miss IS NOT NULL"),
+            "0");
+}
+
 // A cvar job trains with either optimizer, and every stored generation's
 // best fitness is its stored best_cvar_score, which the best's stored case
 // scores give, between their min and their mean.
 TEST_F(Service, ACvarJobStoresItsBestFitnessAsTheBestsCvarScore) {
   for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
     SCOPED_TRACE(enum_name(optimizer));
-    Job job = service_job();
-    job.optimizer = optimizer;
-    job.cmaes.lambda = 8;
-    job.stop.max_generations = 2;
+    Job job = short_job(optimizer);
     job.cases = {{"case1", ""}, {"case2", ""}, {"case3", ""}};
     job.fitness = Aggregation::cvar;
     job.cvar_alpha = 0.5;
