@@ -86,8 +86,9 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
                            "burr removed", "max burr left");
   auto row = [&](const std::string& label, const StoredIndividual& individual) {
     const BurrRemoval removal = burr_removal(individual.results);
-    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm\n", label, individual.fitness,
-                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
+    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm{}\n", label,
+                             individual.fitness, percent_text(removal.removed_frac),
+                             removal.max_burr_left * 1e3, feasibility_text(individual.violation));
   };
   row("best initial chromosome", *s.best_initial);
   row(fmt::format("trained rules (gen {})", s.best->gen), *s.best);

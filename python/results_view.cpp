@@ -130,6 +130,7 @@ class ResultsView {
       py::dict row = record(individual, kIndividualColumns);
       row.attr("pop")("genes");
       row.attr("pop")("results");
+      row.attr("pop")("constraints");  // not a column of the CSV
       row["case"] = to_python(result["case"]);
       for (const char* key : kResultColumns) row[key] = to_python(result[key]);
       const nlohmann::json& genes = individual["genes"];

@@ -139,6 +139,8 @@ TEST_F(Output, ShowAndBestSayWhetherAnIndividualMeetsTheConstraintsAndByHowMuchI
   }
   const test::CommandResult r = run_deburr({"train", "--db", db(), "--config", job, "--quiet"});
   ASSERT_EQ(r.status, 0) << r.err;
+  // The summary's best initial chromosome and trained rules both meet them.
+  EXPECT_NE(r.out.find(" mm; feasible\n  trained rules (gen 1)"), std::string::npos) << r.out;
   const std::string shown = output_of({"show", "1", "--gen", "0", "--db", db()});
   // Table-1 chromosome 9 leaves 1.17 mm of burr on a case: 0.17 above the bound.
   EXPECT_NE(shown.find("individual 0 fitness 7.629798; feasible\n"), std::string::npos) << shown;
