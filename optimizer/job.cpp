@@ -73,7 +73,7 @@ const JobKey kJobKeys[] = {
      kMaxScore, "stop once the best score reaches this; omit for none", 32},
     {"constraints", "burr_left", OptionalNumber<Constraints>{&Constraints::burr_left, 0.1}, 0,
      kMaxBound, "highest burr a workpiece may be left with [mm]; omit for none", 32,
-     true},  // open at 0: no burr at all is never met on the line's cells
+     true},  // open at 0: the violation divides by the bound
     {"constraints", "gouge", OptionalNumber<Constraints>{&Constraints::gouge, 0.05}, 0, kMaxBound,
      "deepest gouge a workpiece may get [mm]; 0: none at all; omit for no bound", 32},
     {"constraints", "max_force", OptionalNumber<Constraints>{&Constraints::max_force, 50}, 0,

@@ -32,22 +32,30 @@ constexpr int kResultColumnCount = 14;
 
 // An individual's standing against the constraints (schema 9): feasible,
 // the violation and each bound's worst miss.
-constexpr std::string_view kViolationColumns =
-    "feasible, violation, burr_left_miss, gouge_miss, max_force_miss";
-constexpr int kViolationColumnCount = 5;
+constexpr std::array<std::string_view, 5> kViolationColumns = {
+    "feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"};
+constexpr int kViolationColumnCount = static_cast<int>(kViolationColumns.size());
 
 // The bounds' worst misses of a Violation, in kViolationColumns' order.
 constexpr std::optional<double> Violation::*kMisses[] = {&Violation::burr_left, &Violation::gouge,
                                                          &Violation::max_force};
 
-// The individual's kViolationColumns as a file of schema `version` gives them.
-std::string violation_select(int version) {
+// The kViolationColumns comma separated, each as `column_text` gives it.
+template <class ColumnText>
+std::string violation_columns(ColumnText column_text) {
   std::string columns;
-  for (std::string_view column :
-       {"feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"}) {
-    columns += (columns.empty() ? "" : ", ") + (version >= 9 ? "i." + std::string(column) : "NULL");
+  for (std::string_view column : kViolationColumns) {
+    columns += (columns.empty() ? "" : ", ") + column_text(std::string(column));
   }
   return columns;
+}
+
+// The individual's kViolationColumns as a file of schema `version` gives
+// them: NULL before schema 9.
+std::string violation_select(int version) {
+  return violation_columns([&](const std::string& column) {
+    return version >= 9 ? "i." + column : std::string("NULL");
+  });
 }
 
 // Reads the kViolationColumns starting at column `first`: none when the
@@ -416,10 +424,11 @@ BatchInsert& RunStore::generations_batch() {
 
 BatchInsert& RunStore::individuals_batch() {
   if (!individuals_batch_) {
-    individuals_batch_.emplace(db_,
-                               "individuals (run_id, gen, idx, fitness, carried_from, " +
-                                   gene_columns() + ", " + std::string(kViolationColumns) + ")",
-                               5 + kGeneCount + kViolationColumnCount, kRowsPerInsert);
+    individuals_batch_.emplace(
+        db_,
+        "individuals (run_id, gen, idx, fitness, carried_from, " + gene_columns() + ", " +
+            violation_columns([](const std::string& column) { return column; }) + ")",
+        5 + kGeneCount + kViolationColumnCount, kRowsPerInsert);
   }
   return *individuals_batch_;
 }
