@@ -34,6 +34,22 @@ class Refiner : public ::testing::Test {
   }
 };
 
+// Under constraints NLopt maximises the ranked fitness: every evaluation it
+// reports is the ranked fitness of its chromosome's results, so one that
+// misses a bound reports below -1e6.
+TEST_F(Refiner, UnderConstraintsEachEvaluationIsTheRankedFitness) {
+  problem.constraints = {0.05, std::nullopt, std::nullopt};  // Table-1 chromosome 1 leaves more
+  Points points;
+  const RefineResult r = run("LN_BOBYQA", 12, points);
+  ASSERT_EQ(points.genes.size(), 12u);
+  std::vector<EvaluationResult> results(1);
+  for (std::size_t i = 0; i < points.genes.size(); ++i) {
+    evaluator.evaluate(std::span(&points.genes[i], 1), results);
+    EXPECT_EQ(points.seen[i].first, problem.ranked_fitness(results));
+  }
+  EXPECT_LT(r.start_fitness, kInfeasibleFitness);
+}
+
 TEST_F(Refiner, EveryAlgorithmStaysInBoundsAndReportsEveryEvaluation) {
   for (std::string_view algorithm : refine_algorithms()) {
     Points points;
