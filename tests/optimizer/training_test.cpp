@@ -207,25 +207,29 @@ TEST(Training, StopCriteria) {
   EXPECT_LE(records[n - 2].best, before);
 }
 
+// Also under constraints, whose ranked fitness the ES's roulette reads back.
 TEST(Training, ResumingAfterAnyGenerationContinuesExactly) {
   for (OptimizerKind kind : {OptimizerKind::es, OptimizerKind::cmaes}) {
-    SCOPED_TRACE(enum_name(kind));
-    const Job job = small_job(kind);
-    const std::vector<GenerationRecord> whole = train(job, 2);
-    for (int stop_after : {0, 2, 5}) {
-      Problem problem = make_problem(job);
-      std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
-      ThreadPoolEvaluator evaluator(problem, 2);
-      Trainer trainer(*optimizer, evaluator, problem, job.stop);
-      std::vector<double> history;
-      for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
-      trainer.resume_after(history, whole[stop_after]);
-      Collector collector;
-      GenerationObserver* observers[] = {&collector};
-      std::atomic<bool> interrupt{false};
-      trainer.run(observers, interrupt);
-      std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
-      expect_identical(collector.records, expected);
+    Job constrained = constrained_job(kind);
+    constrained.stop.max_generations = small_job(kind).stop.max_generations;
+    for (const Job& job : {small_job(kind), constrained}) {
+      SCOPED_TRACE(std::string(enum_name(kind)) + (job.constraints.any() ? " constrained" : ""));
+      const std::vector<GenerationRecord> whole = train(job, 2);
+      for (int stop_after : {0, 2, 5}) {
+        Problem problem = make_problem(job);
+        std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
+        ThreadPoolEvaluator evaluator(problem, 2);
+        Trainer trainer(*optimizer, evaluator, problem, job.stop);
+        std::vector<double> history;
+        for (int g = 0; g <= stop_after; ++g) history.push_back(whole[g].best);
+        trainer.resume_after(history, whole[stop_after]);
+        Collector collector;
+        GenerationObserver* observers[] = {&collector};
+        std::atomic<bool> interrupt{false};
+        trainer.run(observers, interrupt);
+        std::vector<GenerationRecord> expected(whole.begin() + stop_after + 1, whole.end());
+        expect_identical(collector.records, expected);
+      }
     }
   }
 }
