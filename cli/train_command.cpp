@@ -86,14 +86,17 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
   std::cout << fmt::format("  {:<26} {:>12} {:>13} {:>14}\n", "", "score (" + s.objective + ")",
                            "burr removed", "max burr left");
   auto row = [&](const std::string& label, double fitness,
-                 std::span<const EvaluationResult> results) {
+                 std::span<const EvaluationResult> results, const std::string& feasibility) {
     const BurrRemoval removal = burr_removal(results);
-    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm\n", label, fitness,
-                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
+    std::cout << fmt::format("  {:<26} {:>12.6f} {:>13} {:>11.4f} mm{}\n", label, fitness,
+                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3,
+                             feasibility);
   };
-  row("best initial chromosome", s.best_initial->fitness, s.best_initial->results);
-  row(fmt::format("trained rules (gen {})", s.best->gen), s.best->fitness, s.best->results);
-  if (s.test) row("... on the test set", s.test->score.fitness, s.test->score.results);
+  row("best initial chromosome", s.best_initial->fitness, s.best_initial->results,
+      feasibility_text(s.best_initial->violation));
+  row(fmt::format("trained rules (gen {})", s.best->gen), s.best->fitness, s.best->results,
+      feasibility_text(s.best->violation));
+  if (s.test) row("... on the test set", s.test->score.fitness, s.test->score.results, "");
   if (s.interrupted()) {
     std::cerr << fmt::format("deburr: interrupted; continue with: deburr resume {} --db {}\n",
                              s.run, db);

@@ -91,6 +91,9 @@ class Trainer {
   // `interrupt` was set before the evaluation ended.
   bool validate(GenerationRecord& record, const std::atomic<bool>& interrupt);
   void account(const GenerationRecord& record);
+  // Fills the ranked fitness and the violations of `record`'s individuals
+  // from their results.
+  void rank(GenerationRecord& record) const;
 
   Optimizer& optimizer_;
   PopulationEvaluator& evaluator_;

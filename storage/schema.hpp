@@ -9,7 +9,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 9> kMigrations = {
+inline constexpr std::array<std::string_view, 10> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -308,6 +308,18 @@ CREATE TABLE held_out_results (
   PRIMARY KEY (run_id, held_out_set, gen, idx, case_index),
   FOREIGN KEY (run_id, gen) REFERENCES generations (run_id, gen) ON DELETE CASCADE
 ) WITHOUT ROWID;
+)sql",
+    // Version 10: each individual's standing against the job's
+    // [constraints]: feasible (0 or 1), its total violation and, per bound,
+    // the most any workpiece exceeds it (negative: the margin). NULL for a
+    // run without constraints, a bound it does not set, and rows stored
+    // before.
+    R"sql(
+ALTER TABLE individuals ADD COLUMN feasible INTEGER;
+ALTER TABLE individuals ADD COLUMN violation REAL;
+ALTER TABLE individuals ADD COLUMN burr_left_miss REAL;
+ALTER TABLE individuals ADD COLUMN gouge_miss REAL;
+ALTER TABLE individuals ADD COLUMN max_force_miss REAL;
 )sql",
 };
 
