@@ -94,8 +94,8 @@ const JobKey kJobKeys[] = {
      "stop after this many rounds without a better best; 0: off", 32},
     {"stop", "validation_stall", &StopCriteria::validation_stall, 0, kMaxGenerations,
      "stop after this many rounds without a better validation best; 0: off", 32},
-    {"stop", "target_score", OptionalNumber{&StopCriteria::target_score, 25.0}, -kMaxScore,
-     kMaxScore, "stop once the best score reaches this; omit for none", 32},
+    {"stop", "target_score", OptionalNumber<StopCriteria>{&StopCriteria::target_score, 25.0},
+     -kMaxScore, kMaxScore, "stop once the best score reaches this; omit for none", 32},
     {"constraints", "burr_left", OptionalNumber<Constraints>{&Constraints::burr_left, 0.1}, 0,
      kMaxBound, "highest burr a workpiece may be left with [mm]; omit for none", 32,
      true},  // open at 0: the violation divides by the bound

@@ -104,8 +104,8 @@ TrainingSummary train_session(RunStore& store, const Session& session,
   if (!job.validation.empty()) {
     validation_set.emplace(job, job.validation, factory, session.backend, session.threads,
                            &interrupt);
-    validation.emplace(validation_set->problem(), validation_set->evaluator(),
-                       job.validation_top_k);
+    validation.emplace(ValidationSet{validation_set->problem(), validation_set->evaluator(),
+                                     job.validation_top_k});
   }
   Trainer trainer(*optimizer, *evaluator.evaluator, problem, job.stop,
                   validation ? &*validation : nullptr);
