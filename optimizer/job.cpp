@@ -696,10 +696,8 @@ Problem make_problem(const Job& job) {
   problem.constraints = job.constraints;
   for (const CaseSpec& c : job.cases) {
     problem.cases.push_back(make_case(c, job.settings));
-    if (!c.settings.empty()) {
-      problem.case_models.resize(job.cases.size());
-      problem.case_models[problem.cases.size() - 1].emplace(case_settings(job.settings, c));
-    }
+    problem.case_models.push_back(
+        c.settings.empty() ? std::nullopt : std::optional<Model>(case_settings(job.settings, c)));
   }
   return problem;
 }

@@ -64,7 +64,8 @@ struct Problem {
   std::vector<Case> cases;
   Aggregation aggregation = Aggregation::mean;
   double cvar_alpha = kDefaultCvarAlpha;  // of Aggregation::cvar
-  // Case c's own model, when it has one; empty when no case has.
+  // Case c's own model, when it has one (make_problem() gives every case an
+  // entry; a Problem made by hand may leave it empty).
   std::vector<std::optional<Model>> case_models = {};
   Constraints constraints = {};  // none: every chromosome is feasible
 

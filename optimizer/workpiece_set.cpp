@@ -365,10 +365,6 @@ std::vector<CaseSpec> workpiece_set_cases(const std::string& case_name,
   return cases;
 }
 
-Settings workpiece_settings(const Settings& base, const WorkpieceSpec& spec) {
-  return with_own_settings(base, spec.settings);
-}
-
 void write_workpiece_set(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
                          const SetProvenance& provenance, Overwrite overwrite) {
   check_set(specs);

@@ -30,10 +30,6 @@ struct WorkpieceSpec {
   bool operator==(const WorkpieceSpec&) const = default;
 };
 
-// `base` with the settings `spec` holds for itself. Throws InputError for a
-// setting that cannot differ per workpiece or is out of its range.
-Settings workpiece_settings(const Settings& base, const WorkpieceSpec& spec);
-
 // The manifest's file name in a set's folder.
 inline constexpr std::string_view kManifestName = "workpieces.toml";
 

@@ -157,7 +157,7 @@ TEST(WorkpieceGenerator, EveryProfileParsesAndEvaluatesUnderItsSettings) {
   const Genes genes = table1_chromosomes().front();
   Workspace workspace;
   for (const WorkpieceSpec& spec : default_set(2, 64)) {
-    const Settings settings = workpiece_settings(base, spec);
+    const Settings settings = with_own_settings(base, spec.settings);
     EXPECT_NO_THROW(parse_profile_case(spec.profile_csv, spec.name, base)) << spec.name;
     const Case c = parse_profile_case(spec.profile_csv, spec.name, settings);
     const EvaluationResult result = evaluate(Model(settings), genes, c, workspace);

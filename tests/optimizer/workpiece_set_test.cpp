@@ -139,13 +139,14 @@ TEST_F(WorkpieceSet, WorkpieceSettingsOverrideTheBase) {
   Settings base;
   base.kb = 3e-4;
   base.dt = 5e-5;
-  const Settings s = workpiece_settings(base, {"w", "", "", {{"Ke1", 7000}, {"x1_init", 0.3991}}});
+  const Settings s =
+      with_own_settings(base, std::vector<SettingValue>{{"Ke1", 7000}, {"x1_init", 0.3991}});
   EXPECT_EQ(s.Ke1, 7000);
   EXPECT_EQ(s.x1_init, 0.3991);
   EXPECT_EQ(s.kb, 3e-4);
   EXPECT_EQ(s.dt, 5e-5);
-  EXPECT_THROW(workpiece_settings(base, {"w", "", "", {{"dt", 1e-4}}}), InputError);
-  EXPECT_THROW(workpiece_settings(base, {"w", "", "", {{"Ke1", -1}}}), InputError);
+  EXPECT_THROW(with_own_settings(base, std::vector<SettingValue>{{"dt", 1e-4}}), InputError);
+  EXPECT_THROW(with_own_settings(base, std::vector<SettingValue>{{"Ke1", -1}}), InputError);
 }
 
 struct BadManifest {
