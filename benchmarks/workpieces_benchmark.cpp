@@ -2,7 +2,9 @@
 // workpieces of the default generator (every pair one pass, one batch in the
 // lanes) on 1 and 2 threads, against which docs/BENCHMARKS.md gives the
 // 2-thread efficiency; and drawing those 32 workpieces and making their
-// models, the cost a fresh training set adds, against one such generation.
+// models, the cost a fresh training set adds, against one such generation;
+// and a generation's validation, its top 3 on 16 or 32 other drawn
+// workpieces, against one such generation too.
 #include <benchmark/benchmark.h>
 
 #include "generation_one.hpp"
@@ -15,12 +17,14 @@ namespace {
 constexpr int kWorkpieces = 32;
 constexpr int kPopulation = 30;
 
-// A job whose cases are the first kWorkpieces of the default generator's seed 1.
-Job drawn_job() {
+constexpr int kValidationTopK = 3;
+
+// A job whose cases are the first `count` workpieces of the default generator's `seed`.
+Job drawn_job(std::uint64_t seed = 1, int count = kWorkpieces) {
   Job job;
   job.cases.clear();
   const GeneratorConfig config;
-  for (WorkpieceSpec& spec : generate_workpieces(config, 1, kWorkpieces, job.settings)) {
+  for (WorkpieceSpec& spec : generate_workpieces(config, seed, count, job.settings)) {
     job.cases.push_back({spec.name, spec.profile_csv, spec.settings, spec.name});
   }
   return job;
@@ -49,6 +53,26 @@ void BM_DrawWorkpieces(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(make_problem(drawn_job()));
 }
 BENCHMARK(BM_DrawWorkpieces)->Unit(benchmark::kMillisecond);
+
+// What a generation's validation adds on two threads: its top k (the
+// default validation_top_k; three of the children the generation benchmark
+// scores stand for them) on a validation set of seed 2, every pair one pass,
+// one batch, as the Trainer scores them.
+void BM_ValidateTopK(benchmark::State& state) {
+  const Problem validation = make_problem(drawn_job(2, static_cast<int>(state.range(0))));
+  std::vector<Genes> top = generation_one(make_problem(Job{}), kPopulation);
+  top.resize(kValidationTopK);
+  ThreadPoolEvaluator evaluator(validation, 2);
+  std::vector<EvaluationResult> results(top.size() * validation.cases.size());
+  for (auto _ : state) evaluator.evaluate(top, results);
+  state.counters["passes"] = static_cast<double>(results.size());
+}
+BENCHMARK(BM_ValidateTopK)
+    ->ArgName("workpieces")
+    ->Arg(16)
+    ->Arg(32)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace deburr

@@ -90,6 +90,8 @@ const JobKey kJobKeys[] = {
      "restart once the condition number of C exceeds this", 32},
     {"stop", "max_generations", &StopCriteria::max_generations, 0, kMaxGenerations,
      "reproduction rounds", 32},
+    {"stop", "max_evaluations", &StopCriteria::max_evaluations, 0, kMaxEvaluations,
+     "stop once this many evaluations are done; 0: off", 32},
     {"stop", "stall_generations", &StopCriteria::stall_generations, 0, kMaxGenerations,
      "stop after this many rounds without a better best; 0: off", 32},
     {"stop", "validation_stall", &StopCriteria::validation_stall, 0, kMaxGenerations,

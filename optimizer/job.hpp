@@ -31,6 +31,10 @@ struct StopCriteria {
   // Rounds without a strictly better validation best (of a job with a
   // validation set); 0: off.
   int validation_stall = 0;
+  // Evaluations after which no further generation starts (the last may
+  // pass it by less than a population); 0: off. A budget that optimizers of
+  // different populations share.
+  int max_evaluations = 0;
 };
 
 // Where a job's evaluations run. Results do not depend on it.
@@ -57,6 +61,9 @@ constexpr std::array<EnumName<OptimizerKind>, 2> enum_names(OptimizerKind) {
 // The most reproduction rounds a job runs (stop.max_generations), and so the
 // highest generation number a run stores.
 inline constexpr int kMaxGenerations = 1000000;
+
+// The largest evaluation budget a job may set (stop.max_evaluations).
+inline constexpr int kMaxEvaluations = 1000000000;
 
 // The largest seed, 2^53 - 1: exact in JSON and SQLite.
 inline constexpr std::uint64_t kMaxSeed = 9007199254740991;

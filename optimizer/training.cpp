@@ -63,6 +63,9 @@ void Trainer::resume_after(std::span<const double> history, GenerationRecord las
 std::optional<StopReason> Trainer::criterion_met(int next_generation) const {
   if (next_generation == 0) return std::nullopt;  // the initial population always runs
   if (next_generation > stop_.max_generations) return StopReason::max_generations;
+  if (stop_.max_evaluations > 0 && evaluations_ >= stop_.max_evaluations) {
+    return StopReason::max_evaluations;
+  }
   if (stop_.target_score && best_.best && *best_.best >= *stop_.target_score) {
     return StopReason::target_score;
   }

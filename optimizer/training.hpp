@@ -18,10 +18,18 @@
 
 namespace deburr {
 
-enum class StopReason { max_generations, target_score, stalled, validation_stall, interrupted };
+enum class StopReason {
+  max_generations,
+  max_evaluations,
+  target_score,
+  stalled,
+  validation_stall,
+  interrupted
+};
 
-constexpr std::array<EnumName<StopReason>, 5> enum_names(StopReason) {
+constexpr std::array<EnumName<StopReason>, 6> enum_names(StopReason) {
   return {{{StopReason::max_generations, "max_generations"},
+           {StopReason::max_evaluations, "max_evaluations"},
            {StopReason::target_score, "target_score"},
            {StopReason::stalled, "stalled"},
            {StopReason::validation_stall, "validation_stall"},

@@ -3,7 +3,8 @@
 #   address  the test suite built with AddressSanitizer and UndefinedBehavior-
 #            Sanitizer (float-to-integer overflow included), clang-14, which
 #            builds it in 200 s where g++ took 266; the longest end-to-end
-#            tests are left out (they run in the plain build).
+#            tests and the bit-for-bit repeats are left out (they run in the
+#            plain build).
 #   thread   a two-thread training, with its writer thread, then an interrupt
 #            and a resume, and a training on two MPI ranks, under ThreadSanitizer: clang-14 with LLVM's OpenMP
 #            and its Archer tool, which tells ThreadSanitizer about OpenMP's
@@ -25,7 +26,13 @@ jobs="$(nproc)"
 # The tests under mpirun (tests/cli/mpi_test.cpp) are left out too: Open MPI
 # keeps allocations to its exit, which LeakSanitizer reports; the thread mode
 # trains under mpirun instead.
+# And the tests that train or evaluate the same thing again to compare the
+# bits (on one and two threads, before and after a resume, in one to eight
+# lanes): a repeat runs the code the first run ran, on memory laid out alike,
+# so it shows a sanitizer nothing new; they are about a third of the
+# sanitized suite's time, and the plain build runs them.
 long_tests='^Train\.|^Batch\.|^Mpi|^Readme\.|^Serve\.ManyReadersBesideAWorker'
+repeats='BitIdentical|ContinuesExactly|ResumesToTheUninterruptedResult|ContinuesWithItsValidationBestSoFar'
 
 # -O1 with line tables: reports name the file and line, and the build stays
 # within a few minutes on 2 cores. "Sanitized" is no CMake build type, so
@@ -40,7 +47,7 @@ address() {
   local built=$SECONDS
   ASAN_OPTIONS=detect_leaks=1:exitcode=86 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan -j "$jobs" --output-on-failure -E "$long_tests"
+    ctest --test-dir build-asan -j "$jobs" --output-on-failure -E "$long_tests|$repeats"
   echo "sanitize: address: built in $((built - start)) s, tests in $((SECONDS - built)) s"
 }
 

@@ -10,6 +10,13 @@
 namespace deburr {
 namespace {
 
+// A violation of `total` with no bound's miss recorded.
+Violation violation_totalling(double total) {
+  Violation v;
+  v.total = total;
+  return v;
+}
+
 // A pass that left `burr_mm` of burr, gouged `gouge_mm` and pushed with
 // `force` N at most (on F2).
 EvaluationResult pass(double burr_mm, double gouge_mm, double force,
@@ -68,8 +75,8 @@ TEST(ConstraintViolation, NoBoundsNoViolationWhateverThePassesDid) {
 
 TEST(RankedFitness, FeasibleAboveInfeasibleAndSmallerViolationHigher) {
   const double worst_feasible = ranked_fitness(-5e5, Violation{});
-  const double slightly_infeasible = ranked_fitness(99, Violation{0.01});
-  const double very_infeasible = ranked_fitness(99, Violation{3});
+  const double slightly_infeasible = ranked_fitness(99, violation_totalling(0.01));
+  const double very_infeasible = ranked_fitness(99, violation_totalling(3));
   EXPECT_EQ(worst_feasible, -5e5);  // a feasible individual's fitness unchanged
   EXPECT_GT(worst_feasible, slightly_infeasible);
   EXPECT_GT(slightly_infeasible, very_infeasible);
@@ -88,8 +95,8 @@ TEST(RankedFitness, TheDefaultSettingsScoreAboveTheInfeasibleRank) {
 
 TEST(RankedRoulette, NeverDrawsAnInfeasibleIndividualBesideAPositiveScore) {
   Rng rng = Rng::for_generation(1, 1);
-  const std::vector<double> fitness = {ranked_fitness(50, Violation{0.5}), 10, -3,
-                                       ranked_fitness(0, Violation{0.1})};
+  const std::vector<double> fitness = {ranked_fitness(50, violation_totalling(0.5)), 10, -3,
+                                       ranked_fitness(0, violation_totalling(0.1))};
   std::vector<int> picks(4);
   for (int i = 0; i < 2000; ++i) ++picks[roulette(fitness, rng)];
   EXPECT_EQ(picks, (std::vector<int>{0, 2000, 0, 0}));
@@ -97,8 +104,8 @@ TEST(RankedRoulette, NeverDrawsAnInfeasibleIndividualBesideAPositiveScore) {
 
 TEST(RankedRoulette, UniformOverTheFeasibleWhenNoScoreIsPositive) {
   Rng rng = Rng::for_generation(1, 2);
-  const std::vector<double> fitness = {ranked_fitness(0, Violation{0.5}), -1, 0,
-                                       ranked_fitness(0, Violation{0.1})};
+  const std::vector<double> fitness = {ranked_fitness(0, violation_totalling(0.5)), -1, 0,
+                                       ranked_fitness(0, violation_totalling(0.1))};
   std::vector<int> picks(4);
   for (int i = 0; i < 20000; ++i) ++picks[roulette(fitness, rng)];
   EXPECT_EQ(picks[0] + picks[3], 0);
@@ -107,8 +114,8 @@ TEST(RankedRoulette, UniformOverTheFeasibleWhenNoScoreIsPositive) {
 
 TEST(RankedRoulette, WithNoneFeasibleInProportionToOneOverOnePlusViolation) {
   Rng rng = Rng::for_generation(1, 3);
-  const std::vector<double> fitness = {ranked_fitness(0, Violation{3}),
-                                       ranked_fitness(0, Violation{1})};
+  const std::vector<double> fitness = {ranked_fitness(0, violation_totalling(3)),
+                                       ranked_fitness(0, violation_totalling(1))};
   std::vector<int> picks(2);
   for (int i = 0; i < 40000; ++i) ++picks[roulette(fitness, rng)];
   // Weights 1/4 and 1/2: a third and two thirds.

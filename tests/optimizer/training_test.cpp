@@ -207,6 +207,21 @@ TEST(Training, StopCriteria) {
   EXPECT_LE(records[n - 2].best, before);
 }
 
+// stop.max_evaluations = E starts no generation once E evaluations are done:
+// the ES of population 12 and one elite spends 12, then 11 a generation, so
+// a budget of 40 ends after generation 3 (45), the first to reach it.
+TEST(Training, MaxEvaluationsStopsTheFirstGenerationThatReachesTheBudget) {
+  Job job = small_job();
+  job.stop.max_generations = 50;
+  job.stop.max_evaluations = 40;
+  std::optional<StopReason> reason;
+  const std::vector<GenerationRecord> records = train(job, 2, &reason);
+  EXPECT_EQ(reason, StopReason::max_evaluations);
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records[2].evaluations, 34);
+  EXPECT_EQ(records[3].evaluations, 45);
+}
+
 // Resumes `job` after generation `stop_after` of `whole`, its uninterrupted
 // run, and expects the rest of `whole`, bit for bit.
 void expect_resumed_run_continues_exactly(const Job& job,
