@@ -27,6 +27,7 @@ add_library(deburr_api
   access_token.cpp
   comparison.cpp
   guarded_server.cpp
+  held_out_summary.cpp
   http_api.cpp
   result_views.cpp
   rule_engine.cpp

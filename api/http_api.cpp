@@ -303,13 +303,14 @@ struct HttpApi::Routes {
     const std::string db_path = settings.db_path;
     server.Get("/api/runs", handler({}, [db_path](const httplib::Request&, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
-                 send_json(res, runs_json(RunStore(db).runs()));
+                 RunStore store(db);
+                 send_json(res, runs_listing_json(store));
                }));
     server.Get(R"(/api/runs/([^/]+))",
                handler({}, [db_path](const httplib::Request& req, httplib::Response& res) {
                  Database db(db_path, Database::Access::read);
                  RunStore store(db);
-                 send_json(res, run_json(find_run(store, req.matches[1])));
+                 send_json(res, run_listing_json(store, find_run(store, req.matches[1])));
                }));
     server.Get(
         R"(/api/runs/([^/]+)/generations)",

@@ -106,8 +106,6 @@ nlohmann::json run_json(const RunInfo& r) {
           {"best_max_burr_left", optional_json(r.best_max_burr_left)}};
 }
 
-nlohmann::json runs_json(std::span<const RunInfo> runs) { return array_of(runs, run_json); }
-
 nlohmann::json generation_json(const GenerationSummary& g) {
   return {{"gen", g.gen},
           {"best", g.best},
@@ -129,11 +127,6 @@ nlohmann::json generations_json(std::span<const GenerationSummary> generations) 
   return array_of(generations, generation_json);
 }
 
-namespace {
-
-// An individual's standing against its run's constraints: null for a run
-// without them, else feasible, the violation and each bound's worst miss
-// (null for a bound not set).
 nlohmann::json violation_json(const std::optional<Violation>& violation) {
   if (!violation) return nullptr;
   return {{"feasible", violation->feasible()},
@@ -142,8 +135,6 @@ nlohmann::json violation_json(const std::optional<Violation>& violation) {
           {"gouge_miss", optional_json(violation->gouge)},
           {"max_force_miss", optional_json(violation->max_force)}};
 }
-
-}  // namespace
 
 nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) {
   nlohmann::json out = {{"gen", ind.gen},

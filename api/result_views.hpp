@@ -35,6 +35,11 @@ inline constexpr std::array<const char*, 14> kResultColumns = {
     "time_term",  "q",         "count",         "fail_reason",   "max_abs_f1",
     "max_abs_f2", "max_gouge", "max_burr_left", "removed_frac"};
 
+// The keys of violation_json(), which a table of individuals (a CSV, a
+// DataFrame) has as its last columns, empty for a run without constraints.
+inline constexpr std::array<const char*, 5> kConstraintColumns = {
+    "feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"};
+
 // Whether a run is stale: stored as running, but no live lease holds it, so
 // the process that trained it is gone ('deburr resume' continues it).
 // `deburr runs` shows such a run's status as stale, and so does the dashboard.
@@ -45,13 +50,11 @@ bool is_stale(const RunInfo& run);
 nlohmann::json case_results_json(std::span<const EvaluationResult> results,
                                  std::span<const std::string> case_names);
 
-// A run as `deburr runs --json` lists it, with its lease while running,
+// A run as `deburr runs --json` lists it (api/run_views.hpp adds its
+// validation best), with its lease while running,
 // whether it is stale (is_stale()) and its sessions (the ranks and threads
 // of each train, resume or worker's turn; none recorded before schema 6).
 nlohmann::json run_json(const RunInfo& run);
-
-// Every run of `runs`, as `deburr runs --json` lists them.
-nlohmann::json runs_json(std::span<const RunInfo> runs);
 
 // A generation's summary, as `deburr show RUN --json` lists them, with its
 // best individual's case scores (best_mean_score, best_min_score,
@@ -60,6 +63,11 @@ nlohmann::json generation_json(const GenerationSummary& generation);
 
 // Every generation of `generations`, as "generations" of `deburr show RUN --json`.
 nlohmann::json generations_json(std::span<const GenerationSummary> generations);
+
+// A standing against a run's constraints (an individual's, or one
+// workpiece's): null for a run without them, else feasible, the violation
+// and each bound's worst miss m - b (null for a bound not set).
+nlohmann::json violation_json(const std::optional<Violation>& violation);
 
 // An individual with its genes and its result on each of the run's cases.
 nlohmann::json individual_json(const StoredIndividual& individual, const RunInfo& run);

@@ -132,6 +132,63 @@ std::string feasibility_text(const std::optional<Violation>& violation) {
                      misses.empty() ? " (a pass failed)" : "; missed by " + misses);
 }
 
+namespace {
+
+// One row of held_out_text()'s table: `label`, then `figure` of each set as
+// `format` prints it, "-" for a set not scored.
+template <typename Figure>
+std::string held_out_row(std::string_view label, const HeldOutSummary& s, const Figure& figure) {
+  std::string row = fmt::format("  {:<20}", label);
+  for (const std::optional<SetFigures>& set : {std::optional(s.training), s.validation, s.test}) {
+    row += fmt::format(" {:>12}", set ? figure(*set) : "-");
+  }
+  return row + '\n';
+}
+
+std::string fixed(double value, int decimals) { return fmt::format("{:.{}f}", value, decimals); }
+
+}  // namespace
+
+std::string held_out_text(const HeldOutSummary& s) {
+  std::string text = fmt::format(
+      "selected rules (generation {}, individual {}) on training, validation and test:\n"
+      "  {:<20} {:>12} {:>12} {:>12}\n",
+      s.gen, s.idx, "", "training", "validation", "test");
+  text += held_out_row("fitness", s, [](auto& f) { return fixed(f.fitness, 6); });
+  text += held_out_row("case mean", s, [](auto& f) { return fixed(f.scores.mean, 6); });
+  text += held_out_row("case min", s, [](auto& f) { return fixed(f.scores.min, 6); });
+  text += held_out_row("case cvar", s, [](auto& f) { return fixed(f.scores.cvar, 6); });
+  text += held_out_row("worst burr removed", s,
+                       [](auto& f) { return percent_text(f.worst_removed_frac); });
+  text +=
+      held_out_row("max burr left mm", s, [](auto& f) { return fixed(f.max_burr_left * 1e3, 4); });
+  text += held_out_row("max gouge mm", s, [](auto& f) { return fixed(f.max_gouge * 1e3, 4); });
+  text += held_out_row("max force N", s, [](auto& f) { return fixed(f.max_force, 3); });
+  text += held_out_row("workpieces", s, [](auto& f) { return std::to_string(f.workpieces); });
+  if (s.training.feasible) {
+    text += held_out_row("feasible", s, [](auto& f) {
+      return fmt::format("{}/{}", f.feasible.value_or(0), f.workpieces);
+    });
+  }
+  if (s.gap) {
+    text += fmt::format("  training - test: fitness {:.6f}, case cvar {:.6f}\n", s.gap->fitness,
+                        s.gap->cvar);
+  }
+  if (s.workpieces.empty()) return text;
+  std::vector<std::string> labels;
+  for (const HeldOutWorkpiece& w : s.workpieces) {
+    labels.push_back(fmt::format("{} {}", enum_name(w.set), w.name));
+  }
+  const std::size_t width = first_column_width(labels);
+  text += "  " + result_table_header("workpiece", width) + '\n';
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const HeldOutWorkpiece& w = s.workpieces[i];
+    text +=
+        "  " + result_table_row(labels[i], w.result, width) + feasibility_text(w.violation) + '\n';
+  }
+  return text;
+}
+
 std::string removal_text(const BurrRemoval& removal) {
   return fmt::format("burr removed {}, max burr left {:.3f} mm", percent_text(removal.removed_frac),
                      removal.max_burr_left * 1e3);

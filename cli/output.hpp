@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 
+#include "api/held_out_summary.hpp"
 #include "core/burr_case.hpp"
 #include "core/evaluation_result.hpp"
 #include "core/settings.hpp"
@@ -44,6 +45,11 @@ std::string removal_text(const BurrRemoval& removal);
 // any does): what to print beside an individual of a run with constraints;
 // "" for one without.
 std::string feasibility_text(const std::optional<Violation>& violation);
+
+// The selected rules on training, validation and test side by side ("-" for
+// a set not scored), the training - test gap, and each validation and test
+// workpiece's pass with its feasibility_text(); lines ending in a line break.
+std::string held_out_text(const HeldOutSummary& summary);
 
 // A multi-line readable summary of one evaluation under `objective`.
 std::string result_summary(const EvaluationResult& result, Objective objective,

@@ -31,28 +31,44 @@ struct QueryOptions {
 int run_runs(const QueryOptions& o) {
   Database db(o.db, Database::Access::read);
   RunStore store(db);
-  std::vector<RunInfo> runs = store.runs();
   if (o.json) {
-    print_json(runs_json(runs));
+    print_json(runs_listing_json(store));
     return 0;
   }
+  const std::vector<RunInfo> runs = store.runs();
+  // A listing with a run of a validation set has a column of its selected
+  // rules' validation fitness, as "best" is the best training fitness.
+  std::vector<std::optional<double>> validation;
+  for (const RunInfo& r : runs) validation.push_back(validation_best_of_run(store, r));
+  const bool validated = std::any_of(validation.begin(), validation.end(),
+                                     [](const std::optional<double>& v) { return v.has_value(); });
+  auto validation_cell = [&](const std::string& text) {
+    return validated ? fmt::format(" {:>11}", text) : "";
+  };
   std::size_t name_width = 16;  // as wide as the longest name, so that columns line up
   for (const RunInfo& r : runs) name_width = std::max(name_width, r.name.size());
   const std::string row = fmt::format(
-      "{{:>4}}  {{:<{}}} {{:<11}} {{:<5}} {{:<9}} {{:>5}} {{:>11}} {{:>12}} {{:>8}} {{:>8}}  "
+      "{{:>4}}  {{:<{}}} {{:<11}} {{:<5}} {{:<9}} {{:>5}} {{:>11}} {{:>12}}{{}} {{:>8}} {{:>8}}  "
       "{{:<24}} {{}}\n",
       name_width);
   print_row(row, "id", "name", "status", "opt", "objective", "gens", "evaluations", "best",
-            "removed", "left mm", "started", "cases");
-  for (const RunInfo& r : runs) {
+            validation_cell("validation"), "removed", "left mm", "started", "cases");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunInfo& r = runs[i];
     // gens: the generations after the initial population (generation 0),
     // so 100 for a run of max_generations = 100, which stores 101.
     print_row(row, r.id, r.name, is_stale(r) ? "stale" : enum_name(r.status), r.optimizer,
               r.objective, r.generations > 0 ? std::to_string(r.generations - 1) : "-",
               r.evaluations, r.best ? fmt::format("{:.6f}", *r.best) : "-",
+              validation_cell(validation[i] ? fmt::format("{:.6f}", *validation[i]) : "-"),
               r.best_removed_frac ? percent_text(*r.best_removed_frac) : "-",
               r.best_max_burr_left ? fmt::format("{:.4f}", *r.best_max_burr_left * 1e3) : "-",
               r.started_at, fmt::format("{}", fmt::join(r.case_names, ",")));
+  }
+  if (validated) {
+    std::cout << "best, removed, left mm: the best training fitness and its individual's burr; "
+                 "validation: the\nselected rules' validation fitness (deburr best RUN shows "
+                 "them)\n";
   }
   return 0;
 }
@@ -102,9 +118,9 @@ int run_show(const QueryOptions& o) {
     std::cout << result_table_legend();
     return 0;
   }
-  std::vector<GenerationSummary> generations = store.generations(run.id);
+  const RunView view = run_view(store, run);
   if (o.json) {
-    print_json({{"run", run_json(run)}, {"generations", generations_json(generations)}});
+    print_json(run_view_json(view));
     return 0;
   }
   std::cout << fmt::format(
@@ -121,7 +137,7 @@ int run_show(const QueryOptions& o) {
   std::cout << fmt::format(kHeader, "gen", "best", "removed", "left mm", "case mean", "case min",
                            "case cvar", "mean", "stddev", "evaluated", "cumulative", "wall s",
                            "store s");
-  for (const GenerationSummary& g : generations) {
+  for (const GenerationSummary& g : view.generations) {
     std::cout << fmt::format(
         "{:>5} {:>12.6f} {:>8} {:>9.4f} {:>12} {:>12} {:>12} {:>12.6f} {:>10.6f} {:>9} {:>10} "
         "{:>9.3f} {:>9}\n",
@@ -134,6 +150,7 @@ int run_show(const QueryOptions& o) {
                "case mean, case min, case cvar: its scores over the cases, their mean, min and\n"
                "CVaR at the job's cvar_alpha (-: stored before they were kept); mean, stddev:\n"
                "of every individual's fitness\n";
+  if (view.held_out) std::cout << held_out_text(*view.held_out);
   return 0;
 }
 
@@ -156,10 +173,22 @@ int run_best(const QueryOptions& o) {
   for (std::size_t c = 0; c < best.results.size(); ++c) {
     std::cout << "  " << result_table_row(run.case_names[c], best.results[c], width) << '\n';
   }
+  if (view.held_out) std::cout << held_out_text(*view.held_out);
   std::cout << result_table_legend();
   std::cout << "genes (for --genes): " << fmt::format("{}", fmt::join(best.genes, " ")) << '\n';
   if (view.rules_settings) std::cout << '\n' << rule_tables_text(best.genes, *view.rules_settings);
   return 0;
+}
+
+// The CSV's last fields, kConstraintColumns, each after a comma: feasible (1
+// or 0), the violation and each bound's miss; empty for a run without
+// constraints and for a bound it does not set.
+std::string constraint_fields(const std::optional<Violation>& violation) {
+  if (!violation) return std::string(kConstraintColumns.size(), ',');
+  auto miss = [](const std::optional<double>& m) { return m ? fmt::format("{}", *m) : ""; };
+  return fmt::format(",{},{},{},{},{}", violation->feasible() ? 1 : 0, violation->total,
+                     miss(violation->burr_left), miss(violation->gouge),
+                     miss(violation->max_force));
 }
 
 int run_export(const QueryOptions& o) {
@@ -185,6 +214,7 @@ int run_export(const QueryOptions& o) {
   std::cout << "gen,idx,fitness,carried_from,case";
   for (const char* column : kResultColumns) std::cout << ',' << column;  // the values' order below
   for (int g = 1; g <= kGeneCount; ++g) std::cout << ",g" << g;
+  for (const char* column : kConstraintColumns) std::cout << ',' << column;
   std::cout << '\n';
   for (const StoredIndividual& ind : individuals) {
     for (std::size_t c = 0; c < ind.results.size(); ++c) {
@@ -196,7 +226,7 @@ int run_export(const QueryOptions& o) {
           enum_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
           std::isnan(r.removed_frac) ? "" : fmt::format("{}", r.removed_frac));
       for (double gene : ind.genes) std::cout << ',' << fmt::format("{}", gene);
-      std::cout << '\n';
+      std::cout << constraint_fields(ind.violation) << '\n';
     }
   }
   return 0;
@@ -223,14 +253,16 @@ void add_query_commands(CLI::App& app, int& exit_code) {
   app.get_subcommand("runs")->callback([runs, &exit_code] { exit_code = run_runs(*runs); });
 
   auto show = std::make_shared<QueryOptions>();
-  CLI::App* show_cmd =
-      add_query(app, "show",
-                "Show a run's generations, or one generation's individuals\n"
-                "Each generation's best with its burr removed and burr left, mean, spread, "
-                "evaluations and timings; with --gen, every individual of that generation. "
-                "evaluated: the individuals evaluated for the generation (elites carried over are "
-                "not evaluated again); cumulative: evaluated since generation 0.",
-                show, true);
+  CLI::App* show_cmd = add_query(
+      app, "show",
+      "Show a run's generations, or one generation's individuals\n"
+      "Each generation's best with its burr removed and burr left, mean, spread, "
+      "evaluations and timings; with --gen, every individual of that generation. "
+      "evaluated: the individuals evaluated for the generation (elites carried over are "
+      "not evaluated again); cumulative: evaluated since generation 0. A run with held-out "
+      "results ends with its selected rules on training, validation and test side by "
+      "side.",
+      show, true);
   show_cmd->add_option("--gen", show->gen, "Show the individuals of this generation")
       ->transform(generation_number());
   show_cmd->add_flag("--json", show->json, "Print JSON");
@@ -238,7 +270,12 @@ void add_query_commands(CLI::App& app, int& exit_code) {
 
   auto best = std::make_shared<QueryOptions>();
   CLI::App* best_cmd =
-      add_query(app, "best", "The best individual of a run: its results and genes.", best, true);
+      add_query(app, "best",
+                "The best individual of a run: its results and genes\n"
+                "The run's selected rules (the best on validation if the job has a validation "
+                "set); with held-out results, also on training, validation and test side by side "
+                "and each held-out workpiece's pass.",
+                best, true);
   best_cmd->add_flag("--rules", best->rules,
                      "Also print the learned rule tables in the layout of the paper's Table 1");
   best_cmd->add_flag("--json", best->json, "Print JSON");
@@ -249,7 +286,10 @@ void add_query_commands(CLI::App& app, int& exit_code) {
       app, "export",
       "Export a run's individuals with their genes and results\n"
       "Every individual of the run (or of one generation), as CSV (one row per individual and "
-      "case) or JSON.",
+      "case) or JSON. The CSV's columns: gen, idx, fitness, carried_from, case, the result's "
+      "fields, the genes g1 ... g34, then the individual's standing against the job's "
+      "[constraints]: feasible (1 or 0), violation, burr_left_miss, gouge_miss, max_force_miss "
+      "(empty without constraints).",
       exported, true);
   export_cmd->add_option("--gen", exported->gen, "Only this generation")
       ->transform(generation_number());

@@ -15,6 +15,7 @@
 #include "core/text_file.hpp"
 #include "optimizer/job.hpp"
 #include "service/held_out_scoring.hpp"
+#include "service/run_lookup.hpp"
 #include "service/stop_signals.hpp"
 #include "service/training_service.hpp"
 
@@ -54,6 +55,20 @@ std::string job_as_given(const TrainOptions& o, std::string given) {
   for (const std::string& assignment : o.assignments) flags += " --set " + assignment;
   if (!flags.empty()) given += "# command-line overrides:" + flags + "\n";
   return given;
+}
+
+// The held-out summary of the run's selected rules, read back from the file
+// as `deburr best` shows it; none for a run without held-out results. Read
+// in a transaction of a connection that may write, as training's last one
+// did: closing it then folds the log into the file and removes the -wal and
+// -shm files, which a read-only connection would leave beside it.
+std::optional<HeldOutSummary> stored_held_out(const TrainingSummary& s, const std::string& db) {
+  Database database(db, Database::Access::update_checked);
+  RunStore store(database);
+  std::optional<HeldOutSummary> summary;
+  database.transaction(
+      [&] { summary = held_out_summary(store, store.find_run(std::to_string(s.run)), *s.best); });
+  return summary;
 }
 
 void print_summary(const TrainingSummary& s, const std::string& db) {
@@ -96,7 +111,9 @@ void print_summary(const TrainingSummary& s, const std::string& db) {
       feasibility_text(s.best_initial->violation));
   row(fmt::format("trained rules (gen {})", s.best->gen), s.best->fitness, s.best->results,
       feasibility_text(s.best->violation));
-  if (s.test) row("... on the test set", s.test->score.fitness, s.test->score.results, "");
+  if (const std::optional<HeldOutSummary> held_out = stored_held_out(s, db)) {
+    std::cout << held_out_text(*held_out);
+  }
   if (s.interrupted()) {
     std::cerr << fmt::format("deburr: interrupted; continue with: deburr resume {} --db {}\n",
                              s.run, db);
@@ -188,19 +205,10 @@ struct ValidateOptions {
 
 int run_validate(const ValidateOptions& o) {
   const HeldOutReport report = validate_run(o.db, o.run, o.threads);
-  std::cout << fmt::format("run {} ({}): selected rules, generation {}, individual {}\n",
-                           report.run.id, report.run.name, report.selected.gen,
-                           report.selected.idx);
-  auto row = [](const std::string& label, double fitness, std::span<const EvaluationResult> r) {
-    const BurrRemoval removal = burr_removal(r);
-    std::cout << fmt::format("  {:<12} {:>12.6f} {:>13} {:>11.4f} mm\n", label, fitness,
-                             percent_text(removal.removed_frac), removal.max_burr_left * 1e3);
-  };
-  std::cout << fmt::format("  {:<12} {:>12} {:>13} {:>14}\n", "", "fitness", "burr removed",
-                           "max burr left");
-  row("training", report.selected.fitness, report.selected.results);
-  if (report.validation) row("validation", report.validation->fitness, report.validation->results);
-  row("test", report.test.score.fitness, report.test.score.results);
+  std::cout << fmt::format("run {} ({}): scored again on its held-out sets\n", report.run.id,
+                           report.run.name)
+            << held_out_text(summarise_held_out(stored_job(report.run), report.selected,
+                                                report.validation, report.test.score));
   return 0;
 }
 

@@ -102,6 +102,24 @@ class ResultsView {
     return as_frame ? frame(out, {"gen", "idx", "case"}) : py::object(out);
   }
 
+  py::object held_out(const py::object& run) {
+    const std::optional<HeldOutSummary> summary = selected_held_out(find(run));
+    if (!summary) return py::none();
+    return record(held_out_summary_json(*summary),
+                  {"gen", "idx", "training", "validation", "test"});
+  }
+
+  py::object held_out_workpieces(const py::object& run, bool as_frame) {
+    const std::optional<HeldOutSummary> summary = selected_held_out(find(run));
+    py::list out;
+    if (summary) {
+      const nlohmann::json json = held_out_summary_json(*summary);
+      for (const nlohmann::json& workpiece : json["workpieces"])
+        out.append(workpiece_row(workpiece));
+    }
+    return as_frame ? frame(out, {"set", "case"}) : py::object(out);
+  }
+
   py::dict best(const py::object& run, bool rules) {
     return record(best_view_json(best_view(store(), find(run), rules)),
                   {"run", "objective", "gen", "idx", "fitness", "removed_frac", "max_burr_left"});
@@ -121,7 +139,33 @@ class ResultsView {
 
   RunInfo find(py::handle run) { return store().find_run(run_argument(run)); }
 
-  static py::dict run_record(const RunInfo& run) { return record(run_json(run), kRunColumns); }
+  // The held-out summary of the run's selected rules, as best() has it.
+  std::optional<HeldOutSummary> selected_held_out(const RunInfo& run) {
+    return best_view(store(), run, false).held_out;
+  }
+
+  // Adds the columns kConstraintColumns of `constraints` (violation_json())
+  // to `row`: None for a run without constraints.
+  static py::dict& add_constraint_columns(py::dict& row, const nlohmann::json& constraints) {
+    for (const char* key : kConstraintColumns) {
+      row[key] = constraints.is_null() ? py::none() : to_python(constraints[key]);
+    }
+    return row;
+  }
+
+  // One held-out workpiece: its set and case, its result's fields, then its
+  // feasibility columns.
+  static py::dict workpiece_row(const nlohmann::json& workpiece) {
+    py::dict row;
+    row["set"] = to_python(workpiece["set"]);
+    row["case"] = to_python(workpiece["case"]);
+    for (const char* key : kResultColumns) row[key] = to_python(workpiece[key]);
+    return add_constraint_columns(row, workpiece["constraints"]);
+  }
+
+  py::dict run_record(const RunInfo& run) {
+    return record(run_listing_json(store(), run), kRunColumns);
+  }
 
   // One row per case of an individual, as `deburr export --format csv` has
   // them: the individual's fields, the case's result, then the genes g1..g34.
@@ -130,14 +174,14 @@ class ResultsView {
       py::dict row = record(individual, kIndividualColumns);
       row.attr("pop")("genes");
       row.attr("pop")("results");
-      row.attr("pop")("constraints");  // not a column of the CSV
+      row.attr("pop")("constraints");  // spread into the last columns, as in the CSV
       row["case"] = to_python(result["case"]);
       for (const char* key : kResultColumns) row[key] = to_python(result[key]);
       const nlohmann::json& genes = individual["genes"];
       for (std::size_t g = 0; g < genes.size(); ++g) {
         row[py::str(fmt::format("g{}", g + 1))] = to_python(genes[g]);
       }
-      rows.append(row);
+      rows.append(add_constraint_columns(row, individual["constraints"]));
     }
   }
 
@@ -184,10 +228,26 @@ With frame=True a DataFrame with one row per generation.)")
 case), or of every generation with gen=None (`deburr export RUN --json`).
 With frame=True a DataFrame with one row per individual and case, as
 `deburr export --format csv` has them: gen, idx, fitness, carried_from,
-case, the result's fields, g1 ... g34.)")
+case, the result's fields, g1 ... g34, then feasible, violation,
+burr_left_miss, gouge_miss and max_force_miss (None for a run without
+constraints).)")
       .def("best", &ResultsView::best, py::arg("run"), py::arg("rules") = false,
            R"(A run's best individual, as `deburr best RUN --json` prints it; with
-rules=True also its rule tables laid out like Table 1 (`--rules`).)");
+rules=True also its rule tables laid out like Table 1 (`--rules`).)")
+      .def("held_out", &ResultsView::held_out, py::arg("run"),
+           R"(The run's selected rules on training, validation and test side by side,
+as "held_out" of `deburr best RUN --json`: a dict of gen, idx, training,
+validation and test (each a dict of fitness, mean, min, cvar,
+worst_removed_frac, max_burr_left, max_gouge, max_force, workpieces and
+feasible, or None for a set not scored), gap (training - test of fitness
+and cvar, or None) and workpieces; None for a run without held-out results.)")
+      .def("held_out_workpieces", &ResultsView::held_out_workpieces, py::arg("run"),
+           py::arg("frame") = false,
+           R"(Each validation and test workpiece's pass with the selected rules: set,
+case, the result's fields, then feasible, violation, burr_left_miss,
+gouge_miss and max_force_miss against the job's [constraints] (None without
+them). A list of dicts, or with frame=True a DataFrame with one row per
+workpiece; empty for a run without held-out results.)");
 
   module.def(
       "open_results",

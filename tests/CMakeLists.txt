@@ -9,6 +9,7 @@ include(GoogleTest)
 set(DEBURR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 
 add_executable(deburr_tests
+  api/held_out_summary_test.cpp
   api/http_api_test.cpp
   api/rule_engine_test.cpp
   core/burr_case_test.cpp

@@ -314,6 +314,7 @@ function clearBest(note) {
   $("#pass-case-label").hidden = true;
   $("#rules").replaceChildren(el("p", { class: "empty" }, note));
   $("#rules-source").textContent = "";
+  renderHeldOut(null);
 }
 
 // ---------------------------------------------------------------- runs
@@ -543,10 +544,54 @@ function ruleTable(table) {
   el("tbody", {}, ...rows));
 }
 
+// The rows of the held-out table: a label and how each set's figures show.
+const HELD_OUT_ROWS = [
+  ["fitness", (f) => formatG(f.fitness)],
+  ["case mean", (f) => formatG(f.mean)],
+  ["case min", (f) => formatG(f.min)],
+  ["case cvar", (f) => formatG(f.cvar)],
+  ["worst burr removed", (f) => formatPercent(f.worst_removed_frac)],
+  ["max burr left", (f) => formatMm(f.max_burr_left)],
+  ["max gouge", (f) => formatMm(f.max_gouge)],
+  ["max force", (f) => `${formatG(f.max_force)} N`],
+  ["workpieces", (f) => String(f.workpieces)],
+];
+const HELD_OUT_SETS = ["training", "validation", "test"];
+
+// The API's held-out summary as a table of the three sets side by side,
+// with the feasible workpieces under [constraints] and the training − test gap.
+function heldOutTable(summary) {
+  const rows = [...HELD_OUT_ROWS];
+  if (summary.training.feasible !== null) {
+    rows.push(["feasible", (f) => `${f.feasible} of ${f.workpieces}`]);
+  }
+  const body = rows.map(([label, show]) => el("tr", { "data-row": label },
+    el("th", { scope: "row" }, label),
+    ...HELD_OUT_SETS.map((set) => el("td", { class: "num", "data-set": set },
+      summary[set] ? show(summary[set]) : "–"))));
+  if (summary.gap) {
+    body.push(el("tr", { "data-row": "gap" },
+      el("th", { scope: "row" }, "training − test"),
+      el("td", { colSpan: 3 },
+        `fitness ${formatG(summary.gap.fitness)}, case cvar ${formatG(summary.gap.cvar)}`)));
+  }
+  return [el("thead", {}, el("tr", {}, el("th", {}, ""),
+    ...HELD_OUT_SETS.map((set) => el("th", { class: "num", scope: "col" }, set)))),
+  el("tbody", {}, ...body)];
+}
+
+function renderHeldOut(summary) {
+  $("#held-out").hidden = !summary;
+  $("#held-out-table").replaceChildren(...(summary ? heldOutTable(summary) : []));
+  $("#held-out-source").textContent =
+    summary ? `generation ${summary.gen}, individual ${summary.idx}` : "";
+}
+
 function renderBest(best) {
   $("#rules").replaceChildren(...best.rules.map(ruleTable));
   $("#rules-source").textContent =
     `generation ${best.gen}, individual ${best.idx}, fitness ${formatG(best.fitness)}`;
+  renderHeldOut(best.held_out || null);
 }
 
 function caseSelector(run) {

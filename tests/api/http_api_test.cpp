@@ -234,7 +234,7 @@ TEST_F(ApiOfTwoRuns, ReadEndpointsAnswerTheViewsTheQueryCommandsPrint) {
   Database db(path, Database::Access::read);
   RunStore store(db);
   const RunInfo run = store.find_run("1");
-  const nlohmann::json runs = runs_json(store.runs());
+  const nlohmann::json runs = runs_listing_json(store);
   EXPECT_EQ(get("/api/runs").second, runs);
   EXPECT_EQ(get("/api/runs/second").second, runs[1]);
   EXPECT_EQ(get("/api/runs/1").second["stale"], false);  // finished: the dashboard shows it so

@@ -280,7 +280,7 @@ TEST_F(Train, AValidatedRunSelectsItsBestOnValidationAndValidateReproducesItsTes
   const test::CommandResult r =
       run_deburr({"train", "--config", validated_job(dir), "--db", path, "--quiet"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("... on the test set"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("on training, validation and test:"), std::string::npos) << r.out;
   const std::string selected = test::sql_value(
       path,
       "SELECT gen || ' ' || validation_best_index FROM generations ORDER BY validation_best "
@@ -301,6 +301,47 @@ TEST_F(Train, AValidatedRunSelectsItsBestOnValidationAndValidateReproducesItsTes
   ASSERT_EQ(validated.status, 0) << validated.err;
   EXPECT_NE(validated.out.find("test"), std::string::npos) << validated.out;
   EXPECT_EQ(test::run_content(path, 1), stored);
+}
+
+// Train's summary, validate, best and show print the selected rules on the
+// three sets side by side, the same table, and their --json the same
+// summary; runs says which fitness its best is and lists the validation best.
+TEST_F(Train, AValidatedRunsFrontEndsShowTrainingValidationAndTestSideBySide) {
+  const std::string path = db("validated.db");
+  const test::CommandResult trained =
+      run_deburr({"train", "--config", validated_job(dir), "--db", path, "--quiet"});
+  ASSERT_EQ(trained.status, 0) << trained.err;
+  const std::string table = trained.out.substr(trained.out.find("selected rules (generation"));
+  EXPECT_NE(table.find("training - test: fitness"), std::string::npos) << table;
+  EXPECT_NE(table.find("\n  validation case2 "), std::string::npos) << table;
+  EXPECT_NE(table.find("\n  test case3 "), std::string::npos) << table;
+  const test::CommandResult best = run_deburr({"best", "1", "--db", path});
+  EXPECT_NE(best.out.find(table), std::string::npos) << best.out;
+  const test::CommandResult show = run_deburr({"show", "1", "--db", path});
+  EXPECT_NE(show.out.find(table), std::string::npos) << show.out;
+  const test::CommandResult validated = run_deburr({"validate", "1", "--db", path});
+  EXPECT_NE(validated.out.find(table), std::string::npos) << validated.out;
+
+  auto json_of = [&](std::vector<std::string> args) {
+    args.insert(args.end(), {"--db", path, "--json"});
+    return nlohmann::json::parse(run_deburr(args).out);
+  };
+  const nlohmann::json best_json = json_of({"best", "1"});
+  const nlohmann::json& held_out = best_json["held_out"];
+  EXPECT_EQ(held_out["gen"], best_json["gen"]);
+  EXPECT_EQ(held_out["validation"]["workpieces"], 1);
+  EXPECT_TRUE(held_out["training"]["feasible"].is_null());  // no constraints
+  EXPECT_EQ(json_of({"show", "1"})["held_out"], held_out);
+  const nlohmann::json listed = json_of({"runs"})[0];
+  EXPECT_EQ(listed["validation_best"], held_out["validation"]["fitness"]);
+
+  const std::string runs = run_deburr({"runs", "--db", path}).out;
+  EXPECT_NE(runs.find(" validation "), std::string::npos) << runs;
+  EXPECT_NE(runs.find(fmt::format(" {:.6f} ", listed["validation_best"].get<double>())),
+            std::string::npos)
+      << runs;
+  EXPECT_NE(runs.find("best, removed, left mm: the best training fitness"), std::string::npos)
+      << runs;
 }
 
 // Killed at any of its generations and resumed, a run with validation and

@@ -58,3 +58,17 @@ def results_file(tmp_path_factory):
                    'fitness = "min"\n[cmaes]\npopulation = 6\n[stop]\nmax_generations = 2\n')
     run_cli("train", "--db", db, "--config", job, "--quiet")
     return db
+
+
+@pytest.fixture(scope="session")
+def held_out_file(tmp_path_factory):
+    """A results file of one short run "held-out" on case1, validated on case2
+    and tested on case3, under a burr and a force bound."""
+    folder = tmp_path_factory.mktemp("held-out")
+    db = folder / "runs.db"
+    job = folder / "held-out.toml"
+    job.write_text('name = "held-out"\ncases = ["case1"]\nvalidation = ["case2"]\n'
+                   'test = ["case3"]\n[es]\npopulation = 4\n[stop]\nmax_generations = 1\n'
+                   '[constraints]\nburr_left = 0.5\nmax_force = 30\n')
+    run_cli("train", "--db", db, "--config", job, "--quiet")
+    return db

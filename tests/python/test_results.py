@@ -81,7 +81,9 @@ def test_frames(results_file):
         assert len(rows) == 2 * len(individuals)
         genes = [f"g{g}" for g in range(1, 35)]
         assert list(rows.columns[:3]) == ["gen", "idx", "fitness"]
-        assert list(rows.columns[-34:]) == genes
+        assert list(rows.columns[-39:-5]) == genes
+        assert list(rows.columns[-5:]) == CONSTRAINT_COLUMNS
+        assert rows[CONSTRAINT_COLUMNS].isna().all().all()  # a run without constraints
         assert list(rows["case"]) == ["case1", "case2"] * len(individuals)
         assert np.array_equal(rows[genes].to_numpy()[::2],
                               np.array([ind["genes"] for ind in individuals]))
@@ -93,6 +95,47 @@ def test_frames(results_file):
 
         one = db.individuals(1, 1, frame=True)
         assert list(one["gen"].unique()) == [1] and list(one["case"].unique()) == ["case1"]
+
+
+CONSTRAINT_COLUMNS = ["feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"]
+
+
+def test_an_individuals_constraints_are_the_last_columns_of_its_rows(held_out_file):
+    with deburr.open_results(held_out_file) as db:
+        individuals = db.individuals(1)
+        rows = db.individuals(1, frame=True)
+    assert list(rows.columns[-5:]) == CONSTRAINT_COLUMNS
+    assert rows[CONSTRAINT_COLUMNS].to_dict("records") == [
+        {key: ind["constraints"][key] for key in CONSTRAINT_COLUMNS} for ind in individuals]
+    csv = run_cli("export", 1, "--db", held_out_file, "--format", "csv").splitlines()
+    assert list(rows.columns) == csv[0].split(",")
+    first = dict(zip(csv[0].split(","), csv[1].split(",")))
+    assert first["feasible"] == ("1" if individuals[0]["constraints"]["feasible"] else "0")
+    assert float(first["violation"]) == individuals[0]["constraints"]["violation"]
+    assert first["gouge_miss"] == ""  # no gouge bound
+
+
+def test_held_out_equals_cli_best(held_out_file, results_file):
+    with deburr.open_results(held_out_file) as db:
+        held_out = db.held_out(1)
+        workpieces = db.held_out_workpieces(1)
+        frame = db.held_out_workpieces("held-out", frame=True)
+    best = cli_json("best", 1, "--db", held_out_file, "--json")
+    assert held_out == best["held_out"]
+    assert list(held_out)[:5] == ["gen", "idx", "training", "validation", "test"]
+    assert held_out["test"]["workpieces"] == 1 and held_out["gap"] is not None
+    assert [(w["set"], w["case"]) for w in workpieces] == [("validation", "case2"),
+                                                           ("test", "case3")]
+    for row, cli in zip(workpieces, best["held_out"]["workpieces"]):
+        assert row["score"] == cli["score"]
+        assert {key: row[key] for key in CONSTRAINT_COLUMNS} == cli["constraints"]
+    assert list(frame.columns[:2]) == ["set", "case"]
+    assert list(frame.columns[-5:]) == CONSTRAINT_COLUMNS
+    assert frame.to_dict("records") == workpieces
+    with deburr.open_results(results_file) as db:
+        assert db.held_out(1) is None
+        assert db.held_out_workpieces(1) == []
+        assert list(db.held_out_workpieces(1, frame=True).columns) == ["set", "case"]
 
 
 def test_frames_without_pandas_say_so(results_file, monkeypatch):
