@@ -24,6 +24,7 @@
 #include "api/result_views.hpp"
 #include "api/run_views.hpp"
 #include "service/batch_queue.hpp"
+#include "service/training_service.hpp"
 #include "storage/job_queue.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
@@ -264,6 +265,27 @@ TEST_F(ApiOfTwoRuns, ReadEndpointsAnswerTheViewsTheQueryCommandsPrint) {
   ASSERT_TRUE(library);
   EXPECT_EQ(library->status, 200);
   EXPECT_EQ(library->body, test::read_file("/usr/share/javascript/dygraphs/dygraph.min.js"));
+}
+
+// A run with validation and test sets: its best carries the held-out
+// summary `deburr best --json` prints, and the run its validation best.
+TEST_F(Api, ARunsBestCarriesItsHeldOutSummaryAndTheRunItsValidationBest) {
+  Job job;
+  job.validation = {{"case2", ""}};
+  job.test = {{"case3", ""}};
+  job.es.population = 4;
+  job.stop.max_generations = 1;
+  job.threads = 2;
+  train(path, NewTraining{job, "", {}}, EvaluatorFactory{});
+  start();
+  Database db(path, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run("1");
+  const nlohmann::json held_out = best_view_json(best_view(store, run, false))["held_out"];
+  ASSERT_TRUE(held_out.is_object());
+  EXPECT_EQ(get("/api/runs/1/best").second["held_out"], held_out);
+  EXPECT_EQ(get("/api/runs/1").second["validation_best"], held_out["validation"]["fitness"]);
+  EXPECT_EQ(get("/api/runs").second[0]["validation_best"], held_out["validation"]["fitness"]);
 }
 
 TEST_F(ApiOfTwoRuns, UnknownIdsAndBadParametersAre4xxWithOneSentence) {

@@ -1,4 +1,5 @@
 // deburr as a user runs it: exit status, output and one-line errors.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -321,6 +322,35 @@ TEST_F(Cli, CsvExportQuotesACaseNameWithACommaOrQuote) {
   test::CommandResult csv = run_deburr({"export", "1", "--db", db, "--format", "csv"});
   ASSERT_EQ(csv.status, 0) << csv.err;
   EXPECT_NE(csv.out.find(",,\"burr, \"\"measured\"\".csv\","), std::string::npos) << csv.out;
+}
+
+// The CSV's constraint columns come last, after the genes: empty for a run
+// without constraints, feasible (1 or 0), the violation and each bound's
+// miss (empty for a bound not set) for a run with them.
+TEST_F(Cli, CsvExportEndsWithEachIndividualsStandingAgainstTheConstraints) {
+  const std::string db = dir + "/t.db";
+  ASSERT_EQ(
+      run_deburr({"train", "--db", db, "--generations", "0", "--population", "2", "-q"}).status, 0);
+  test::write_file(dir + "/bounded.toml", "[constraints]\nburr_left = 1e-3\n");
+  ASSERT_EQ(run_deburr({"train", "--config", dir + "/bounded.toml", "--db", db, "--generations",
+                        "0", "--population", "2", "-q"})
+                .status,
+            0);
+  const std::string plain = run_deburr({"export", "1", "--db", db, "--format", "csv"}).out;
+  const std::string header = plain.substr(0, plain.find('\n'));
+  EXPECT_EQ(header.substr(header.find(",g34,")),
+            ",g34,feasible,violation,burr_left_miss,gouge_miss,max_force_miss");
+  EXPECT_EQ(plain.substr(plain.size() - 6), ",,,,,\n") << plain;
+  const std::string bounded = run_deburr({"export", "2", "--db", db, "--format", "csv"}).out;
+  const std::string last = bounded.substr(bounded.rfind('\n', bounded.size() - 2) + 1);
+  const nlohmann::json ind =
+      nlohmann::json::parse(run_deburr({"export", "2", "--db", db, "--json"}).out)["individuals"]
+          .back()["constraints"];
+  EXPECT_EQ(ind["feasible"], false);  // no pass leaves a burr below 1 µm
+  EXPECT_NE(last.find(fmt::format(",0,{},{},,\n", ind["violation"].get<double>(),
+                                  ind["burr_left_miss"].get<double>())),
+            std::string::npos)
+      << last;
 }
 
 TEST_F(Cli, AllTableOneChromosomesPrintATable) {

@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """The dashboard in a real browser, served by a real `deburr serve`.
 
-In a fresh folder: finished runs (seeds 1 and 2, and one on two cases), a job
-whose run keeps training (older than the seed-2 run), a queued and a cancelled
-job (newer than it), and `deburr serve` on a free port with a new token file.
+In a fresh folder: finished runs (seeds 1 and 2, one on two cases and one
+with validation and test sets), a job whose run keeps training (older than
+the seed-2 run), a queued and a cancelled job (newer than it), and `deburr
+serve` on a free port with a new token file.
 Headless Chromium, in a time zone 5:45 from UTC, then loads the dashboard and
 checks that
   - both tables show live work first (running, then stale runs; running,
@@ -16,6 +17,9 @@ checks that
   - the runs table lists the runs the API lists, the live one as running;
   - the convergence chart has one point per stored generation, on either x axis;
   - the best rules shown equal `deburr best RUN --rules --json`, every value;
+  - a run with validation and test sets shows its selected rules on the
+    three sets side by side as `deburr best RUN --json` has them, and a run
+    without them no such table;
   - the best pass draws its surface (one point per cell, not a blank canvas)
     and its forces, on a run's case and on the second case of a run with two;
   - the comparison chart overlays the ticked runs;
@@ -110,12 +114,17 @@ def submit(deburr, folder, name, toml, *options):
 
 
 def make_database(deburr, folder):
-    """Two finished runs, named after what they are."""
+    """Three finished runs, named after what they are."""
     train(deburr, 1, "seed1")
     two_cases = os.path.join(folder, "two-cases.toml")
     with open(two_cases, "w") as f:
         f.write('name = "two-cases"\ncases = ["case1", "case2"]\n')
     deburr.run("train", "--config", two_cases, "--generations", "8", "--population", "8",
+               "--quiet")
+    held_out = os.path.join(folder, "held-out.toml")
+    with open(held_out, "w") as f:
+        f.write('name = "held-out"\nvalidation = ["case2"]\ntest = ["case3"]\n')
+    deburr.run("train", "--config", held_out, "--generations", "2", "--population", "4",
                "--quiet")
 
 
@@ -536,6 +545,34 @@ class Checks:
         return (f"run {run}: {len(expected)} tables, {regions} regions equal "
                 "deburr best --rules --json")
 
+    def held_out(self):
+        run = self.runs["held-out"]
+        self.page.select_run(run)
+        self.page.wait(lambda: self.page.attribute("#held-out", "hidden") is None,
+                       "the held-out table to show")
+        expected = self.deburr.json("best", str(run))["held_out"]
+        shown = self.page.js("""
+            const cells = {};
+            for (const row of document.querySelectorAll('#held-out-table tbody tr')) {
+              cells[row.dataset.row] = Object.fromEntries([...row.querySelectorAll('td')]
+                .map((td) => [td.dataset.set || 'all', td.textContent]));
+            }
+            return cells;""")
+        for set_ in ("training", "validation", "test"):
+            fitness = float(shown["fitness"][set_])
+            expect(math.isclose(fitness, expected[set_]["fitness"], rel_tol=1e-5),
+                   f"{set_} fitness shows {fitness}, deburr best says "
+                   f"{expected[set_]['fitness']}")
+            expect(shown["workpieces"][set_] == "1",
+                   f"{set_} shows {shown['workpieces'][set_]} workpieces, not 1")
+        expect("gap" in shown, "no training − test row")
+        expect("feasible" not in shown, "a feasible row for a run without constraints")
+        self.page.select_run(self.runs["seed1"])
+        self.page.wait(lambda: self.page.attribute("#held-out", "hidden") is not None,
+                       "the held-out table to hide for a run without held-out sets")
+        return (f"run {run}: training, validation and test side by side as deburr best says; "
+                f"hidden for run {self.runs['seed1']}")
+
     def pass_charts(self, run, case):
         expected = self.api.get(f"/api/runs/{run}/best/pass?case={case}")
         cells, instants = len(expected["surface"]["x2"]), len(expected["trace"]["t"])
@@ -692,6 +729,7 @@ def main():
         if args.screenshots:
             page.screenshot(args.screenshots, "dashboard-run.png", "#run-detail")
             page.screenshot(args.screenshots, "dashboard-pass.png", "#pass")
+        checks.check("held-out sets", checks.held_out)
         checks.check("second case", checks.second_case)
         checks.check("comparison", checks.comparison)
         checks.check("wrong token", checks.wrong_token)
