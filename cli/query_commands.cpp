@@ -247,7 +247,9 @@ void add_query_commands(CLI::App& app, int& exit_code) {
   auto runs = std::make_shared<QueryOptions>();
   add_query(app, "runs",
             "List the runs in a results database. gens: the generations after the initial "
-            "population, generation 0 (the JSON's \"generations\" counts it too).",
+            "population, generation 0 (the JSON's \"generations\" counts it too). best: the best "
+            "training fitness; a listing with a run of a validation set adds a validation column, "
+            "its selected rules' validation fitness (the JSON's \"validation_best\").",
             runs, false)
       ->add_flag("--json", runs->json, "Print JSON");
   app.get_subcommand("runs")->callback([runs, &exit_code] { exit_code = run_runs(*runs); });
