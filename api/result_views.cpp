@@ -1,5 +1,7 @@
 #include "result_views.hpp"
 
+#include "service/run_lookup.hpp"
+
 namespace deburr {
 
 namespace {
@@ -158,8 +160,9 @@ nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) 
 }
 
 nlohmann::json individuals_json(std::span<const StoredIndividual> individuals, const RunInfo& run) {
+  RunByGeneration labelled(run);
   return array_of(individuals, [&](const StoredIndividual& individual) {
-    return individual_json(individual, run);
+    return individual_json(individual, labelled.at(individual.gen));
   });
 }
 

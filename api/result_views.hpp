@@ -61,11 +61,12 @@ nlohmann::json generation_json(const GenerationSummary& generation);
 // Every generation of `generations`, as "generations" of `deburr show RUN --json`.
 nlohmann::json generations_json(std::span<const GenerationSummary> generations);
 
-// An individual with its genes and its result on each of the run's cases.
+// An individual with its genes and its result on each of the run's cases
+// (`run` as its generation lists them: RunByGeneration).
 nlohmann::json individual_json(const StoredIndividual& individual, const RunInfo& run);
 
 // Every individual of `individuals` (of `run`), as "individuals" of
-// `deburr export RUN --json`.
+// `deburr export RUN --json`, each with its generation's case names.
 nlohmann::json individuals_json(std::span<const StoredIndividual> individuals, const RunInfo& run);
 
 // A job as `deburr jobs --json` lists it.

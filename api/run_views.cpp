@@ -7,7 +7,7 @@
 namespace deburr {
 
 GenerationView generation_view(RunStore& store, const RunInfo& run, int gen) {
-  return {run, gen, individuals_of_generation(store, run, gen)};
+  return {RunByGeneration(run).at(gen), gen, individuals_of_generation(store, run, gen)};
 }
 
 nlohmann::json generation_view_json(const GenerationView& view) {
@@ -18,6 +18,7 @@ nlohmann::json generation_view_json(const GenerationView& view) {
 
 BestView best_view(RunStore& store, const RunInfo& run, bool with_rules) {
   BestView view{run, best_of_run(store, run), std::nullopt};
+  view.run = RunByGeneration(run).at(view.best.gen);
   if (with_rules) view.rules_settings = stored_job(run).settings;
   return view;
 }

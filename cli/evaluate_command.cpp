@@ -138,8 +138,7 @@ int run_evaluate(const EvaluateOptions& o, const EvaluatorFactory& factory) {
       cases.push_back(case_spec(name, "."));
     }
   }
-  std::vector<std::string> case_names;
-  for (const CaseSpec& c : cases) case_names.push_back(case_label(c));
+  const std::vector<std::string> case_names = case_labels(cases);
   const std::vector<RuleSet> rows = rule_rows(o);
 
   nlohmann::json out = nlohmann::json::array();

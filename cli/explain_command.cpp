@@ -47,7 +47,7 @@ int run_explain(const ExplainOptions& o, const EvaluatorFactory& factory) {
   std::cout << fmt::format(
       "run {} ({}), generation {} individual {}: fitness {:.6f} ({} objective; {}) on {}\n\n",
       run.id, run.name, chosen.gen, chosen.idx, report.fitness, run.objective,
-      removal_text(burr_removal(chosen.results)), fmt::join(run.case_names, ", "));
+      removal_text(burr_removal(chosen.results)), fmt::join(case_labels(job.cases), ", "));
   std::cout << fmt::format(
       "Influence: fitness change when a rule's consequents move by ±{:g} table units\n", o.shift);
   std::cout << fmt::format("  {:>4}  {:<20} {:>11} {:>11}\n", "rank", "rule", "+", "-");

@@ -13,6 +13,7 @@
 #include "cli/common_options.hpp"
 #include "cli/output.hpp"
 #include "core/input_error.hpp"
+#include "service/run_lookup.hpp"
 #include "storage/run_store.hpp"
 
 namespace deburr::cli {
@@ -93,10 +94,11 @@ int run_show(const QueryOptions& o) {
           "individual {} fitness {:.6f}{}{}\n", ind.idx, ind.fitness,
           ind.carried_from ? fmt::format(" (elite, from individual {})", *ind.carried_from) : "",
           feasibility_text(ind.violation));
-      const std::size_t width = first_column_width(run.case_names);
+      const std::vector<std::string>& names = generation.run.case_names;  // the generation's
+      const std::size_t width = first_column_width(names);
       std::cout << "  " << result_table_header("case", width) << '\n';
       for (int c = 0; c < cases; ++c) {
-        std::cout << "  " << result_table_row(run.case_names[c], ind.results[c], width) << '\n';
+        std::cout << "  " << result_table_row(names[c], ind.results[c], width) << '\n';
       }
     }
     std::cout << result_table_legend();
@@ -182,6 +184,7 @@ int run_export(const QueryOptions& o) {
     print_json({{"run", run_json(run)}, {"individuals", individuals_json(individuals, run)}});
     return 0;
   }
+  RunByGeneration labelled(run);  // each generation's case names
   std::cout << "gen,idx,fitness,carried_from,case";
   for (const char* column : kResultColumns) std::cout << ',' << column;  // the values' order below
   for (int g = 1; g <= kGeneCount; ++g) std::cout << ",g" << g;
@@ -191,9 +194,10 @@ int run_export(const QueryOptions& o) {
       const EvaluationResult& r = ind.results[c];
       std::cout << fmt::format(
           "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", ind.gen, ind.idx, ind.fitness,
-          ind.carried_from ? std::to_string(*ind.carried_from) : "", csv_field(run.case_names[c]),
-          r.score, r.score1, r.score2, r.position_part, r.force_part, r.time_term, r.q, r.count,
-          enum_name(r.fail_reason), r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
+          ind.carried_from ? std::to_string(*ind.carried_from) : "",
+          csv_field(labelled.at(ind.gen).case_names[c]), r.score, r.score1, r.score2,
+          r.position_part, r.force_part, r.time_term, r.q, r.count, enum_name(r.fail_reason),
+          r.max_abs_f1, r.max_abs_f2, r.max_gouge, r.max_burr_left,
           std::isnan(r.removed_frac) ? "" : fmt::format("{}", r.removed_frac));
       for (double gene : ind.genes) std::cout << ',' << fmt::format("{}", gene);
       std::cout << '\n';

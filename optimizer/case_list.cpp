@@ -54,7 +54,7 @@ void read_case_settings(CaseSpec& spec, const toml::node& item, const std::strin
 
 // A set the generator draws: { generate = N, seed = S } gives workpieces
 // 0 .. N-1 of seed S, under the job's [generator] and [settings], each named
-// "seed<S>/<its name>".
+// "seed<S>/<its name>" (drawn_case()).
 std::vector<CaseSpec> drawn_set(const toml::table& table, const std::string& source,
                                 const CaseSources& sources) {
   for (const auto& [key, value] : table) {
@@ -77,13 +77,19 @@ std::vector<CaseSpec> drawn_set(const toml::table& table, const std::string& sou
   for (WorkpieceSpec& spec : at_node(source, table, [&] {
          return generate_workpieces(sources.generator, seed, count, sources.settings);
        })) {
-    const std::string name = "seed" + std::to_string(seed) + "/" + spec.name;
-    cases.push_back({name, std::move(spec.profile_csv), std::move(spec.settings), name});
+    const DrawnFrom drawn{seed, cases.size()};
+    cases.push_back(drawn_case(std::move(spec), drawn, 0));
   }
   return cases;
 }
 
 }  // namespace
+
+CaseSpec drawn_case(WorkpieceSpec spec, const DrawnFrom& drawn, int epoch) {
+  const std::string epoch_part = epoch == 0 ? "" : "e" + std::to_string(epoch) + "/";
+  const std::string name = "seed" + std::to_string(drawn.seed) + "/" + epoch_part + spec.name;
+  return {name, std::move(spec.profile_csv), std::move(spec.settings), name, drawn};
+}
 
 std::vector<CaseSpec> read_case_list(const toml::node& node, const std::string& source,
                                      const CaseSources& sources) {

@@ -27,6 +27,12 @@ struct CaseSources {
   Settings settings;
 };
 
+// Workpiece `spec` of a drawn set as a case, drawn from where `drawn` says in
+// epoch `epoch` of a resampling job (epoch 0: as the job file draws it),
+// named and listed "seed<S>/<its name>", in a later epoch
+// "seed<S>/e<epoch>/<its name>".
+CaseSpec drawn_case(WorkpieceSpec spec, const DrawnFrom& drawn, int epoch);
+
 // The cases `node` lists, in order, a workpiece set or a drawn set standing
 // for each of its workpieces. Throws InputError naming `source` and the line.
 std::vector<CaseSpec> read_case_list(const toml::node& node, const std::string& source,

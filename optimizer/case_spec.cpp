@@ -1,10 +1,14 @@
 #include "case_spec.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "core/input_error.hpp"
 #include "core/numbers.hpp"
 #include "core/text_file.hpp"
+#include "optimizer/job.hpp"
+#include "optimizer/workpiece_set.hpp"
 
 namespace deburr {
 
@@ -27,6 +31,20 @@ std::ptrdiff_t table_index(const std::string& name) {
   return std::find_if(fields.begin(), fields.end(),
                       [&](const SettingField& field) { return field.name == name; }) -
          fields.begin();
+}
+
+// The seed and index a stored drawn case holds: a seed's whole number and
+// a workpiece's index in a set.
+DrawnFrom drawn_from_json(const nlohmann::json& drawn, const std::string& case_name) {
+  const auto whole = [&](const char* key, std::uint64_t max) {
+    const nlohmann::json* value = drawn.is_object() && drawn.contains(key) ? &drawn[key] : nullptr;
+    if (value == nullptr || !value->is_number_unsigned() || value->get<std::uint64_t>() > max) {
+      throw InputError(
+          fmt::format("case {}'s drawn {} is not a whole number in [0, {}]", case_name, key, max));
+    }
+    return value->get<std::uint64_t>();
+  };
+  return {whole("seed", kMaxSeed), whole("index", kMaxWorkpieces - 1)};
 }
 
 }  // namespace
@@ -79,6 +97,12 @@ std::string case_label(const CaseSpec& spec) {
   return spec.name + " (" + own + ")";
 }
 
+std::vector<std::string> case_labels(std::span<const CaseSpec> cases) {
+  std::vector<std::string> labels;
+  for (const CaseSpec& c : cases) labels.push_back(case_label(c));
+  return labels;
+}
+
 void set_case_setting(CaseSpec& spec, const std::string& name, double value) {
   const std::string where = "case '" + spec.name + "': ";
   try {
@@ -118,6 +142,7 @@ nlohmann::json case_to_json(const CaseSpec& spec) {
   if (!spec.profile_csv.empty()) entry["profile_csv"] = spec.profile_csv;
   for (const SettingValue& setting : spec.settings) entry["settings"][setting.name] = setting.value;
   if (!spec.label.empty()) entry["label"] = spec.label;
+  if (spec.drawn) entry["drawn"] = {{"seed", spec.drawn->seed}, {"index", spec.drawn->index}};
   return entry;
 }
 
@@ -147,6 +172,7 @@ CaseSpec case_from_json(const nlohmann::json& entry) {
       set_case_setting(spec, name, value.get<double>());
     }
   }
+  if (entry.contains("drawn")) spec.drawn = drawn_from_json(entry["drawn"], spec.name);
   return spec;
 }
 

@@ -4,6 +4,7 @@
 // which override the job's for its passes alone.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,11 +27,22 @@ struct SettingValue {
   bool operator==(const SettingValue&) const = default;
 };
 
+// Where the workpiece generator drew a case from: workpiece `index` of the
+// set of `seed` (a job's { generate = N, seed = S }), which a resampling job
+// draws afresh for each epoch.
+struct DrawnFrom {
+  std::uint64_t seed;
+  std::uint64_t index;
+
+  bool operator==(const DrawnFrom&) const = default;
+};
+
 struct CaseSpec {
   std::string name;                         // a built-in case name, or the profile path as given
   std::string profile_csv;                  // the profile's text; empty for a built-in case
   std::vector<SettingValue> settings = {};  // its own settings, in the settings table's order
-  std::string label = {};  // how runs list it; empty: its name, then its own settings
+  std::string label = {};               // how runs list it; empty: its name, then its own settings
+  std::optional<DrawnFrom> drawn = {};  // a drawn workpiece's seed and index; none otherwise
 
   bool operator==(const CaseSpec&) const = default;
 };
@@ -42,6 +54,9 @@ CaseSpec case_spec(const std::string& name, const std::filesystem::path& base_di
 // The case's name as runs list it: its label, else its name, then its own
 // settings, if any, e.g. "case1 (Ke1=5000, C_fri=0.35)".
 std::string case_label(const CaseSpec& spec);
+
+// The case_label() of each of `cases`, in order.
+std::vector<std::string> case_labels(std::span<const CaseSpec> cases);
 
 // The per-workpiece setting called `name` (core/settings.hpp). Throws
 // InputError for an unknown setting and for one that cannot differ per
@@ -67,7 +82,7 @@ Case make_case(const CaseSpec& spec, const Settings& settings);
 
 // The case as a stored job holds it, and back: {"name", "profile_csv" (a
 // profile), "settings": {name: value} (when it has its own), "label" (when
-// it has one)}.
+// it has one), "drawn": {"seed", "index"} (when drawn)}.
 nlohmann::json case_to_json(const CaseSpec& spec);
 CaseSpec case_from_json(const nlohmann::json& entry);
 

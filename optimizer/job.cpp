@@ -13,6 +13,7 @@
 #include "core/numbers.hpp"
 #include "core/text_file.hpp"
 #include "optimizer/case_list.hpp"
+#include "optimizer/random.hpp"
 #include "optimizer/toml_text.hpp"
 #include "optimizer/workpiece_set.hpp"
 
@@ -56,6 +57,10 @@ const JobKey kJobKeys[] = {
      24},
     {"", "validation_top_k", &Job::validation_top_k, 1, 100000,
      "how many of each generation's best by training fitness are scored on validation", 24},
+    {"", "resample", &Job::resample, 0, kMaxGenerations,
+     "draw the drawn training cases ({ generate = N, seed = S }) afresh every this many "
+     "generations; 0: never",
+     24},
     {"", "fitness", choice_member<&Job::fitness>(), 0, 0,
      "over several cases: \"mean\", \"min\" or \"cvar\" of their scores", 24},
     {"", "cvar_alpha", &Job::cvar_alpha, 0, 1,
@@ -421,6 +426,19 @@ void check_infeasible_rank(const Job& job) {
                    ": lower settings.p3_gouge or settings.W1, or leave out [constraints]");
 }
 
+// Throws InputError for a job that resamples with no drawn training case:
+// there would be nothing to draw afresh.
+void check_resample_drawn(const Job& job) {
+  if (job.resample == 0 ||
+      std::any_of(job.cases.begin(), job.cases.end(), [](const CaseSpec& c) { return c.drawn; })) {
+    return;
+  }
+  throw InputError(
+      fmt::format("resample = {} needs a drawn training set to draw afresh: add one such as "
+                  "{{ generate = 16, seed = 11 }} to cases, or set resample = 0",
+                  job.resample));
+}
+
 }  // namespace
 
 void Job::validate() const {
@@ -436,6 +454,7 @@ void Job::validate() const {
         fmt::format("validation_top_k = {} must not exceed the population, {}: lower it",
                     validation_top_k, population));
   }
+  check_resample_drawn(*this);
   check_disjoint(validation, "validation", cases, "training");
   check_disjoint(test, "test", cases, "training");
   check_disjoint(test, "test", validation, "validation");
@@ -453,6 +472,7 @@ Job parse_job_toml(std::string_view text, const std::string& source,
   if (const toml::table* generator = root["generator"].as_table()) {
     sources.generator = generator_config_from_toml(*generator, source);
   }
+  job.generator = sources.generator;
   read_top_level(job, root, source, sources);
   for (const JobTable& table : kJobTables) {
     if (const toml::table* keys = root[table.name].as_table()) {
@@ -480,6 +500,42 @@ std::string case_toml(const CaseSpec& spec) {
   return "{ case = " + toml_string(spec.name) + ", settings = { " + own + " } }";
 }
 
+// How many cases from `first` on are a drawn set's workpieces 0, 1, ...
+// of one seed: what { generate = N, seed = S } lists (0 if `first` is not
+// workpiece 0 of a set).
+std::size_t drawn_run(std::span<const CaseSpec> cases, std::size_t first) {
+  const std::optional<DrawnFrom>& start = cases[first].drawn;
+  if (!start || start->index != 0) return 0;
+  std::size_t n = 1;
+  while (first + n < cases.size() && cases[first + n].drawn == DrawnFrom{start->seed, n}) ++n;
+  return n;
+}
+
+// The entries of a case list, a drawn set as the { generate = N, seed = S }
+// it was drawn from.
+std::string case_list_toml(std::span<const CaseSpec> cases) {
+  std::string list;
+  for (std::size_t i = 0; i < cases.size();) {
+    list += list.empty() ? "" : ", ";
+    if (const std::size_t drawn = drawn_run(cases, i); drawn > 0) {
+      list += fmt::format("{{ generate = {}, seed = {} }}", drawn, cases[i].drawn->seed);
+      i += drawn;
+    } else {
+      list += case_toml(cases[i++]);
+    }
+  }
+  return list;
+}
+
+// Whether any case of the job was drawn by the generator: its file then
+// needs the [generator] table they were drawn with.
+bool has_drawn_cases(const Job& job) {
+  const auto drawn = [](const CaseSpec& c) { return c.drawn.has_value(); };
+  return std::any_of(job.cases.begin(), job.cases.end(), drawn) ||
+         std::any_of(job.validation.begin(), job.validation.end(), drawn) ||
+         std::any_of(job.test.begin(), job.test.end(), drawn);
+}
+
 // A number's text as a TOML float: "25" as "25.0", "0.5" and "1e-05" as they are.
 std::string toml_float(const std::string& text) {
   return text.find_first_of(".e") == std::string::npos ? text + ".0" : text;
@@ -498,9 +554,7 @@ std::string toml_assignment(const Job& job, const JobKey& key) {
       [&](const std::vector<CaseSpec>& cases) {
         // A held-out set left out: an example, commented out (an empty list is refused).
         if (cases.empty()) return "# " + name + " = [\"case2\"]";
-        std::string list;
-        for (const CaseSpec& c : cases) list += (list.empty() ? "" : ", ") + case_toml(c);
-        return name + " = [" + list + "]";
+        return name + " = [" + case_list_toml(cases) + "]";
       },
       [&](const ChoiceMember<Job>& choice, const Job& owner) {
         return name + " = " + toml_string(choice.names()[choice.get(owner)]);
@@ -536,6 +590,7 @@ std::string job_toml(const Job& job) {
                                  : fmt::format("\n{:<32}# {}\n", header, table.comment);
     out += toml_lines(job, table.name);
   }
+  if (has_drawn_cases(job)) out += "\n" + generator_toml(job.generator);
   out += "\n[settings]\n# The model, the rule base and the score (SPEC defaults).\n";
   for (const SettingField& field : setting_fields()) {
     const std::string value = setting_text(job.settings, field);
@@ -592,6 +647,7 @@ nlohmann::json job_to_json(const Job& job) {
       entry = value;
     }
   }
+  json["generator"] = generator_toml(job.generator);
   return json;
 }
 
@@ -677,6 +733,12 @@ Job read_stored_job(const nlohmann::json& json) {
       apply_setting(job.settings, name, text);
     }
   }
+  // The [generator] table as a job file writes it; a run stored before it was kept drew with the
+  // defaults.
+  if (json.contains("generator")) {
+    job.generator = parse_generator_config(stored_string(json["generator"], "generator"),
+                                           "the stored generator");
+  }
   job.validate();
   return job;
 }
@@ -707,7 +769,25 @@ Job held_out_job(const Job& job, const std::vector<CaseSpec>& cases) {
   held_out.cases = cases;
   held_out.validation.clear();
   held_out.test.clear();
+  held_out.resample = 0;  // held-out sets never resample
   return held_out;
+}
+
+int resample_epoch(const Job& job, int generation) {
+  return job.resample == 0 ? 0 : generation / job.resample;
+}
+
+Job epoch_job(const Job& job, int epoch) {
+  Job resampled = job;
+  if (epoch == 0) return resampled;
+  const auto word = static_cast<std::uint64_t>(epoch);
+  for (CaseSpec& c : resampled.cases) {
+    if (!c.drawn) continue;
+    c = drawn_case(generate_workpiece(job.generator, Rng::epoch_seed(c.drawn->seed, word),
+                                      c.drawn->index, job.settings),
+                   *c.drawn, epoch);
+  }
+  return resampled;
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const Job& job) {

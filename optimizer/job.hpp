@@ -21,6 +21,7 @@
 #include "optimizer/constraints.hpp"
 #include "optimizer/evolution_strategy.hpp"
 #include "optimizer/population_evaluator.hpp"
+#include "optimizer/workpiece_generator.hpp"
 
 namespace deburr {
 
@@ -74,6 +75,9 @@ struct Job {
   std::vector<CaseSpec> validation = {};
   std::vector<CaseSpec> test = {};
   int validation_top_k = 3;
+  // Generations per epoch of domain randomisation (0: off): every drawn
+  // training case is drawn afresh for each epoch (epoch_job()).
+  int resample = 0;
   Aggregation fitness = Aggregation::mean;
   double cvar_alpha = kDefaultCvarAlpha;  // of fitness = "cvar": the share of worst cases
   OptimizerKind optimizer = OptimizerKind::es;
@@ -82,6 +86,7 @@ struct Job {
   StopCriteria stop;
   Constraints constraints;  // [constraints]: none by default
   Settings settings;
+  GeneratorConfig generator;  // [generator]: what drawn cases were, and are resampled, drawn with
 
   // Throws InputError naming the first bad field.
   void validate() const;
@@ -163,9 +168,19 @@ Job job_from_json(const nlohmann::json& json);
 Problem make_problem(const Job& job);
 
 // The job whose training cases are `cases` (the job's validation or test
-// set) and which has no held-out sets: what its rules are scored on there,
-// and what MPI workers build that problem from.
+// set) and which has no held-out sets and does not resample: what its rules
+// are scored on there, and what MPI workers build that problem from.
 Job held_out_job(const Job& job, const std::vector<CaseSpec>& cases);
+
+// The epoch generation `generation` (0-based) of a run of `job` belongs to:
+// generation / resample, or 0 for a job that does not resample.
+int resample_epoch(const Job& job, int generation);
+
+// The job whose training cases are those of epoch `epoch`: each drawn case
+// (CaseSpec::drawn) drawn afresh, workpiece i of seed S from
+// Rng::epoch_seed(S, epoch) under the job's generator and settings; epoch 0
+// is the job itself. Fixed cases and the held-out sets stay as they are.
+Job epoch_job(const Job& job, int epoch);
 
 // The job's optimizer, seeded from Table 1.
 std::unique_ptr<Optimizer> make_optimizer(const Job& job);

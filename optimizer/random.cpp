@@ -35,6 +35,12 @@ Rng Rng::for_workpiece(std::uint64_t seed, std::uint64_t index) {
                         ((index + 0x776F726B70696563ull) * 0xD1B54A32D192ED03ull));
 }
 
+std::uint64_t Rng::epoch_seed(std::uint64_t seed, std::uint64_t epoch) {
+  if (epoch == 0) return seed;
+  std::uint64_t x = (seed * 0x9E3779B97F4A7C15ull) ^ (epoch * 0xD1B54A32D192ED03ull);
+  return splitmix64(x) | (std::uint64_t{1} << 63);
+}
+
 std::uint64_t Rng::next() {
   std::array<std::uint64_t, 4>& s = state_;
   const std::uint64_t result = rotl(s[1] * 5, 7) * 9;

@@ -20,6 +20,14 @@ class Rng {
   // generation of the same number.
   static Rng for_workpiece(std::uint64_t seed, std::uint64_t index);
 
+  // The seed that set `seed`'s workpieces are drawn with in epoch `epoch` of
+  // a resampling job (the job key resample): `seed` itself in epoch 0, else
+  // the two mixed by splitmix64 with the top bit set. So it is above every
+  // seed a job or `deburr workpieces` can give (at most 2^53 - 1): no set's
+  // workpiece i shares a stream with a resampled one, and two epochs, or two
+  // seeds, share one only by a 2^-63 chance.
+  static std::uint64_t epoch_seed(std::uint64_t seed, std::uint64_t epoch);
+
   std::uint64_t next();
   double u01();                        // (next() >> 11) * 2^-53, in [0, 1)
   double uniform(double a, double b);  // a + (b - a) u01()

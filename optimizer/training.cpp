@@ -42,12 +42,14 @@ std::vector<int> top_by_fitness(std::span<const double> fitness, int k) {
 }
 
 Trainer::Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
-                 const StopCriteria& stop, const ValidationSet* validation)
+                 const StopCriteria& stop, const ValidationSet* validation,
+                 const Resampling* resampling)
     : optimizer_(optimizer),
       evaluator_(evaluator),
       problem_(problem),
       stop_(stop),
-      validation_(validation) {}
+      validation_(validation),
+      resampling_(resampling) {}
 
 void Trainer::resume_after(std::span<const double> history, GenerationRecord last,
                            std::span<const double> validation_history) {
@@ -86,10 +88,24 @@ void Trainer::rank(GenerationRecord& record) const {
   }
 }
 
+int Trainer::epoch_of(int generation) const {
+  return resampling_ ? generation / resampling_->every : 0;
+}
+
+void Trainer::use_epoch(int epoch) {
+  if (epoch == problem_epoch_) return;
+  resampling_->use_epoch(epoch);
+  problem_epoch_ = epoch;
+}
+
 std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>& interrupt) {
   const auto start = std::chrono::steady_clock::now();
   Proposal proposal = optimizer_.ask();
   const int n = static_cast<int>(proposal.population.size());
+  const int epoch = epoch_of(proposal.generation);
+  use_epoch(epoch);
+  // Results carried from another epoch are of another set.
+  const bool keeps_results = !last_ || epoch_of(last_->generation) == epoch;
   const int cases = problem_.case_count();
 
   GenerationRecord record;
@@ -100,7 +116,7 @@ std::optional<GenerationRecord> Trainer::next_generation(const std::atomic<bool>
   std::vector<int> batch_index;
   for (int i = 0; i < n; ++i) {
     int from = proposal.carried_from[i];
-    if (from < 0) {
+    if (from < 0 || !keeps_results) {
       batch.push_back(proposal.population[i]);
       batch_index.push_back(i);
     } else {

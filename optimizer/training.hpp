@@ -50,12 +50,26 @@ struct ValidationSet {
   int top_k;
 };
 
+// How the training set changes from generation to generation (a job's
+// resample): generation g belongs to epoch g / every, and use_epoch(e)
+// makes the Trainer's problem, and what its evaluator evaluates, epoch e's
+// set. The problem starts as epoch 0's.
+struct Resampling {
+  int every;  // generations per epoch, at least 1
+  std::function<void(int epoch)> use_epoch;
+};
+
 class Trainer {
  public:
   // With `validation` (if given), each generation's top_k best are scored on
-  // it, and StopCriteria::validation_stall counts its bests.
+  // it, and StopCriteria::validation_stall counts its bests. With
+  // `resampling` (if given), each generation is scored on its epoch's set,
+  // changed between generations, never during one: the individuals a
+  // generation carries from one of another epoch are scored again, on the
+  // new set, and counted as evaluations.
   Trainer(Optimizer& optimizer, PopulationEvaluator& evaluator, const Problem& problem,
-          const StopCriteria& stop, const ValidationSet* validation = nullptr);
+          const StopCriteria& stop, const ValidationSet* validation = nullptr,
+          const Resampling* resampling = nullptr);
 
   // Continues a run after `history` (its stored generations' best fitness, in
   // order), `last`, the last stored generation in full, and
@@ -91,6 +105,9 @@ class Trainer {
   // `interrupt` was set before the evaluation ended.
   bool validate(GenerationRecord& record, const std::atomic<bool>& interrupt);
   void account(const GenerationRecord& record);
+  int epoch_of(int generation) const;
+  // Makes the problem epoch `epoch`'s set, if it is not already.
+  void use_epoch(int epoch);
   // Fills the ranked fitness and the violations of `record`'s individuals
   // from their results.
   void rank(GenerationRecord& record) const;
@@ -100,6 +117,8 @@ class Trainer {
   const Problem& problem_;
   StopCriteria stop_;
   const ValidationSet* validation_;
+  const Resampling* resampling_;
+  int problem_epoch_ = 0;  // the epoch whose set the problem holds
   std::optional<GenerationRecord> last_;
   RunningBest best_;
   RunningBest validation_best_;

@@ -13,6 +13,7 @@
 #include "core/input_error.hpp"
 #include "python/arguments.hpp"
 #include "python/json_objects.hpp"
+#include "service/run_lookup.hpp"
 #include "storage/database.hpp"
 #include "storage/run_store.hpp"
 
@@ -91,8 +92,9 @@ class ResultsView {
         gen ? generation_view(store(), info, *gen).individuals
             : store().individuals(info.id, std::nullopt, static_cast<int>(info.case_names.size()));
     py::list out;
+    RunByGeneration labelled(info);  // each generation's case names
     for (const StoredIndividual& individual : stored) {
-      const nlohmann::json json = individual_json(individual, info);
+      const nlohmann::json json = individual_json(individual, labelled.at(individual.gen));
       if (as_frame) {
         add_case_rows(out, json);
       } else {

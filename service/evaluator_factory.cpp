@@ -14,6 +14,10 @@ std::string EvaluatorInfo::text() const {
   return fmt::format("{} thread(s)", threads);
 }
 
+void Evaluator::problem_changed(const Job& job) {
+  if (mpi) mpi->send_job(job);
+}
+
 Backend EvaluatorFactory::resolve(Backend requested) const {
   const int ranks = cluster_ ? cluster_->size() : 1;
   if (requested == Backend::automatic) return ranks > 1 ? Backend::mpi : Backend::threads;
@@ -29,7 +33,8 @@ Evaluator EvaluatorFactory::make(const Job& job, const Problem& problem, Backend
   if (resolved == Backend::mpi) {
     auto mpi = std::make_unique<MpiEvaluator>(*cluster_, job, problem, threads, cancel);
     const EvaluatorInfo info{Backend::mpi, cluster_->size(), mpi->threads()};
-    return {std::move(mpi), info};
+    MpiEvaluator* on_ranks = mpi.get();
+    return {std::move(mpi), info, on_ranks};
   }
   if (cluster_ && cluster_->size() > 1) {
     const int idle = cluster_->size() - 1;

@@ -22,9 +22,17 @@ struct EvaluatorInfo {
   std::string text() const;  // "2 thread(s)", "3 ranks x 2 thread(s)"
 };
 
+class MpiEvaluator;  // service/mpi_evaluator.hpp
+
 struct Evaluator {
   std::unique_ptr<PopulationEvaluator> evaluator;
   EvaluatorInfo info;
+  MpiEvaluator* mpi = nullptr;  // `evaluator`, when it runs on the MPI ranks
+
+  // Says that the problem the evaluator was made with (which it evaluates by
+  // reference) is now made from `job`, as between the epochs of a
+  // resampling run: MPI workers build it again from `job`.
+  void problem_changed(const Job& job);
 };
 
 class EvaluatorFactory {

@@ -36,11 +36,15 @@ std::string rank_name(const Cluster& cluster, int rank) {
 
 MpiEvaluator::MpiEvaluator(Cluster& cluster, const Job& job, const Problem& problem, int threads,
                            const std::atomic<bool>* cancel)
-    : cluster_(cluster), problem_(problem), cancel_(cancel) {
+    : cluster_(cluster), problem_(problem), cancel_(cancel), requested_threads_(threads) {
   for (const RankIdentity& rank : cluster.ranks())
     threads_.push_back(threads > 0 ? threads : rank.cores);
   workspaces_.resize(static_cast<std::size_t>(threads_[0]));
-  job_message_ = pack(JobMessage{threads, job_to_json(job).dump()});
+  send_job(job);
+}
+
+void MpiEvaluator::send_job(const Job& job) {
+  job_message_ = pack(JobMessage{requested_threads_, job_to_json(job).dump()});
   send_job();
 }
 

@@ -32,6 +32,11 @@ class MpiEvaluator : public PopulationEvaluator {
   MpiEvaluator(Cluster& cluster, const Job& job, const Problem& problem, int threads,
                const std::atomic<bool>* cancel);
 
+  // Sends `job` to every worker in place of the job it was made with, and
+  // waits until all have built its problem, which the problem it was made
+  // with (that it takes by reference) now is too.
+  void send_job(const Job& job);
+
   // Throws RankLost when a worker is lost during the batch, or is stopped by
   // a signal that rank 0 does not get within half a second.
   void evaluate(std::span<const Genes> batch, std::span<EvaluationResult> results) override;
@@ -56,6 +61,7 @@ class MpiEvaluator : public PopulationEvaluator {
   std::vector<int> threads_;           // per rank, resolved
   std::vector<Workspace> workspaces_;  // one per thread of rank 0, for every batch
   const std::atomic<bool>* cancel_;
+  int requested_threads_;  // as given: 0 lets each rank take its OpenMP default
   std::vector<char> job_message_;
   std::uint64_t job_ = 0;  // the cluster's number of the job last sent
   std::uint64_t batch_ = 0;

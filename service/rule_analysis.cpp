@@ -54,7 +54,7 @@ Explanation explain_run(const std::string& db_path, const std::string& run, std:
   Explanation e;
   e.run = store.find_run(run);
   e.chosen = gen ? best_of_generation(store, e.run, *gen) : best_of_run(store, e.run);
-  e.job = stored_job(e.run);
+  e.job = generation_job(stored_job(e.run), e.chosen.gen);
   const Problem problem = make_problem(e.job);
   Evaluator evaluator = factory.make(e.job, problem, backend, threads);
   e.report = rule_influence(problem, *evaluator.evaluator, e.chosen.genes, shift,
@@ -73,11 +73,11 @@ TracedPass trace_best_pass(const std::string& db_path, const std::string& run, i
                                  fmt::join(pass.run.case_names, ", ")));
   }
   pass.best = best_of_run(store, pass.run);
-  const Job job = stored_job(pass.run);
+  const Job job = generation_job(stored_job(pass.run), pass.best.gen);
   const Problem problem = make_problem(job);
   const Case& c = problem.cases[static_cast<std::size_t>(case_index)];
   Workspace workspace;
-  pass.case_name = pass.run.case_names[static_cast<std::size_t>(case_index)];
+  pass.case_name = case_label(job.cases[static_cast<std::size_t>(case_index)]);
   pass.result = evaluate(problem.model_of(case_index), pass.best.genes, c, workspace, &pass.trace);
   const Grid& grid = problem.model.grid();
   for (int i = 0; i < grid.cells; ++i) pass.x2.push_back(grid.centre(i));

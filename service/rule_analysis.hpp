@@ -46,7 +46,7 @@ RuleScores score_rules(const RuleSet& rules, const std::vector<CaseSpec>& cases,
 
 struct Explanation {
   RunInfo run;
-  Job job;
+  Job job;                  // as `chosen` was scored with it (generation_job())
   StoredIndividual chosen;  // the best of the run, or of one generation
   InfluenceReport report;
 };

@@ -26,6 +26,28 @@ Job stored_job(const RunInfo& run) {
   }
 }
 
+Job generation_job(const Job& job, int gen) { return epoch_job(job, resample_epoch(job, gen)); }
+
+// Whether the stored job of `run` resamples; a job that is not JSON (read
+// by whatever reads it in full) does not.
+bool resamples(const RunInfo& run) {
+  const nlohmann::json json = nlohmann::json::parse(run.job_resolved, nullptr, false);
+  return json.is_object() && json.contains("resample") && json["resample"].is_number() &&
+         json["resample"].get<double>() > 0;
+}
+
+RunByGeneration::RunByGeneration(const RunInfo& run) : run_(run) {
+  if (resamples(run)) resampling_ = stored_job(run);
+}
+
+const RunInfo& RunByGeneration::at(int gen) {
+  const int epoch = resampling_ ? resample_epoch(*resampling_, gen) : 0;
+  if (epoch == 0) return run_;
+  auto [found, added] = epochs_.try_emplace(epoch, run_);
+  if (added) found->second.case_names = case_labels(epoch_job(*resampling_, epoch).cases);
+  return found->second;
+}
+
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run) {
   std::optional<StoredIndividual> best =
       store.best_individual(run.id, static_cast<int>(run.case_names.size()));

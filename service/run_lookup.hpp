@@ -3,6 +3,9 @@
 // generations. InputError (a one-line message) when there is none yet.
 #pragma once
 
+#include <map>
+#include <optional>
+
 #include "optimizer/job.hpp"
 #include "storage/run_store.hpp"
 
@@ -11,6 +14,27 @@ namespace deburr {
 // The job a run was stored with, read back and validated; InputError, one
 // line naming the run, when the stored text is not a valid job.
 Job stored_job(const RunInfo& run);
+
+// The job generation `gen` of a run of `job` was scored with: its epoch's
+// training set under resample (epoch_job()), else the job itself.
+Job generation_job(const Job& job, int gen);
+
+// The run as each of its generations lists its cases: RunInfo::case_names
+// are the run's, by case index, or under resample the generation's epoch's
+// (generation_job()). The stored job is read, and each epoch's set drawn,
+// once.
+class RunByGeneration {
+ public:
+  // InputError for a resampling run whose stored job is not valid.
+  explicit RunByGeneration(const RunInfo& run);
+
+  const RunInfo& at(int gen);
+
+ private:
+  RunInfo run_;
+  std::optional<Job> resampling_;  // the stored job, when it resamples
+  std::map<int, RunInfo> epochs_;  // the run of each epoch after the first asked for
+};
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run);
 

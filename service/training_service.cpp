@@ -82,7 +82,7 @@ TrainingSummary train_session(RunStore& store, const Session& session,
                               const EvaluatorFactory& factory, const TrainingHooks& hooks) {
   const Job& job = session.job;
   const std::atomic<bool>& interrupt = hooks.interrupt ? *hooks.interrupt : kNeverInterrupted;
-  const Problem problem = make_problem(job);
+  Problem problem = make_problem(job);  // epoch 0's training set; a resampling run's changes
   std::unique_ptr<Optimizer> optimizer = make_optimizer(job);
 
   // Restored before the claim, so that stored rows that do not fit refuse
@@ -107,8 +107,13 @@ TrainingSummary train_session(RunStore& store, const Session& session,
     validation.emplace(ValidationSet{validation_set->problem(), validation_set->evaluator(),
                                      job.validation_top_k});
   }
+  const Resampling resampling{job.resample, [&](int epoch) {
+                                const Job resampled = epoch_job(job, epoch);
+                                problem = make_problem(resampled);
+                                evaluator.problem_changed(resampled);
+                              }};
   Trainer trainer(*optimizer, *evaluator.evaluator, problem, job.stop,
-                  validation ? &*validation : nullptr);
+                  validation ? &*validation : nullptr, job.resample > 0 ? &resampling : nullptr);
   if (last) {
     try {
       trainer.resume_after(history, std::move(*last), validation_history);
@@ -135,10 +140,14 @@ TrainingSummary train_session(RunStore& store, const Session& session,
     spdlog::info("run {}: continuing after generation {} ({} stored)", session.run,
                  stored.back().gen, stored.size());
   }
-  std::vector<std::string> case_names;
-  for (const CaseSpec& c : job.cases) case_names.push_back(case_label(c));
   spdlog::info("run {}: {} on {} with {}", session.run, enum_name(job.optimizer),
-               fmt::join(case_names, ", "), evaluator.info.text());
+               fmt::join(case_labels(job.cases), ", "), evaluator.info.text());
+  if (job.resample > 0 && job.validation.empty()) {
+    spdlog::warn(
+        "run {}: resample without a validation set: the run's best compares training fitness "
+        "on different sets; add validation = [...] to select on one set",
+        session.run);
+  }
   if (hooks.on_start) hooks.on_start(started);
 
   RunRecorder recorder(store.path(), session.run, session.lease, hooks.commit_interval,
@@ -229,7 +238,7 @@ NewRun new_run_of(const Job& job, const std::string& job_as_given) {
              {},
              DEBURR_VERSION,
              resolved_threads(job.threads)};
-  for (const CaseSpec& c : job.cases) run.case_names.push_back(case_label(c));
+  run.case_names = case_labels(job.cases);
   return run;
 }
 

@@ -78,7 +78,9 @@ TEST(JobFile, EveryPrintedKeyChangedShowsInTheStoredJob) {
     const std::string key = line.substr(0, line.find(' '));
     const auto change = changed_line(table, line);
     if (!change) {
-      EXPECT_EQ(key, "cases") << "no other value found for " << table << "." << key;
+      // resample needs a drawn set beside it (key_tables_test.cpp gives it one).
+      EXPECT_TRUE(key == "cases" || key == "resample")
+          << "no other value found for " << table << "." << key;
       continue;
     }
     const auto& [toml, value] = *change;

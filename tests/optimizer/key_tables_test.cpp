@@ -55,10 +55,12 @@ std::string changed_value(const JobKey& key) {
   return key.is_integer() || text.find_first_of(".e") != std::string::npos ? text : text + ".0";
 }
 
-// The job file that sets only `key`, to `value`.
+// The job file that sets only `key`, to `value` (and for resample, which
+// draws a drawn set afresh, a drawn set to resample).
 std::string job_file_setting(const JobKey& key, const std::string& value) {
   const std::string table = key.table.empty() ? "" : "[" + std::string(key.table) + "]\n";
-  return table + std::string(key.name) + " = " + value + "\n";
+  const std::string needed = key.name == "resample" ? "cases = [{ generate = 1, seed = 1 }]\n" : "";
+  return needed + table + std::string(key.name) + " = " + value + "\n";
 }
 
 TEST(JobKeys, EveryKeyRoundTripsThroughTheJobFileTheStoredJobAndTheDefaultJobFile) {
