@@ -175,6 +175,23 @@ TEST_F(MpiTest, AValidatedJobStoresWhatTheThreadBackendStores) {
   EXPECT_EQ(test::run_content(db, 1), reference(job));
 }
 
+// A job that resamples its drawn set every 2 generations, with an elite and
+// a validation set, on 3 ranks stores what the thread backend stores: the
+// workers build each epoch's set, and the validation set's, in turn.
+TEST_F(MpiTest, AResampledValidatedJobStoresWhatTheThreadBackendStores) {
+  const std::string job = path("resampled.toml");
+  test::write_file(job,
+                   "seed = 5\ncases = [\"case1\", { generate = 2, seed = 11 }]\nresample = 2\n"
+                   "validation = [\"case2\"]\nvalidation_top_k = 2\n[es]\npopulation = 6\n"
+                   "elite = 1\n[stop]\nmax_generations = 3\n");
+  const std::string db = path("mpi.db");
+  const test::CommandResult r =
+      test::run_mpirun(3, {"train", "--config", job, "--db", db, "--threads", "1", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::sql_value(db, "SELECT evaluated FROM generations WHERE gen = 2"), "6");
+  EXPECT_EQ(test::run_content(db, 1), reference(job));
+}
+
 using MpiFaults = MpiTest;
 
 TEST_F(MpiFaults, AKilledRankEndsTheJobInOneLineAndTheRunResumesIdentical) {

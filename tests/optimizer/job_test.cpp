@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "optimizer/random.hpp"
 #include "optimizer/training.hpp"
 #include "support/run_command.hpp"
 
@@ -356,6 +358,67 @@ TEST(JobFile, BadFilesNameTheKeyAndLine) {
   EXPECT_NE(
       job_file_error("[es]\npopulation = 4\nelite = 5\n").find("es.elite = 5 must not exceed"),
       std::string::npos);
+}
+
+// A resampling job: a fixed case, a drawn set of two and a validation set.
+Job resampling_job() {
+  return parse_job_toml(
+      "cases = [\"case1\", { generate = 2, seed = 11 }]\nvalidation = [\"case2\"]\n"
+      "resample = 3\n",
+      "job.toml", ".");
+}
+
+// Epoch 0 is the job's own set; a later epoch draws each drawn case afresh
+// (another profile and settings, named by its epoch), keeps the fixed case
+// and the held-out sets, and reads back from the stored job as it was drawn.
+TEST(Resample, EachEpochDrawsTheDrawnCasesAfreshAndKeepsEveryOtherCase) {
+  const Job job = resampling_job();
+  EXPECT_EQ(resample_epoch(job, 2), 0);
+  EXPECT_EQ(resample_epoch(job, 3), 1);
+  EXPECT_EQ(resample_epoch(job, 7), 2);
+  EXPECT_EQ(job_to_json(epoch_job(job, 0)), job_to_json(job));
+  const Job first = epoch_job(job, 1), second = epoch_job(job, 2);
+  ASSERT_EQ(first.cases.size(), 3u);
+  EXPECT_EQ(first.cases[0], job.cases[0]);
+  EXPECT_EQ(first.validation, job.validation);
+  for (std::size_t c = 1; c < 3; ++c) {
+    SCOPED_TRACE(c);
+    EXPECT_TRUE(job.cases[c].name.starts_with("seed11/w000")) << job.cases[c].name;
+    EXPECT_TRUE(first.cases[c].name.starts_with("seed11/e1/w000")) << first.cases[c].name;
+    EXPECT_EQ(first.cases[c].drawn, job.cases[c].drawn);
+    EXPECT_NE(first.cases[c].profile_csv, job.cases[c].profile_csv);
+    EXPECT_NE(first.cases[c].settings, job.cases[c].settings);
+    EXPECT_NE(second.cases[c].profile_csv, first.cases[c].profile_csv);
+  }
+  const Job stored = job_from_json(job_to_json(job));
+  EXPECT_EQ(job_to_json(epoch_job(stored, 1)), job_to_json(first));
+}
+
+// Epoch e's workpiece i of seed S comes from a seed no job can give (above
+// 2^53 - 1), and so is workpiece i of no other set; epoch 0's is S itself.
+TEST(Resample, AnEpochsSeedIsNoSetsSeed) {
+  EXPECT_EQ(Rng::epoch_seed(11, 0), 11u);
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed : std::initializer_list<std::uint64_t>{0, 11, 12, kMaxSeed}) {
+    for (std::uint64_t epoch = 1; epoch <= 50; ++epoch) {
+      const std::uint64_t drawn = Rng::epoch_seed(seed, epoch);
+      EXPECT_GT(drawn, kMaxSeed);
+      EXPECT_TRUE(seen.insert(drawn).second) << seed << " " << epoch;
+    }
+  }
+}
+
+// The generator a drawn set was drawn with is stored with the job, so that
+// a later epoch is drawn with it too; a job that draws writes it into its job
+// file, which reads back as the same job.
+TEST(Resample, TheGeneratorIsStoredAndWrittenWithADrawnSet) {
+  const Job job = parse_job_toml(
+      "cases = [{ generate = 2, seed = 4 }]\nresample = 1\n[generator]\nheight = [1e-3, 2e-3]\n",
+      "job.toml", ".");
+  EXPECT_EQ(job.generator.height, (Range{1e-3, 2e-3}));
+  EXPECT_EQ(job_from_json(job_to_json(job)).generator, job.generator);
+  EXPECT_EQ(job_to_json(parse_job_toml(job_toml(job), "job.toml", ".")), job_to_json(job));
+  EXPECT_EQ(job_toml().find("[generator]"), std::string::npos);  // a job that draws none
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "optimizer/population_evaluator.hpp"
 #include "service/refinement_service.hpp"
 #include "service/rule_analysis.hpp"
+#include "service/run_lookup.hpp"
 #include "service/training_service.hpp"
 #include "storage/run_store.hpp"
 #include "support/sql.hpp"
@@ -293,6 +294,86 @@ TEST_F(Service, RefinesScoresAndExplainsAStoredRun) {
   EXPECT_EQ(explained.chosen.genes, trained.best_initial->genes);
   EXPECT_EQ(explained.report.fitness, trained.best_initial->fitness);
   EXPECT_FALSE(explained.report.rules.empty());
+}
+
+// A job that resamples its drawn set every 2 generations, with an elite to
+// carry across the epochs and a validation set, on `threads`.
+Job resampling_job(int threads, int resample = 2) {
+  Job job = parse_job_toml(
+      "name = \"service\"\nseed = 3\ncases = [\"case1\", { generate = 2, seed = 11 }]\n"
+      "validation = [\"case2\"]\nvalidation_top_k = 2\n[es]\npopulation = 6\nelite = 1\n"
+      "[stop]\nmax_generations = 4\n",
+      "job.toml", ".");
+  job.resample = resample;
+  job.threads = threads;
+  return job;
+}
+
+// Resampled, with validation on: the same rows on 1 and 2 threads, and after
+// an interrupt at the end of an epoch (the resumed run starts the next one)
+// or within one (it goes on in the epoch it stopped in).
+TEST_F(Service, AResampledRunIsTheSameOnAnyThreadsAndAfterAnInterruptAndResume) {
+  const std::string whole = path("whole.db");
+  train(whole, NewTraining{resampling_job(1), "", {}}, factory);
+  const std::vector<std::string> reference = test::run_content(whole, 1);
+  const std::string two = path("two.db");
+  train(two, NewTraining{resampling_job(2), "", {}}, factory);
+  EXPECT_EQ(test::run_content(two, 1), reference);
+  for (int at : {1, 2}) {
+    SCOPED_TRACE(at);
+    const std::string cut = path("cut" + std::to_string(at) + ".db");
+    InterruptAt interrupt(at);
+    TrainingHooks hooks;
+    hooks.observers = {&interrupt};
+    hooks.interrupt = &interrupt.flag;
+    EXPECT_EQ(train(cut, NewTraining{resampling_job(2), "", {}}, factory, hooks).last_generation,
+              at);
+    train(cut, ResumeTraining{"service", 1, Backend::threads, {}, std::nullopt}, factory);
+    EXPECT_EQ(test::run_content(cut, 1), reference);
+  }
+}
+
+// Epoch 0 (generations 0 and 1) is the run without resample, bit for bit;
+// each stored individual's results are its chromosome's on its generation's
+// epoch's set, the elite carried into an epoch's first generation scored
+// again there and counted, and show lists each generation's cases.
+TEST_F(Service, EachGenerationIsScoredOnItsEpochsSetItsElitesScoredAgain) {
+  const std::string resampled = path("resampled.db"), fixed = path("fixed.db");
+  const Job job = resampling_job(2);
+  train(resampled, NewTraining{job, "", {}}, factory);
+  train(fixed, NewTraining{resampling_job(2, 0), "", {}}, factory);
+  const std::string first_epoch =
+      "SELECT gen, idx, fitness, case_index, score FROM individuals JOIN results "
+      "USING (run_id, gen, idx) WHERE gen < 2 ORDER BY gen, idx, case_index";
+  EXPECT_EQ(test::sql_rows(resampled, first_epoch), test::sql_rows(fixed, first_epoch));
+  EXPECT_NE(test::sql_value(resampled, "SELECT best FROM generations WHERE gen = 2"),
+            test::sql_value(fixed, "SELECT best FROM generations WHERE gen = 2"));
+  // The elite is evaluated again at each epoch's start, and only there.
+  EXPECT_EQ(test::sql_rows(resampled, "SELECT evaluated FROM generations ORDER BY gen"),
+            (std::vector<std::string>{"6", "5", "6", "5", "6"}));
+
+  Database db(resampled, Database::Access::read);
+  RunStore store(db);
+  const RunInfo run = store.find_run("1");
+  RunByGeneration labelled(run);
+  for (int gen = 0; gen <= 4; ++gen) {
+    SCOPED_TRACE(gen);
+    const Job scored_with = epoch_job(job, gen / 2);
+    EXPECT_EQ(labelled.at(gen).case_names, case_labels(scored_with.cases));
+    const Problem problem = make_problem(scored_with);
+    ThreadPoolEvaluator alone(problem, 1);
+    for (const StoredIndividual& ind : store.individuals(run.id, gen, 3)) {
+      std::vector<EvaluationResult> results(3);
+      const Genes genes[] = {ind.genes};
+      alone.evaluate(genes, results);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(ind.results[c].score, results[c].score) << "individual " << ind.idx;
+      }
+    }
+  }
+  EXPECT_EQ(labelled.at(1).case_names, run.case_names);
+  EXPECT_TRUE(labelled.at(2).case_names[1].starts_with("seed11/e1/"))
+      << labelled.at(2).case_names[1];
 }
 
 }  // namespace
