@@ -69,11 +69,12 @@ nlohmann::json generations_json(std::span<const GenerationSummary> generations);
 // and each bound's worst miss m - b (null for a bound not set).
 nlohmann::json violation_json(const std::optional<Violation>& violation);
 
-// An individual with its genes and its result on each of the run's cases.
+// An individual with its genes and its result on each of the run's cases
+// (`run` as its generation lists them: RunByGeneration).
 nlohmann::json individual_json(const StoredIndividual& individual, const RunInfo& run);
 
 // Every individual of `individuals` (of `run`), as "individuals" of
-// `deburr export RUN --json`.
+// `deburr export RUN --json`, each with its generation's case names.
 nlohmann::json individuals_json(std::span<const StoredIndividual> individuals, const RunInfo& run);
 
 // A job as `deburr jobs --json` lists it.
