@@ -169,7 +169,7 @@ bool Trainer::validate(GenerationRecord& record, const std::atomic<bool>& interr
     score.index = top[t];
     score.results.assign(results.begin() + static_cast<long>(t) * cases,
                          results.begin() + static_cast<long>(t + 1) * cases);
-    score.fitness = validation_->problem.fitness(score.results);
+    score.fitness = validation_->problem.ranked_fitness(score.results);
   }
   return true;
 }

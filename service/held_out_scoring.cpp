@@ -19,7 +19,7 @@ HeldOutScore HeldOutEvaluation::score(const StoredIndividual& individual) {
   scored.results.resize(problem_.cases.size());
   const Genes genes[] = {individual.genes};
   evaluator().evaluate(genes, scored.results);
-  scored.fitness = problem_.fitness(scored.results);
+  scored.fitness = problem_.ranked_fitness(scored.results);
   return scored;
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "api/run_views.hpp"
+#include "optimizer/constraints.hpp"
 #include "service/training_service.hpp"
 #include "support/temp_dir_test.hpp"
 
@@ -82,6 +83,12 @@ void expect_figures(const SetFigures& set, std::span<const EvaluationResult> res
   EXPECT_EQ(set.feasible, feasible);
 }
 
+// The fitness a run stores for a held-out set whose summary is `set`.
+double stored_rank(const Job& job, const SetFigures& set,
+                   std::span<const EvaluationResult> results) {
+  return ranked_fitness(set.fitness, constraint_violation(job.constraints, results));
+}
+
 TEST_F(HeldOutSummaryTest, GivesTheSelectedRulesOnTrainingValidationAndTestFromTheStoredRows) {
   const Job job = held_out_job();
   train_job(job);
@@ -98,12 +105,13 @@ TEST_F(HeldOutSummaryTest, GivesTheSelectedRulesOnTrainingValidationAndTestFromT
   }
   ASSERT_TRUE(validation && s.validation);
   expect_figures(*s.validation, validation->results, job);
-  EXPECT_EQ(s.validation->fitness, validation->fitness);  // as the run stored it
+  // The run stored the ranked fitness: the job's, or below -1e6 by the violation.
+  EXPECT_EQ(stored_rank(job, *s.validation, validation->results), validation->fitness);
 
   const std::optional<StoredHeldOut> test = store->test_scores(run.id);
   ASSERT_TRUE(test && s.test);
   expect_figures(*s.test, test->score.results, job);
-  EXPECT_EQ(s.test->fitness, test->score.fitness);
+  EXPECT_EQ(stored_rank(job, *s.test, test->score.results), test->score.fitness);
   ASSERT_TRUE(s.gap);
   EXPECT_EQ(s.gap->fitness, s.training.fitness - s.test->fitness);
   EXPECT_EQ(s.gap->cvar, s.training.scores.cvar - s.test->scores.cvar);

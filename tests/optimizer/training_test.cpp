@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "optimizer/constraints.hpp"
 #include "support/collector.hpp"
 #include "support/same_result.hpp"
 
@@ -382,6 +383,24 @@ TEST(Validation, EachGenerationsTopKAreScoredAsSingleEvaluationsWouldScoreThem) 
       EXPECT_TRUE(same_bits(score.fitness, alone[0].score));
     }
   }
+}
+
+// Under [constraints] the validation set ranks as training does: a rule base
+// that meets every bound on every validation workpiece above every one that
+// does not, so the selected rules meet the tolerance where any top-k does.
+TEST(Validation, UnderConstraintsTheValidationFitnessIsTheRankedFitness) {
+  Job job = validated_job();
+  job.constraints.burr_left = 0.2;  // mm: the Table-1 rules leave more on case2
+  const std::vector<GenerationRecord> records = ValidatedTrainer(job, 2).run().first;
+  const Problem validation_problem = make_problem(held_out_job(job, job.validation));
+  int infeasible = 0;
+  for (const GenerationRecord& record : records) {
+    for (const HeldOutScore& score : record.validation) {
+      EXPECT_TRUE(same_bits(score.fitness, validation_problem.ranked_fitness(score.results)));
+      infeasible += !is_feasible_rank(score.fitness);
+    }
+  }
+  EXPECT_GT(infeasible, 0);
 }
 
 // stop.validation_stall = G stops once G generations in a row bring no
