@@ -150,7 +150,9 @@ bool Trainer::validate(GenerationRecord& record, const std::atomic<bool>& interr
     score.index = top[t];
     score.results.assign(results.begin() + static_cast<long>(t) * cases,
                          results.begin() + static_cast<long>(t + 1) * cases);
-    score.fitness = validation_->problem.fitness(score.results);
+    // Ranked as training is, so that under [constraints] the rules selected
+    // on validation meet its bounds there whenever any scored individual does.
+    score.fitness = validation_->problem.ranked_fitness(score.results);
   }
   return true;
 }

@@ -369,6 +369,24 @@ TEST(Validation, EachGenerationsTopKAreScoredAsSingleEvaluationsWouldScoreThem) 
   }
 }
 
+// Under [constraints] the validation fitness is the ranked fitness, as
+// training's is: a bound no validation pass meets puts every validation
+// fitness below every feasible one, so the run's selected rules are never an
+// infeasible individual chosen over a feasible one for its higher score.
+TEST(Validation, UnderConstraintsTheValidationFitnessIsTheRankedFitness) {
+  Job job = validated_job();
+  job.constraints.max_force = 1e-3;
+  const std::vector<GenerationRecord> records = ValidatedTrainer(job, 2).run().first;
+  const Problem validation_problem = make_problem(held_out_job(job, job.validation));
+  ASSERT_FALSE(records.empty());
+  for (const GenerationRecord& record : records) {
+    for (const HeldOutScore& score : record.validation) {
+      EXPECT_TRUE(same_bits(score.fitness, validation_problem.ranked_fitness(score.results)));
+      EXPECT_LT(score.fitness, kInfeasibleFitness);
+    }
+  }
+}
+
 // stop.validation_stall = G stops once G generations in a row bring no
 // strictly better validation best, and not before.
 TEST(Validation, ValidationStallStopsAtTheGenerationItCounts) {
