@@ -11,6 +11,7 @@
 #include "core/input_error.hpp"
 #include "optimizer/training.hpp"
 #include "support/run_command.hpp"
+#include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
@@ -354,6 +355,24 @@ TEST(JobFile, BadFilesNameTheKeyAndLine) {
   EXPECT_NE(
       job_file_error("[es]\npopulation = 4\nelite = 5\n").find("es.elite = 5 must not exceed"),
       std::string::npos);
+}
+
+// The shipped robust job (jobs/robust.toml, named in the README) parses and
+// is accepted, with its bounds and its training, validation and test sets
+// drawn, each at a seed below 1000, the seeds scripts/check-robust.py draws
+// its unseen sets from.
+TEST(JobFile, TheShippedRobustJobIsAccepted) {
+  const std::filesystem::path path = test::data_path("../../jobs/robust.toml");
+  const Job job = parse_job_toml(test::read_file(path.string()), path.string(), path.parent_path());
+  EXPECT_TRUE(job.constraints.any());
+  for (const std::vector<CaseSpec>* set : {&job.cases, &job.validation, &job.test}) {
+    ASSERT_FALSE(set->empty());
+    for (const CaseSpec& spec : *set) {
+      ASSERT_EQ(spec.label.rfind("seed", 0), 0u) << spec.label;
+      EXPECT_LT(std::stoi(spec.label.substr(4)), 1000) << spec.label;
+    }
+  }
+  EXPECT_EQ(make_problem(job).case_count(), static_cast<int>(job.cases.size()));
 }
 
 }  // namespace
