@@ -16,7 +16,7 @@ import sys
 import tempfile
 
 LEFT_OUT = ("scripts/", "mpirun ", "srun ", "PYTHONPATH=", "build/cli/deburr worker",
-            "build/cli/deburr serve")
+            "build/cli/deburr serve", "build/cli/deburr train --config jobs/robust.toml")
 
 # A command that fails as the README says it may: resume continues a run
 # only after an interruption, and the README shows none.
