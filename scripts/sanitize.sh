@@ -22,7 +22,8 @@ jobs="$(nproc)"
 # the plain build's suite runs them, and the thread mode below trains,
 # interrupts, resumes and works a queue sanitized. So do the README's
 # commands in order (tests/scripts/readme_test.py, 106 s sanitized: its
-# trainings) and the readers beside a training worker (63 s).
+# trainings), the readers beside a training worker (63 s) and the plotting
+# scripts on real output (28 s, matplotlib most of it).
 # The tests under mpirun (tests/cli/mpi_test.cpp) are left out too: Open MPI
 # keeps allocations to its exit, which LeakSanitizer reports; the thread mode
 # trains under mpirun instead.
@@ -31,7 +32,7 @@ jobs="$(nproc)"
 # lanes): a repeat runs the code the first run ran, on memory laid out alike,
 # so it shows a sanitizer nothing new; they are about a third of the
 # sanitized suite's time, and the plain build runs them.
-long_tests='^Train\.|^Batch\.|^Mpi|^Readme\.|^Serve\.ManyReadersBesideAWorker'
+long_tests='^Train\.|^Batch\.|^Mpi|^Readme\.|^Serve\.ManyReadersBesideAWorker|^Scripts\.PlotsDrawFromRealOutput'
 repeats='BitIdentical|ContinuesExactly|ResumesToTheUninterruptedResult|ContinuesWithItsValidationBestSoFar'
 
 # -O1 with line tables: reports name the file and line, and the build stays
