@@ -1,6 +1,7 @@
 #include "workpiece_set.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -31,10 +32,13 @@ std::size_t order_of(const SettingField& field) {
   return static_cast<std::size_t>(std::find(fields.begin(), fields.end(), &field) - fields.begin());
 }
 
+// Whether a workpiece's name may hold `c`.
+bool name_character(unsigned char c) {
+  return std::isalnum(c) != 0 || c == '.' || c == '_' || c == '-';
+}
+
 void check_name(const std::string& name) {
-  const bool plain = std::all_of(name.begin(), name.end(), [](unsigned char c) {
-    return std::isalnum(c) != 0 || c == '.' || c == '_' || c == '-';
-  });
+  const bool plain = std::all_of(name.begin(), name.end(), name_character);
   if (name.empty() || !plain || name.front() == '.') {
     throw InputError("workpiece name '" + name +
                      "' must be letters, digits, '.', '_' and '-', not starting with '.': it "
@@ -44,6 +48,25 @@ void check_name(const std::string& name) {
     throw InputError(fmt::format("workpiece name '{}...' is longer than {} characters",
                                  name.substr(0, 20), kMaxNameLength));
   }
+}
+
+// The workpiece name a case called `case_name` is given (workpieces_of_cases()),
+// room left for a suffix that tells it from a name given already.
+std::string name_of_case(const std::string& case_name) {
+  std::filesystem::path path(case_name);
+  if (path.extension() == ".csv") path.replace_extension();
+  std::string name;
+  for (const std::filesystem::path& part : path.relative_path()) {
+    if (part.empty() || part == "." || part == "..") continue;
+    name += (name.empty() ? "" : "-") + part.string();
+  }
+  if (name.empty()) return "workpiece";
+  for (char& c : name) {
+    if (!name_character(static_cast<unsigned char>(c))) c = '_';
+  }
+  if (name.front() == '.') name.front() = '_';
+  constexpr std::size_t kSuffixRoom = 6;  // "-10000"
+  return name.substr(0, kMaxNameLength - kSuffixRoom);
 }
 
 void check_family(const std::string& family) {
@@ -108,14 +131,18 @@ void check_set(std::span<const WorkpieceSpec> specs) {
 
 std::string csv_name(const WorkpieceSpec& spec) { return spec.name + ".csv"; }
 
+// What every manifest says of its [[workpiece]] tables.
+constexpr std::string_view kWorkpieceTablesComment =
+    "# Each [[workpiece]] names its profile, a CSV file beside this one, and the\n"
+    "# settings it holds for itself in place of a job's.\n";
+
 std::string manifest_header(std::size_t count, std::uint64_t seed) {
   return fmt::format(
       "# deburr workpiece set: {0} workpieces drawn with seed {1} (docs/MODEL.md,\n"
-      "# \"Workpieces and the generator\"). Each [[workpiece]] names its profile, a CSV\n"
-      "# file beside this one, and the settings it holds for itself in place of a job's.\n"
+      "# \"Workpieces and the generator\").\n{2}"
       "# 'deburr workpieces --seed {1} --count {0} --config <this file>', with the\n"
       "# [settings] below given as --set, draws the same set again.\n",
-      count, seed);
+      count, seed, kWorkpieceTablesComment);
 }
 
 std::string manifest_entry(const WorkpieceSpec& spec) {
@@ -139,6 +166,15 @@ std::string manifest_text(std::span<const WorkpieceSpec> specs, const SetProvena
     out += std::string(name) + " = " + setting_text(provenance.settings, field) + "\n";
   }
   out += "\n" + generator_toml(provenance.config);
+  for (const WorkpieceSpec& spec : specs) out += manifest_entry(spec);
+  return out;
+}
+
+// The manifest of a set not drawn from a seed: where it comes from, then its
+// workpieces.
+std::string manifest_text(std::span<const WorkpieceSpec> specs, std::string_view origin) {
+  std::string out = fmt::format("# deburr workpiece set: {} workpieces, {}.\n{}", specs.size(),
+                                origin, kWorkpieceTablesComment);
   for (const WorkpieceSpec& spec : specs) out += manifest_entry(spec);
   return out;
 }
@@ -200,6 +236,37 @@ void move_into_place(const PendingFile& file) {
   std::filesystem::rename(file.temporary, file.final, error);
   if (error) {
     throw InputError("cannot write '" + file.final.string() + "': " + error.message());
+  }
+}
+
+// Writes the checked set `specs` and the text of its manifest, `manifest`,
+// into `dir` (write_workpiece_set()).
+void write_set_files(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
+                     const std::string& manifest, Overwrite overwrite) {
+  std::vector<PendingFile> files;
+  for (const WorkpieceSpec& spec : specs) {
+    files.push_back(
+        {dir / ("." + csv_name(spec) + ".tmp"), dir / csv_name(spec), spec.profile_csv});
+  }
+  const std::string manifest_name(kManifestName);
+  files.push_back({dir / ("." + manifest_name + ".tmp"), dir / manifest_name, manifest});
+  check_destination(dir, files, overwrite);
+  const std::optional<std::filesystem::path> made = make_folder(dir);
+  std::size_t attempted = 0;  // files whose temporary was (or was being) written
+  try {
+    for (; attempted < files.size(); ++attempted) {
+      write_text(files[attempted].temporary, files[attempted].text);
+    }
+    for (const PendingFile& file : files) move_into_place(file);
+  } catch (const InputError&) {
+    std::error_code ignored;
+    for (std::size_t i = 0; i <= attempted && i < files.size(); ++i) {
+      if (std::filesystem::is_regular_file(files[i].temporary, ignored)) {
+        std::filesystem::remove(files[i].temporary, ignored);
+      }
+    }
+    if (made) std::filesystem::remove_all(*made, ignored);
+    throw;
   }
 }
 
@@ -368,32 +435,36 @@ std::vector<CaseSpec> workpiece_set_cases(const std::string& case_name,
 void write_workpiece_set(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
                          const SetProvenance& provenance, Overwrite overwrite) {
   check_set(specs);
-  std::vector<PendingFile> files;
-  for (const WorkpieceSpec& spec : specs) {
-    files.push_back(
-        {dir / ("." + csv_name(spec) + ".tmp"), dir / csv_name(spec), spec.profile_csv});
+  write_set_files(dir, specs, manifest_text(specs, provenance), overwrite);
+}
+
+void write_workpiece_set(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
+                         std::string_view origin, Overwrite overwrite) {
+  check_set(specs);
+  write_set_files(dir, specs, manifest_text(specs, origin), overwrite);
+}
+
+std::vector<WorkpieceSpec> workpieces_of_cases(std::span<const CaseSpec> cases) {
+  std::vector<std::string> built_in;
+  for (const CaseSpec& spec : cases) {
+    if (spec.profile_csv.empty()) built_in.push_back(case_label(spec));
   }
-  const std::string manifest(kManifestName);
-  files.push_back(
-      {dir / ("." + manifest + ".tmp"), dir / manifest, manifest_text(specs, provenance)});
-  check_destination(dir, files, overwrite);
-  const std::optional<std::filesystem::path> made = make_folder(dir);
-  std::size_t attempted = 0;  // files whose temporary was (or was being) written
-  try {
-    for (; attempted < files.size(); ++attempted) {
-      write_text(files[attempted].temporary, files[attempted].text);
-    }
-    for (const PendingFile& file : files) move_into_place(file);
-  } catch (const InputError&) {
-    std::error_code ignored;
-    for (std::size_t i = 0; i <= attempted && i < files.size(); ++i) {
-      if (std::filesystem::is_regular_file(files[i].temporary, ignored)) {
-        std::filesystem::remove(files[i].temporary, ignored);
-      }
-    }
-    if (made) std::filesystem::remove_all(*made, ignored);
-    throw;
+  if (!built_in.empty()) {
+    throw InputError(fmt::format(
+        "the set holds the built-in case{} {}: a workpiece set holds profiles only, so name {} "
+        "in the job beside the set",
+        built_in.size() == 1 ? "" : "s", fmt::join(built_in, ", "),
+        built_in.size() == 1 ? "it" : "them"));
   }
+  std::set<std::string> taken;
+  std::vector<WorkpieceSpec> specs;
+  for (const CaseSpec& spec : cases) {
+    const std::string base = name_of_case(spec.name);
+    std::string name = base;
+    for (int n = 2; !taken.insert(name).second; ++n) name = base + "-" + std::to_string(n);
+    specs.push_back({name, "", spec.profile_csv, spec.settings});
+  }
+  return specs;
 }
 
 std::vector<WorkpieceSpec> read_workpiece_manifest(const std::filesystem::path& path) {

@@ -63,6 +63,24 @@ enum class Overwrite { refuse, replace };
 void write_workpiece_set(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
                          const SetProvenance& provenance, Overwrite overwrite = Overwrite::refuse);
 
+// The same for a set that was not drawn from a seed, such as a stored run's:
+// its manifest names no seed, count, [settings] or [generator], and its
+// first comment line says where the set comes from, "deburr workpiece set:
+// <N> workpieces, <origin>".
+void write_workpiece_set(const std::filesystem::path& dir, std::span<const WorkpieceSpec> specs,
+                         std::string_view origin, Overwrite overwrite = Overwrite::refuse);
+
+// `cases` as workpieces of a set, each with its profile's text and its own
+// settings, so that the set's manifest, named by a job, gives back the same
+// surfaces and settings. A workpiece is named after its case's name: the
+// folders of its path and its file name without ".csv", joined by '-'
+// ("seed11/e1/w0003-spike" is "seed11-e1-w0003-spike", "../profiles/step.csv"
+// "profiles-step"), any character a name may not hold made '_', and "-2",
+// "-3", ... added to a name given already (a profile listed twice with other
+// settings). Throws InputError for a built-in case: a set holds profiles, and
+// a built-in case is named as itself (case1) beside the set.
+std::vector<WorkpieceSpec> workpieces_of_cases(std::span<const CaseSpec> cases);
+
 // The workpieces of the manifest at `path`, each with its profile's text
 // read from its CSV file (a path relative to the manifest's folder). A
 // hand-written manifest needs only [[workpiece]] tables with a name and a

@@ -14,6 +14,9 @@ InputError no_such_generation(const RunInfo& run, int gen) {
       fmt::format("run {} has no generation {} ({} stored)", run.id, gen, run.generations));
 }
 
+// "run 3 (main)"
+std::string run_text(const RunInfo& run) { return fmt::format("run {} ({})", run.id, run.name); }
+
 }  // namespace
 
 Job stored_job(const RunInfo& run) {
@@ -46,6 +49,26 @@ const RunInfo& RunByGeneration::at(int gen) {
   auto [found, added] = epochs_.try_emplace(epoch, run_);
   if (added) found->second.case_names = case_labels(epoch_job(*resampling_, epoch).cases);
   return found->second;
+}
+
+RunCases training_cases_of(const RunInfo& run, int gen) {
+  if (gen < 0 || gen >= run.generations) throw no_such_generation(run, gen);
+  const Job job = stored_job(run);
+  const std::string epoch =
+      job.resample > 0 ? fmt::format(" (epoch {})", resample_epoch(job, gen)) : "";
+  return {generation_job(job, gen).cases,
+          fmt::format("the training set of generation {}{} of {}", gen, epoch, run_text(run))};
+}
+
+RunCases held_out_cases_of(const RunInfo& run, HeldOutSet set) {
+  const Job job = stored_job(run);
+  const std::vector<CaseSpec>& cases = set == HeldOutSet::validation ? job.validation : job.test;
+  const std::string_view name = enum_name(set);
+  if (cases.empty()) {
+    throw InputError(
+        fmt::format("{} has no {} set: its job gives no {} cases", run_text(run), name, name));
+  }
+  return {cases, fmt::format("the {} set of {}", name, run_text(run))};
 }
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run) {

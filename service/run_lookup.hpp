@@ -5,6 +5,8 @@
 
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "optimizer/job.hpp"
 #include "storage/run_store.hpp"
@@ -35,6 +37,25 @@ class RunByGeneration {
   std::optional<Job> resampling_;  // the stored job, when it resamples
   std::map<int, RunInfo> epochs_;  // the run of each epoch after the first asked for
 };
+
+// Cases of a stored run: the training set of one of its generations, or a
+// held-out set, and what they are.
+struct RunCases {
+  std::vector<CaseSpec> cases;
+  // "the training set of generation 4 (epoch 2) of run 3 (main)", "the test
+  // set of run 3 (main)"
+  std::string description;
+};
+
+// The training cases generation `gen` of the run was scored on: its epoch's
+// set under resample (generation_job()), else the job's. InputError for a
+// generation the run did not store, as best_of_generation() says it, and for
+// a stored job that is not valid.
+RunCases training_cases_of(const RunInfo& run, int gen);
+
+// The run's validation or test cases. InputError for a run whose job holds
+// no such set, and for a stored job that is not valid.
+RunCases held_out_cases_of(const RunInfo& run, HeldOutSet set);
 
 StoredIndividual best_of_run(RunStore& store, const RunInfo& run);
 

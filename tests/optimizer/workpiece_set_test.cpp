@@ -135,6 +135,47 @@ TEST_F(WorkpieceSet, AHandWrittenManifestNeedsOnlyNamesAndProfiles) {
   EXPECT_EQ(specs, expected);
 }
 
+// Cases become workpieces named after them, each with its profile and own
+// settings; written with where they come from in place of a seed, they read
+// back as the same cases, named by the folder.
+TEST_F(WorkpieceSet, CasesAreWrittenAsAWorkpieceSetThatReadsBackAsThem) {
+  const std::string edge = "x2,h\n0.01,0\n0.02,0.001\n0.03,0\n";
+  const std::vector<CaseSpec> cases = {
+      {"seed11/e1/w0003-spike", edge, {{"Ke1", 8000}}, "seed11/e1/w0003-spike", DrawnFrom{11, 3}},
+      {"../profiles/step.csv", edge, {{"C_fri", 0.3}}},
+      {"profiles/step.csv", edge, {{"C_fri", 0.35}}},
+      {"./.hidden b.csv", edge}};
+  const std::vector<WorkpieceSpec> specs = workpieces_of_cases(cases);
+  const std::vector<WorkpieceSpec> expected = {{"seed11-e1-w0003-spike", "", edge, {{"Ke1", 8000}}},
+                                               {"profiles-step", "", edge, {{"C_fri", 0.3}}},
+                                               {"profiles-step-2", "", edge, {{"C_fri", 0.35}}},
+                                               {"_hidden_b", "", edge, {}}};
+  EXPECT_EQ(specs, expected);
+
+  write_workpiece_set(fs::path(dir) / "run", specs, "the test set of run 3 (main)");
+  const std::string manifest = test::read_file(dir + "/run/workpieces.toml");
+  EXPECT_TRUE(
+      manifest.starts_with("# deburr workpiece set: 4 workpieces, the test set of run 3 (main).\n"))
+      << manifest;
+  EXPECT_EQ(manifest.find("seed ="), std::string::npos) << manifest;
+  EXPECT_EQ(manifest.find("[generator]"), std::string::npos) << manifest;
+  const std::vector<CaseSpec> read = workpiece_set_cases(dir + "/run/workpieces.toml", ".");
+  ASSERT_EQ(read.size(), cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_EQ(read[i].name, dir + "/run/" + expected[i].name);
+    EXPECT_EQ(read[i].profile_csv, cases[i].profile_csv);
+    EXPECT_EQ(read[i].settings, cases[i].settings);
+  }
+}
+
+TEST_F(WorkpieceSet, ASetOfCasesWithABuiltInOneIsRefusedNamingIt) {
+  const std::vector<CaseSpec> cases = {
+      {"case1", ""}, {"step.csv", "x2,h\n0.01,0\n0.02,0.001\n"}, {"case3", "", {{"Ke1", 8000}}}};
+  EXPECT_EQ(test::message_of<InputError>([&] { workpieces_of_cases(cases); }),
+            "the set holds the built-in cases case1, case3 (Ke1=8000): a workpiece set holds "
+            "profiles only, so name them in the job beside the set");
+}
+
 TEST_F(WorkpieceSet, WorkpieceSettingsOverrideTheBase) {
   Settings base;
   base.kb = 3e-4;

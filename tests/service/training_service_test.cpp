@@ -8,13 +8,16 @@
 
 #include "core/input_error.hpp"
 #include "optimizer/population_evaluator.hpp"
+#include "optimizer/workpiece_set.hpp"
 #include "service/refinement_service.hpp"
 #include "service/rule_analysis.hpp"
 #include "service/run_lookup.hpp"
 #include "service/training_service.hpp"
 #include "storage/run_store.hpp"
+#include "support/same_result.hpp"
 #include "support/sql.hpp"
 #include "support/temp_dir_test.hpp"
+#include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
@@ -374,6 +377,79 @@ TEST_F(Service, EachGenerationIsScoredOnItsEpochsSetItsElitesScoredAgain) {
   EXPECT_EQ(labelled.at(1).case_names, run.case_names);
   EXPECT_TRUE(labelled.at(2).case_names[1].starts_with("seed11/e1/"))
       << labelled.at(2).case_names[1];
+}
+
+// A job that resamples every generation, every set of it drawn or a profile
+// (with a setting of its own) so that each can be written as a workpiece set.
+Job written_sets_job() {
+  Job job = parse_job_toml(
+      "name = \"sets\"\nseed = 5\nresample = 1\nvalidation_top_k = 2\n"
+      "cases = [{ generate = 2, seed = 11 }, { case = \"profiles/terrace.csv\", settings = { Ke1 = "
+      "8000 } }]\n"
+      "validation = [{ generate = 2, seed = 21 }]\ntest = [{ generate = 1, seed = 31 }]\n"
+      "[es]\npopulation = 4\nelite = 1\n[stop]\nmax_generations = 1\n",
+      "job.toml", test::data_path("golden"));
+  job.threads = 2;
+  return job;
+}
+
+// `cases` written as a workpiece set into `folder` and read back, as a job
+// naming its manifest reads it.
+std::vector<CaseSpec> written_and_read_back(const RunCases& cases, const std::string& folder) {
+  write_workpiece_set(folder, workpieces_of_cases(cases.cases), cases.description);
+  return workpiece_set_cases(folder + "/" + std::string(kManifestName), ".");
+}
+
+// Each of `results` holds the same bits as the rules `genes` score on `cases`
+// under `settings`.
+void expect_scored_alike(const Genes& genes, const Settings& settings,
+                         const std::vector<CaseSpec>& cases,
+                         const std::vector<EvaluationResult>& results,
+                         const EvaluatorFactory& factory) {
+  const RuleScores scores =
+      score_rules(RuleSet{"rules", genes, settings}, cases, factory, Backend::threads, 1);
+  ASSERT_EQ(scores.results.size(), results.size());
+  for (std::size_t c = 0; c < results.size(); ++c) {
+    EXPECT_TRUE(same_result(scores.results[c], results[c])) << cases[c].name;
+  }
+}
+
+// The training set of a generation in epoch 1, and the validation and test
+// sets, written out and named as a set score the rules as the run stored
+// them, bit for bit.
+TEST_F(Service, ARunsSetsWrittenOutScoreItsRulesAsTheRunDid) {
+  const std::string db = path("sets.db");
+  train(db, NewTraining{written_sets_job(), "", {}}, factory);
+  Database database(db, Database::Access::read);
+  RunStore store(database);
+  const RunInfo run = store.find_run("sets");
+  const Settings settings = stored_job(run).settings;
+
+  const RunCases epoch1 = training_cases_of(run, 1);
+  EXPECT_EQ(epoch1.description, "the training set of generation 1 (epoch 1) of run 1 (sets)");
+  ASSERT_EQ(epoch1.cases.size(), 3u);
+  EXPECT_TRUE(epoch1.cases[0].name.starts_with("seed11/e1/")) << epoch1.cases[0].name;
+  const std::vector<CaseSpec> training = written_and_read_back(epoch1, path("train"));
+  for (const StoredIndividual& ind : individuals_of_generation(store, run, 1)) {
+    SCOPED_TRACE(ind.idx);
+    expect_scored_alike(ind.genes, settings, training, ind.results, factory);
+  }
+
+  const std::vector<CaseSpec> validation =
+      written_and_read_back(held_out_cases_of(run, HeldOutSet::validation), path("validation"));
+  const std::vector<HeldOutScore> validated = store.validation_scores(run.id, 1);
+  ASSERT_EQ(validated.size(), 2u);
+  for (const HeldOutScore& score : validated) {
+    expect_scored_alike(individuals_of_generation(store, run, 1)[score.index].genes, settings,
+                        validation, score.results, factory);
+  }
+
+  const std::vector<CaseSpec> test_set =
+      written_and_read_back(held_out_cases_of(run, HeldOutSet::test), path("test"));
+  const std::optional<StoredHeldOut> tested = store.test_scores(run.id);
+  ASSERT_TRUE(tested);
+  expect_scored_alike(individuals_of_generation(store, run, tested->gen)[tested->score.index].genes,
+                      settings, test_set, tested->score.results, factory);
 }
 
 }  // namespace
