@@ -173,8 +173,8 @@ std::string manifest_text(std::span<const WorkpieceSpec> specs, const SetProvena
 // The manifest of a set not drawn from a seed: where it comes from, then its
 // workpieces.
 std::string manifest_text(std::span<const WorkpieceSpec> specs, std::string_view origin) {
-  std::string out = fmt::format("# deburr workpiece set: {} workpieces, {}.\n{}", specs.size(),
-                                origin, kWorkpieceTablesComment);
+  std::string out = fmt::format("# deburr workpiece set: {} workpiece{}, {}.\n{}", specs.size(),
+                                specs.size() == 1 ? "" : "s", origin, kWorkpieceTablesComment);
   for (const WorkpieceSpec& spec : specs) out += manifest_entry(spec);
   return out;
 }

@@ -1,12 +1,15 @@
 // deburr workpieces: the set it writes, and what it refuses.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "support/run_command.hpp"
 #include "support/temp_dir_test.hpp"
+#include "support/test_data.hpp"
 
 namespace deburr {
 namespace {
@@ -98,13 +101,67 @@ TEST_F(Workpieces, ARefusalMakesNoFolder) {
   }
 }
 
+// Each field `evaluated` gives of a case, but its name, is as `stored` has it.
+void expect_same_results(const nlohmann::json& evaluated, const nlohmann::json& stored) {
+  ASSERT_EQ(evaluated.size(), stored.size());
+  for (std::size_t c = 0; c < evaluated.size(); ++c) {
+    ASSERT_TRUE(evaluated[c].contains("score")) << evaluated[c];
+    for (const auto& [field, value] : evaluated[c].items()) {
+      if (field != "case") EXPECT_EQ(value, stored[c].at(field)) << field << " of case " << c;
+    }
+  }
+}
+
+// The training set of the generation of a resampling run's best and its test
+// set, written out by --run, score the run's best under `evaluate --run` as
+// the run stored it.
+TEST_F(Workpieces, ARunsSetsWrittenOutAreScoredByEvaluateAsTheRunStoredThem) {
+  fs::copy_file(test::data_path("golden/profiles/terrace.csv"), dir + "/terrace.csv");
+  test::write_file(dir + "/job.toml",
+                   "name = \"sets\"\nseed = 5\nresample = 1\ncases = [{ generate = 2, seed = "
+                   "11 }, { case = \"terrace.csv\", settings = { Ke1 = 8000 } }]\n"
+                   "test = [{ generate = 1, seed = 31 }]\n[es]\npopulation = 4\nelite = 1\n"
+                   "[stop]\nmax_generations = 1\n");
+  const std::string db = dir + "/runs.db";
+  ASSERT_EQ(
+      run_deburr({"train", "--config", dir + "/job.toml", "--db", db, "--threads", "1"}).status, 0);
+  const test::CommandResult best = run_deburr({"best", "sets", "--db", db, "--json"});
+  ASSERT_EQ(best.status, 0) << best.err;
+  const nlohmann::json stored = nlohmann::json::parse(best.out);
+  const int gen = stored.at("gen").get<int>();
+
+  const test::CommandResult training =
+      run_deburr({"workpieces", "--run", "sets", "--db", db, "--generation", std::to_string(gen),
+                  "--out", dir + "/train"});
+  ASSERT_EQ(training.status, 0) << training.err;
+  EXPECT_EQ(training.out, fmt::format("wrote the training set of generation {0} (epoch {0}) of "
+                                      "run 1 (sets), 3 workpieces, to {1}/train/workpieces.toml\n",
+                                      gen, dir));
+  const test::CommandResult scored = run_deburr({"evaluate", "--run", "sets", "--db", db, "--cases",
+                                                 dir + "/train/workpieces.toml", "--json"});
+  ASSERT_EQ(scored.status, 0) << scored.err;
+  expect_same_results(nlohmann::json::parse(scored.out).at(0).at("results"), stored.at("results"));
+
+  const test::CommandResult test_set =
+      run_deburr({"workpieces", "--run", "sets", "--db", db, "--test", "--out", dir + "/test"});
+  ASSERT_EQ(test_set.status, 0) << test_set.err;
+  EXPECT_EQ(test_set.out, "wrote the test set of run 1 (sets), 1 workpiece, to " + dir +
+                              "/test/workpieces.toml\n");
+  const test::CommandResult tested = run_deburr({"evaluate", "--run", "sets", "--db", db, "--cases",
+                                                 dir + "/test/workpieces.toml", "--json"});
+  ASSERT_EQ(tested.status, 0) << tested.err;
+  expect_same_results(nlohmann::json::parse(tested.out).at(0).at("results"),
+                      stored.at("held_out").at("workpieces"));
+}
+
 TEST_F(Workpieces, HelpNamesTheFamiliesTheSettingsAndTheOptions) {
   test::CommandResult r = run_deburr({"workpieces", "--help"});
   ASSERT_EQ(r.status, 0);
   std::replace(r.out.begin(), r.out.end(), '\n', ' ');  // the help is wrapped
   for (const char* text : {"ramp, step, spike, gap, sawtooth, rough, multi",
                            "Be1, Be2, Ke1, Ke2, C_fri, kb, sigma, x1_init", "--seed", "--count",
-                           "--out", "--config", "--set", "--force", "--print-default-config"}) {
+                           "--out", "--config", "--set", "--force", "--print-default-config",
+                           "--run", "--generation", "--validation", "--test", "built-in case"}) {
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
   }
 }
