@@ -135,7 +135,8 @@ nlohmann::json violation_json(const std::optional<Violation>& violation) {
           {"violation", violation->total},
           {"burr_left_miss", optional_json(violation->burr_left)},
           {"gouge_miss", optional_json(violation->gouge)},
-          {"max_force_miss", optional_json(violation->max_force)}};
+          {"max_force_miss", optional_json(violation->max_force)},
+          {"removed_miss", optional_json(violation->removed)}};
 }
 
 nlohmann::json individual_json(const StoredIndividual& ind, const RunInfo& run) {

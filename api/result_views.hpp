@@ -37,8 +37,8 @@ inline constexpr std::array<const char*, 14> kResultColumns = {
 
 // The keys of violation_json(), which a table of individuals (a CSV, a
 // DataFrame) has as its last columns, empty for a run without constraints.
-inline constexpr std::array<const char*, 5> kConstraintColumns = {
-    "feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"};
+inline constexpr std::array<const char*, 6> kConstraintColumns = {
+    "feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss", "removed_miss"};
 
 // Whether a run is stale: stored as running, but no live lease holds it, so
 // the process that trained it is gone ('deburr resume' continues it).

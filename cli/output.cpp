@@ -121,7 +121,8 @@ std::string feasibility_text(const std::optional<Violation>& violation) {
   };
   const Bound bounds[] = {{"burr_left", violation->burr_left, "mm"},
                           {"gouge", violation->gouge, "mm"},
-                          {"max_force", violation->max_force, "N"}};
+                          {"max_force", violation->max_force, "N"},
+                          {"removed", violation->removed, "of the burr"}};
   std::string misses;
   for (const Bound& bound : bounds) {
     if (!bound.miss || !(*bound.miss > 0)) continue;

@@ -188,9 +188,9 @@ int run_best(const QueryOptions& o) {
 std::string constraint_fields(const std::optional<Violation>& violation) {
   if (!violation) return std::string(kConstraintColumns.size(), ',');
   auto miss = [](const std::optional<double>& m) { return m ? fmt::format("{}", *m) : ""; };
-  return fmt::format(",{},{},{},{},{}", violation->feasible() ? 1 : 0, violation->total,
-                     miss(violation->burr_left), miss(violation->gouge),
-                     miss(violation->max_force));
+  return fmt::format(",{},{},{},{},{},{}", violation->feasible() ? 1 : 0, violation->total,
+                     miss(violation->burr_left), miss(violation->gouge), miss(violation->max_force),
+                     miss(violation->removed));
 }
 
 int run_export(const QueryOptions& o) {
@@ -294,8 +294,8 @@ void add_query_commands(CLI::App& app, int& exit_code) {
       "Every individual of the run (or of one generation), as CSV (one row per individual and "
       "case) or JSON. The CSV's columns: gen, idx, fitness, carried_from, case, the result's "
       "fields, the genes g1 ... g34, then the individual's standing against the job's "
-      "[constraints]: feasible (1 or 0), violation, burr_left_miss, gouge_miss, max_force_miss "
-      "(empty without constraints).",
+      "[constraints]: feasible (1 or 0), violation, burr_left_miss, gouge_miss, max_force_miss, "
+      "removed_miss (empty without constraints).",
       exported, true);
   export_cmd->add_option("--gen", exported->gen, "Only this generation")
       ->transform(generation_number());

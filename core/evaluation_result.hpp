@@ -86,8 +86,10 @@ struct Violation {
   double total = 0;
   // Per bound: the most any workpiece's measure m exceeds it, max of m - b
   // in the bound's unit (negative: every workpiece meets it with that
-  // margin); none for a bound the job does not set.
-  std::optional<double> burr_left, gouge, max_force;
+  // margin); none for a bound the job does not set. For the share of burr
+  // removed, a lower bound, the miss is the bound less the least share any
+  // workpiece had removed.
+  std::optional<double> burr_left, gouge, max_force, removed;
 
   bool feasible() const { return total == 0; }
 };

@@ -37,6 +37,11 @@ Violation constraint_violation(const Constraints& constraints,
                 v.total);
     add_measure(constraints.gouge, r.max_gouge * kMillimetresPerMetre, v.gouge, v.total);
     add_measure(constraints.max_force, std::max(r.max_abs_f1, r.max_abs_f2), v.max_force, v.total);
+    // As an upper bound on the share left, 1 - removed_frac, normalised by
+    // the share the bound leaves; its miss is then the bound less the share removed.
+    if (constraints.removed) {
+      add_measure(1 - *constraints.removed, 1 - r.removed_frac, v.removed, v.total);
+    }
     if (r.failed()) v.total += kFailedPassViolation;
   }
   return v;

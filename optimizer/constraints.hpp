@@ -13,14 +13,18 @@
 
 namespace deburr {
 
-// Upper bounds on what a pass leaves and the forces it uses; a bound left
-// out is none.
+// Bounds on what a pass leaves and the forces it uses; a bound left out is
+// none.
 struct Constraints {
   std::optional<double> burr_left;  // highest burr left on the line [mm], > 0
   std::optional<double> gouge;      // deepest gouge [mm], >= 0
   std::optional<double> max_force;  // largest |F1| and |F2| of the pass [N], > 0
+  // The least share of a workpiece's burr a pass removes (removed_frac), in
+  // [0, 1]: the one lower bound. A burr left bound weighs a 0.05 mm remnant
+  // alike on a 0.1 mm burr and on a 3 mm one; this one weighs it by the burr.
+  std::optional<double> removed;
 
-  bool any() const { return burr_left || gouge || max_force; }
+  bool any() const { return burr_left || gouge || max_force || removed; }
 };
 
 // What a failed pass adds to a Violation's total (core/evaluation_result.hpp),

@@ -110,6 +110,8 @@ const JobKey kJobKeys[] = {
      "deepest gouge a workpiece may get [mm]; 0: none at all; omit for no bound", 32},
     {"constraints", "max_force", OptionalNumber<Constraints>{&Constraints::max_force, 50}, 0,
      kMaxBound, "largest |F1| and |F2| of a pass [N]; omit for none", 32, true},
+    {"constraints", "removed", OptionalNumber<Constraints>{&Constraints::removed, 0.975}, 0, 1,
+     "least share of a workpiece's burr a pass must remove; omit for none", 32},
 };
 
 // The tables of a job file beside [settings], in its order, with the

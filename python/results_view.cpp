@@ -231,8 +231,8 @@ case), or of every generation with gen=None (`deburr export RUN --json`).
 With frame=True a DataFrame with one row per individual and case, as
 `deburr export --format csv` has them: gen, idx, fitness, carried_from,
 case, the result's fields, g1 ... g34, then feasible, violation,
-burr_left_miss, gouge_miss and max_force_miss (None for a run without
-constraints).)")
+burr_left_miss, gouge_miss, max_force_miss and removed_miss (None for a
+run without constraints).)")
       .def("best", &ResultsView::best, py::arg("run"), py::arg("rules") = false,
            R"(A run's best individual, as `deburr best RUN --json` prints it; with
 rules=True also its rule tables laid out like Table 1 (`--rules`).)")
@@ -247,8 +247,8 @@ and cvar, or None) and workpieces; None for a run without held-out results.)")
            py::arg("frame") = false,
            R"(Each validation and test workpiece's pass with the selected rules: set,
 case, the result's fields, then feasible, violation, burr_left_miss,
-gouge_miss and max_force_miss against the job's [constraints] (None without
-them). A list of dicts, or with frame=True a DataFrame with one row per
+gouge_miss, max_force_miss and removed_miss against the job's [constraints]
+(None without them). A list of dicts, or with frame=True a DataFrame with one row per
 workpiece; empty for a run without held-out results.)");
 
   module.def(

@@ -32,13 +32,13 @@ constexpr int kResultColumnCount = 14;
 
 // An individual's standing against the constraints (schema 10): feasible,
 // the violation and each bound's worst miss.
-constexpr std::array<std::string_view, 5> kViolationColumns = {
-    "feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"};
+constexpr std::array<std::string_view, 6> kViolationColumns = {
+    "feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss", "removed_miss"};
 constexpr int kViolationColumnCount = static_cast<int>(kViolationColumns.size());
 
 // The bounds' worst misses of a Violation, in kViolationColumns' order.
-constexpr std::optional<double> Violation::*kMisses[] = {&Violation::burr_left, &Violation::gouge,
-                                                         &Violation::max_force};
+constexpr std::optional<double> Violation::*kMisses[] = {
+    &Violation::burr_left, &Violation::gouge, &Violation::max_force, &Violation::removed};
 
 // The kViolationColumns comma separated, each as `column_text` gives it.
 template <class ColumnText>
@@ -51,10 +51,11 @@ std::string violation_columns(ColumnText column_text) {
 }
 
 // The individual's kViolationColumns as a file of schema `version` gives
-// them: NULL before schema 10.
+// them: NULL before schema 10, and removed_miss before 11.
 std::string violation_select(int version) {
   return violation_columns([&](const std::string& column) {
-    return version >= 10 ? "i." + column : std::string("NULL");
+    const int since = column == "removed_miss" ? 11 : 10;
+    return version >= since ? "i." + column : std::string("NULL");
   });
 }
 
@@ -64,7 +65,7 @@ std::optional<Violation> read_violation(const Statement& row, int first) {
   if (row.column_is_null(first + 1)) return std::nullopt;
   Violation v;
   v.total = row.column_double(first + 1);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < static_cast<int>(std::size(kMisses)); ++k) {
     if (!row.column_is_null(first + 2 + k)) v.*kMisses[k] = row.column_double(first + 2 + k);
   }
   return v;

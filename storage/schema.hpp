@@ -9,7 +9,7 @@
 
 namespace deburr {
 
-inline constexpr std::array<std::string_view, 10> kMigrations = {
+inline constexpr std::array<std::string_view, 11> kMigrations = {
     // Version 1.
     R"sql(
 CREATE TABLE runs (
@@ -320,6 +320,12 @@ ALTER TABLE individuals ADD COLUMN violation REAL;
 ALTER TABLE individuals ADD COLUMN burr_left_miss REAL;
 ALTER TABLE individuals ADD COLUMN gouge_miss REAL;
 ALTER TABLE individuals ADD COLUMN max_force_miss REAL;
+)sql",
+    // Version 11: the miss of the [constraints] bound on the share of burr
+    // removed, a lower bound: the bound less the least share any workpiece
+    // had removed (negative: the margin). NULL as the other misses are.
+    R"sql(
+ALTER TABLE individuals ADD COLUMN removed_miss REAL;
 )sql",
 };
 

@@ -339,15 +339,15 @@ TEST_F(Cli, CsvExportEndsWithEachIndividualsStandingAgainstTheConstraints) {
   const std::string plain = run_deburr({"export", "1", "--db", db, "--format", "csv"}).out;
   const std::string header = plain.substr(0, plain.find('\n'));
   EXPECT_EQ(header.substr(header.find(",g34,")),
-            ",g34,feasible,violation,burr_left_miss,gouge_miss,max_force_miss");
-  EXPECT_EQ(plain.substr(plain.size() - 6), ",,,,,\n") << plain;
+            ",g34,feasible,violation,burr_left_miss,gouge_miss,max_force_miss,removed_miss");
+  EXPECT_EQ(plain.substr(plain.size() - 7), ",,,,,,\n") << plain;
   const std::string bounded = run_deburr({"export", "2", "--db", db, "--format", "csv"}).out;
   const std::string last = bounded.substr(bounded.rfind('\n', bounded.size() - 2) + 1);
   const nlohmann::json ind =
       nlohmann::json::parse(run_deburr({"export", "2", "--db", db, "--json"}).out)["individuals"]
           .back()["constraints"];
   EXPECT_EQ(ind["feasible"], false);  // no pass leaves a burr below 1 µm
-  EXPECT_NE(last.find(fmt::format(",0,{},{},,\n", ind["violation"].get<double>(),
+  EXPECT_NE(last.find(fmt::format(",0,{},{},,,\n", ind["violation"].get<double>(),
                                   ind["burr_left_miss"].get<double>())),
             std::string::npos)
       << last;

@@ -31,7 +31,7 @@ EvaluationResult pass(double burr_mm, double gouge_mm, double force,
 }
 
 TEST(ConstraintViolation, SumsEachWorkpiecesExcessOverItsBound) {
-  const Constraints bounds{0.1, 0.05, 40};
+  const Constraints bounds{0.1, 0.05, 40, std::nullopt};
   const std::vector<EvaluationResult> passes = {pass(0.15, 0.01, 50), pass(0.05, 0.1, 30)};
   const Violation v = constraint_violation(bounds, passes);
   // 0.05 / 0.1 (burr, first) + 0.05 / 0.05 (gouge, second) + 10 / 40 (force, first).
@@ -43,7 +43,7 @@ TEST(ConstraintViolation, SumsEachWorkpiecesExcessOverItsBound) {
 }
 
 TEST(ConstraintViolation, MetBoundsAreFeasibleWithTheirMargin) {
-  const Constraints bounds{0.2, std::nullopt, 60};
+  const Constraints bounds{0.2, std::nullopt, 60, std::nullopt};
   const std::vector<EvaluationResult> passes = {pass(0.15, 3, 50), pass(0.2, 4, 30)};
   const Violation v = constraint_violation(bounds, passes);
   EXPECT_EQ(v.total, 0);
@@ -54,13 +54,13 @@ TEST(ConstraintViolation, MetBoundsAreFeasibleWithTheirMargin) {
 }
 
 TEST(ConstraintViolation, AGougeBoundOfZeroCountsMillimetres) {
-  const Constraints bounds{std::nullopt, 0.0, std::nullopt};
+  const Constraints bounds{std::nullopt, 0.0, std::nullopt, std::nullopt};
   const std::vector<EvaluationResult> passes = {pass(1, 0.25, 1), pass(1, 0, 1)};
   EXPECT_NEAR(constraint_violation(bounds, passes).total, 0.25, 1e-12);
 }
 
 TEST(ConstraintViolation, AFailedPassAddsOneOnTopOfItsMeasures) {
-  const Constraints bounds{1.0, std::nullopt, std::nullopt};
+  const Constraints bounds{1.0, std::nullopt, std::nullopt, std::nullopt};
   const std::vector<EvaluationResult> passes = {pass(0.5, 0, 0, FailReason::too_slow),
                                                 pass(1.5, 0, 0, FailReason::unstable)};
   EXPECT_NEAR(constraint_violation(bounds, passes).total, kFailedPassViolation * 2 + 0.5, 1e-12);
@@ -70,7 +70,27 @@ TEST(ConstraintViolation, NoBoundsNoViolationWhateverThePassesDid) {
   const std::vector<EvaluationResult> passes = {pass(9, 9, 900, FailReason::force_limit)};
   const Violation v = constraint_violation(Constraints{}, passes);
   EXPECT_EQ(v.total, 0);
+  EXPECT_FALSE(v.burr_left || v.gouge || v.max_force || v.removed);
+}
+
+// The share of burr removed is a lower bound: its excess is the share left
+// beyond what the bound leaves, normalised by that, and its miss the bound
+// less the share removed; removed = 1 counts the share left itself.
+TEST(ConstraintViolation, TheShareRemovedIsALowerBoundWeighedByTheShareItLeaves) {
+  Constraints bounds;
+  bounds.removed = 0.975;
+  std::vector<EvaluationResult> passes = {pass(0.01, 0, 1), pass(0.01, 0, 1)};
+  passes[0].removed_frac = 0.75;  // 0.25 left where 0.025 may be
+  passes[1].removed_frac = 0.99;
+  const Violation v = constraint_violation(bounds, passes);
+  EXPECT_NEAR(v.total, (0.25 - 0.025) / 0.025, 1e-9);
+  EXPECT_NEAR(*v.removed, 0.975 - 0.75, 1e-12);
   EXPECT_FALSE(v.burr_left || v.gouge || v.max_force);
+  passes[0].removed_frac = 0.98;
+  EXPECT_TRUE(constraint_violation(bounds, passes).feasible());
+  EXPECT_NEAR(*constraint_violation(bounds, passes).removed, 0.975 - 0.98, 1e-12);
+  bounds.removed = 1;
+  EXPECT_NEAR(constraint_violation(bounds, passes).total, 0.02 + 0.01, 1e-12);
 }
 
 TEST(RankedFitness, FeasibleAboveInfeasibleAndSmallerViolationHigher) {

@@ -166,7 +166,7 @@ TEST(JobFile, ConstraintsAreReadStoredAndCheckedAgainstTheLowestScore) {
   EXPECT_EQ(job_to_json(job_from_json(stored)), stored);
   EXPECT_EQ(job_file_error("[constraints]\nburr = 0.2\n"),
             "job.toml:2: unknown key 'burr' in [constraints]; the keys are burr_left, gouge, "
-            "max_force");
+            "max_force, removed");
   EXPECT_EQ(
       job_file_error("[constraints]\ngouge = 0.1\n[settings]\np3_gouge = 300\n"),
       "job.toml: [constraints] ranks infeasible individuals below a fitness of -1e+06, "

@@ -43,7 +43,7 @@ std::string changed_value(const JobKey& key) {
   }
   if (std::holds_alternative<OptionalNumber<StopCriteria>>(key.target) ||
       std::holds_alternative<OptionalNumber<Constraints>>(key.target)) {
-    return "12.5";
+    return key.max >= 12.5 ? "12.5" : format_number((key.min + key.max) / 2);  // a share: 0.5
   }
   // A step towards the top of the range (or the bottom, from the top): within
   // every bound between keys (es.elite <= es.population).

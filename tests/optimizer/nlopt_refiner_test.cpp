@@ -38,7 +38,8 @@ class Refiner : public ::testing::Test {
 // reports is the ranked fitness of its chromosome's results, so one that
 // misses a bound reports below -1e6.
 TEST_F(Refiner, UnderConstraintsEachEvaluationIsTheRankedFitness) {
-  problem.constraints = {0.05, std::nullopt, std::nullopt};  // Table-1 chromosome 1 leaves more
+  problem.constraints = {0.05, std::nullopt, std::nullopt,
+                         std::nullopt};  // Table-1 chromosome 1 leaves more
   Points points;
   const RefineResult r = run("LN_BOBYQA", 12, points);
   ASSERT_EQ(points.genes.size(), 12u);

@@ -87,7 +87,8 @@ TEST(Training, ACvarJobGivesBitIdenticalGenerationsOnOneAndTwoThreads) {
 // A small job with bounds that some individuals of case1 and case3 meet
 // and others miss (their burr left is 0.1 to 3.5 mm, their forces 30 to
 // 40 N), and some of whose passes fail.
-Job constrained_job(OptimizerKind optimizer, Constraints constraints = {1.0, std::nullopt, 40}) {
+Job constrained_job(OptimizerKind optimizer,
+                    Constraints constraints = {1.0, std::nullopt, 40, std::nullopt}) {
   Job job = small_job(optimizer);
   job.stop.max_generations = 4;
   job.constraints = constraints;
@@ -137,7 +138,7 @@ TEST(Training, ALooseConstraintLeavesEveryoneFeasibleAndTheRunBitIdentical) {
   for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
     SCOPED_TRACE(enum_name(optimizer));
     Job loose = no_failure_job(optimizer);
-    loose.constraints = {1000, 1000, 1e6};
+    loose.constraints = {1000, 1000, 1e6, 0};
     const std::vector<GenerationRecord> constrained = train(loose, 2);
     for (const GenerationRecord& record : constrained) {
       for (const EvaluationResult& r : record.results) ASSERT_FALSE(r.failed());

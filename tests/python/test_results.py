@@ -81,8 +81,8 @@ def test_frames(results_file):
         assert len(rows) == 2 * len(individuals)
         genes = [f"g{g}" for g in range(1, 35)]
         assert list(rows.columns[:3]) == ["gen", "idx", "fitness"]
-        assert list(rows.columns[-39:-5]) == genes
-        assert list(rows.columns[-5:]) == CONSTRAINT_COLUMNS
+        assert list(rows.columns[-34 - len(CONSTRAINT_COLUMNS):-len(CONSTRAINT_COLUMNS)]) == genes
+        assert list(rows.columns[-len(CONSTRAINT_COLUMNS):]) == CONSTRAINT_COLUMNS
         assert rows[CONSTRAINT_COLUMNS].isna().all().all()  # a run without constraints
         assert list(rows["case"]) == ["case1", "case2"] * len(individuals)
         assert np.array_equal(rows[genes].to_numpy()[::2],
@@ -97,14 +97,15 @@ def test_frames(results_file):
         assert list(one["gen"].unique()) == [1] and list(one["case"].unique()) == ["case1"]
 
 
-CONSTRAINT_COLUMNS = ["feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss"]
+CONSTRAINT_COLUMNS = ["feasible", "violation", "burr_left_miss", "gouge_miss", "max_force_miss",
+                      "removed_miss"]
 
 
 def test_an_individuals_constraints_are_the_last_columns_of_its_rows(held_out_file):
     with deburr.open_results(held_out_file) as db:
         individuals = db.individuals(1)
         rows = db.individuals(1, frame=True)
-    assert list(rows.columns[-5:]) == CONSTRAINT_COLUMNS
+    assert list(rows.columns[-len(CONSTRAINT_COLUMNS):]) == CONSTRAINT_COLUMNS
     assert rows[CONSTRAINT_COLUMNS].to_dict("records") == [
         {key: ind["constraints"][key] for key in CONSTRAINT_COLUMNS} for ind in individuals]
     csv = run_cli("export", 1, "--db", held_out_file, "--format", "csv").splitlines()
@@ -130,7 +131,7 @@ def test_held_out_equals_cli_best(held_out_file, results_file):
         assert row["score"] == cli["score"]
         assert {key: row[key] for key in CONSTRAINT_COLUMNS} == cli["constraints"]
     assert list(frame.columns[:2]) == ["set", "case"]
-    assert list(frame.columns[-5:]) == CONSTRAINT_COLUMNS
+    assert list(frame.columns[-len(CONSTRAINT_COLUMNS):]) == CONSTRAINT_COLUMNS
     assert frame.to_dict("records") == workpieces
     with deburr.open_results(results_file) as db:
         assert db.held_out(1) is None

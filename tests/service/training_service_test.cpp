@@ -98,7 +98,7 @@ TEST_F(Service, AConstrainedJobStoresEachIndividualsViolationAsItsResultsGiveIt)
   for (OptimizerKind optimizer : {OptimizerKind::es, OptimizerKind::cmaes}) {
     SCOPED_TRACE(enum_name(optimizer));
     Job job = short_job(optimizer);
-    job.constraints = {1.0, 0.5, 40};
+    job.constraints = {1.0, 0.5, 40, 0.0};  // any share removed meets 0: its margin stored
     job.cases = {{"case1", ""}, {"case3", ""}};
     const int cases = 2;
     const std::string db = path(std::string(enum_name(optimizer)) + "-constrained.db");
@@ -114,6 +114,8 @@ TEST_F(Service, AConstrainedJobStoresEachIndividualsViolationAsItsResultsGiveIt)
       EXPECT_EQ(ind.violation->burr_left, expected.burr_left);
       EXPECT_EQ(ind.violation->gouge, expected.gouge);
       EXPECT_EQ(ind.violation->max_force, expected.max_force);
+      EXPECT_EQ(ind.violation->removed, expected.removed);
+      ASSERT_TRUE(ind.violation->removed);
       ++(expected.feasible() ? feasible : infeasible);
     }
     EXPECT_GT(feasible, 0);
