@@ -16,14 +16,13 @@ import concurrent.futures
 import csv
 import json
 import os
-import shlex
 import statistics
 import subprocess
-import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DEBURR = os.path.join(ROOT, "build", "cli", "deburr")
+from deburr_commands import ROOT, Deburr, shown
+from deburr_commands import job_file as write_job_file
+
 OUT = os.path.join(ROOT, "docs", "results")
 WORK = os.path.join(ROOT, "build", "reproduce")
 DB = os.path.join(WORK, "results.db")
@@ -36,25 +35,10 @@ ALGORITHMS = ["LN_BOBYQA", "LN_NELDERMEAD", "LN_SBPLX", "LN_COBYLA", "LN_PRAXIS"
 BUDGET = 910  # the paper job's evaluations: 10 + 100 x 9
 PROFILES = ["profiles/step.csv", "profiles/sawtooth.csv", "profiles/rough.csv"]
 
-commands = []  # (what, command) for RESULTS.md, in the order they ran
-
-
-def shown(args):
-    return " ".join(shlex.quote(a) for a in args).replace(ROOT + "/", "")
-
-
-def deburr(args, what=None):
-    full = [DEBURR] + args
-    if what:
-        commands.append((what, shown(["build/cli/deburr"] + args)))
-    done = subprocess.run(full, capture_output=True, text=True, cwd=ROOT)
-    if done.returncode != 0:
-        sys.exit(f"reproduce: '{shown(full)}' failed: {done.stderr.strip()}")
-    return done.stdout
-
-
-def deburr_json(args, what=None):
-    return json.loads(deburr(args, what))
+cli = Deburr("reproduce")  # its commands are RESULTS.md's, in the order they ran
+commands = cli.commands
+deburr = cli.run
+deburr_json = cli.json
 
 
 def objective_set(objective):
@@ -63,20 +47,16 @@ def objective_set(objective):
 
 def train(name, extra, what):
     """Trains a run into the results database; returns its id."""
-    out = deburr(["train", "--db", DB, "--name", name, "--quiet"] + extra, what)
-    return int(out.split()[1])
+    return cli.train(DB, name, extra, what)
 
 
 def job_file(name, text):
-    path = os.path.join(WORK, name + ".toml")
-    with open(path, "w") as f:
-        f.write(text)
-    return path
+    return write_job_file(WORK, name, text)
 
 
 def best(run):
     """The best individual of a run: fitness, genes and one result per case."""
-    return deburr_json(["best", str(run), "--db", DB, "--json"])
+    return cli.best(DB, run)
 
 
 def genes_file(run, name):
@@ -442,7 +422,7 @@ def main():
         if os.path.exists(DB + suffix):
             os.remove(DB + suffix)
     for old in os.listdir(OUT):
-        if old.endswith(".png"):
+        if old.endswith(".png") and not old.startswith("robust-"):  # scripts/robustness.py's
             os.remove(os.path.join(OUT, old))
 
     timings = []
@@ -495,7 +475,9 @@ def main():
         "Made by `scripts/reproduce-paper.sh` (the experiments of Su, Horng and Young's paper "
         "and more) on this machine: 2 vCPUs, Debian 12. Every run uses a fixed seed, so running "
         "the script again gives the same tables. The stored runs are in "
-        "`build/reproduce/results.db`.",
+        "`build/reproduce/results.db`. The robustness evidence (training sets, fitness, "
+        "optimizers on held-out workpieces, long jobs) is in `ROBUST.md`, made by "
+        "`scripts/robustness.sh`.",
         "",
         f"It took **{elapsed:.0f} s** this time: " +
         ", ".join(f"{what} {seconds:.0f} s" for what, seconds in timings) + ".",
