@@ -115,6 +115,8 @@ add_test(NAME Scripts.PlotsDrawFromRealOutput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_test.sh $<TARGET_FILE:deburr> ${PROJECT_SOURCE_DIR})
 add_test(NAME Readme.CommandsWorkInTheOrderShown
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME Scripts.RobustStatsWilcoxonExactAndBootstrap
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/robust_stats_test.py ${PROJECT_SOURCE_DIR})
 add_test(NAME Layers.PointOneWayAndCliHoldsNoRunLifecycle
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # The dashboard in headless Chromium against a live server (tests/scripts/dashboard_test.py).
