@@ -475,8 +475,9 @@ def grid_section(records):
     md.append("- **case1-3 with cvar** trains as case1-3 with min: the CVaR at 0.2 of three "
               "scores is the worst ceil(0.6) = 1 of them"
               f" ({'the same training best in every generation, checked' if min_equals_cvar_in_training(records) else 'but the runs differ: see robust-runs.csv'}); "
-              "the two differ in selection only, by the validation CVaR (the worst 4 of 16) "
-              "against the validation min.")
+              "the two differ in selection only, by the validation CVaR (the worst "
+              f"{math.ceil(CVAR_ALPHA * VALIDATION[1])} of {VALIDATION[1]}) against the "
+              "validation min.")
     md.append("- `robust-methods.png`: every seed's test CVaR and the interval, methods in this "
               "order and then the long job's; `robust-workpieces.png`: the distribution over "
               "the test workpieces (score and burr removed, seeds pooled) of each method's "
