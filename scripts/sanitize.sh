@@ -33,7 +33,7 @@ jobs="$(nproc)"
 # so it shows a sanitizer nothing new; they are about a third of the
 # sanitized suite's time, and the plain build runs them.
 long_tests='^Train\.|^Batch\.|^Mpi|^Readme\.|^Serve\.ManyReadersBesideAWorker|^Scripts\.PlotsDrawFromRealOutput'
-repeats='BitIdentical|ContinuesExactly|ResumesToTheUninterruptedResult|ContinuesWithItsValidationBestSoFar'
+repeats='BitIdentical|ContinuesExactly|ResumesToTheUninterruptedResult|ContinuesWithItsValidationBestSoFar|IsTheSameOnAnyThreads'
 
 # -O1 with line tables: reports name the file and line, and the build stays
 # within a few minutes on 2 cores. "Sanitized" is no CMake build type, so
