@@ -19,7 +19,10 @@ std::string wrapped_paragraph(std::string_view text, std::size_t width) {
       out += line + '\n';
       line.clear();
     }
-    if (!word.empty()) line += (line.empty() ? "" : " ") + std::string(word);
+    if (!word.empty()) {
+      if (!line.empty()) line += ' ';
+      line += word;
+    }
     start = space + 1;
   }
   return out + line;
